@@ -135,9 +135,15 @@ static void collect_result(const td_sensor_set *set, const td_world *w, double w
         td_run_sensor *o = &r->sensors[i];
         snprintf(o->name, sizeof o->name, "%s", s->name);
         snprintf(o->unit, sizeof o->unit, "%s", sensor_set_unit(set, i));
-        double t1 = s->window_t1 > s->window_t0 ? s->window_t1 : -1.0;
-        o->stats = sensor_set_stats(set, i, s->window_t0, t1);
+        double t0, t1;
+        sensor_set_window(set, i, &t0, &t1);
+        o->window_t0 = t0;
+        o->window_t1 = t1;
+        o->window_detected = s->window_from != TD_WINDOW_TIME || s->window_to != TD_WINDOW_TIME;
+        o->stats = sensor_set_stats(set, i, isnan(t0) ? INFINITY : t0, isnan(t1) ? 0.0 : t1);
         o->has_filter = s->cutoff > 0.0;
+        o->has_amplitude = s->has_amplitude;
+        o->amplitude = sensor_set_amplitude(set, i, t0, t1);
     }
 }
 
@@ -150,6 +156,15 @@ static td_status write_summary(const char *dir, const td_case *c, const td_run_r
         ss[i].unit = r->sensors[i].unit;
         ss[i].stats = r->sensors[i].stats;
         ss[i].has_filter = r->sensors[i].has_filter;
+        ss[i].has_amplitude = r->sensors[i].has_amplitude;
+        ss[i].amplitude = r->sensors[i].amplitude;
+        ss[i].has_window = true;
+        ss[i].window_t0 = r->sensors[i].window_t0;
+        ss[i].window_t1 = r->sensors[i].window_t1;
+        const td_sensor_spec *sp = &c->sensors[i];
+        static const char *const edge[TD_WINDOW_EDGE_COUNT] = {"time", "first_contact", "last_separation"};
+        ss[i].window_from = edge[sp->window_from];
+        ss[i].window_to = edge[sp->window_to];
     }
     td_summary s;
     memset(&s, 0, sizeof s);
@@ -419,19 +434,15 @@ td_status run_case(const td_run_options *opt, td_run_result *result, td_error *e
             run_err = werr;
         }
         if (st == TD_OK) {
-            bool *filtered = td_calloc((size_t)(cols.count + 1), sizeof *filtered);
-            /* plot_series takes one entry per sensor; the filtered twin shares the plot */
-            const char **names = td_calloc((size_t)(cols.count + 1), sizeof *names);
-            const char **units = td_calloc((size_t)(cols.count + 1), sizeof *units);
-            for (int i = 0; i < sensor_set_count(set); ++i) {
-                names[i] = sensor_set_spec(set, i)->name;
-                units[i] = sensor_set_unit(set, i);
-                filtered[i] = sensor_set_spec(set, i)->cutoff > 0.0;
+            double *t0 = td_calloc((size_t)(result->sensor_count + 1), sizeof *t0);
+            double *t1 = td_calloc((size_t)(result->sensor_count + 1), sizeof *t1);
+            for (int i = 0; i < result->sensor_count; ++i) {
+                t0[i] = result->sensors[i].window_t0;
+                t1[i] = result->sensors[i].window_t1;
             }
-            plot_series(result->out_dir, series_path, sensor_set_count(set), names, units, filtered);
-            td_free(filtered);
-            td_free(names);
-            td_free(units);
+            plot_sensors(result->out_dir, series_path, set, t0, t1);
+            td_free(t0);
+            td_free(t1);
         }
     }
     if (opt->profile) print_profile(w, wall);

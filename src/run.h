@@ -24,6 +24,10 @@ typedef struct td_run_sensor {
     char unit[16];
     td_sensor_stats stats;
     bool has_filter;
+    double window_t0, window_t1;   /* s  the window the statistics are over (NaN: not detected) */
+    bool window_detected;          /* an edge came from contacts (first_contact / last_separation) */
+    bool has_amplitude;
+    double amplitude;              /* the sensor's unit (see td_sensor_spec.has_amplitude) */
 } td_run_sensor;
 
 typedef struct td_run_result {

@@ -85,17 +85,44 @@ static double sample_element(const td_world *w, const td_sensor_spec *s)
     return w->elements[s->element].report[s->report];
 }
 
+/* Tension at a station fixed in the vehicle frame (SPEC 2.7): the bushing whose pin is nearest the
+   station point now. Shoes pass the station one after another, so the signal steps from one
+   bushing's tension to the next's; the nearest pin is chosen by distance, with the lower index on a
+   tie, so the choice is deterministic. */
+static double sample_track_tension(const td_world *w, const td_sensor_spec *s)
+{
+    const td_body_state *wheel = &w->state[s->station_wheel];
+    td_quat q = s->station_frame >= 0 ? w->state[s->station_frame].q : quat_identity();
+    td_vec3 p = v3_add(wheel->x, v3_scale(quat_rotate(q, s->station_dir), s->station_radius));
+    int best = -1;
+    double best_d2 = INFINITY;
+    for (int k = 0; k < s->bushing_count; ++k) {
+        const td_element *e = &w->elements[s->bushing_first + k];
+        const td_body_state *a = &w->state[e->a];
+        td_vec3 pin = v3_add(a->x, quat_rotate(a->q, e->anchor_a));
+        double d2 = v3_len2(v3_sub(pin, p));
+        if (d2 < best_d2) {
+            best_d2 = d2;
+            best = k;
+        }
+    }
+    return best >= 0 ? w->elements[s->bushing_first + best].report[0] : NAN;
+}
+
 const td_sensor_kind td_sensor_kinds[] = {
-    /* name                      unit       body   element sample */
-    {"body_position", "m", true, false, sample_position, "position of a body point"},
-    {"body_velocity", "m/s", true, false, sample_velocity, "velocity of a body point"},
-    {"body_acceleration", "m/s^2", true, false, sample_acceleration, "kinematic acceleration of a body point"},
-    {"body_angular_velocity", "rad/s", true, false, sample_angular_velocity, "angular velocity"},
-    {"body_angular_acceleration", "rad/s^2", true, false, sample_angular_acceleration, "angular acceleration"},
-    {"body_angle", "rad", true, false, sample_angle, "rotation about a world axis (x, y or z), e.g. pitch about y"},
-    {"contact_force", "N", true, false, sample_contact_force, "sum of contact forces on the body"},
-    {"body_load", "N", true, false, sample_load, "total force on the body (reaction of a fixed/prescribed body)"},
-    {"element", "", false, true, sample_element, "a reported quantity of a force element (unit from the element)"},
+    /* name                      unit       body   element track  sample */
+    {"body_position", "m", true, false, false, sample_position, "position of a body point"},
+    {"body_velocity", "m/s", true, false, false, sample_velocity, "velocity of a body point"},
+    {"body_acceleration", "m/s^2", true, false, false, sample_acceleration, "kinematic acceleration of a body point"},
+    {"body_angular_velocity", "rad/s", true, false, false, sample_angular_velocity, "angular velocity"},
+    {"body_angular_acceleration", "rad/s^2", true, false, false, sample_angular_acceleration, "angular acceleration"},
+    {"body_angle", "rad", true, false, false, sample_angle, "rotation about a world axis (x, y or z), e.g. pitch about y"},
+    {"contact_force", "N", true, false, false, sample_contact_force,
+     "sum of contact forces on the body (on a wheel: that wheel's contact force)"},
+    {"body_load", "N", true, false, false, sample_load, "total force on the body (reaction of a fixed/prescribed body)"},
+    {"element", "", false, true, false, sample_element, "a reported quantity of a force element (unit from the element)"},
+    {"track_tension", "N", false, false, true, sample_track_tension,
+     "axial force of the track's bushing nearest a station fixed in the vehicle frame (at a wheel)"},
 };
 const int td_sensor_kind_count = (int)(sizeof td_sensor_kinds / sizeof td_sensor_kinds[0]);
 
@@ -139,12 +166,21 @@ double butterworth_filter(td_butterworth *f, double x)
 
 /* ---- recording ------------------------------------------------------------------------------ */
 
+/* A contact-detected window: which shapes are on each side, and the edges found so far. */
+typedef struct td_contact_window {
+    bool *side[2];          /* per shape of the world */
+    double first;           /* s  first sample with a contact (NaN: none yet) */
+    double separation;      /* s  first sample without one after the latest contact (NaN: none yet) */
+    bool touching;          /* at the latest sample */
+} td_contact_window;
+
 typedef struct td_sensor_rec {
     td_sensor_spec spec;
     td_butterworth filter;
     double *raw, *filtered;
     double last_raw, last_filtered;
     const char *unit;
+    td_contact_window *window;   /* NULL for a fixed window */
 } td_sensor_rec;
 
 struct td_sensor_set {
@@ -154,6 +190,68 @@ struct td_sensor_set {
     int64_t n, capacity;
     double dt;
 };
+
+static bool select_has_body(const td_shape_select *sel, const char *name)
+{
+    for (int p = 0; p < sel->prefix_count; ++p) {
+        size_t n = strlen(sel->prefix[p]);
+        if (strncmp(name, sel->prefix[p], n) == 0 && (name[n] == 0 || name[n] == '.')) return true;
+    }
+    return false;
+}
+
+int sensor_select_shape_count(const td_world *w, const td_shape_select *sel)
+{
+    int n = 0;
+    for (int i = 0; i < w->shape_count; ++i)
+        n += sel->shape >= 0 ? i == sel->shape : select_has_body(sel, w->bodies[w->shapes[i].body].name);
+    return n;
+}
+
+int sensor_find_cylinder_shape(const td_world *w, int body, double x, double y)
+{
+    for (int i = 0; i < w->shape_count; ++i) {
+        const td_shape *sh = &w->shapes[i];
+        if (sh->body == body && sh->geom.kind == TD_SHAPE_CYLINDER && fabs(sh->geom.local.p.x - x) < 1e-9 &&
+            fabs(sh->geom.local.p.y - y) < 1e-9)
+            return i;
+    }
+    return -1;
+}
+
+static td_contact_window *contact_window_create(const td_world *w, const td_shape_select sel[2])
+{
+    td_contact_window *cw = td_calloc(1, sizeof *cw);
+    cw->first = cw->separation = NAN;
+    for (int side = 0; side < 2; ++side) {
+        cw->side[side] = td_calloc((size_t)(w->shape_count > 0 ? w->shape_count : 1), sizeof(bool));
+        for (int i = 0; i < w->shape_count; ++i)
+            cw->side[side][i] = sel[side].shape >= 0 ? i == sel[side].shape
+                                                     : select_has_body(&sel[side], w->bodies[w->shapes[i].body].name);
+    }
+    return cw;
+}
+
+static void contact_window_free(td_contact_window *cw)
+{
+    if (!cw) return;
+    td_free(cw->side[0]);
+    td_free(cw->side[1]);
+    td_free(cw);
+}
+
+/* One pass over the world's contact points (those collide found this step, depth > 0). */
+static void contact_window_sample(td_contact_window *cw, const td_world *w)
+{
+    bool touching = false;
+    for (int k = 0; k < w->contact_count && !touching; ++k) {
+        int a = w->contacts[k].geo.shape_a, b = w->contacts[k].geo.shape_b;
+        touching = (cw->side[0][a] && cw->side[1][b]) || (cw->side[0][b] && cw->side[1][a]);
+    }
+    if (touching && isnan(cw->first)) cw->first = w->time;
+    if (!touching && cw->touching) cw->separation = w->time;
+    cw->touching = touching;
+}
 
 td_sensor_set *sensor_set_create(const td_world *w, const td_sensor_spec *specs, int count)
 {
@@ -171,6 +269,8 @@ td_sensor_set *sensor_set_create(const td_world *w, const td_sensor_spec *specs,
             s->rec[i].unit = u ? u : "";
         }
         if (specs[i].cutoff > 0.0) s->rec[i].filter = butterworth_lowpass(specs[i].cutoff, 1.0 / dt);
+        if (specs[i].window_from != TD_WINDOW_TIME || specs[i].window_to != TD_WINDOW_TIME)
+            s->rec[i].window = contact_window_create(w, specs[i].select);
     }
     return s;
 }
@@ -181,6 +281,7 @@ void sensor_set_destroy(td_sensor_set *s)
     for (int i = 0; i < s->count; ++i) {
         td_free(s->rec[i].raw);
         td_free(s->rec[i].filtered);
+        contact_window_free(s->rec[i].window);
     }
     td_free(s->rec);
     td_free(s->t);
@@ -207,8 +308,62 @@ void sensor_set_sample(td_sensor_set *s, const td_world *w)
         r->filtered[s->n] = y;
         r->last_raw = x;
         r->last_filtered = y;
+        if (r->window) contact_window_sample(r->window, w);
     }
     s->n += 1;
+}
+
+bool sensor_set_window(const td_sensor_set *s, int i, double *t0, double *t1)
+{
+    const td_sensor_rec *r = &s->rec[i];
+    const td_sensor_spec *sp = &r->spec;
+    double last = s->n > 0 ? s->t[s->n - 1] : 0.0;
+    *t0 = sp->window_t0;
+    *t1 = sp->window_t1 > sp->window_t0 ? sp->window_t1 : last;
+    if (sp->window_from == TD_WINDOW_FIRST_CONTACT) *t0 = r->window->first;
+    if (sp->window_to == TD_WINDOW_LAST_SEPARATION)
+        /* still touching at the end: the window runs to the last sample */
+        *t1 = r->window->touching ? last : r->window->separation;
+    return !isnan(*t0) && !isnan(*t1);
+}
+
+double sensor_amplitude(const double *t, const double *x, int64_t n, double t0, double t1, double period,
+                        int *periods)
+{
+    double sum = 0.0, cur = -1.0;
+    int64_t current = -1;
+    int count = 0;
+    for (int64_t k = 0; k < n; ++k) {
+        if (t[k] < t0 || t[k] > t1) continue;
+        /* the 1e-9 guards a sample that falls on a period boundary against rounding */
+        int64_t p = (int64_t)floor((t[k] - t0) / period + 1e-9);
+        if (p != current) {
+            if (current >= 0 && t[k] <= t1) {   /* period `current` is complete: a later one started */
+                sum += cur;
+                ++count;
+            }
+            current = p;
+            cur = -1.0;
+        }
+        cur = fmax(cur, fabs(x[k]));
+    }
+    /* the last period counts only when the window reaches its end */
+    if (current >= 0 && t0 + (double)(current + 1) * period <= t1 + 1e-9 * period) {
+        sum += cur;
+        ++count;
+    }
+    if (periods) *periods = count;
+    if (count > 0) return sum / count;
+    return cur >= 0.0 ? cur : NAN;
+}
+
+double sensor_set_amplitude(const td_sensor_set *s, int i, double t0, double t1)
+{
+    const td_sensor_rec *r = &s->rec[i];
+    if (!r->spec.has_amplitude || isnan(t0) || isnan(t1)) return NAN;
+    const double *x = r->spec.cutoff > 0.0 ? r->filtered : r->raw;
+    double eps = 0.5 * s->dt;  /* as sensor_set_stats: a window in round times keeps its end samples */
+    return sensor_amplitude(s->t, x, s->n, t0 - eps, t1 + eps, r->spec.amplitude_period, NULL);
 }
 
 int sensor_set_count(const td_sensor_set *s) { return s->count; }

@@ -1,7 +1,13 @@
 /* src/io/case_sensors.c: "sensors" [{name, type, body, point, axis, frame, element, report,
- * window, cutoff}] through the sensor-kind registry (src/sensor.h). A key that the kind would
- * ignore (a point on an element sensor, a report on a body sensor) is an error, for the same
- * reason unknown keys are. */
+ * track, station, angle, window, cutoff, amplitude}] through the sensor-kind registry
+ * (src/sensor.h). A key that the kind would ignore (a point on an element sensor, a report on a
+ * body sensor) is an error, for the same reason unknown keys are.
+ *
+ * "window" is [t0, t1], or {"from", "to", "between"}: from "first_contact" or a time, to
+ * "last_separation" or a time, between [A, B] two names, each an exciter of the terrain, the
+ * vehicle (all its parts), a track (its shoes and wheels) or a body name or name prefix. The names
+ * are checked here against what the case declares, and turned into shapes in the built world by
+ * case_resolve_sensors. */
 #include "case_internal.h"
 
 #include <math.h>
@@ -10,9 +16,89 @@
 
 #include "element.h"
 #include "sensor.h"
+#include "terrain.h"
+#include "vehicle.h"
 #include "world.h"
 
 static const char *sensor_name(int i) { return td_sensor_kinds[i].name; }
+
+/* One edge of a window object: the event word, or a time. */
+static bool read_edge(case_reader *r, const char *path, const cJSON *w, const char *key, const char *event,
+                      td_window_edge kind, td_window_edge *edge, double *t)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(w, key);
+    char p[CASE_PATH_MAX];
+    case_path_key(p, path, key);
+    if (!v) return true;
+    if (cJSON_IsString(v) && strcmp(v->valuestring, event) == 0) {
+        *edge = kind;
+        return true;
+    }
+    if (cJSON_IsString(v) && (strcmp(v->valuestring, "first_contact") == 0 || strcmp(v->valuestring, "last_separation") == 0))
+        return case_fail(r, p, "expected \"%s\" or a time, got \"%s\"", event, v->valuestring);
+    if (cJSON_IsString(v) && !strpbrk(v->valuestring, "0123456789"))
+        return case_fail(r, p, "expected \"%s\" or a time, got \"%s\"", event, v->valuestring);
+    return case_number(r, p, v, TD_Q_TIME, 0.0, TD_NONNEG, t);
+}
+
+/* A name of "between": an exciter, the vehicle, a track, or a body (prefix) of the case. Bodies of
+   a vehicle exist only once it is built, so a name that is none of the others is checked then. */
+static bool check_between_name(case_reader *r, const char *path, const char *name)
+{
+    const td_case *c = r->c;
+    if (c->terrain)
+        for (int i = 0; i < c->terrain->exciter_count; ++i)
+            if (strcmp(c->terrain->exciters[i].name, name) == 0) return true;
+    if (c->vehicle) return true;
+    for (int i = 0; i < c->body_count; ++i) {
+        const char *b = c->bodies[i].body.name;
+        size_t n = strlen(name);
+        if (strncmp(b, name, n) == 0 && (b[n] == 0 || b[n] == '.')) return true;
+    }
+    return case_fail(r, path, "expected an exciter, a vehicle, a track or a body (or body name prefix), got '%s'", name);
+}
+
+static bool read_window_object(case_reader *r, const char *p, const cJSON *w, td_sensor_spec *s)
+{
+    static const char *const keys[] = {"from", "to", "between"};
+    if (!case_check_keys(r, p, w, keys, TD_COUNT(keys))) return false;
+    if (!read_edge(r, p, w, "from", "first_contact", TD_WINDOW_FIRST_CONTACT, &s->window_from, &s->window_t0) ||
+        !read_edge(r, p, w, "to", "last_separation", TD_WINDOW_LAST_SEPARATION, &s->window_to, &s->window_t1))
+        return false;
+    bool detected = s->window_from != TD_WINDOW_TIME || s->window_to != TD_WINDOW_TIME;
+    const cJSON *b = cJSON_GetObjectItemCaseSensitive(w, "between");
+    char pb[CASE_PATH_MAX];
+    case_path_key(pb, p, "between");
+    if (!detected && b)
+        return case_fail(r, pb, "'between' names the contact of \"first_contact\" or \"last_separation\"; this window "
+                                "has neither");
+    if (detected) {
+        if (!b) return case_fail(r, p, "expected 'between': [A, B], the two sides whose contact opens and closes the window");
+        if (!cJSON_IsArray(b) || cJSON_GetArraySize(b) != 2) {
+            char got[64];
+            case_describe(b, got, sizeof got);
+            return case_fail(r, pb, "expected two names [A, B] (a vehicle, track or body, and an exciter), got %s", got);
+        }
+        for (int k = 0; k < 2; ++k) {
+            char pk[CASE_PATH_MAX];
+            case_path_index(pk, pb, k);
+            const cJSON *n = cJSON_GetArrayItem(b, k);
+            if (!cJSON_IsString(n) || !n->valuestring[0] || strlen(n->valuestring) >= TD_NAME_MAX) {
+                char got[64];
+                case_describe(n, got, sizeof got);
+                return case_fail(r, pk, "expected a name of 1 to %d characters, got %s", TD_NAME_MAX - 1, got);
+            }
+            if (!check_between_name(r, pk, n->valuestring)) return false;
+            snprintf(s->between[k], sizeof s->between[k], "%s", n->valuestring);
+        }
+    }
+    if (s->window_from == TD_WINDOW_TIME && s->window_t0 >= r->c->duration)
+        return case_fail(r, p, "from (%.9g s) is not before the end of the run (duration %.9g s)", s->window_t0,
+                         r->c->duration);
+    if (s->window_from == TD_WINDOW_TIME && s->window_to == TD_WINDOW_TIME && !(s->window_t1 > s->window_t0))
+        return case_fail(r, p, "to (%.9g s) must be after from (%.9g s)", s->window_t1, s->window_t0);
+    return true;
+}
 
 static bool read_window(case_reader *r, const char *path, const cJSON *it, td_sensor_spec *s)
 {
@@ -20,10 +106,14 @@ static bool read_window(case_reader *r, const char *path, const cJSON *it, td_se
     if (!w) return true;
     char p[CASE_PATH_MAX], p0[CASE_PATH_MAX], p1[CASE_PATH_MAX];
     case_path_key(p, path, "window");
+    if (cJSON_IsObject(w)) return read_window_object(r, p, w, s);
     if (!cJSON_IsArray(w) || cJSON_GetArraySize(w) != 2) {
         char got[64];
         case_describe(w, got, sizeof got);
-        return case_fail(r, p, "expected a time window [t0, t1], got %s", got);
+        return case_fail(r, p,
+                         "expected a time window [t0, t1] or {\"from\": \"first_contact\", \"to\": \"last_separation\", "
+                         "\"between\": [A, B]}, got %s",
+                         got);
     }
     case_path_index(p0, p, 0);
     case_path_index(p1, p, 1);
@@ -65,13 +155,68 @@ static bool read_report(case_reader *r, const char *path, const cJSON *it, td_se
                      count ? list : "none", got);
 }
 
+static bool read_amplitude(case_reader *r, const char *path, const cJSON *it, td_sensor_spec *s)
+{
+    const cJSON *a = cJSON_GetObjectItemCaseSensitive(it, "amplitude");
+    if (!a) return true;
+    char p[CASE_PATH_MAX];
+    case_path_key(p, path, "amplitude");
+    if (!case_expect_object(r, p, a)) return false;
+    static const char *const keys[] = {"period"};
+    if (!case_check_keys(r, p, a, keys, TD_COUNT(keys)) ||
+        !case_req_number(r, p, a, "period", TD_Q_TIME, TD_POSITIVE, &s->amplitude_period))
+        return false;
+    s->has_amplitude = true;
+    return true;
+}
+
+/* track_tension: "track" a track of the vehicle, "station" one of its wheels, "angle" optional. */
+static bool read_station(case_reader *r, const char *path, const cJSON *it, td_sensor_spec *s)
+{
+    char pt[CASE_PATH_MAX], ps[CASE_PATH_MAX];
+    case_path_key(pt, path, "track");
+    case_path_key(ps, path, "station");
+    if (!case_name(r, path, it, "track", true, s->track_name) || !case_name(r, path, it, "station", true, s->station_name))
+        return false;
+    const td_vehicle_spec *v = r->c->vehicle;
+    if (!v) return case_fail(r, pt, "a track_tension sensor needs a \"vehicle\" with tracks");
+    const td_track_spec *t = NULL;
+    char list[256] = "";
+    size_t used = 0;
+    for (int i = 0; i < v->track_count; ++i) {
+        if (strcmp(v->tracks[i].name, s->track_name) == 0) t = &v->tracks[i];
+        int w = snprintf(list + used, sizeof list - used, "%s'%s'", i ? ", " : "", v->tracks[i].name);
+        if (w > 0 && (size_t)w < sizeof list - used) used += (size_t)w;
+    }
+    if (!t) return case_fail(r, pt, "expected a track of vehicle '%s' (%s), got '%s'", v->name, list, s->track_name);
+    bool found = false;
+    used = 0;
+    list[0] = 0;
+    for (int i = 0; i < t->wheel_count; ++i) {
+        if (strcmp(t->wheels[i].name, s->station_name) == 0) found = true;
+        int w = snprintf(list + used, sizeof list - used, "%s'%s'", i ? ", " : "", t->wheels[i].name);
+        if (w > 0 && (size_t)w < sizeof list - used) used += (size_t)w;
+    }
+    if (!found) return case_fail(r, ps, "expected a wheel of track '%s' (%s), got '%s'", t->name, list, s->station_name);
+    if (cJSON_GetObjectItemCaseSensitive(it, "angle")) {
+        char pa[CASE_PATH_MAX];
+        case_path_key(pa, path, "angle");
+        if (!case_number(r, pa, cJSON_GetObjectItemCaseSensitive(it, "angle"), TD_Q_ANGLE, 0.0, TD_ANY, &s->station_angle))
+            return false;
+        s->station_angle_given = true;
+    }
+    return true;
+}
+
 static bool read_sensor(case_reader *r, const char *path, const cJSON *it, td_sensor_spec *s)
 {
-    static const char *const keys[] = {"name", "type", "body", "point", "axis", "frame", "element", "report", "window",
-                                       "cutoff"};
+    static const char *const keys[] = {"name",   "type",    "body",  "point",  "axis",   "frame",    "element",
+                                       "report", "track",   "station", "angle", "window", "cutoff", "amplitude"};
     if (!case_check_keys(r, path, it, keys, TD_COUNT(keys))) return false;
     memset(s, 0, sizeof *s);
     s->body = s->element = -1;
+    s->station_wheel = s->station_frame = s->bushing_first = -1;
+    s->select[0].shape = s->select[1].shape = -1;
     s->axis = TD_AXIS_Z;
     s->window_t1 = r->c->duration;
     if (!case_name(r, path, it, "name", true, s->name)) return false;
@@ -88,6 +233,12 @@ static bool read_sensor(case_reader *r, const char *path, const cJSON *it, td_se
     for (int i = 0; i < TD_COUNT(element_only); ++i)
         if (!k->needs_element && cJSON_GetObjectItemCaseSensitive(it, element_only[i]))
             return case_fail(r, path, "'%s' is for element sensors; a \"%s\" sensor does not use it", element_only[i], k->name);
+    static const char *const track_only[] = {"track", "station", "angle"};
+    for (int i = 0; i < TD_COUNT(track_only); ++i)
+        if (!k->needs_track && cJSON_GetObjectItemCaseSensitive(it, track_only[i]))
+            return case_fail(r, path, "'%s' is for track_tension sensors; a \"%s\" sensor does not use it", track_only[i],
+                             k->name);
+    if (k->needs_track && !read_station(r, path, it, s)) return false;
 
     if (k->needs_body) {
         char name[TD_NAME_MAX], pb[CASE_PATH_MAX];
@@ -136,7 +287,8 @@ static bool read_sensor(case_reader *r, const char *path, const cJSON *it, td_se
     int axis = (int)s->axis;
     if (!case_choice(r, path, it, "axis", axes, TD_COUNT(axes), &axis)) return false;
     s->axis = (td_axis)axis;
-    if (!read_window(r, path, it, s) || !case_opt_number(r, path, it, "cutoff", TD_Q_FREQUENCY, TD_NONNEG, &s->cutoff))
+    if (!read_window(r, path, it, s) || !case_opt_number(r, path, it, "cutoff", TD_Q_FREQUENCY, TD_NONNEG, &s->cutoff) ||
+        !read_amplitude(r, path, it, s))
         return false;
     /* the filter runs at the step rate: its cutoff must be below Nyquist */
     double nyquist = 0.5 / r->c->world.dt;
@@ -166,11 +318,109 @@ bool case_read_sensors(case_reader *r, const cJSON *v, const char *path)
     return true;
 }
 
+/* A window side: an exciter (its cylinder on the ground body), the vehicle (its chassis and every
+   track's parts), or a body name prefix (a track's name picks its shoes and wheels). */
+static td_status resolve_side(const td_case *c, const td_world *w, td_sensor_spec *s, int side, td_error *err)
+{
+    const char *name = s->between[side];
+    td_shape_select *sel = &s->select[side];
+    memset(sel, 0, sizeof *sel);
+    sel->shape = -1;
+    const td_terrain_spec *t = c->terrain;
+    for (int i = 0; t && i < t->exciter_count; ++i) {
+        if (strcmp(t->exciters[i].name, name) != 0) continue;
+        td_body_id ground = world_find_body(w, "ground");
+        sel->shape = td_body_is_null(ground) ? -1 : sensor_find_cylinder_shape(w, ground.index, t->exciters[i].x, t->exciters[i].y);
+        if (sel->shape < 0)
+            return td_error_set(err, TD_ERR_RUNTIME, "%s: sensors[%d].window.between[%d]: exciter '%s' was not built",
+                                c->path, s->index, side, name);
+        return TD_OK;
+    }
+    const td_vehicle_spec *v = c->vehicle;
+    snprintf(sel->prefix[sel->prefix_count++], TD_NAME_MAX, "%s", name);
+    if (v && strcmp(v->name, name) == 0)
+        for (int k = 0; k < v->track_count && sel->prefix_count < TD_SELECT_PREFIX_MAX; ++k)
+            snprintf(sel->prefix[sel->prefix_count++], TD_NAME_MAX, "%s", v->tracks[k].name);
+    if (sensor_select_shape_count(w, sel) == 0)
+        return td_error_set(err, TD_ERR_INPUT,
+                            "%s: sensors[%d].window.between[%d]: expected an exciter, a vehicle, a track or a body (or "
+                            "body name prefix) with shapes, got '%s'",
+                            c->path, s->index, side, name);
+    return TD_OK;
+}
+
+/* A station: the wheel's body, the chassis, the direction and radius where pins pass, the bushings. */
+static td_status resolve_station(const td_case *c, const td_world *w, td_sensor_spec *s, td_error *err)
+{
+    const td_vehicle_spec *v = c->vehicle;
+    const td_track_spec *t = NULL;
+    for (int i = 0; v && i < v->track_count; ++i)
+        if (strcmp(v->tracks[i].name, s->track_name) == 0) t = &v->tracks[i];
+    const td_wheel_spec *wh = NULL;
+    for (int i = 0; t && i < t->wheel_count; ++i)
+        if (strcmp(t->wheels[i].name, s->station_name) == 0) wh = &t->wheels[i];
+    if (!wh) /* read_station checked both */
+        return td_error_set(err, TD_ERR_RUNTIME, "%s: sensors[%d]: no wheel '%s' on track '%s'", c->path, s->index,
+                            s->station_name, s->track_name);
+    char name[3 * TD_NAME_MAX];
+    snprintf(name, sizeof name, "%s.%s", t->name, wh->name);
+    td_body_id wb = world_find_body(w, name);
+    snprintf(name, sizeof name, "%s.chassis", v->name);
+    td_body_id cb = world_find_body(w, name);
+    if (td_body_is_null(wb) || td_body_is_null(cb))
+        return td_error_set(err, TD_ERR_RUNTIME, "%s: sensors[%d]: wheel '%s.%s' or chassis '%s' was not built", c->path,
+                            s->index, t->name, wh->name, name);
+    s->station_wheel = wb.index;
+    s->station_frame = cb.index;
+    s->station_radius = wh->radius + t->shoe.pin_depth;
+    double ax, az;
+    if (s->station_angle_given) {
+        ax = cos(s->station_angle);
+        az = sin(s->station_angle);
+    } else if (wh->role == TD_WHEEL_ROAD) {
+        ax = 0.0, az = -1.0;  /* under a road wheel: the bottom run it presses on the ground */
+    } else if (wh->role == TD_WHEEL_UPPER) {
+        ax = 0.0, az = 1.0;   /* over an upper roller: the top run */
+    } else {
+        /* sprocket, idler: away from the middle of the wheels, about the middle of the arc the track
+           wraps around a corner wheel */
+        double mx = 0.0, mz = 0.0;
+        for (int i = 0; i < t->wheel_count; ++i) {
+            mx += t->wheels[i].x / t->wheel_count;
+            mz += t->wheels[i].z / t->wheel_count;
+        }
+        double dx = wh->x - mx, dz = wh->z - mz, l = sqrt(dx * dx + dz * dz);
+        ax = l > 0.0 ? dx / l : 0.0;
+        az = l > 0.0 ? dz / l : -1.0;
+    }
+    s->station_dir = v3(ax, 0.0, az);
+    s->bushing_first = -1;
+    s->bushing_count = 0;
+    for (int k = 0;; ++k) {
+        snprintf(name, sizeof name, "%s.bushing_%02d", t->name, k);
+        int e = world_find_element(w, name);
+        if (e < 0) break;
+        if (k == 0) s->bushing_first = e;
+        if (e != s->bushing_first + k)  /* track_build adds a track's bushings one after another */
+            return td_error_set(err, TD_ERR_RUNTIME, "%s: sensors[%d]: the bushings of track '%s' are not consecutive",
+                                c->path, s->index, t->name);
+        s->bushing_count = k + 1;
+    }
+    if (s->bushing_count == 0)
+        return td_error_set(err, TD_ERR_RUNTIME, "%s: sensors[%d]: track '%s' has no bushings", c->path, s->index,
+                            t->name);
+    return TD_OK;
+}
+
 td_status case_resolve_sensors(td_case *c, const td_world *w, td_error *err)
 {
     for (int i = 0; i < c->sensor_count; ++i) {
         td_sensor_spec *s = &c->sensors[i];
         const td_sensor_kind *k = &td_sensor_kinds[s->kind];
+        if (s->window_from != TD_WINDOW_TIME || s->window_to != TD_WINDOW_TIME)
+            for (int side = 0; side < 2; ++side)
+                if (resolve_side(c, w, s, side, err) != TD_OK) return err->status;
+        if (k->needs_track && resolve_station(c, w, s, err) != TD_OK) return err->status;
         if (k->needs_body && s->body < 0) {
             td_body_id id = world_find_body(w, s->body_name);
             if (td_body_is_null(id))

@@ -11,7 +11,7 @@
  *   {"case", "name", "status", "params" (the case as run, an object), "dt", "steps",
  *    "sim_time_s", "wall_s", "rtf", "threads",
  *    "sensors": {name: {"unit", "min", "max", "mean", "rms", "samples", ["min_filtered",
- *                "max_filtered"], ["amplitude"]}},
+ *                "max_filtered"], ["amplitude"], "window": {"t0", "t1", "from", "to"}}},
  *    "results": {name: {"value", "unit"}}, "profile": {stage: seconds}}
  */
 #include "output.h"
@@ -156,6 +156,14 @@ static cJSON *summary_tree(const td_summary *s)
             add_number(o, "max_filtered", x->stats.max_filtered);
         }
         if (x->has_amplitude) add_number(o, "amplitude", x->amplitude);
+        if (x->has_window) {
+            /* the window the statistics are over, as used (edges detected from contacts included) */
+            cJSON *win = cJSON_AddObjectToObject(o, "window");
+            add_number(win, "t0", x->window_t0);
+            add_number(win, "t1", x->window_t1);
+            cJSON_AddStringToObject(win, "from", x->window_from ? x->window_from : "time");
+            cJSON_AddStringToObject(win, "to", x->window_to ? x->window_to : "time");
+        }
     }
     cJSON *results = cJSON_AddObjectToObject(root, "results");
     for (int i = 0; i < s->value_count; ++i) {

@@ -26,6 +26,9 @@ typedef struct td_summary_sensor {
     bool has_filter;      /* write min_filtered / max_filtered */
     bool has_amplitude;   /* write amplitude */
     double amplitude;
+    bool has_window;      /* write "window": {"t0", "t1", "from", "to"} */
+    double window_t0, window_t1;  /* s (NaN: an edge that was never detected, written as null) */
+    const char *window_from, *window_to;  /* "time", "first_contact", "last_separation" */
 } td_summary_sensor;
 
 typedef struct td_summary_value {  /* extra top-level or "results" numbers, e.g. bed porosity */

@@ -5,6 +5,8 @@
 
 #include <stdbool.h>
 
+#include "sensor.h"
+
 /* True when `gnuplot` is on PATH. */
 bool plot_available(void);
 /* One PNG per column of series.csv: out_dir/plots/<name>.png (value, and its low-passed twin when
@@ -12,5 +14,10 @@ bool plot_available(void);
    plots written. */
 int plot_series(const char *out_dir, const char *series_csv, int count, const char *const *names,
                 const char *const *units, const bool *filtered);
+/* The run's plots from its sensor set: out_dir/plots/<name>.png per sensor, with its statistics
+   window [t0[i], t1[i]] (s, NaN: none) shaded, and out_dir/plots/tension.png with every tension
+   sensor (track_tension, element forces in N) overlaid. Returns the number of plots written. */
+int plot_sensors(const char *out_dir, const char *series_csv, const td_sensor_set *set, const double *t0,
+                 const double *t1);
 
 #endif
