@@ -1,6 +1,7 @@
 # trackdem build. `make` builds ./trackdem; `make test` runs the cmocka suite (and installs the
 # Debian packages first when they are missing); `make asan` runs the same suite under ASan+UBSan;
-# `make demo` runs the default case; `make bench` runs the benchmarks; `make deps` installs packages.
+# `make demo` runs cases/weeder_exciter_g5.json end to end (scripts/demo.sh); `make bench` runs the
+# benchmarks; `make deps` installs packages.
 #
 # Sources are picked up by wildcard, so a new module is a new file and no Makefile edit:
 #   src/*.c src/io/*.c src/analytic/*.c kernels/*.c  -> libtrackdem.a (+ src/fcl_bridge.cpp)
