@@ -26,6 +26,7 @@
 #include "io/compare_case.h"
 #include "io/sweep_file.h"
 #include "run.h"
+#include "world.h"
 
 /* Strings made here (a sweep run's overrides), freed at the end. */
 typedef struct td_compare_pool {
@@ -91,7 +92,12 @@ static td_status case_setup(td_compare_case *c, td_error *err)
     if (!c->has_resolved) return TD_OK;
     /* the case as the run will read it: bad input and missing sensors now, before anything runs */
     td_case *cs = td_calloc(1, sizeof *cs);
+    struct td_world *w = NULL;
     td_status st = case_load(c->path, c->overrides, c->override_count, cs, err);
+    /* built too: the dt check and the names of a vehicle's parts are known only then */
+    if (st == TD_OK) st = case_build(cs, &w, err);
+    if (st == TD_OK) st = case_resolve_sensors(cs, w, err);
+    world_destroy(w);
     if (st == TD_OK) {
         snprintf(c->name, sizeof c->name, "%s", cs->name);
         const char **names = td_calloc((size_t)cs->sensor_count + 1, sizeof *names);

@@ -130,8 +130,44 @@ static int plot_harvester(const td_compare_case *cases, int n, const td_compare_
     return made;
 }
 
+/* Several tension cases (a sweep): F_D1 and F_4, estimated and resolved, case by case. */
+static int plot_tension_cases(const td_compare_case *cases, int n, const td_compare_table *t, const char *dir)
+{
+    char dat[1100], png[1100];
+    snprintf(dat, sizeof dat, "%s/compare_tension.dat", dir);
+    snprintf(png, sizeof png, "%s/compare_tension.png", dir);
+    FILE *f = fopen(dat, "w");
+    if (!f) return 0;
+    fputs("# index case F_D1_estimated F_D1_resolved F_4_estimated F_4_resolved (N)\n", f);
+    int k = 0;
+    for (int i = 0; i < n; ++i) {
+        const td_compare_case *c = &cases[i];
+        if (!c->models[TD_COMPARE_TENSION]) continue;
+        const char *tail = strrchr(c->name, '_');
+        fprintf(f, "%d %s", ++k, tail && tail[1] ? tail + 1 : c->name);
+        dat_number(f, row_value(t, c->name, "F_D1", false));
+        dat_number(f, row_value(t, c->name, "F_D1", true));
+        dat_number(f, row_value(t, c->name, "F_4", false));
+        dat_number(f, row_value(t, c->name, "F_4", true));
+        fputc('\n', f);
+    }
+    fclose(f);
+    const td_plot_curve curves[] = {
+        {TD_PLOT_LINESPOINTS, 3, 0, 0.0, "F_D1 estimated (eq 9)"},
+        {TD_PLOT_POINTS, 4, 0, 0.0, "F_D1 resolved"},
+        {TD_PLOT_LINESPOINTS, 5, 0, 0.0, "F_4 estimated (eq 21)"},
+        {TD_PLOT_POINTS, 6, 0, 0.0, "F_4 resolved"},
+    };
+    td_plot_compare p = {png, dat, "track tensions: estimated vs resolved, case by case", "case", "tension [N]", 1, 2,
+                         curves, 4};
+    return plot_compare(&p) ? 1 : 0;
+}
+
 static int plot_tension(const td_compare_case *cases, int n, const td_compare_table *t, const char *dir)
 {
+    int count = 0;
+    for (int i = 0; i < n; ++i) count += cases[i].models[TD_COMPARE_TENSION];
+    if (count > 1) return plot_tension_cases(cases, n, t, dir);
     int made = 0;
     for (int i = 0; i < n; ++i) {
         const td_compare_case *c = &cases[i];

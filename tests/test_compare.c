@@ -1,0 +1,380 @@
+/* tests/test_compare.c: `trackdem compare` (issue 5 §3). The relative difference and compare.csv
+ * against hand values; then the real binary ($TRACKDEM, as in test_cli.c) on tiny hand-made cases
+ * in a scratch folder, each run a few hundred steps:
+ *  - a sphere falling freely, its accelerometer named rear_roller_az: the resolved column is -g
+ *    (closed form), the analytic column the TCPCA interval of the case's group;
+ *  - the same sphere under 1e5 m/s^2 gravity, which passes the 1000 m/s blow-up limit at 0.01 s:
+ *    exit 1 and rows that say "failed";
+ *  - cases the comparison cannot use: exit 2, a message naming the file and what is missing, and
+ *    nothing written.
+ */
+#include "test_util.h"
+
+#include <math.h>
+#include <stdbool.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "analytic/tcpca.h"
+#include "analytic/tension.h"
+#include "compare.h"
+
+static char scratch[256];
+
+static int setup(void **state)
+{
+    (void)state;
+    snprintf(scratch, sizeof scratch, "/tmp/trackdem_compare_XXXXXX");
+    return mkdtemp(scratch) ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", scratch);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+/* Runs `trackdem compare ARGS` in scratch (stdout, stderr into out.txt, err.txt); the exit code. */
+static int compare(const char *args)
+{
+    const char *bin = getenv("TRACKDEM");
+    if (!bin) bin = "./trackdem";
+    char abs_bin[1024];
+    if (bin[0] != '/' && getcwd(abs_bin, 512)) {
+        size_t n = strlen(abs_bin);
+        snprintf(abs_bin + n, sizeof abs_bin - n, "/%s", bin);
+        bin = abs_bin;
+    }
+    char cmd[4096];
+    snprintf(cmd, sizeof cmd, "cd '%s' && '%s' compare %s >out.txt 2>err.txt", scratch, bin, args);
+    int rc = system(cmd);
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+static char *slurp(const char *name)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", scratch, name);
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *s = malloc((size_t)n + 1);
+    size_t got = fread(s, 1, (size_t)n, f);
+    s[got] = 0;
+    fclose(f);
+    return s;
+}
+
+static void write_file(const char *name, const char *text)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", scratch, name);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+static bool exists(const char *name)
+{
+    char path[512];
+    struct stat st;
+    snprintf(path, sizeof path, "%s/%s", scratch, name);
+    return stat(path, &st) == 0;
+}
+
+/* A 50 mm steel sphere, 1 m up, alone: nothing touches it, so its kinematic acceleration is the
+   gravity of the case. GRAVITY and the sensor's name are filled in. 500 steps of 0.1 ms. */
+static void write_fall_case(const char *file, const char *name, const char *gravity, const char *sensor,
+                            const char *analytic)
+{
+    char text[2048];
+    snprintf(text, sizeof text,
+             "{\"name\": \"%s\", \"dt\": \"0.1 ms\", \"duration\": \"0.05 s\", \"gravity\": \"%s\",\n"
+             " \"materials\": {\"steel\": {\"density\": \"7850 kg/m^3\", \"youngs_modulus\": \"210 GPa\", "
+             "\"poisson\": 0.3}},\n"
+             " \"bodies\": [{\"name\": \"roller\", \"compute_mass\": true, \"position\": [0, 0, 1],\n"
+             "   \"shapes\": [{\"type\": \"sphere\", \"radius\": \"50 mm\", \"material\": \"steel\"}]}],\n"
+             " \"analytic\": %s,\n"
+             " \"sensors\": [{\"name\": \"%s\", \"type\": \"body_acceleration\", \"body\": \"roller\", \"axis\": "
+             "\"z\", \"frame\": \"world\", \"window\": [\"0.01 s\", \"0.05 s\"]}]}\n",
+             name, gravity, analytic, sensor);
+    write_file(file, text);
+}
+
+static const char *one_group = "{\"tcpca\": {\"groups\": [{\"speed\": \"0.30 m/s\", \"exciter_height\": \"20 mm\"}]}}";
+
+/* One parsed row of compare.csv: the first five columns, case and status (status may be quoted). */
+typedef struct csv_row {
+    char metric[64], analytic[64], resolved[64], reldiff[64], unit[16], case_name[64];
+    char status[600];
+} csv_row;
+
+static int csv_rows(const char *text, csv_row *rows, int max)
+{
+    const char *p = strchr(text, '\n');
+    int n = 0;
+    while (p && p[1] && n < max) {
+        ++p;
+        csv_row *r = &rows[n++];
+        memset(r, 0, sizeof *r);
+        char *fields[6] = {r->metric, r->analytic, r->resolved, r->reldiff, r->unit, r->case_name};
+        size_t caps[6] = {64, 64, 64, 64, 16, 64};
+        for (int k = 0; k < 6; ++k) {
+            size_t len = strcspn(p, ",\n");
+            snprintf(fields[k], caps[k], "%.*s", (int)len, p);
+            p += len + (p[len] == ',' ? 1 : 0);
+        }
+        size_t len = strcspn(p, "\n");
+        snprintf(r->status, sizeof r->status, "%.*s", (int)len, p);
+        p = strchr(p, '\n');
+    }
+    return n;
+}
+
+static const csv_row *row_of(const csv_row *rows, int n, const char *case_name, const char *metric)
+{
+    for (int i = 0; i < n; ++i)
+        if (strcmp(rows[i].metric, metric) == 0 && strcmp(rows[i].case_name, case_name) == 0) return &rows[i];
+    return NULL;
+}
+
+static double number(const char *cell)
+{
+    return cell[0] ? strtod(cell, NULL) : NAN;
+}
+
+/* ---- the table ----------------------------------------------------------------------------- */
+
+static void test_relative_difference(void **state)
+{
+    (void)state;
+    /* (resolved - analytic) / |analytic| */
+    assert_close(compare_relative_difference(2.0, 2.5), 0.25, 1e-15, 0.0);
+    assert_close(compare_relative_difference(-4.0, -3.0), 0.25, 1e-15, 0.0);   /* above a negative model value */
+    assert_close(compare_relative_difference(-4.0, -5.0), -0.25, 1e-15, 0.0);
+    assert_close(compare_relative_difference(10.0, 1.0), -0.9, 1e-15, 0.0);
+    assert_true(compare_relative_difference(0.0, 0.0) == 0.0);
+    assert_true(isnan(compare_relative_difference(0.0, 1.0)));    /* undefined, not infinite */
+    assert_true(isnan(compare_relative_difference(NAN, 1.0)));
+    assert_true(isnan(compare_relative_difference(1.0, NAN)));
+}
+
+static void test_csv_columns(void **state)
+{
+    (void)state;
+    td_compare_table t = {0};
+    compare_table_add(&t, "g5", "a_y_max_eq2_raw", 1.5, 2.25, "m/s^2", "ok");
+    compare_table_add(&t, "g5", "a_y_max_eq2_filtered", 1.5, NAN, "m/s^2", "no filter, so none");
+    compare_table_add(&t, "miner", "F_D1", 23802.36, NAN, "N", "failed: body \"x\" blew up");
+    assert_non_null(compare_table_find(&t, "miner", "F_D1"));
+    assert_null(compare_table_find(&t, "g4", "F_D1"));
+    char path[512];
+    snprintf(path, sizeof path, "%s/t.csv", scratch);
+    td_error err = {0};
+    assert_int_equal(compare_table_write_csv(&t, path, &err), TD_OK);
+    compare_table_free(&t);
+    char *text = slurp("t.csv");
+    assert_non_null(text);
+    const char *expect = "metric,analytic,resolved,relative_difference,unit,case,status\n"
+                         "a_y_max_eq2_raw,1.5,2.25,0.5,m/s^2,g5,ok\n"
+                         "a_y_max_eq2_filtered,1.5,,,m/s^2,g5,\"no filter, so none\"\n"
+                         "F_D1,23802.36,,,N,miner,\"failed: body \"\"x\"\" blew up\"\n";
+    assert_string_equal(text, expect);
+    free(text);
+}
+
+/* ---- the command ----------------------------------------------------------------------------- */
+
+static void test_free_fall_against_tcpca(void **state)
+{
+    (void)state;
+    write_fall_case("fall.json", "fall", "0 0 -9.81 m/s^2", "rear_roller_az", one_group);
+    assert_int_equal(compare("fall.json --out out --quiet"), 0);
+    char *text = slurp("out/compare.csv");
+    assert_non_null(text);
+    assert_true(strncmp(text, "metric,analytic,resolved,relative_difference,unit,", 50) == 0);
+    csv_row rows[32];
+    int n = csv_rows(text, rows, 32);
+    assert_int_equal(n, 8);   /* 2 readings of a_c x {min, max} x {raw, filtered} */
+
+    td_tcpca_group g = {0.30, 0.020};
+    td_tcpca_params p = tcpca_params_default();
+    td_tcpca_result r = tcpca_evaluate(&p, &g);
+    const struct {
+        const char *metric;
+        double analytic;
+    } raw[] = {{"a_y_min_eq2_raw", r.ay_min_eq2},
+               {"a_y_max_eq2_raw", r.ay_max_eq2},
+               {"a_y_min_table_raw", r.ay_min_table},
+               {"a_y_max_table_raw", r.ay_max_table}};
+    for (int i = 0; i < 4; ++i) {
+        const csv_row *row = row_of(rows, n, "fall", raw[i].metric);
+        assert_non_null(row);
+        /* %.9g in the file */
+        assert_close(number(row->analytic), raw[i].analytic, 1e-8, 1e-12);
+        /* free fall: the accelerometer reads -g at every step (symplectic Euler adds g dt to v
+           exactly up to rounding); min and max over the window are both -g */
+        double resolved = number(row->resolved);
+        assert_close(resolved, -9.81, 1e-9, 0.0);
+        assert_close(number(row->reldiff), (-9.81 - raw[i].analytic) / fabs(raw[i].analytic), 1e-7, 0.0);
+        assert_string_equal(row->unit, "m/s^2");
+        assert_string_equal(row->status, "ok");
+    }
+    /* no cutoff on the sensor: the filtered rows keep the model's number and say why no other */
+    const csv_row *f = row_of(rows, n, "fall", "a_y_max_eq2_filtered");
+    assert_non_null(f);
+    assert_close(number(f->analytic), r.ay_max_eq2, 1e-8, 1e-12);
+    assert_string_equal(f->resolved, "");
+    assert_string_equal(f->reldiff, "");
+    assert_non_null(strstr(f->status, "low-pass"));
+    /* the resolved run's own outputs sit beside compare.csv, as with `trackdem run --out` */
+    assert_true(exists("out/summary.json"));
+    assert_true(exists("out/series.csv"));
+    free(text);
+}
+
+static void test_failed_run_exit_1(void **state)
+{
+    (void)state;
+    write_fall_case("blow.json", "blow", "0 0 -1e5 m/s^2", "rear_roller_az", one_group);
+    assert_int_equal(compare("blow.json --out out --quiet"), 1);
+    char *err = slurp("err.txt");
+    assert_non_null(strstr(err, "blow.json"));
+    assert_non_null(strstr(err, "failed"));
+    char *text = slurp("out/compare.csv");
+    assert_non_null(text);
+    csv_row rows[32];
+    int n = csv_rows(text, rows, 32);
+    assert_int_equal(n, 8);
+    for (int i = 0; i < n; ++i) {
+        assert_true(strncmp(rows[i].status, "failed: ", 8) == 0);
+        assert_non_null(strstr(rows[i].status, "roller"));   /* the run's message names the body */
+        assert_string_equal(rows[i].resolved, "");
+        assert_true(isfinite(number(rows[i].analytic)));     /* the model's side is still there */
+    }
+    free(err);
+    free(text);
+}
+
+static void test_missing_sensor_exit_2(void **state)
+{
+    (void)state;
+    write_fall_case("nosensor.json", "nosensor", "0 0 -9.81 m/s^2", "roller_az", one_group);
+    assert_int_equal(compare("nosensor.json --out out"), 2);
+    char *err = slurp("err.txt");
+    assert_non_null(strstr(err, "nosensor.json"));
+    assert_non_null(strstr(err, "rear_roller_az"));
+    assert_false(exists("out"));   /* found before anything ran or was written */
+    free(err);
+}
+
+static void test_bad_input_exit_2(void **state)
+{
+    (void)state;
+    /* no analytic section */
+    write_fall_case("plain.json", "plain", "0 0 -9.81 m/s^2", "rear_roller_az", "{}");
+    assert_int_equal(compare("plain.json --out out"), 2);
+    char *err = slurp("err.txt");
+    assert_non_null(strstr(err, "plain.json: analytic"));
+    free(err);
+    /* tcpca without the case's own group: the model would give Table 2's nine */
+    write_fall_case("nine.json", "nine", "0 0 -9.81 m/s^2", "rear_roller_az", "{\"tcpca\": {}}");
+    assert_int_equal(compare("nine.json --out out"), 2);
+    err = slurp("err.txt");
+    assert_non_null(strstr(err, "nine.json: analytic.tcpca.groups"));
+    free(err);
+    /* a bad resolved part, a missing file, malformed JSON, a bad option */
+    write_fall_case("baddt.json", "baddt", "0 0 -9.81 m/s^2", "rear_roller_az", one_group);
+    assert_int_equal(compare("baddt.json --set dt=-1 --out out"), 2);
+    assert_int_equal(compare("absent.json --out out"), 2);
+    err = slurp("err.txt");
+    assert_non_null(strstr(err, "absent.json"));
+    free(err);
+    write_file("broken.json", "{\"analytic\": ");
+    assert_int_equal(compare("broken.json --out out"), 2);
+    assert_int_equal(compare("--threads zero fall.json"), 2);
+    assert_int_equal(compare(""), 2);
+    assert_false(exists("out"));
+}
+
+static void test_tension_estimates_only(void **state)
+{
+    (void)state;
+    /* an analytic-only case, as cases/miner_tension.json is until its resolved run exists */
+    write_file("miner.json", "{\"name\": \"miner\", \"analytic\": {\"tension\": {}}}");
+    assert_int_equal(compare("miner.json --out out --quiet"), 0);
+    char *text = slurp("out/compare.csv");
+    assert_non_null(text);
+    csv_row rows[32];
+    int n = csv_rows(text, rows, 32);
+    assert_int_equal(n, 6);
+    td_tension_params p = tension_params_default();
+    td_tension_result r;
+    tension_evaluate(&p, &r);
+    const csv_row *d1 = row_of(rows, n, "miner", "F_D1");
+    assert_non_null(d1);
+    assert_close(number(d1->analytic), r.F_D1, 1e-8, 0.0);
+    for (int i = 0; i < n; ++i) {
+        assert_string_equal(rows[i].resolved, "");   /* no invented numbers */
+        assert_non_null(strstr(rows[i].status, "no resolved run"));
+        assert_string_equal(rows[i].unit, "N");
+    }
+    free(text);
+}
+
+static void test_several_cases(void **state)
+{
+    (void)state;
+    write_fall_case("a.json", "fall_a", "0 0 -9.81 m/s^2", "rear_roller_az", one_group);
+    write_fall_case("b.json", "fall_b", "0 0 -4.905 m/s^2", "rear_roller_az",
+                    "{\"tcpca\": {\"groups\": [{\"speed\": \"0.50 m/s\", \"exciter_height\": \"60 mm\"}]}}");
+    assert_int_equal(compare("a.json b.json --out out --quiet"), 0);
+    char *text = slurp("out/compare.csv");
+    assert_non_null(text);
+    csv_row rows[32];
+    int n = csv_rows(text, rows, 32);
+    assert_int_equal(n, 16);
+    assert_close(number(row_of(rows, n, "fall_a", "a_y_min_eq2_raw")->resolved), -9.81, 1e-9, 0.0);
+    assert_close(number(row_of(rows, n, "fall_b", "a_y_min_eq2_raw")->resolved), -4.905, 1e-9, 0.0);
+    td_tcpca_params p = tcpca_params_default();
+    td_tcpca_result rb = tcpca_evaluate(&p, &(td_tcpca_group){0.50, 0.060});
+    assert_close(number(row_of(rows, n, "fall_b", "a_y_max_table_raw")->analytic), rb.ay_max_table, 1e-8, 1e-12);
+    /* each run in its own folder */
+    assert_true(exists("out/fall_a/summary.json"));
+    assert_true(exists("out/fall_b/summary.json"));
+    free(text);
+}
+
+static void test_help(void **state)
+{
+    (void)state;
+    assert_int_equal(compare("--help"), 0);
+    char *out = slurp("out.txt");
+    assert_non_null(strstr(out, "compare.csv"));
+    assert_non_null(strstr(out, "exit codes"));
+    free(out);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_relative_difference),
+        cmocka_unit_test_setup_teardown(test_csv_columns, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_free_fall_against_tcpca, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_failed_run_exit_1, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_missing_sensor_exit_2, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_bad_input_exit_2, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_tension_estimates_only, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_several_cases, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_help, setup, teardown),
+    };
+    return cmocka_run_group_tests_name("compare", tests, NULL, NULL);
+}
