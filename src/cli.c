@@ -15,7 +15,7 @@ typedef struct td_command {
 
 static const td_command td_commands[] = {
     {"run", cmd_run, "run CASE.json [--out DIR] [--threads N] [--set key.path=value]... [--profile] [--quiet]"},
-    {"compare", cmd_compare, "compare CASE.json [--out DIR] [--set ...]          (not available yet)"},
+    {"compare", cmd_compare, "compare CASE.json|SWEEP.json... [--out DIR] [--set ...] [--threads N] [--quiet]   (resolved vs analytic)"},
     {"sweep", cmd_sweep, "sweep SWEEP.json [--out DIR]"},
     {"analytic", cmd_analytic, "analytic harvester|tcpca|tension [--case CASE.json] [--set ...] [--json]"},
     {"bench", cmd_bench, "bench NAME [--n N] [--steps S] [--threads T]   (prints one JSON line)"},
