@@ -18,6 +18,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "analytic/harvester.h"
 #include "analytic/tcpca.h"
 #include "analytic/tension.h"
 #include "compare.h"
@@ -353,6 +354,66 @@ static void test_several_cases(void **state)
     free(text);
 }
 
+/* The sphere again, with the harvester's three centre-of-gravity sensors and an amplitude over
+   10 ms periods: in free fall the period maxima of |a_z| are all g, those of a_x and alpha 0. */
+static void write_harvester_fall(const char *file, const char *name, const char *speed)
+{
+    char text[3072];
+    const char *sensor = "{\"name\": \"%s\", \"type\": \"%s\", \"body\": \"roller\", \"axis\": \"%s\", "
+                         "\"frame\": \"world\", \"window\": [\"0.01 s\", \"0.05 s\"], \"amplitude\": {\"period\": "
+                         "\"10 ms\"}}";
+    char s1[400], s2[400], s3[400];
+    snprintf(s1, sizeof s1, sensor, "cg_ax", "body_acceleration", "x");
+    snprintf(s2, sizeof s2, sensor, "cg_az", "body_acceleration", "z");
+    snprintf(s3, sizeof s3, sensor, "cg_alpha", "body_angular_acceleration", "y");
+    snprintf(text, sizeof text,
+             "{\"name\": \"%s\", \"dt\": \"0.1 ms\", \"duration\": \"0.05 s\", \"gravity\": \"0 0 -9.81 m/s^2\",\n"
+             " \"materials\": {\"steel\": {\"density\": \"7850 kg/m^3\", \"youngs_modulus\": \"210 GPa\", "
+             "\"poisson\": 0.3}},\n"
+             " \"bodies\": [{\"name\": \"roller\", \"compute_mass\": true, \"position\": [0, 0, 1],\n"
+             "   \"shapes\": [{\"type\": \"sphere\", \"radius\": \"50 mm\", \"material\": \"steel\"}]}],\n"
+             " \"analytic\": {\"harvester\": {\"speeds\": [\"%s\"]}},\n"
+             " \"sensors\": [%s, %s, %s]}\n",
+             name, speed, s1, s2, s3);
+    write_file(file, text);
+}
+
+static void test_harvester_amplitudes(void **state)
+{
+    (void)state;
+    write_harvester_fall("h10.json", "h10", "1.0 m/s");
+    write_harvester_fall("h05.json", "h05", "0.5 m/s");
+    assert_int_equal(compare("h10.json h05.json --out out --quiet"), 0);
+    char *text = slurp("out/compare.csv");
+    assert_non_null(text);
+    csv_row rows[32];
+    int n = csv_rows(text, rows, 32);
+    assert_int_equal(n, 12);   /* 3 accelerations x {without, with} the horizontal force, 2 cases */
+    td_harvester_params p = harvester_params_default();
+    td_harvester_run run = harvester_run_default();
+    td_harvester_amplitudes a1;
+    assert_int_equal(harvester_simulate(&p, 1.0, 1, &run, NULL, &a1, NULL, NULL), 0);
+    const csv_row *x = row_of(rows, n, "h10", "X_dd_horizontal");
+    assert_non_null(x);
+    assert_close(number(x->analytic), a1.X_dd, 1e-8, 1e-12);
+    assert_close(number(x->resolved), 0.0, 0.0, 1e-9);          /* nothing pushes the sphere along x */
+    assert_close(number(x->reldiff), -1.0, 1e-9, 0.0);
+    const csv_row *z = row_of(rows, n, "h10", "Z_dd_horizontal");
+    assert_close(number(z->analytic), a1.Z_dd, 1e-8, 1e-12);
+    assert_close(number(z->resolved), 9.81, 1e-9, 0.0);          /* |a_z| = g in every period */
+    assert_close(number(z->reldiff), (9.81 - a1.Z_dd) / fabs(a1.Z_dd), 1e-7, 0.0);
+    assert_string_equal(row_of(rows, n, "h10", "theta_dd_horizontal")->unit, "rad/s^2");
+    assert_string_equal(row_of(rows, n, "h05", "Z_dd_no_horizontal")->status, "ok");
+    /* the amplitude-vs-speed data of the Z'' plot, sorted by speed */
+    char *dat = slurp("out/plots/compare_harvester_Z_dd.dat");
+    assert_non_null(dat);
+    const char *line2 = strchr(dat, '\n') + 1;
+    assert_true(strncmp(line2, "0.5 ", 4) == 0);
+    assert_non_null(strstr(line2, "\n1 "));
+    free(dat);
+    free(text);
+}
+
 static void test_help(void **state)
 {
     (void)state;
@@ -374,6 +435,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_bad_input_exit_2, setup, teardown),
         cmocka_unit_test_setup_teardown(test_tension_estimates_only, setup, teardown),
         cmocka_unit_test_setup_teardown(test_several_cases, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_harvester_amplitudes, setup, teardown),
         cmocka_unit_test_setup_teardown(test_help, setup, teardown),
     };
     return cmocka_run_group_tests_name("compare", tests, NULL, NULL);
