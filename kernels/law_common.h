@@ -43,6 +43,11 @@ typedef struct td_contact_input {
     td_vec3 w_rel;      /* rad/s angular velocity of b minus a (rolling resistance) */
     double i_eff;       /* kg*m^2 rolling inertia (Ai et al. 2011 eq. 13), 0: no rolling dashpot */
     double area;        /* m^2  contact area (cohesion_sjkr_area); 0: the law takes 2 pi R* d */
+    /* read only by laws that limit their dissipative rates to the step (penalty's rate_limit);
+       0 = not known (the DEM engine leaves them 0: no limit) */
+    double m_normal;    /* kg   effective mass of the two bodies at the point along the normal,
+                               rotation included, shared among the points on the busier body */
+    double m_tangent;   /* kg   the same along the slip direction v_rel - (v_rel.n) n */
 } td_contact_input;
 
 typedef struct td_contact_output {

@@ -22,6 +22,18 @@
  *    e = 1 makes that a stiffness in N/m; RecurDyn's 1.5 (Hertz-like) is a choice for solid
  *    contacts and needs its stiffness in N/m^1.5 (TD_Q_STIFFNESS_POW: the loader checks the
  *    unit against the exponent of the same object).
+ *  - Rate limit (rate_limit "step", the default): a dashpot or a friction force stronger than the
+ *    step can resolve is capped at the force that stops the relative motion at the point within
+ *    one step, F <= m_point v / dt, with m_point the effective mass of both bodies at the point
+ *    (rotation included) shared among the points that act on the busier body. Why: the papers'
+ *    10 N*s/mm on a 0.86 kg shoe acts at its corners on an effective mass of ~0.13 kg, so
+ *    m/c = 13 us; an explicit dashpot there needs dt < ~10 us (it blew the weeder up at 35 us),
+ *    while the implicit integrators of RecurDyn/Adams take it in their stride and simply kill the
+ *    approach velocity within a step. The cap does the same: where c d' < m v / dt nothing
+ *    changes; where it would bite, the motion is overdamped on a time scale below dt, which no
+ *    step of this size resolves anyway. Friction is capped by the same rule (Coulomb friction can
+ *    stop a slip, never reverse it). "none" gives the law as written, and the dt check then adds
+ *    m_eff / c to its bound.
  * The papers' values are written directly: "stiffness": "8000 N/mm", "damping": "10 N*s/mm",
  * "friction": 0.2.
  */
@@ -29,6 +41,7 @@
 #define TD_LAW_PENALTY_H
 
 #include <math.h>
+#include <stdbool.h>
 
 #include "law_common.h"
 #include "params.h"
@@ -44,7 +57,11 @@ typedef struct td_penalty_params {
     double v_s;        /* m/s    stiction threshold speed */
     double v_d;        /* m/s    dynamic threshold speed, > v_s */
     double max_depth;  /* m      deepest expected depth: the dt check's reference for e != 1 */
+    double rate_limit; /* -      TD_PENALTY_LIMIT_*: cap the dissipative forces at the step (TD_Q_CHOICE) */
 } td_penalty_params;
+
+/* rate_limit values, in the order of the descriptor's choices "step|none" */
+enum { TD_PENALTY_LIMIT_STEP = 0, TD_PENALTY_LIMIT_NONE = 1 };
 
 /* The friction coefficient at slip speed v >= 0 (m/s). */
 static inline double penalty_friction(const td_penalty_params *p, double v)
@@ -60,11 +77,15 @@ static inline void penalty_force(const td_penalty_params *p, const td_contact_in
 {
     double d = in->depth > 0.0 ? in->depth : 0.0;
     double spring = p->e == 1.0 ? p->k * d : p->k * pow(d, p->e);
-    double fn = spring + td_step(d, 0.0, 0.0, p->d_ramp, p->c) * in->depth_rate;
+    double c = td_step(d, 0.0, 0.0, p->d_ramp, p->c);
+    bool is_limited = p->rate_limit == TD_PENALTY_LIMIT_STEP && in->dt > 0.0;
+    if (is_limited && in->m_normal > 0.0 && c > in->m_normal / in->dt) c = in->m_normal / in->dt;
+    double fn = spring + c * in->depth_rate;
     if (fn < 0.0) fn = 0.0;  /* a contact pushes, never pulls */
     td_vec3 vt = v3_reject(in->v_rel, in->normal);
     double v = v3_len(vt);
     double ft = v > 0.0 ? penalty_friction(p, v) * fn : 0.0;
+    if (is_limited && in->m_tangent > 0.0 && ft > in->m_tangent * v / in->dt) ft = in->m_tangent * v / in->dt;
     out->force = v3_madd(v > 0.0 ? v3_scale(vt, -ft / v) : v3_zero(), in->normal, fn);
     out->normal = fn;
     out->tangential = ft;
@@ -72,14 +93,17 @@ static inline void penalty_force(const td_penalty_params *p, const td_contact_in
     out->k_t = 0.0;  /* no tangential spring: a rolling law after this one adds nothing */
 }
 
-/* sqrt(m_eff / k_tan), k_tan = e k d^(e-1) the tangent stiffness at max_depth, s */
+/* sqrt(m_eff / k_tan), k_tan = e k d^(e-1) the tangent stiffness at max_depth, s; without the
+   rate limit also m_eff / c, the dashpot's half of the explicit bound 2 m / c */
 static inline double penalty_critical_time(const td_penalty_params *p, double m_eff)
 {
     double k = p->e == 1.0 ? p->k : p->e * p->k * pow(p->max_depth, p->e - 1.0);
-    return k > 0.0 ? sqrt(m_eff / k) : INFINITY;
+    double t = k > 0.0 ? sqrt(m_eff / k) : INFINITY;
+    if (p->rate_limit == TD_PENALTY_LIMIT_NONE && p->c > 0.0) t = fmin(t, m_eff / p->c);
+    return t;
 }
 
-enum { TD_PENALTY_PARAM_COUNT = 9 };
+enum { TD_PENALTY_PARAM_COUNT = 10 };
 extern const td_param_desc penalty_params_desc[TD_PENALTY_PARAM_COUNT];
 void penalty_batch(const void *params, int count, const td_contact_input *in, double *history,
                    td_contact_output *out, int history_stride);

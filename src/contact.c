@@ -50,6 +50,21 @@ void contact_update(td_world *w, int count)
     w->contact_count = n;
 }
 
+/* 1 / (sum over both bodies of 1/m + (r x u) . I^-1 (r x u)): the mass that a unit force along u
+   at world point p meets, rotation included (kg; inf between two non-dynamic bodies). */
+static double point_mass(const td_world *w, int ba, int bb, td_vec3 p, td_vec3 u)
+{
+    double inv = 0.0;
+    int bodies[2] = {ba, bb};
+    for (int k = 0; k < 2; ++k) {
+        int b = bodies[k];
+        if (b < 0 || w->bodies[b].kind != TD_BODY_DYNAMIC) continue;
+        td_vec3 ru = quat_rotate_inv(w->state[b].q, v3_cross(v3_sub(p, w->state[b].x), u));
+        inv += w->bodies[b].inv_mass + v3_dot(ru, m3_mul_v(w->bodies[b].inv_inertia, ru));
+    }
+    return inv > 0.0 ? 1.0 / inv : INFINITY;
+}
+
 void contact_apply(td_world *w)
 {
     int n = w->contact_count;
@@ -64,6 +79,14 @@ void contact_apply(td_world *w)
         w->scratch_capacity = cap;
     }
 
+    /* points per body, for the rate-limited laws' share of the effective mass */
+    TD_RESERVE(w->body_points, w->body_points_capacity, w->body_count);
+    memset(w->body_points, 0, (size_t)w->body_count * sizeof *w->body_points);
+    for (int i = 0; i < n; ++i) {
+        int ba = w->shapes[w->contacts[i].geo.shape_a].body, bb = w->shapes[w->contacts[i].geo.shape_b].body;
+        if (ba >= 0) w->body_points[ba]++;
+        if (bb >= 0) w->body_points[bb]++;
+    }
     /* 1. inputs of every point */
     for (int i = 0; i < n; ++i) {
         td_contact *c = &w->contacts[i];
@@ -79,6 +102,13 @@ void contact_apply(td_world *w)
         c->in.m_eff = world_effective_mass(w, ba, bb);
         c->in.r_eff = world_effective_radius(w, c->geo.shape_a, c->geo.shape_b);
         c->in.dt = w->spec.dt;
+        int share = 1;
+        if (ba >= 0 && w->body_points[ba] > share) share = w->body_points[ba];
+        if (bb >= 0 && w->body_points[bb] > share) share = w->body_points[bb];
+        td_vec3 vt = v3_reject(v_rel, c->geo.normal);
+        double vt_len = v3_len(vt);
+        c->in.m_normal = point_mass(w, ba, bb, c->geo.point, c->geo.normal) / share;
+        c->in.m_tangent = vt_len > 0.0 ? point_mass(w, ba, bb, c->geo.point, v3_scale(vt, 1.0 / vt_len)) / share : 0.0;
     }
     /* 2. one batch per pair law, in pair-law order; within a batch, key order */
     for (int pl = 0; pl < w->pair_law_count; ++pl) {

@@ -79,6 +79,7 @@ void world_destroy(td_world *w)
     td_free(w->scratch_out);
     td_free(w->scratch_history);
     td_free(w->scratch_index);
+    td_free(w->body_points);
     td_free(w);
 }
 

@@ -121,6 +121,8 @@ struct td_world {
     double *scratch_history;
     int32_t *scratch_index;
     int scratch_capacity;
+    int32_t *body_points;           /* per body: contact points acting on it this step (rate limit) */
+    int body_points_capacity;
 
     double critical_dt;              /* s  smallest critical time found at finalize */
     char critical_what[512];         /* which law or element gives it */

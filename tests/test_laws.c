@@ -309,6 +309,36 @@ static void test_penalty_force_and_damping_ramp(void **state)
     }
 }
 
+/* rate_limit "step": the dashpot and friction are capped at the force that stops the point's
+   relative motion within one step, m v / dt; below the cap the law is unchanged. */
+static void test_penalty_rate_limit_caps_at_one_step_stop(void **state)
+{
+    (void)state;
+    td_penalty_params p = penalty_paper(1.0);
+    double dt = 35e-6, m = 0.13, v = 0.2;
+    td_contact_input in = {.depth = 5e-4, .depth_rate = v, .normal = v3(0, 0, 1), .m_eff = 1, .dt = dt,
+                           .v_rel = v3(0.1, 0, -v), .m_normal = m, .m_tangent = m};
+    td_contact_output out;
+    penalty_force(&p, &in, &out);
+    /* c = 1e4 > m / dt = 3714 N*s/m: capped */
+    assert_close(out.normal, p.k * 5e-4 + m / dt * v, 1e-13, 0);
+    /* friction mu_d F_n = 0.2 * 4743 N = 949 N > m |v_t| / dt = 371 N: capped too */
+    assert_close(out.tangential, m * 0.1 / dt, 1e-13, 0);
+    /* a heavier point is under the cap: the law as written */
+    in.m_normal = in.m_tangent = 100.0;
+    penalty_force(&p, &in, &out);
+    assert_close(out.normal, p.k * 5e-4 + p.c * v, 1e-13, 0);
+    assert_close(out.tangential, 0.2 * out.normal, 1e-13, 0);
+    /* "none" ignores the masses, and its dt bound takes m / c */
+    p.rate_limit = TD_PENALTY_LIMIT_NONE;
+    in.m_normal = in.m_tangent = m;
+    penalty_force(&p, &in, &out);
+    assert_close(out.normal, p.k * 5e-4 + p.c * v, 1e-13, 0);
+    assert_close(penalty_critical_time(&p, m), m / p.c, 1e-13, 0);
+    p.rate_limit = TD_PENALTY_LIMIT_STEP;
+    assert_close(penalty_critical_time(&p, m), sqrt(m / p.k), 1e-13, 0);
+}
+
 static void test_penalty_friction_regularisation(void **state)
 {
     (void)state;
@@ -530,6 +560,7 @@ int main(void)
         cmocka_unit_test(test_linear_friction_slip_rescales_spring),
         cmocka_unit_test(test_penalty_force_and_damping_ramp),
         cmocka_unit_test(test_penalty_friction_regularisation),
+        cmocka_unit_test(test_penalty_rate_limit_caps_at_one_step_stop),
         cmocka_unit_test(test_rolling_epsd_spring_and_cap),
         cmocka_unit_test(test_rolling_epsd_dashpot),
         cmocka_unit_test(test_rolling_after_linear_in_batch),

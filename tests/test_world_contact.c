@@ -2,6 +2,7 @@
  * history -> law -> integration), against closed-form statics and dynamics. */
 #include "test_util.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 #include "law.h"
@@ -9,6 +10,7 @@
 #include "law_linear.h"
 #include "world.h"
 #include "world_internal.h"
+#include "law_penalty.h"
 #include "world_builders.h"
 
 /* Hertz: a sphere hitting a flat of the same material at v, without damping (e = 1) and without
@@ -192,6 +194,99 @@ static void test_block_rests_on_box_plane_manifold_without_drift(void **state)
     world_destroy(s.w);
 }
 
+/* A weeder shoe (0.864 kg, 72 x 150 x 18.5 mm) dropped 5 mm onto a floor with the weeder paper's
+   penalty contact (8000 N/mm, 10 N*s/mm, friction 0.2) at the weeder case's dt = 35 us. At its
+   corners the shoe's effective mass is ~0.13 kg, so m / c = 13 us: the dashpot as written needs a
+   far smaller step, and the dt check must say so; with the rate limit the shoe lands without
+   bouncing higher than it fell and comes to rest on its 4 corners at depth m g / (4 k). The damping
+   ramp is 10 nm here, not the default 0.1 mm: a lone shoe rests only 0.26 um deep, where the
+   default ramp would leave 2e-5 of the dashpot and the test would not exercise it. */
+static td_world *shoe_drop_make(int rate_limit, td_status expect)
+{
+    td_world_spec ws = td_world_spec_default();
+    ws.dt = 35e-6;
+    ws.gravity = v3(0, 0, -9.81);
+    td_world *w = world_create(&ws);
+    td_material_spec rubber = {"rubber", {3100.0, 6e6, 0.45}};
+    int m = world_add_material(w, &rubber);
+    td_penalty_params pp = {.k = 8e6, .e = 1, .c = 1e4, .d_ramp = 1e-8, .mu_d = 0.2, .v_s = 0.01, .v_d = 0.02,
+                            .max_depth = 1e-3, .rate_limit = rate_limit};
+    td_contact_spec cs = {m, m, law_find("penalty"), &pp};
+    assert_true(cs.law >= 0);
+    world_add_contact_law(w, &cs);
+    td_body_spec fb = td_body_spec_default();
+    snprintf(fb.name, sizeof fb.name, "floor");
+    fb.kind = TD_BODY_FIXED;
+    td_body_id floor = world_add_body(w, &fb);
+    td_shape_spec hs = td_shape_spec_default(TD_SHAPE_HALFSPACE);
+    hs.material = m;
+    hs.u.halfspace.normal = v3(0, 0, 1);
+    world_add_shape(w, floor, &hs);
+    td_vec3 half = v3(0.036, 0.075, 0.00925);
+    double mass = 0.864;
+    td_body_spec bb = td_body_spec_default();
+    snprintf(bb.name, sizeof bb.name, "shoe");
+    bb.mass = mass;
+    bb.inertia = m3_diag(v3(mass / 3 * (half.y * half.y + half.z * half.z), mass / 3 * (half.x * half.x + half.z * half.z),
+                            mass / 3 * (half.x * half.x + half.y * half.y)));
+    bb.position = v3(0, 0, half.z + 0.005);
+    /* a small tilt so the corners land one after another, the case that rocks an explicit dashpot */
+    bb.orientation = quat_from_axis_angle(v3_normalize(v3(1, 2, 0)), 0.02);
+    world_add_body(w, &bb);
+    td_shape_spec bs = td_shape_spec_default(TD_SHAPE_BOX);
+    bs.material = m;
+    bs.u.box.half = half;
+    world_add_shape(w, (td_body_id){1}, &bs);
+    td_error err;
+    td_error_clear(&err);
+    assert_int_equal(world_finalize(w, &err), expect);
+    if (expect != TD_OK) {
+        /* the refusal names the dashpot's bound */
+        assert_non_null(strstr(err.msg, "dt:"));
+        assert_non_null(strstr(err.msg, "penalty"));
+        world_destroy(w);
+        return NULL;
+    }
+    return w;
+}
+
+static void test_shoe_drop_with_paper_damping_is_stable_under_rate_limit(void **state)
+{
+    (void)state;
+    assert_null(shoe_drop_make(TD_PENALTY_LIMIT_NONE, TD_ERR_INPUT));
+    td_world *w = shoe_drop_make(TD_PENALTY_LIMIT_STEP, TD_OK);
+    td_body_id shoe = {1};
+    double z0 = world_body_pose(w, shoe).p.z, top_after = -1.0, energy_max = 0.0;
+    bool touched = false;
+    td_error err;
+    td_error_clear(&err);
+    for (int i = 0; i < (int)(0.5 / 35e-6); ++i) {
+        assert_int_equal(world_step(w, &err), TD_OK);
+        touched = touched || w->contact_count > 0;
+        td_vec3 v = world_body_velocity(w, shoe), om = world_body_angular_velocity(w, shoe);
+        double ke = 0.5 * 0.864 * v3_dot(v, v) + 0.5 * v3_dot(om, m3_mul_v(w->bodies[1].inertia, quat_rotate_inv(world_body_pose(w, shoe).q, om)));
+        if (getenv("TD_TRACE") && i % 500 == 0) print_message("t %.4f n %d ke %.4g z %.6g fz %.4g\n", world_time(w), w->contact_count, ke, world_body_pose(w, shoe).p.z, w->load[1].contact_force.z);
+        if (touched) {
+            top_after = fmax(top_after, world_body_pose(w, shoe).p.z);
+            energy_max = fmax(energy_max, ke);
+        }
+    }
+    assert_true(touched);
+    /* never rebounds higher than it fell from, and its kinetic energy after the touch stays below
+       the m g h it brought (0.864 * 9.81 * 5 mm = 42 mJ) */
+    assert_true(top_after < z0);
+    assert_true(energy_max < 0.864 * 9.81 * 0.005);
+    /* at rest on its 4 corners: contact force = m g within 0.1 %, depth m g / (4 k) each */
+    print_message("shoe at rest: %d points, contact force %.6g N, v %.3g m/s\n", w->contact_count, w->load[1].contact_force.z, v3_len(world_body_velocity(w, shoe)));
+    assert_int_equal(w->contact_count, 4);
+    assert_close(w->load[1].contact_force.z, 0.864 * 9.81, 1e-3, 0);
+    /* vertically at rest; sideways it may creep below the stiction speed (the law is stateless) */
+    assert_close(world_body_velocity(w, shoe).z, 0.0, 0, 1e-6);
+    assert_true(v3_len(world_body_velocity(w, shoe)) < 0.01);
+    for (int i = 0; i < 4; ++i) assert_close(w->contacts[i].geo.depth, 0.864 * 9.81 / (4 * 8e6), 0.02, 0);
+    world_destroy(w);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -199,6 +294,7 @@ int main(void)
         cmocka_unit_test(test_box_on_incline_sticks_below_friction_angle),
         cmocka_unit_test(test_box_on_incline_slides_with_coulomb_acceleration),
         cmocka_unit_test(test_block_rests_on_box_plane_manifold_without_drift),
+        cmocka_unit_test(test_shoe_drop_with_paper_damping_is_stable_under_rate_limit),
     };
     return cmocka_run_group_tests_name("world_contact", tests, NULL, NULL);
 }
