@@ -1,14 +1,19 @@
 /* src/collide.c: contact points between the shapes of rigid bodies (SPEC 2.2, collide.h).
  *
  * Each call:
- *   1. world pose of every shape (body pose * local pose), pushed into its FCL object;
- *   2. broadphase: FCL's dynamic AABB tree over every shape but half-spaces (their AABB is
- *      infinite and would overlap everything); each half-space is tested against the other
- *      shapes' world AABBs directly;
- *   3. filters (world_shapes_can_touch): not on one body, not both non-dynamic, category/mask;
- *   4. narrowphase per candidate pair, in sorted pair order, through the pair table below: an
- *      analytic manifold from kernels/ where there is one, FCL otherwise;
- *   5. points sorted by (shape_a, shape_b, feature).
+ *   1. world pose and tight world AABB of every shape (body pose * local pose; shape_aabb);
+ *   2. broadphase: sweep and prune along x over every shape but half-spaces (their AABB is
+ *      infinite), with the sorted order kept from the previous call so that an insertion sort
+ *      costs little; each half-space is tested against the other shapes' AABBs directly; the
+ *      filters (world_shapes_can_touch: not on one body, not both non-dynamic, category/mask)
+ *      run before a pair is listed;
+ *   3. the candidate pairs put in (shape_a, shape_b) order by a counting sort;
+ *   4. narrowphase per pair through the pair table below, an analytic manifold from kernels/
+ *      where there is one, FCL otherwise; pairs run on OpenMP threads, each into its own slot;
+ *   5. the slots gathered in pair order, each pair's points in feature order.
+ * FCL's own broadphase (a dynamic AABB tree) was used before: on the weeder it cost a third of
+ * the stage, between its tree update, its looser AABBs (boxes of rotated boxes) and sorting its
+ * pairs, for ~200 shapes of nearly constant x order, which is what sweep and prune is best at.
  *
  * Pair table: Box2D's s_registers (src/contact.c) stores one order per kind pair and flips the
  * other: a row [A][B] with is_primary false means "call the [B][A] function with the shapes
@@ -21,10 +26,12 @@
  * reports per-triangle overlaps). Sphere-mesh does not use FCL: FCL 0.7.0's sphere-triangle test
  * has the wrong depth sign and takes the last edge in reach rather than the nearest (fixed after
  * 0.7.0 upstream, FCL pull request 569), so spheres run our sphere_triangle_manifold over the
- * mesh's triangles, one point per distinct closest point (a shared edge counts once).
+ * mesh's triangles, one point per distinct closest point (a shared edge counts once). FCL
+ * objects get their poses serially before the threads start, and are only read by them.
  *
- * Determinism: FCL hands pairs back in tree order; they are sorted before the narrowphase, every
- * per-pair computation is serial and fixed, and the output is sorted by unique keys.
+ * Determinism: the sweep order is a function of the poses (ties by index), pairs are sorted,
+ * every pair's result lands in its own slot whichever thread computes it, and the gather runs in
+ * key order: 1 and 2 threads give the same bytes (tests/test_vehicle.c).
  */
 #include "collide.h"
 
@@ -37,16 +44,27 @@
 #include "world_internal.h"
 
 enum { COLLIDE_FCL_MAX = 8 };  /* FCL contacts asked per pair (num_max_contacts) */
+enum { COLLIDE_SLOT = 16 };    /* points kept per pair (a mesh pair's de-duplicated features) */
+enum { COLLIDE_PARALLEL_MIN = 64 };  /* pairs from which the narrowphase runs on threads */
 
 struct td_collide {
-    td_fcl_manager *manager;
     td_fcl_object **objects;   /* per shape; NULL when FCL refused the geometry */
     td_pose *poses;            /* world pose of each shape's local frame this step */
+    td_vec3 *lo, *hi;          /* m  world AABB of each shape this step (not half-spaces) */
     int shape_count;
     int32_t *halfspaces;       /* shape indices of half-spaces */
     int halfspace_count;
+    int32_t *order;            /* the other shapes, sorted by lo.x (kept between steps) */
+    int order_count;
     int32_t *pairs;            /* broadphase scratch: 2 shape indices per candidate */
+    int32_t *pairs_sorted;     /* the same, ordered by (a, b) */
+    int32_t *bucket;           /* per shape + 1: counting-sort offsets by shape a */
     int pair_capacity;         /* in pairs */
+    td_manifold_point *slots;  /* narrowphase output, COLLIDE_SLOT points per pair */
+    int32_t *slot_count;       /* points found per pair */
+    int slot_capacity;         /* in pairs */
+    int64_t *fcl_stamp;        /* per shape: the call whose pose was last pushed to FCL */
+    int64_t calls;
 };
 
 /* The narrowphase context: both shapes with their world poses and FCL objects. */
@@ -240,13 +258,19 @@ td_collide *collide_create(const td_world *world)
     c->shape_count = world->shape_count;
     c->objects = td_calloc((size_t)(c->shape_count > 0 ? c->shape_count : 1), sizeof *c->objects);
     c->poses = td_calloc((size_t)(c->shape_count > 0 ? c->shape_count : 1), sizeof *c->poses);
-    c->halfspaces = td_calloc((size_t)(c->shape_count > 0 ? c->shape_count : 1), sizeof *c->halfspaces);
-    c->manager = fcl_bridge_manager_create();
+    size_t n = (size_t)(c->shape_count > 0 ? c->shape_count : 1);
+    c->halfspaces = td_calloc(n, sizeof *c->halfspaces);
+    c->order = td_calloc(n, sizeof *c->order);
+    c->lo = td_calloc(n, sizeof *c->lo);
+    c->hi = td_calloc(n, sizeof *c->hi);
+    c->bucket = td_calloc(n + 1, sizeof *c->bucket);
+    c->fcl_stamp = td_calloc(n, sizeof *c->fcl_stamp);
     for (int i = 0; i < world->shape_count; ++i) {
         const td_shape *s = &world->shapes[i];
         c->objects[i] = shape_fcl_make(&s->geom, s->points, shape_mesh(world, s));
+        c->fcl_stamp[i] = -1;
         if (s->geom.kind == TD_SHAPE_HALFSPACE) c->halfspaces[c->halfspace_count++] = i;
-        else if (c->objects[i] && c->manager) fcl_bridge_manager_add(c->manager, c->objects[i], i);
+        else c->order[c->order_count++] = i;
     }
     return c;
 }
@@ -254,31 +278,23 @@ td_collide *collide_create(const td_world *world)
 void collide_destroy(td_collide *c)
 {
     if (!c) return;
-    fcl_bridge_manager_destroy(c->manager);  /* before the objects it points to */
     for (int i = 0; i < c->shape_count; ++i) fcl_bridge_destroy(c->objects[i]);
     td_free(c->objects);
     td_free(c->poses);
+    td_free(c->lo);
+    td_free(c->hi);
     td_free(c->halfspaces);
+    td_free(c->order);
     td_free(c->pairs);
+    td_free(c->pairs_sorted);
+    td_free(c->bucket);
+    td_free(c->slots);
+    td_free(c->slot_count);
+    td_free(c->fcl_stamp);
     td_free(c);
 }
 
 /* ---- find ----------------------------------------------------------------------------------- */
-
-static int pair_compare(const void *x, const void *y)
-{
-    const int32_t *a = x, *b = y;
-    if (a[0] != b[0]) return a[0] < b[0] ? -1 : 1;
-    return (a[1] > b[1]) - (a[1] < b[1]);
-}
-
-static int point_compare(const void *x, const void *y)
-{
-    const td_contact_point *a = x, *b = y;
-    if (a->shape_a != b->shape_a) return a->shape_a < b->shape_a ? -1 : 1;
-    if (a->shape_b != b->shape_b) return a->shape_b < b->shape_b ? -1 : 1;
-    return (a->feature > b->feature) - (a->feature < b->feature);
-}
 
 /* Does the world AABB [lo, hi] reach into the half-space n.x <= offset? (its lowest corner) */
 static bool aabb_below_plane(td_vec3 lo, td_vec3 hi, td_vec3 n, double offset)
@@ -292,6 +308,7 @@ static void add_pair(td_collide *c, int *count, int32_t a, int32_t b)
     if (*count >= c->pair_capacity) {
         int cap = c->pair_capacity > 0 ? 2 * c->pair_capacity : 64;
         c->pairs = td_realloc(c->pairs, (size_t)cap * 2 * sizeof *c->pairs);
+        c->pairs_sorted = td_realloc(c->pairs_sorted, (size_t)cap * 2 * sizeof *c->pairs_sorted);
         c->pair_capacity = cap;
     }
     c->pairs[2 * *count] = a < b ? a : b;
@@ -299,73 +316,148 @@ static void add_pair(td_collide *c, int *count, int32_t a, int32_t b)
     (*count)++;
 }
 
+/* Sweep and prune along x: the shapes stay sorted by lo.x between calls, so the insertion sort
+   moves only the few that overtook a neighbour (near O(n) for a vehicle whose parts keep their
+   order). Ties go by shape index, so the order is a function of the poses alone. */
+static int broadphase_sweep(td_collide *c, const td_world *w)
+{
+    int32_t *o = c->order;
+    for (int i = 1; i < c->order_count; ++i) {
+        int32_t s = o[i];
+        double x = c->lo[s].x;
+        int j = i - 1;
+        while (j >= 0 && (c->lo[o[j]].x > x || (c->lo[o[j]].x == x && o[j] > s))) {
+            o[j + 1] = o[j];
+            --j;
+        }
+        o[j + 1] = s;
+    }
+    int count = 0;
+    for (int i = 0; i < c->order_count; ++i) {
+        int32_t a = o[i];
+        td_vec3 alo = c->lo[a], ahi = c->hi[a];
+        for (int j = i + 1; j < c->order_count && c->lo[o[j]].x <= ahi.x; ++j) {
+            int32_t b = o[j];
+            if (c->lo[b].y > ahi.y || c->hi[b].y < alo.y || c->lo[b].z > ahi.z || c->hi[b].z < alo.z) continue;
+            if (!world_shapes_can_touch(w, a, b)) continue;
+            add_pair(c, &count, a, b);
+        }
+    }
+    return count;
+}
+
+/* Pairs into (a, b) order: a counting sort by a, then an insertion sort of each a's few b. */
+static void pairs_order(td_collide *c, int count)
+{
+    int32_t *bk = c->bucket;
+    memset(bk, 0, (size_t)(c->shape_count + 1) * sizeof *bk);
+    for (int k = 0; k < count; ++k) bk[c->pairs[2 * k] + 1]++;
+    for (int i = 0; i < c->shape_count; ++i) bk[i + 1] += bk[i];
+    for (int k = 0; k < count; ++k) {
+        int32_t a = c->pairs[2 * k], at = bk[a]++;
+        c->pairs_sorted[2 * at] = a;
+        c->pairs_sorted[2 * at + 1] = c->pairs[2 * k + 1];
+    }
+    int32_t *p = c->pairs_sorted;
+    for (int k = 1; k < count; ++k) {
+        int32_t a = p[2 * k], b = p[2 * k + 1];
+        int j = k - 1;
+        while (j >= 0 && p[2 * j] == a && p[2 * j + 1] > b) {
+            p[2 * (j + 1) + 1] = p[2 * j + 1];
+            --j;
+        }
+        p[2 * (j + 1) + 1] = b;
+    }
+}
+
+/* One candidate pair into its own slot: the pair function, normals turned to point from a to b,
+   points ordered by feature. Touches nothing shared but FCL objects, read only. */
+static void narrowphase_pair(const td_collide *c, const td_world *w, int k)
+{
+    int32_t ia = c->pairs_sorted[2 * k], ib = c->pairs_sorted[2 * k + 1];
+    const td_shape *sa = &w->shapes[ia], *sb = &w->shapes[ib];
+    collide_side A = {sa, shape_mesh(w, sa), c->poses[ia], c->objects[ia]};
+    collide_side B = {sb, shape_mesh(w, sb), c->poses[ib], c->objects[ib]};
+    const collide_register *reg = &s_registers[sa->geom.kind][sb->geom.kind];
+    td_manifold_point *mp = &c->slots[(size_t)k * COLLIDE_SLOT];
+    int n = reg->is_primary ? reg->fn(&A, &B, mp, COLLIDE_SLOT) : reg->fn(&B, &A, mp, COLLIDE_SLOT);
+    if (!reg->is_primary)
+        for (int i = 0; i < n; ++i) mp[i].normal = v3_neg(mp[i].normal);
+    for (int i = 1; i < n; ++i) {
+        td_manifold_point t = mp[i];
+        int j = i - 1;
+        while (j >= 0 && mp[j].feature > t.feature) {
+            mp[j + 1] = mp[j];
+            --j;
+        }
+        mp[j + 1] = t;
+    }
+    c->slot_count[k] = n;
+}
+
 int collide_find(td_collide *c, const td_world *w, td_contact_point **points, int *capacity)
 {
     if (!c) return 0;
-    /* 1. poses */
+    c->calls++;
+    /* 1. poses and AABBs */
     for (int i = 0; i < c->shape_count; ++i) {
         const td_shape *s = &w->shapes[i];
         c->poses[i] = pose_mul(pose(w->state[s->body].x, w->state[s->body].q), s->geom.local);
-        if (c->objects[i]) fcl_bridge_set_pose(c->objects[i], c->poses[i]);
+        if (s->geom.kind != TD_SHAPE_HALFSPACE)
+            shape_aabb(&s->geom, s->points, shape_mesh(w, s), c->poses[i], &c->lo[i], &c->hi[i]);
     }
-    /* 2. broadphase into c->pairs (grown to FCL's count, then asked again) */
-    int count = 0;
-    if (c->manager) {
-        fcl_bridge_manager_update(c->manager);
-        int n = fcl_bridge_manager_pairs(c->manager, c->pairs, c->pair_capacity);
-        if (n > c->pair_capacity) {
-            c->pairs = td_realloc(c->pairs, (size_t)n * 2 * sizeof *c->pairs);
-            c->pair_capacity = n;
-            n = fcl_bridge_manager_pairs(c->manager, c->pairs, c->pair_capacity);
-        }
-        /* filter before sorting: a track's compound shoes and neighbouring shoes overlap in the
-           broadphase all the time, and most of these pairs can never touch */
-        for (int k = 0; k < n; ++k) {
-            int32_t a = c->pairs[2 * k], b = c->pairs[2 * k + 1];
-            if (!world_shapes_can_touch(w, a, b)) continue;
-            c->pairs[2 * count] = a < b ? a : b;
-            c->pairs[2 * count + 1] = a < b ? b : a;
-            ++count;
-        }
-    }
+    /* 2. broadphase: sweep and prune, then every half-space against the AABBs */
+    int count = broadphase_sweep(c, w);
     for (int h = 0; h < c->halfspace_count; ++h) {
         int32_t hi_ = c->halfspaces[h];
         collide_side hs = {&w->shapes[hi_], NULL, c->poses[hi_], c->objects[hi_]};
         td_vec3 n;
         double off;
         halfspace_world(&hs, &n, &off);
-        for (int i = 0; i < c->shape_count; ++i) {
-            if (i == hi_ || w->shapes[i].geom.kind == TD_SHAPE_HALFSPACE || !world_shapes_can_touch(w, i, hi_)) continue;
-            td_vec3 lo, hi;
-            if (c->objects[i]) fcl_bridge_aabb(c->objects[i], &lo, &hi);
-            else shape_aabb(&w->shapes[i].geom, w->shapes[i].points, shape_mesh(w, &w->shapes[i]), c->poses[i], &lo, &hi);
-            if (aabb_below_plane(lo, hi, n, off)) add_pair(c, &count, i, hi_);
+        for (int k = 0; k < c->order_count; ++k) {
+            int32_t i = c->order[k];
+            if (!world_shapes_can_touch(w, i, hi_)) continue;
+            if (aabb_below_plane(c->lo[i], c->hi[i], n, off)) add_pair(c, &count, i, hi_);
         }
     }
-    if (count > 1) qsort(c->pairs, (size_t)count, 2 * sizeof *c->pairs, pair_compare); /* pairs is NULL until grown */
-    /* 3.-4. filter and narrowphase */
-    int found = 0;
+    if (count == 0) return 0;
+    pairs_order(c, count);
+    /* 3. FCL's objects get this step's poses (serially: threads only read them) */
     for (int k = 0; k < count; ++k) {
-        int32_t ia = c->pairs[2 * k], ib = c->pairs[2 * k + 1];
-        if (k > 0 && ia == c->pairs[2 * k - 2] && ib == c->pairs[2 * k - 1]) continue;  /* listed twice */
-        const td_shape *sa = &w->shapes[ia], *sb = &w->shapes[ib];
-        collide_side A = {sa, shape_mesh(w, sa), c->poses[ia], c->objects[ia]};
-        collide_side B = {sb, shape_mesh(w, sb), c->poses[ib], c->objects[ib]};
-        const collide_register *reg = &s_registers[sa->geom.kind][sb->geom.kind];
-        td_manifold_point mp[16];
-        int n = reg->is_primary ? reg->fn(&A, &B, mp, TD_COUNT(mp)) : reg->fn(&B, &A, mp, TD_COUNT(mp));
-        TD_RESERVE(*points, *capacity, found + n);
-        for (int i = 0; i < n; ++i) {
+        int32_t ia = c->pairs_sorted[2 * k], ib = c->pairs_sorted[2 * k + 1];
+        if (s_registers[w->shapes[ia].geom.kind][w->shapes[ib].geom.kind].fn != pair_fcl) continue;
+        int32_t ids[2] = {ia, ib};
+        for (int t = 0; t < 2; ++t) {
+            if (!c->objects[ids[t]] || c->fcl_stamp[ids[t]] == c->calls) continue;
+            fcl_bridge_set_pose(c->objects[ids[t]], c->poses[ids[t]]);
+            c->fcl_stamp[ids[t]] = c->calls;
+        }
+    }
+    /* 4. narrowphase, each pair into its own slot (threads cannot change the result) */
+    if (count > c->slot_capacity) {
+        int cap = td_grow_capacity(c->slot_capacity, count);
+        c->slots = td_realloc(c->slots, (size_t)cap * COLLIDE_SLOT * sizeof *c->slots);
+        c->slot_count = td_realloc(c->slot_count, (size_t)cap * sizeof *c->slot_count);
+        c->slot_capacity = cap;
+    }
+#pragma omp parallel for schedule(dynamic, 16) if (count >= COLLIDE_PARALLEL_MIN)
+    for (int k = 0; k < count; ++k) narrowphase_pair(c, w, k);
+    /* 5. gathered in (a, b, feature) order */
+    int found = 0;
+    for (int k = 0; k < count; ++k) found += c->slot_count[k];
+    TD_RESERVE(*points, *capacity, found);
+    found = 0;
+    for (int k = 0; k < count; ++k) {
+        const td_manifold_point *mp = &c->slots[(size_t)k * COLLIDE_SLOT];
+        for (int i = 0; i < c->slot_count[k]; ++i) {
             td_contact_point *p = &(*points)[found++];
-            p->shape_a = ia;
-            p->shape_b = ib;
+            p->shape_a = c->pairs_sorted[2 * k];
+            p->shape_b = c->pairs_sorted[2 * k + 1];
             p->feature = mp[i].feature;
             p->point = mp[i].point;
-            p->normal = reg->is_primary ? mp[i].normal : v3_neg(mp[i].normal);
+            p->normal = mp[i].normal;
             p->depth = mp[i].depth;
         }
     }
-    /* 5. order by key */
-    if (found > 1) qsort(*points, (size_t)found, sizeof **points, point_compare);
     return found;
 }

@@ -244,6 +244,11 @@ static td_shape_spec box_part(double hx, double hy, double hz, td_vec3 at, td_qu
 int track_shoe_parts(const td_track_spec *spec, td_shape_spec *parts)
 {
     const td_shoe_spec *h = &spec->shoe;
+    /* Which part meets what: the plate meets wheels and ground; grousers stand on the outer face
+       and meet only the ground (a wheel would have to pass through the plate to reach one); the
+       guide lug stands on the inner face and meets only wheels (rims, sprocket bars). Pairs that
+       cannot touch never reach the narrowphase: on the weeder this removed a third of the
+       wheel-shoe candidates. */
     uint32_t mask = TD_CAT_GROUND | TD_CAT_WHEEL;
     int m = spec->shoe_material, n = 0;
     td_quat id = quat_identity();
@@ -254,11 +259,11 @@ int track_shoe_parts(const td_track_spec *spec, td_shape_spec *parts)
     for (int g = 0; g < h->grouser_count && n < TD_SHOE_PARTS_MAX - 1; ++g) {
         double x = -0.5 * h->pitch + (g + 0.5) * h->pitch / h->grouser_count;
         parts[n++] = box_part(0.5 * h->grouser_length, 0.5 * h->width, 0.5 * h->grouser_height,
-                              v3(x, 0.0, outer - 0.5 * h->grouser_height), id, m, TD_CAT_SHOE, mask);
+                              v3(x, 0.0, outer - 0.5 * h->grouser_height), id, m, TD_CAT_SHOE, TD_CAT_GROUND);
     }
     if (h->lug_count == 1)
         parts[n++] = box_part(0.5 * h->lug_length, 0.5 * h->lug_width, 0.5 * h->lug_height,
-                              v3(0.0, 0.0, h->pin_depth + 0.5 * h->lug_height), id, m, TD_CAT_SHOE, mask);
+                              v3(0.0, 0.0, h->pin_depth + 0.5 * h->lug_height), id, m, TD_CAT_SHOE, TD_CAT_WHEEL);
     return n;
 }
 

@@ -370,12 +370,15 @@ static void test_shoe_parts_mass_properties(void **state)
     assert_close(c.z, zc, 1e-12, 0);
     assert_close(I.m[1][1], Iyy, 1e-12, 0);
     assert_close(I.m[0][2], 0.0, 0, 1e-15);
-    /* filters: shoes touch the ground and wheels, never other shoes */
+    /* filters: shoes never touch other shoes; the plate (part 0) meets ground and wheels, the
+       grouser (outer face, part 1) only the ground, the lug (inner face, part 2) only wheels */
     for (int i = 0; i < n; ++i) {
         assert_true(parts[i].category == TD_CAT_SHOE);
         assert_true((parts[i].mask & TD_CAT_SHOE) == 0);
-        assert_true((parts[i].mask & TD_CAT_GROUND) && (parts[i].mask & TD_CAT_WHEEL));
     }
+    assert_true(parts[0].mask == (TD_CAT_GROUND | TD_CAT_WHEEL));
+    assert_true(parts[1].mask == TD_CAT_GROUND);
+    assert_true(parts[2].mask == TD_CAT_WHEEL);
 }
 
 static void test_sprocket_teeth_on_pin_angles(void **state)

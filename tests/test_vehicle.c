@@ -8,7 +8,9 @@
  */
 #include "test_util.h"
 
+#include <omp.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "element.h"
@@ -169,6 +171,42 @@ static void test_build_starts_stretched_to_pretension(void **state)
     world_destroy(w);
 }
 
+/* The narrowphase runs on threads (one slot per candidate pair, gathered in key order), so the
+   weeder on 1 and 2 threads must give the same bytes: 0.05 s of its drop, every body's state. */
+static void run_weeder_steps(int threads, int steps, td_body_state **out, int *count)
+{
+    omp_set_num_threads(threads);
+    td_case c;
+    td_error err = {0};
+    assert_int_equal(case_load("cases/weeder_exciter_g5.json", NULL, 0, &c, &err), TD_OK);
+    td_world *w = NULL;
+    td_status st = case_build(&c, &w, &err);
+    if (st != TD_OK) print_error("%s\n", err.msg);
+    assert_int_equal(st, TD_OK);
+    for (int i = 0; i < steps; ++i) assert_int_equal(world_step(w, &err), TD_OK);
+    assert_true(w->contact_count > 0);
+    *count = w->body_count;
+    *out = malloc((size_t)w->body_count * sizeof **out);
+    memcpy(*out, w->state, (size_t)w->body_count * sizeof **out);
+    world_destroy(w);
+    case_free(&c);
+}
+
+static void test_weeder_one_and_two_threads_identical(void **state)
+{
+    (void)state;
+    td_body_state *s1, *s2;
+    int n1, n2;
+    run_weeder_steps(1, 1500, &s1, &n1);
+    run_weeder_steps(2, 1500, &s2, &n2);
+    assert_int_equal(n1, n2);
+    assert_true(n1 > 60);
+    assert_int_equal(memcmp(s1, s2, (size_t)n1 * sizeof *s1), 0);
+    free(s1);
+    free(s2);
+    omp_set_num_threads(omp_get_num_procs());
+}
+
 /* The harvester speed cases: Table 2's ten speeds, the paper's pitch 0.036 m, and a chain that
    closes (with the plate count the path needs, not Table 1's 28, which cannot wrap: docs). */
 static void test_harvester_cases_load_and_close(void **state)
@@ -216,6 +254,7 @@ int main(void)
         cmocka_unit_test(test_terrain_check_refuses_overlapping_exciters),
         cmocka_unit_test(test_build_starts_stretched_to_pretension),
         cmocka_unit_test(test_harvester_cases_load_and_close),
+        cmocka_unit_test(test_weeder_one_and_two_threads_identical),
     };
     return cmocka_run_group_tests_name("vehicle", tests, NULL, NULL);
 }
