@@ -229,7 +229,7 @@ static int case_run(const td_compare_case *c, const char *dir, const td_compare_
         return TD_EXIT_INPUT;
     }
     if (st != TD_OK) {
-        char why[320];
+        char why[1100];
         snprintf(why, sizeof why, "failed: %s", err.msg);
         fprintf(stderr, "trackdem: error: %s: the resolved run failed: %s (outputs up to the failure in %s)\n", c->path,
                 err.msg, dir);
@@ -241,7 +241,7 @@ static int case_run(const td_compare_case *c, const char *dir, const td_compare_
     snprintf(path, sizeof path, "%s/summary.json", dir);
     td_compare_summary sum;
     if (compare_summary_load(path, &sum, &err) != TD_OK) {
-        char why[320];
+        char why[1100];
         snprintf(why, sizeof why, "failed: %s", err.msg);
         fprintf(stderr, "trackdem: error: %s\n", err.msg);
         td_error_clear(&err);

@@ -34,7 +34,7 @@ static int plot_tcpca(const td_compare_case *cases, int n, const td_compare_tabl
     int count = 0;
     for (int i = 0; i < n; ++i) count += cases[i].models[TD_COMPARE_TCPCA];
     if (count == 0) return 0;
-    char dat[1100], png[1100];
+    char dat[1200], png[1200];
     snprintf(dat, sizeof dat, "%s/compare_tcpca.dat", dir);
     snprintf(png, sizeof png, "%s/compare_tcpca.png", dir);
     FILE *f = fopen(dat, "w");
@@ -99,7 +99,7 @@ static int plot_harvester(const td_compare_case *cases, int n, const td_compare_
     static const char *const fig[3] = {"7", "8", "9"};
     int made = 0;
     for (int k = 0; k < 3; ++k) {
-        char dat[1100], png[1100], a0[48], a1[48], title[160];
+        char dat[1200], png[1200], a0[48], a1[48], title[160];
         snprintf(dat, sizeof dat, "%s/compare_harvester_%s.dat", dir, q[k]);
         snprintf(png, sizeof png, "%s/compare_harvester_%s.png", dir, q[k]);
         snprintf(a0, sizeof a0, "%s_no_horizontal", q[k]);
@@ -133,7 +133,7 @@ static int plot_harvester(const td_compare_case *cases, int n, const td_compare_
 /* Several tension cases (a sweep): F_D1 and F_4, estimated and resolved, case by case. */
 static int plot_tension_cases(const td_compare_case *cases, int n, const td_compare_table *t, const char *dir)
 {
-    char dat[1100], png[1100];
+    char dat[1200], png[1200];
     snprintf(dat, sizeof dat, "%s/compare_tension.dat", dir);
     snprintf(png, sizeof png, "%s/compare_tension.png", dir);
     FILE *f = fopen(dat, "w");
@@ -172,7 +172,7 @@ static int plot_tension(const td_compare_case *cases, int n, const td_compare_ta
     for (int i = 0; i < n; ++i) {
         const td_compare_case *c = &cases[i];
         if (!c->models[TD_COMPARE_TENSION]) continue;
-        char dat[1100], png[1100], title[200];
+        char dat[1200], png[1200], title[200];
         snprintf(dat, sizeof dat, "%s/compare_tension_%s.dat", dir, c->name);
         snprintf(png, sizeof png, "%s/compare_tension_%s.png", dir, c->name);
         FILE *f = fopen(dat, "w");
