@@ -201,8 +201,24 @@ static td_status case_rows(const td_compare_case *c, const td_compare_summary *s
     return st;
 }
 
+/* "rear_roller_az [2.93, 3.71] s (first_contact .. last_separation)" for each sensor compared: the
+   statistics mean little without the window they are over. */
+static void case_note(td_compare_case *c, const td_compare_summary *sum)
+{
+    size_t n = 0;
+    for (int i = 0; i < td_compare_metric_count; ++i) {
+        const td_compare_metric *m = &td_compare_metrics[i];
+        if (!c->models[m->model] || strstr(c->note, m->sensor)) continue;
+        const td_compare_window *w = compare_summary_window(sum, m->sensor);
+        if (!w) continue;
+        n = strlen(c->note);
+        snprintf(c->note + n, sizeof c->note - n, "%s%s [%.4g, %.4g] s (%s .. %s)", n ? ", " : "", w->sensor, w->t0,
+                 w->t1, w->from, w->to);
+    }
+}
+
 /* Runs case c into dir and adds its rows; returns the exit code it contributes. */
-static int case_run(const td_compare_case *c, const char *dir, const td_compare_options *opt, td_compare_table *t)
+static int case_run(td_compare_case *c, const char *dir, const td_compare_options *opt, td_compare_table *t)
 {
     td_error err;
     td_error_clear(&err);
@@ -249,6 +265,7 @@ static int case_run(const td_compare_case *c, const char *dir, const td_compare_
         return TD_EXIT_RUNTIME;
     }
     int rc = TD_EXIT_OK;
+    case_note(c, &sum);
     if (case_rows(c, &sum, NULL, t, &err) != TD_OK) {
         fprintf(stderr, "trackdem: error: %s\n", err.msg);
         rc = TD_EXIT_INPUT;
@@ -308,6 +325,8 @@ int compare_main(const td_compare_options *opt)
     int plots = compare_plots_write(job.cases, job.count, &table, out);
     if (!opt->quiet) {
         compare_table_print(&table, stdout);
+        for (int i = 0; i < job.count; ++i)
+            if (job.cases[i].note[0]) printf("%s: statistics over %s\n", job.cases[i].name, job.cases[i].note);
         printf("%s\n", csv);
         if (plots > 0) printf("%s/plots/compare_*.png (%d plot%s)\n", out, plots, plots == 1 ? "" : "s");
         else fprintf(stderr, "trackdem: no overlay plots (gnuplot not found or nothing to plot)\n");

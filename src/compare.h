@@ -99,6 +99,7 @@ typedef struct td_compare_case {
     double speed;                  /* m/s   tcpca group speed or harvester speed (for the plots) */
     double exciter_height;         /* m     tcpca group H_R */
     char out_dir[512];
+    char note[512];                /* the windows the resolved statistics are over, printed under the table */
 } td_compare_case;
 
 /* Evaluates the analytic model(s) of c (path, overrides, models set) into c->analytic. Bad

@@ -86,8 +86,21 @@ td_status compare_summary_load(const char *path, td_compare_summary *s, td_error
     const cJSON *sensors = cJSON_GetObjectItemCaseSensitive(root, "sensors");
     int cap = 0;
     for (const cJSON *o = cJSON_IsObject(sensors) ? sensors->child : NULL; o; o = o->next) {
+        const cJSON *win = cJSON_GetObjectItemCaseSensitive(o, "window");
+        if (cJSON_IsObject(win)) {
+            s->windows = td_realloc(s->windows, (size_t)(s->window_count + 1) * sizeof *s->windows);
+            td_compare_window *w = &s->windows[s->window_count++];
+            memset(w, 0, sizeof *w);
+            snprintf(w->sensor, sizeof w->sensor, "%s", o->string);
+            const cJSON *t0 = cJSON_GetObjectItemCaseSensitive(win, "t0"), *t1 = cJSON_GetObjectItemCaseSensitive(win, "t1");
+            const cJSON *from = cJSON_GetObjectItemCaseSensitive(win, "from"), *to = cJSON_GetObjectItemCaseSensitive(win, "to");
+            w->t0 = cJSON_IsNumber(t0) ? t0->valuedouble : NAN;
+            w->t1 = cJSON_IsNumber(t1) ? t1->valuedouble : NAN;
+            snprintf(w->from, sizeof w->from, "%s", cJSON_IsString(from) ? from->valuestring : "time");
+            snprintf(w->to, sizeof w->to, "%s", cJSON_IsString(to) ? to->valuestring : "time");
+        }
         for (const cJSON *v = o->child; v; v = v->next) {
-            if (!cJSON_IsNumber(v) && !cJSON_IsNull(v)) continue;   /* "unit" */
+            if (!cJSON_IsNumber(v) && !cJSON_IsNull(v)) continue;   /* "unit", "window" */
             if (s->stat_count == cap) {
                 cap = cap ? 2 * cap : 32;
                 s->stats = td_realloc(s->stats, (size_t)cap * sizeof *s->stats);
@@ -105,8 +118,15 @@ td_status compare_summary_load(const char *path, td_compare_summary *s, td_error
 void compare_summary_free(td_compare_summary *s)
 {
     td_free(s->stats);
-    s->stats = NULL;
-    s->stat_count = 0;
+    td_free(s->windows);
+    memset(s, 0, sizeof *s);
+}
+
+const td_compare_window *compare_summary_window(const td_compare_summary *s, const char *sensor)
+{
+    for (int i = 0; i < s->window_count; ++i)
+        if (strcmp(s->windows[i].sensor, sensor) == 0) return &s->windows[i];
+    return NULL;
 }
 
 bool compare_summary_stat(const td_compare_summary *s, const char *sensor, const char *stat, double *value)

@@ -30,10 +30,19 @@ typedef struct td_compare_stat {
     double value;        /* NaN when the summary holds null (a non-finite statistic) */
 } td_compare_stat;
 
+/* The window a sensor's statistics are over (summary.json sensors.<name>.window). */
+typedef struct td_compare_window {
+    char sensor[TD_NAME_MAX];
+    double t0, t1;       /* s  NaN when an edge was not detected */
+    char from[32], to[32];  /* "time", "first_contact", "last_separation" */
+} td_compare_window;
+
 typedef struct td_compare_summary {
     char status[512];    /* "ok" or "failed: ..." as the run wrote it */
     td_compare_stat *stats;
     int stat_count;
+    td_compare_window *windows;
+    int window_count;
 } td_compare_summary;
 
 /* Reads path (a summary.json). A missing or malformed file is TD_ERR_RUNTIME (the run wrote it). */
@@ -41,6 +50,8 @@ td_status compare_summary_load(const char *path, td_compare_summary *s, td_error
 void compare_summary_free(td_compare_summary *s);
 /* The statistic, or false when the summary has no such sensor or statistic. */
 bool compare_summary_stat(const td_compare_summary *s, const char *sensor, const char *stat, double *value);
+/* The window of a sensor, or NULL when the summary gives none. */
+const td_compare_window *compare_summary_window(const td_compare_summary *s, const char *sensor);
 /* True when the summary has a sensor of that name (with any statistic). */
 bool compare_summary_has_sensor(const td_compare_summary *s, const char *sensor);
 
