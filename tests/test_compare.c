@@ -414,6 +414,30 @@ static void test_harvester_amplitudes(void **state)
     free(text);
 }
 
+static void test_sweep_file(void **state)
+{
+    (void)state;
+    /* a sweep over the case's gravity: each run of its design is one compared case */
+    write_fall_case("fall.json", "fall", "0 0 -9.81 m/s^2", "rear_roller_az", one_group);
+    write_file("sweep.json",
+               "{\"name\": \"g\", \"case\": \"fall.json\", \"mode\": \"resolved\",\n"
+               " \"factors\": [{\"name\": \"gravity\", \"set\": \"gravity\", "
+               "\"levels\": [\"0 0 -9.81 m/s^2\", \"0 0 -4.905 m/s^2\"]}],\n"
+               " \"design\": {\"type\": \"factorial\"},\n"
+               " \"responses\": [{\"name\": \"az\", \"sensor\": \"rear_roller_az\", \"stat\": \"min\"}]}\n");
+    assert_int_equal(compare("sweep.json --out out --quiet"), 0);
+    char *text = slurp("out/compare.csv");
+    assert_non_null(text);
+    csv_row rows[32];
+    int n = csv_rows(text, rows, 32);
+    assert_int_equal(n, 16);
+    assert_close(number(row_of(rows, n, "g_run_001", "a_y_max_eq2_raw")->resolved), -9.81, 1e-9, 0.0);
+    assert_close(number(row_of(rows, n, "g_run_002", "a_y_max_eq2_raw")->resolved), -4.905, 1e-9, 0.0);
+    assert_true(exists("out/runs/run_001/summary.json"));
+    assert_true(exists("out/runs/run_002/summary.json"));
+    free(text);
+}
+
 static void test_help(void **state)
 {
     (void)state;
@@ -436,6 +460,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_tension_estimates_only, setup, teardown),
         cmocka_unit_test_setup_teardown(test_several_cases, setup, teardown),
         cmocka_unit_test_setup_teardown(test_harvester_amplitudes, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_sweep_file, setup, teardown),
         cmocka_unit_test_setup_teardown(test_help, setup, teardown),
     };
     return cmocka_run_group_tests_name("compare", tests, NULL, NULL);
