@@ -288,6 +288,16 @@ int compare_main(const td_compare_options *opt)
             return err.status == TD_ERR_RUNTIME ? TD_EXIT_RUNTIME : TD_EXIT_INPUT;
         }
     }
+    /* one name per case: it keys the rows and names the case's folder */
+    for (int i = 0; i < job.count; ++i) {
+        char base[52];
+        snprintf(base, sizeof base, "%.50s", job.cases[i].name);
+        for (int k = 0, dup = 1; k < i; ++k)
+            if (strcmp(job.cases[k].name, job.cases[i].name) == 0) {
+                snprintf(job.cases[i].name, sizeof job.cases[i].name, "%s_%d", base, ++dup);
+                k = -1;   /* check the new name against all again */
+            }
+    }
     char out[512];
     if (opt->out_dir) snprintf(out, sizeof out, "%s", opt->out_dir);
     else if (job.count == 1) snprintf(out, sizeof out, "out/compare_%s", job.cases[0].name);
