@@ -60,7 +60,8 @@ typedef struct td_compare_table {
 } td_compare_table;
 
 /* (resolved - analytic) / |analytic|: NaN when either is missing, or when analytic is 0 and
-   resolved is not (0 when both are 0). */
+   resolved is not (0 when both are 0). "0" here is within 64 eps of max(|analytic|, |resolved|):
+   a model value that is zero to rounding gives no meaningful ratio. */
 double compare_relative_difference(double analytic, double resolved);
 td_compare_row *compare_table_add(td_compare_table *t, const char *case_name, const char *metric, double analytic,
                                   double resolved, const char *unit, const char *status);

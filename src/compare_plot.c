@@ -60,15 +60,26 @@ static int plot_tcpca(const td_compare_case *cases, int n, const td_compare_tabl
         fputc('\n', f);
     }
     fclose(f);
+    /* the raw signal's contact spikes are orders above the model's interval: the main plot holds
+       the low-passed one, a second one all four */
     const td_plot_curve curves[] = {
+        {TD_PLOT_INTERVAL, 5, 6, -0.2, "TCPCA a_y, a_c = 2V^2/H_R (eq 2)"},
+        {TD_PLOT_INTERVAL, 7, 8, 0.0, "TCPCA a_y, a_c = V^2/H_R (Table 2)"},
+        {TD_PLOT_INTERVAL, 11, 12, 0.2, "resolved rear_roller_az [min, max], low-passed"},
+    };
+    td_plot_compare p = {png, dat, "weeder: predicted vs resolved (low-passed) vertical acceleration of the rear roller",
+                         "group (case, V, H_R)", "a_y [m/s^2]", 1, 2, curves, 3};
+    int made = plot_compare(&p) ? 1 : 0;
+    const td_plot_curve all[] = {
         {TD_PLOT_INTERVAL, 5, 6, -0.24, "TCPCA a_y, a_c = 2V^2/H_R (eq 2)"},
         {TD_PLOT_INTERVAL, 7, 8, -0.08, "TCPCA a_y, a_c = V^2/H_R (Table 2)"},
         {TD_PLOT_INTERVAL, 9, 10, 0.08, "resolved rear_roller_az [min, max], raw"},
         {TD_PLOT_INTERVAL, 11, 12, 0.24, "resolved rear_roller_az [min, max], low-passed"},
     };
-    td_plot_compare p = {png, dat, "weeder: predicted vs resolved vertical acceleration of the rear roller",
-                         "group (case, V, H_R)", "a_y [m/s^2]", 1, 2, curves, 4};
-    return plot_compare(&p) ? 1 : 0;
+    snprintf(png, sizeof png, "%s/compare_tcpca_raw.png", dir);
+    td_plot_compare q = {png, dat, "weeder: predicted vs resolved vertical acceleration of the rear roller, raw and low-passed",
+                         "group (case, V, H_R)", "a_y [m/s^2]", 1, 2, all, 4};
+    return made + (plot_compare(&q) ? 1 : 0);
 }
 
 typedef struct speed_index {

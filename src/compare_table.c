@@ -1,5 +1,6 @@
 /* src/compare_table.c: the rows of a comparison, compare.csv and the printed table. */
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -9,7 +10,10 @@
 double compare_relative_difference(double analytic, double resolved)
 {
     if (!isfinite(analytic) || !isfinite(resolved)) return NAN;
-    if (analytic == 0.0) return resolved == 0.0 ? 0.0 : NAN;
+    /* a model value that is zero to rounding (e.g. -6.5e-32 m/s^2 for a_y at alpha = 0) would give
+       a ratio of 1e30 that says nothing: below 64 eps of the larger magnitude it counts as 0 */
+    double scale = fmax(fabs(analytic), fabs(resolved));
+    if (fabs(analytic) <= 64.0 * DBL_EPSILON * scale) return fabs(resolved) <= 64.0 * DBL_EPSILON * scale ? 0.0 : NAN;
     /* relative to the model's magnitude, so that the sign says which side the resolved run is on */
     return (resolved - analytic) / fabs(analytic);
 }
@@ -108,7 +112,8 @@ void compare_table_print(const td_compare_table *t, FILE *f)
         fputc(' ', f);
         print_number(f, r->resolved, "%12.5g");
         double d = compare_relative_difference(r->analytic, r->resolved);
-        if (isfinite(d)) fprintf(f, " %+8.1f%%", 100.0 * d);
+        if (isfinite(d) && fabs(100.0 * d) < 99999.95) fprintf(f, " %+8.1f%%", 100.0 * d);
+        else if (isfinite(d)) fprintf(f, " %+8.1e%%", 100.0 * d);
         else fprintf(f, " %9s", "-");
         fprintf(f, "  %-8s %s\n", r->unit, r->status);
     }

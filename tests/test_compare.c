@@ -164,6 +164,10 @@ static void test_relative_difference(void **state)
     assert_close(compare_relative_difference(10.0, 1.0), -0.9, 1e-15, 0.0);
     assert_true(compare_relative_difference(0.0, 0.0) == 0.0);
     assert_true(isnan(compare_relative_difference(0.0, 1.0)));    /* undefined, not infinite */
+    /* a model zero to rounding (weeder g9's a_y min at alpha = 0) is a zero, not a 1e33 ratio */
+    assert_true(isnan(compare_relative_difference(-6.5202e-32, -16.7)));
+    assert_true(compare_relative_difference(1e-300, 1e-300) == 0.0);  /* tiny but equal: a ratio */
+    assert_close(compare_relative_difference(1e-3, 2e-3), 1.0, 1e-15, 0.0);  /* small, not rounding */
     assert_true(isnan(compare_relative_difference(NAN, 1.0)));
     assert_true(isnan(compare_relative_difference(1.0, NAN)));
 }

@@ -49,7 +49,7 @@ bool plot_compare(const td_plot_compare *p)
         fputc(' ', g);
         switch (c->style) {
         case TD_PLOT_INTERVAL:
-            fprintf(g, "using %s:(($%d+$%d)/2):%d:%d%s with yerrorbars lw 2 pt 0", x, c->y_col, c->hi_col, c->y_col,
+            fprintf(g, "using %s:(($%d+$%d)/2):%d:%d%s with yerrorbars lw 2 pt 7 ps 0.6", x, c->y_col, c->hi_col, c->y_col,
                     c->hi_col, tic);
             break;
         case TD_PLOT_BOXES:
