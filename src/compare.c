@@ -372,7 +372,8 @@ static void compare_help(FILE *f)
             "  --threads N      OpenMP threads of the resolved runs\n"
             "  --quiet          no progress line and no table\n\n"
             "exit codes: 0 success, 1 a resolved run failed (its rows say so; the others are still compared),\n"
-            "            2 bad input: a case, a missing analytic section, or a sensor the model needs (nothing written)\n");
+            "            2 bad input: a case, a missing analytic section, or a sensor the model needs (nothing written);\n"
+            "              also a run whose summary lacks a statistic the comparison needs (found after the run)\n");
 }
 
 int cmd_compare(int argc, char **argv)
