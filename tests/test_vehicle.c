@@ -2,7 +2,7 @@
  * load with their units, the tracks lay out and close, and bad input names its JSON path.
  *
  * Expected values come from the paper and the case's own inputs (docs/vehicles.md), not from runs:
- * the gauge gives y = +-322.5 mm, the drive's w1 is V / r_pitch with r_pitch = link / (2 sin(pi/8)),
+ * the gauge gives y = +-322.5 mm, the drive's w1 makes the chain's mean speed w1 * 8 * link / (2 pi) = V,
  * the Table 3 units (N, mm, s) give 10 N*m/rad, and a closed layout has every link at the stretched
  * length pitch + F_t / k.
  */
@@ -48,12 +48,12 @@ static void test_weeder_cases_load_and_close(void **state)
         assert_close(v->tracks[0].bushing.rot_damping, 1.0, 1e-12, 0);
         assert_int_equal(v->tracks[0].shoe.count, 30);
         assert_close(v->tracks[0].shoe.pitch, 0.072, 1e-12, 0);
-        /* the row of Table 2: exciter diameter and the drive's final speed V / r_pitch */
+        /* the row of Table 2: exciter diameter, and the drive's final speed: an 8-tooth sprocket
+           moves the chain 8 links per turn, so its mean speed is w1 * 8 * link / (2 pi) = V */
         assert_int_equal(c.terrain->exciter_count, 1);
         assert_close(c.terrain->exciters[0].diameter, table2_h[g - 1], 1e-12, 0);
         double link = 0.072 + v->tracks[0].pretension / v->tracks[0].bushing.stiffness;
-        double r_pitch = link / (2 * sin(TD_PI / 8));
-        assert_close(v->tracks[0].drive.w1 * r_pitch, table2_v[g - 1], 1e-4, 0);
+        assert_close(v->tracks[0].drive.w1 * 8 * link / (2 * TD_PI), table2_v[g - 1], 1e-4, 0);
         /* both tracks close: every link at the stretched length, last pin on the first */
         for (int t = 0; t < 2; ++t) {
             td_track_layout L;
