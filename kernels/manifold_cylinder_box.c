@@ -43,7 +43,8 @@ static td_vec3 axis_vec(int i, double s) { return v3(i == 0 ? s : 0.0, i == 1 ? 
 static double cb_overlap(const cb_geom *g, td_vec3 d)
 {
     double da = v3_dot(d, g->a);
-    return v3_dot(d, g->p) + fabs(da) * g->hc + g->R * sqrt(fmax(0.0, 1.0 - da * da)) + fabs(d.x) * g->h[0] +
+    double side = 1.0 - da * da;
+    return v3_dot(d, g->p) + fabs(da) * g->hc + g->R * sqrt(side > 0.0 ? side : 0.0) + fabs(d.x) * g->h[0] +
            fabs(d.y) * g->h[1] + fabs(d.z) * g->h[2];
 }
 
@@ -59,20 +60,30 @@ static void cb_try(const cb_geom *g, td_vec3 d, double *best, td_vec3 *n)
     if (o < *best) *best = o, *n = d;
 }
 
-/* Overlap along any non-zero v, homogeneous of degree 1 (support functions are), so that
-   o(d) = cb_overlap_h(v) / |v| for d = v / |v|: no normalisation, no trigonometry. */
-static double cb_overlap_h(const cb_geom *g, td_vec3 v)
+/* The overlap restricted to the plane spanned by box axes u and w (the great circle
+   perpendicular to the third axis j), v = c u + s w with (c, s) not necessarily unit: the same
+   support function as cb_overlap, homogeneous of degree 1 in (c, s) (support functions are), so
+   that o(d) = cb_overlap_2d(c, s) / |(c, s)|: no normalisation, no trigonometry. */
+typedef struct cb_plane {
+    double pu, pw;  /* m  cylinder centre along u and w */
+    double au, aw;  /* 1  cylinder axis along u and w */
+    double hu, hw;  /* m  box half extents along u and w */
+    double hc, R;   /* m  cylinder half length and radius */
+} cb_plane;
+
+static inline double cb_overlap_2d(const cb_plane *q, double c, double s)
 {
-    double va = v3_dot(v, g->a);
-    return v3_dot(v, g->p) + fabs(va) * g->hc + g->R * sqrt(fmax(0.0, v3_len2(v) - va * va)) + fabs(v.x) * g->h[0] +
-           fabs(v.y) * g->h[1] + fabs(v.z) * g->h[2];
+    double va = c * q->au + s * q->aw, side = c * c + s * s - va * va;
+    return c * q->pu + s * q->pw + fabs(va) * q->hc + q->R * sqrt(side > 0.0 ? side : 0.0) + fabs(c) * q->hu +
+           fabs(s) * q->hw;
 }
 
 /* Minimum of o over the great circle perpendicular to box axis j: 16 samples, then a golden
    section around the best one in the gnomonic coordinate t (d ~ u0 + t w0, t in [-tan 22.5,
    tan 22.5]). 30 steps shrink the bracket to ~5e-7 rad; at a smooth minimum (a rim against an
    edge) that costs nothing measurable in depth, and kinks of o on the circle are the face normals
-   and a x e_i, which are candidates of their own. */
+   and a x e_i, which are candidates of their own. Evaluated in the circle's own 2-D coordinates
+   (cb_plane): a third of the arithmetic of the 3-D form, the same numbers up to rounding. */
 static void cb_circle(const cb_geom *g, int j, double *best, td_vec3 *n)
 {
     enum { SAMPLES = 16, REFINE = 30 };
@@ -84,30 +95,33 @@ static void cb_circle(const cb_geom *g, int j, double *best, td_vec3 *n)
         {-0.9238795325112867, -0.3826834323650898}, {-0.7071067811865476, -0.7071067811865476},
         {-0.3826834323650898, -0.9238795325112867}, {0, -1}, {0.3826834323650898, -0.9238795325112867},
         {0.7071067811865476, -0.7071067811865476}, {0.9238795325112867, -0.3826834323650898}};
-    td_vec3 u = axis_vec((j + 1) % 3, 1.0), w = axis_vec((j + 2) % 3, 1.0);
+    int iu = (j + 1) % 3, iw = (j + 2) % 3;
+    cb_plane q = {comp(g->p, iu), comp(g->p, iw), comp(g->a, iu), comp(g->a, iw), g->h[iu], g->h[iw], g->hc, g->R};
     int k_best = 0;
     double o_best = INFINITY;
     for (int k = 0; k < SAMPLES; ++k) {
-        double o = cb_overlap_h(g, v3_add(v3_scale(u, cs[k][0]), v3_scale(w, cs[k][1])));
+        double o = cb_overlap_2d(&q, cs[k][0], cs[k][1]);
         if (o < o_best) o_best = o, k_best = k;
     }
-    td_vec3 u0 = v3_add(v3_scale(u, cs[k_best][0]), v3_scale(w, cs[k_best][1]));
-    td_vec3 w0 = v3_sub(v3_scale(w, cs[k_best][0]), v3_scale(u, cs[k_best][1]));  /* u0 turned by +90 degrees */
+    /* u0 = the best sample, w0 = u0 turned by +90 degrees; d(t) ~ u0 + t w0 */
+    double c0 = cs[k_best][0], s0 = cs[k_best][1];
     const double gr = 0.6180339887498949, tmax = 0.41421356237309503;  /* tan(22.5 degrees) */
     double lo = -tmax, hi = tmax;
     double x1 = hi - gr * (hi - lo), x2 = lo + gr * (hi - lo);
-    double f1 = cb_overlap_h(g, v3_madd(u0, w0, x1)) / sqrt(1.0 + x1 * x1);
-    double f2 = cb_overlap_h(g, v3_madd(u0, w0, x2)) / sqrt(1.0 + x2 * x2);
+    double f1 = cb_overlap_2d(&q, c0 - x1 * s0, s0 + x1 * c0) / sqrt(1.0 + x1 * x1);
+    double f2 = cb_overlap_2d(&q, c0 - x2 * s0, s0 + x2 * c0) / sqrt(1.0 + x2 * x2);
     for (int it = 0; it < REFINE; ++it) {
         if (f1 < f2) {
             hi = x2, x2 = x1, f2 = f1, x1 = hi - gr * (hi - lo);
-            f1 = cb_overlap_h(g, v3_madd(u0, w0, x1)) / sqrt(1.0 + x1 * x1);
+            f1 = cb_overlap_2d(&q, c0 - x1 * s0, s0 + x1 * c0) / sqrt(1.0 + x1 * x1);
         } else {
             lo = x1, x1 = x2, f1 = f2, x2 = lo + gr * (hi - lo);
-            f2 = cb_overlap_h(g, v3_madd(u0, w0, x2)) / sqrt(1.0 + x2 * x2);
+            f2 = cb_overlap_2d(&q, c0 - x2 * s0, s0 + x2 * c0) / sqrt(1.0 + x2 * x2);
         }
     }
-    cb_try(g, v3_madd(u0, w0, f1 < f2 ? x1 : x2), best, n);
+    double t = f1 < f2 ? x1 : x2;
+    td_vec3 d = v3_add(axis_vec(iu, c0 - t * s0), axis_vec(iw, s0 + t * c0));
+    cb_try(g, d, best, n);
 }
 
 static td_vec3 box_vertex(const cb_geom *g, int v)
