@@ -41,6 +41,9 @@
 
 #define TRACK_JOINT_STIFFNESS 1e7  /* N/m    wheel axles and the idler's slide */
 #define TRACK_JOINT_DAMPING 1e3    /* N*s/m  */
+/* N*m/rad: a sprung arm's pivot across its turning axis (keeps the arm in its plane); with the
+   arm's mass = its wheel's, sqrt(I/k) stays above 0.3 ms for the weeder's and harvester's wheels */
+#define TRACK_ARM_BENDING 1e4
 
 /* A params blob of element kind `name`, filled with the kind's defaults. */
 static void *element_blob(const char *name, int *kind, const char *ctx, td_error *err)
@@ -147,9 +150,6 @@ td_status track_build(td_world *world, const td_track_spec *s, td_pose frame, td
             return td_error_set(err, TD_ERR_INPUT, "%s: wheel '%s': rims %.1f mm wide beside a %.1f mm "
                                 "lug do not fit on a %.1f mm shoe", ctx, s->wheels[i].name,
                                 s->wheels[i].width * 1e3, s->shoe.lug_width * 1e3, s->shoe.width * 1e3);
-        if (s->wheels[i].arm_length > 0.0)
-            return td_error_set(err, TD_ERR_INPUT, "%s: wheel '%s': sprung arms are not built yet; use "
-                                "arm_length 0 (rigid on the frame)", ctx, s->wheels[i].name);
     }
     chassis_ref cref = {frame, chassis, chassis_com};
     td_vec3 axle = v3(0.0, 1.0, 0.0);
@@ -233,6 +233,40 @@ td_status track_build(td_world *world, const td_track_spec *s, td_pose frame, td
                                       chassis_point(&cref, v3_madd(at, slide, -0.1)), chassis_axis(&cref, slide));
             host = ids->carrier;
             host_anchor = v3_zero();
+            host_axis = axle;
+        }
+        if (w->arm_length > 0.0) {
+            /* a trailing arm: from the wheel's centre forward (+x) to a pivot on the frame, where a
+               bushing holds it like the axles do, but turns about y against the arm's torsion
+               spring; the wheel's axle sits at the arm's back end */
+            double L_arm = w->arm_length, ma = w->mass, wa = span;
+            td_vec3 pivot = v3(at.x + L_arm, at.y, at.z), mid = v3(at.x + 0.5 * L_arm, at.y, at.z);
+            td_mat3 ia_arm = m3_diag(v3(ma * wa * wa / 12.0, ma * (L_arm * L_arm + wa * wa) / 12.0,
+                                        ma * (L_arm * L_arm + wa * wa) / 12.0));
+            snprintf(name, sizeof name, "%s.%s_arm", s->name, w->name);
+            td_body_id arm = add_body(world, name, ma, ia_arm, pose_apply(frame, mid), frame.q);
+            int k_arm = 0;
+            void *pb = element_blob("bushing", &k_arm, ctx, err);
+            bool arm_ok = pb && element_set(k_arm, pb, "radial_stiffness", TRACK_JOINT_STIFFNESS, ctx, err) &&
+                          element_set(k_arm, pb, "axial_stiffness", TRACK_JOINT_STIFFNESS, ctx, err) &&
+                          element_set(k_arm, pb, "radial_damping", TRACK_JOINT_DAMPING, ctx, err) &&
+                          element_set(k_arm, pb, "axial_damping", TRACK_JOINT_DAMPING, ctx, err) &&
+                          element_set(k_arm, pb, "rotation_stiffness", w->arm_stiffness, ctx, err) &&
+                          element_set(k_arm, pb, "rotation_damping", w->arm_damping, ctx, err) &&
+                          element_set(k_arm, pb, "bending_stiffness", TRACK_ARM_BENDING, ctx, err) &&
+                          element_set(k_arm, pb, "bending_damping", 0.2 * sqrt(TRACK_ARM_BENDING * ia_arm.m[0][0]),
+                                      ctx, err);
+            if (!arm_ok) {
+                td_free(pb);
+                td_free(rev); td_free(pri); td_free(spr); td_free(mot); td_free(bus);
+                return err ? err->status : TD_ERR_INPUT;
+            }
+            snprintf(name, sizeof name, "%s.%s_pivot", s->name, w->name);
+            add_element(world, name, k_arm, pb, arm, v3(0.5 * L_arm, 0.0, 0.0), axle, chassis,
+                        chassis_point(&cref, pivot), chassis_axis(&cref, axle));
+            td_free(pb);
+            host = arm;
+            host_anchor = v3(-0.5 * L_arm, 0.0, 0.0);
             host_axis = axle;
         }
         snprintf(name, sizeof name, "%s.%s_axle", s->name, w->name);

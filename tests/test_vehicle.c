@@ -18,6 +18,7 @@
 #include "world.h"
 #include "world_internal.h"
 #include "terrain.h"
+#include "track.h"
 #include "vehicle.h"
 
 static const double table2_v[9] = {0.30, 0.35, 0.40, 0.45, 0.50, 0.55, 0.60, 0.65, 0.70};
@@ -207,6 +208,79 @@ static void test_weeder_one_and_two_threads_identical(void **state)
     omp_set_num_threads(omp_get_num_procs());
 }
 
+/* Road rollers on sprung trailing arms (the weeder g5 with arm_length 0.1 m and a 2000 N*m/rad
+   torsion spring on each of its three rollers): after the drop and 0.4 s of settling, each arm is
+   in moment balance about its pivot: the spring's torque equals the moment of the roller's ground
+   load and of the roller's and arm's weights (the roller turns freely on its axle, so its contact
+   forces act as if through its centre for this moment). Averaged over the last 0.1 s to take out
+   the contacts' chatter. */
+static void test_sprung_arms_balance_the_roller_loads(void **state)
+{
+    (void)state;
+    td_case c;
+    td_error err = {0};
+    assert_int_equal(case_load("cases/weeder_exciter_g5.json", NULL, 0, &c, &err), TD_OK);
+    const double L = 0.1, k = 2000.0, g = 9.8;
+    for (int t = 0; t < c.vehicle->track_count; ++t)
+        for (int i = 0; i < c.vehicle->tracks[t].wheel_count; ++i) {
+            td_wheel_spec *wh = &c.vehicle->tracks[t].wheels[i];
+            if (wh->role != TD_WHEEL_ROAD) continue;
+            wh->arm_length = L;
+            wh->arm_stiffness = k;
+            wh->arm_damping = 20.0;
+        }
+    td_world *w = NULL;
+    td_status st = case_build(&c, &w, &err);
+    if (st != TD_OK) print_error("%s\n", err.msg);
+    assert_int_equal(st, TD_OK);
+    const char *rollers[3] = {"roller_front", "roller_mid", "roller_rear"};
+    td_body_id wheel[3], arm[3];
+    int pivot[3];
+    for (int r = 0; r < 3; ++r) {
+        char name[64];
+        snprintf(name, sizeof name, "left.%s", rollers[r]);
+        wheel[r] = world_find_body(w, name);
+        snprintf(name, sizeof name, "left.%s_arm", rollers[r]);
+        arm[r] = world_find_body(w, name);
+        assert_false(td_body_is_null(wheel[r]));
+        assert_false(td_body_is_null(arm[r]));
+        snprintf(name, sizeof name, "left.%s_pivot", rollers[r]);
+        pivot[r] = -1;
+        for (int e = 0; e < w->element_count; ++e)
+            if (strcmp(w->elements[e].name, name) == 0) pivot[r] = e;
+        assert_true(pivot[r] >= 0);
+    }
+    int steps = (int)(0.5 / world_dt(w)), avg_from = (int)(0.4 / world_dt(w));
+    double spring[3] = {0}, moment[3] = {0};
+    int n_avg = 0;
+    for (int i = 0; i < steps; ++i) {
+        assert_int_equal(world_step(w, &err), TD_OK);
+        if (i < avg_from) continue;
+        ++n_avg;
+        for (int r = 0; r < 3; ++r) {
+            td_pose pa = world_body_pose(w, arm[r]);
+            td_vec3 xp = pose_apply(pa, v3(0.5 * L, 0, 0));
+            td_vec3 xw = world_body_pose(w, wheel[r]).p;
+            double mw = w->bodies[wheel[r].index].mass, ma = w->bodies[arm[r].index].mass;
+            td_vec3 f = v3_add(w->load[wheel[r].index].contact_force, v3(0, 0, -mw * g));
+            td_vec3 m = v3_add(v3_cross(v3_sub(xw, xp), f), v3_cross(v3_sub(pa.p, xp), v3(0, 0, -ma * g)));
+            moment[r] += m.y;
+            spring[r] += w->elements[pivot[r]].report[1];
+        }
+    }
+    for (int r = 0; r < 3; ++r) {
+        spring[r] /= n_avg;
+        moment[r] /= n_avg;
+        print_message("%s: spring torque %.3f N*m, load moment about the pivot %.3f N*m\n", rollers[r],
+                      spring[r], moment[r]);
+        /* the arm is loaded: a roller carries ~1/6 of 340 kg, ~550 N, x 0.1 m */
+        assert_true(fabs(moment[r]) > 10.0);
+        assert_close(fabs(spring[r]), fabs(moment[r]), 0.02, 0);
+    }
+    world_destroy(w);
+    case_free(&c);
+}
+
 /* The harvester speed cases: Table 2's ten speeds, the paper's pitch 0.036 m, and a chain that
    closes (with the plate count the path needs, not Table 1's 28, which cannot wrap: docs). */
 static void test_harvester_cases_load_and_close(void **state)
@@ -255,6 +329,7 @@ int main(void)
         cmocka_unit_test(test_build_starts_stretched_to_pretension),
         cmocka_unit_test(test_harvester_cases_load_and_close),
         cmocka_unit_test(test_weeder_one_and_two_threads_identical),
+        cmocka_unit_test(test_sprung_arms_balance_the_roller_loads),
     };
     return cmocka_run_group_tests_name("vehicle", tests, NULL, NULL);
 }
