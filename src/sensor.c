@@ -340,7 +340,7 @@ double sensor_amplitude(const double *t, const double *x, int64_t n, double t0, 
         /* the 1e-9 guards a sample that falls on a period boundary against rounding */
         int64_t p = (int64_t)floor((t[k] - t0) / period + 1e-9);
         if (p != current) {
-            if (current >= 0 && t[k] <= t1) {   /* period `current` is complete: a later one started */
+            if (current >= 0) {   /* period `current` is complete: a later one started inside the window */
                 sum += cur;
                 ++count;
             }
