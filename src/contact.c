@@ -9,10 +9,18 @@
  *
  * Laws run in batches, one per material pair (STYLE 5): inputs are gathered into scratch arrays,
  * the law's batch runs over them with its force function inlined, and results are scattered back.
+ * The inputs and the batches run on OpenMP threads (every point is independent); the forces are
+ * summed onto the bodies serially in key order, so the thread count cannot change a bit.
  */
 #include "contact.h"
 
 #include <string.h>
+
+/* A parallel region costs a few microseconds on a quiet machine (far more on a busy one), so only
+   work that outweighs it goes on threads: building a point's input (~0.2 us) from 128 points on;
+   a penalty or Hertz law call (~0.05 us a point) in chunks of 512. */
+enum { TD_CONTACTS_PARALLEL_MIN = 128 };  /* points from which the inputs are built on threads */
+enum { TD_CONTACTS_CHUNK = 512 };         /* points per law call on a thread */
 
 static int key_cmp(const td_contact_point *a, const td_contact_point *b)
 {
@@ -87,7 +95,8 @@ void contact_apply(td_world *w)
         if (ba >= 0) w->body_points[ba]++;
         if (bb >= 0) w->body_points[bb]++;
     }
-    /* 1. inputs of every point */
+    /* 1. inputs of every point (independent: on threads) */
+#pragma omp parallel for schedule(static) if (n >= TD_CONTACTS_PARALLEL_MIN)
     for (int i = 0; i < n; ++i) {
         td_contact *c = &w->contacts[i];
         int ba = w->shapes[c->geo.shape_a].body, bb = w->shapes[c->geo.shape_b].body;
@@ -122,7 +131,15 @@ void contact_apply(td_world *w)
         }
         if (m == 0) continue;
         const td_pair_law *p = &w->pair_laws[pl];
-        td_laws[p->law].batch(p->params, m, w->scratch_in, w->scratch_history, w->scratch_out, TD_HISTORY_MAX);
+        /* the batch in fixed chunks on threads: a law is pure per point, so the chunking cannot
+           change a result */
+        int chunks = (m + TD_CONTACTS_CHUNK - 1) / TD_CONTACTS_CHUNK;
+#pragma omp parallel for schedule(static) if (chunks > 1)
+        for (int ch = 0; ch < chunks; ++ch) {
+            int lo = ch * TD_CONTACTS_CHUNK, cnt = m - lo < TD_CONTACTS_CHUNK ? m - lo : TD_CONTACTS_CHUNK;
+            td_laws[p->law].batch(p->params, cnt, w->scratch_in + lo, w->scratch_history + (size_t)lo * TD_HISTORY_MAX,
+                                  w->scratch_out + lo, TD_HISTORY_MAX);
+        }
         for (int k = 0; k < m; ++k) {
             td_contact *c = &w->contacts[w->scratch_index[k]];
             c->out = w->scratch_out[k];

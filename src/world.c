@@ -80,6 +80,7 @@ void world_destroy(td_world *w)
     td_free(w->scratch_history);
     td_free(w->scratch_index);
     td_free(w->body_points);
+    td_free(w->element_wrench);
     td_free(w);
 }
 
@@ -399,20 +400,34 @@ td_status world_finalize(td_world *w, td_error *err)
 
 /* ---- step ----------------------------------------------------------------------------------- */
 
+/* Elements are independent given the bodies' states (each writes only its own report and
+   state), so they run on threads, each into its own pair of wrench slots; the sums onto the bodies
+   then go in element order, so 1 and 2 threads give the same bytes. */
+enum { TD_ELEMENTS_PARALLEL_MIN = 32 };
+
 static void elements_apply(td_world *w)
 {
-    for (int i = 0; i < w->element_count; ++i) {
+    int n = w->element_count;
+    if (n == 0) return;
+    TD_RESERVE(w->element_wrench, w->element_wrench_capacity, 2 * n);
+    td_wrench *wr = w->element_wrench;
+#pragma omp parallel for schedule(static) if (n >= TD_ELEMENTS_PARALLEL_MIN)
+    for (int i = 0; i < n; ++i) {
         td_element *e = &w->elements[i];
         td_kin ka = world_kin(w, e->a), kb = world_kin(w, e->b);
-        td_wrench on_a = {v3_zero(), v3_zero()}, on_b = {v3_zero(), v3_zero()};
-        td_elements[e->kind].force(e, &ka, &kb, w->time, w->spec.dt, &on_a, &on_b);
+        wr[2 * i] = (td_wrench){v3_zero(), v3_zero()};
+        wr[2 * i + 1] = (td_wrench){v3_zero(), v3_zero()};
+        td_elements[e->kind].force(e, &ka, &kb, w->time, w->spec.dt, &wr[2 * i], &wr[2 * i + 1]);
+    }
+    for (int i = 0; i < n; ++i) {
+        const td_element *e = &w->elements[i];
         if (e->a >= 0) {
-            w->load[e->a].force = v3_add(w->load[e->a].force, on_a.force);
-            w->load[e->a].torque = v3_add(w->load[e->a].torque, on_a.torque);
+            w->load[e->a].force = v3_add(w->load[e->a].force, wr[2 * i].force);
+            w->load[e->a].torque = v3_add(w->load[e->a].torque, wr[2 * i].torque);
         }
         if (e->b >= 0) {
-            w->load[e->b].force = v3_add(w->load[e->b].force, on_b.force);
-            w->load[e->b].torque = v3_add(w->load[e->b].torque, on_b.torque);
+            w->load[e->b].force = v3_add(w->load[e->b].force, wr[2 * i + 1].force);
+            w->load[e->b].torque = v3_add(w->load[e->b].torque, wr[2 * i + 1].torque);
         }
     }
 }

@@ -123,6 +123,8 @@ struct td_world {
     int scratch_capacity;
     int32_t *body_points;           /* per body: contact points acting on it this step (rate limit) */
     int body_points_capacity;
+    struct td_wrench *element_wrench; /* per element: on a, on b (2 each), computed on threads */
+    int element_wrench_capacity;
 
     double critical_dt;              /* s  smallest critical time found at finalize */
     char critical_what[512];         /* which law or element gives it */
