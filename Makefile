@@ -48,6 +48,13 @@ ifeq ($(SAN),1)
   CXXFLAGS_+= $(SANFLAGS)
   LDFLAGS_ += $(SANFLAGS)
 endif
+# The batched DEM pair kernel (kernels/dem_pair.c, see there) is written for the vectoriser: sqrt
+# without errno and divisions that may be computed in every lane (no FP traps): neither changes a
+# result, only errno and exception flags. Plus the build machine's vector ISA
+# (AVX-512 on this project's machines; CI builds on the machine it runs on). `make DEM_ARCH=` builds
+# it for plain x86-64: the same bits, as ISO C mode contracts no multiply-add.
+DEM_ARCH ?= -march=native
+$(BUILD)/kernels/dem_pair.o: CFLAGS_ += -fno-math-errno -fno-trapping-math $(DEM_ARCH)
 CFLAGS_   += $(CFLAGS)
 CXXFLAGS_ += $(CXXFLAGS)
 LDFLAGS_  += -fopenmp $(LDFLAGS)

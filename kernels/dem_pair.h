@@ -18,6 +18,7 @@
 #ifndef TD_DEM_PAIR_H
 #define TD_DEM_PAIR_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "law_cohesion.h"
@@ -72,6 +73,8 @@ typedef struct td_dem_pair_arrays {
     int count;                      /* particles */
     double period_x, period_y;      /* m  period on a periodic axis, 0 otherwise */
     double dt;                      /* s  */
+    bool hertz_only;                /* no material pair rolls or coheres: dem_pair_forces_rows may
+                                       run the batched kernel (false: the per-pair path throughout) */
 } td_dem_pair_arrays;
 
 /* Minimum-image separation on one axis (period 0: not periodic). */
@@ -86,6 +89,9 @@ static inline double dem_min_image(double d, double period)
 
 /* Forces of every pair into its slot, i-sides added to f and t; returns the pairs in contact. */
 int dem_pair_forces(const td_dem_pair_arrays *a);
+/* The same for rows i0 .. i1-1 (serial): the batched kernel below when a->hertz_only, else
+   dem_pair_forces_row for each row. Either way the same bits (see dem_pair.c). */
+int dem_pair_forces_rows(const td_dem_pair_arrays *a, int i0, int i1);
 /* The same for the pairs of particle i only (serial): the body of dem_pair_forces. */
 int dem_pair_forces_row(const td_dem_pair_arrays *a, int i);
 

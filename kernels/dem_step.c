@@ -9,7 +9,7 @@ int dem_step_forces(const td_dem_wall_arrays *wa, const td_dem_pair_arrays *pa, 
     for (int b = 0; b < nblocks; ++b) {
         walls += dem_wall_forces_block(wa, b);
         int i1 = (b + 1) * wa->block < wa->count ? (b + 1) * wa->block : wa->count;
-        for (int i = b * wa->block; i < i1; ++i) touching += dem_pair_forces_row(pa, i);
+        touching += dem_pair_forces_rows(pa, b * wa->block, i1);
     }
     *wall_contacts = walls;
     return touching;

@@ -126,6 +126,7 @@ td_status particles_set_pair(td_particles *ps, int a, int b, const td_dem_pair_s
         c->mu_r = spec->rolling_friction;
         c->k_c = spec->cohesion;
         if (spec->rolling_friction > 0.0) ps->rolling = true;
+        if (spec->cohesion > 0.0) ps->cohesive = true;
         td_dem_pair_law *l = &ps->pair_law[p * TD_DEM_MATERIAL_MAX + q];
         l->rolling_friction = spec->rolling_friction;
         l->cohesion = spec->cohesion;

@@ -166,6 +166,7 @@ typedef struct td_particles {
     int material_count;
     bool rolling;              /* some material pair has rolling_friction > 0 (the kernels then run
                                   law_rolling.h; otherwise they skip it, same bits as before) */
+    bool cohesive;             /* some material pair has cohesion > 0 (with rolling: no batched pair kernel) */
     td_dem_pair_law pair_law[TD_DEM_MATERIAL_MAX * TD_DEM_MATERIAL_MAX];
     /* resolved Hertz-Mindlin params, [a * TD_DEM_MATERIAL_MAX + b] */
     td_hertz_params hertz[TD_DEM_MATERIAL_MAX * TD_DEM_MATERIAL_MAX];

@@ -394,6 +394,49 @@ static void test_history_survives_rebuilds(void **state)
     particles_destroy(b);
 }
 
+/* The batched pair kernel (hertz_only) is the per-pair kernel operation for operation: on a dense
+   cloud after 60 steps (springs built up, some sliding, some contacts just ended), one force pass
+   by each gives the same bytes in every slot, spring, touch flag, force and torque. */
+static void test_batched_pair_kernel_same_bits(void **state)
+{
+    (void)state;
+    td_particles *ps = make_cloud(400, 5, true);
+    run_cloud(ps, 60, 0);
+    int n = ps->count;
+    int64_t np = ps->pair_count;
+    assert_true(ps->contacts > n);  /* dense: more than one contact per particle */
+    double *h[2], *f[2], *ft[2];
+    uint8_t *touch[2];
+    int touching[2];
+    for (int k = 0; k < 2; ++k) {
+        h[k] = malloc((size_t)np * 3 * sizeof(double));
+        f[k] = malloc((size_t)np * 6 * sizeof(double));
+        ft[k] = calloc((size_t)n * 6, sizeof(double));
+        touch[k] = malloc((size_t)np);
+        memcpy(h[k], ps->pair_history, (size_t)np * 3 * sizeof(double));
+        memcpy(f[k], ps->pair_force, (size_t)np * 6 * sizeof(double));
+        memcpy(touch[k], ps->pair_touch, (size_t)np);
+        td_dem_pair_arrays a = {
+            .x = ps->x, .y = ps->y, .z = ps->z, .vx = ps->vx, .vy = ps->vy, .vz = ps->vz, .wx = ps->wx,
+            .wy = ps->wy, .wz = ps->wz, .radius = ps->radius, .inv_mass = ps->inv_mass, .material = ps->material,
+            .pair_start = ps->pair_start, .pair_j = ps->pair_j, .history = h[k], .force = f[k], .touch = touch[k],
+            .fx = ft[k], .fy = ft[k] + n, .fz = ft[k] + 2 * n, .tx = ft[k] + 3 * n, .ty = ft[k] + 4 * n,
+            .tz = ft[k] + 5 * n, .coef = ps->coef, .law_stride = TD_DEM_MATERIAL_MAX, .count = n,
+            .period_x = 0.03, .period_y = 0.03, .dt = ps->spec.dt, .hertz_only = k == 1,
+        };
+        /* uneven row ranges, so that batches are cut at other places than in dem_step */
+        touching[k] = dem_pair_forces_rows(&a, 0, 37) + dem_pair_forces_rows(&a, 37, n);
+    }
+    assert_int_equal(touching[0], touching[1]);
+    assert_true(touching[0] > n);
+    assert_memory_equal(h[0], h[1], (size_t)np * 3 * sizeof(double));
+    assert_memory_equal(f[0], f[1], (size_t)np * 6 * sizeof(double));
+    assert_memory_equal(touch[0], touch[1], (size_t)np);
+    assert_memory_equal(ft[0], ft[1], (size_t)n * 6 * sizeof(double));
+    for (int k = 0; k < 2; ++k) free(h[k]), free(f[k]), free(ft[k]), free(touch[k]);
+    particles_destroy(ps);
+}
+
 /* The same case on 1 and 2 threads, and by the separate kernels (--profile) on 2 threads instead
    of the fused step: every byte of the final state by tag. */
 static void test_one_and_two_threads_bit_identical(void **state)
@@ -436,6 +479,7 @@ int main(void)
         cmocka_unit_test(test_sphere_on_moving_belt_reaches_two_sevenths),
         cmocka_unit_test(test_world_wall_on_body_conserves_momentum),
         cmocka_unit_test(test_history_survives_rebuilds),
+        cmocka_unit_test(test_batched_pair_kernel_same_bits),
         cmocka_unit_test(test_one_and_two_threads_bit_identical),
     };
     return cmocka_run_group_tests_name("dem", tests, NULL, NULL);
