@@ -9,7 +9,7 @@ int dem_pair_forces_row(const td_dem_pair_arrays *a, int i)
     double fx = 0.0, fy = 0.0, fz = 0.0, cx = 0.0, cy = 0.0, cz = 0.0, mx = 0.0, my = 0.0, mz = 0.0;
     for (int64_t p = a->pair_start[i]; p < a->pair_start[i + 1]; ++p) {
         if (!dem_pair_force_one(a, i, a->pair_j[p], p)) continue;
-        const double *f = a->force + 6 * p;
+        const double *f = a->force + 6 * (a->slot ? (int64_t)a->slot[p] : p);
         fx -= f[0], fy -= f[1], fz -= f[2];
         cx += f[3], cy += f[4], cz += f[5];
         if (a->roll) mx += a->roll[3 * p], my += a->roll[3 * p + 1], mz += a->roll[3 * p + 2];
@@ -49,7 +49,7 @@ void dem_gather_one(const td_dem_gather_arrays *g, int i)
     if (k0 == k1) return;
     double fx = 0.0, fy = 0.0, fz = 0.0, cx = 0.0, cy = 0.0, cz = 0.0, mx = 0.0, my = 0.0, mz = 0.0;
     for (int32_t k = k0; k < k1; ++k) {
-        const double *f = g->force + 6 * (int64_t)g->rev_pair[k];
+        const double *f = g->force + 6 * (int64_t)k;
         fx += f[0], fy += f[1], fz += f[2];
         cx += f[3], cy += f[4], cz += f[5];
         if (g->roll) {
@@ -66,40 +66,71 @@ void dem_gather_one(const td_dem_gather_arrays *g, int i)
 /* ---- the batched kernel (hertz_only) --------------------------------------------------------
  *
  * A row has ~4 pairs, ~2 of them touching: too short for 8-wide vectors and full of unpredictable
- * branches. So the rows of a block go through three passes over a batch of TD_DEM_BATCH contacts:
- *   A. per pair, scalar and nearly branch-free: separation, overlap test; a touching pair's
- *      separation, radii and spring are appended to the batch (written always, counted only
- *      when touching), a pair that stopped touching has its slot and spring zeroed;
- *   B. per contact, one straight-line loop with no branch (selects only) that the compiler turns
- *      into vector code: the law of dem_pair_force_one, operation for operation;
- *   C. per row in pair order: the slot and spring written back, the i side summed.
- * IEEE +, -, *, / and sqrt round the same in a vector lane as in a scalar register and the C
+ * branches. So consecutive rows are taken together, up to TD_DEM_BATCH pairs (a contiguous range
+ * of the half list), through four passes:
+ *   A. per pair, one straight-line vector loop: separation (minimum image) and overlap test;
+ *   B. scalar compaction of the touching pairs into a contact list (written always, counted when
+ *      touching: no branch), and the slot and spring of a pair that stopped touching zeroed;
+ *   C. per contact, one straight-line vector loop (selects only, no branch): the law of
+ *      dem_pair_force_one, operation for operation;
+ *   D. per row in pair order: slot and spring written back, the i side summed.
+ * IEEE +, -, *, / and sqrt round the same in a vector lane as in a scalar register, and the C
  * build contracts no multiply-add (ISO C mode: -ffp-contract=off), so this is the same bits as
- * dem_pair_forces_row (tests/test_dem.c compares them byte for byte), and a batch's cut never
- * depends on the thread count. */
+ * dem_pair_forces_row (tests/test_dem.c compares them byte for byte), wherever batches are cut. */
 enum { TD_DEM_BATCH = 256 };
 
 typedef struct td_dem_batch {
-    int32_t p[TD_DEM_BATCH], i[TD_DEM_BATCH], j[TD_DEM_BATCH];
-    double dx[TD_DEM_BATCH], dy[TD_DEM_BATCH], dz[TD_DEM_BATCH], d2[TD_DEM_BATCH];   /* m, m^2 */
-    double sx[TD_DEM_BATCH], sy[TD_DEM_BATCH], sz[TD_DEM_BATCH];                     /* m   spring */
-    double f[6][TD_DEM_BATCH];                                                       /* N   slot */
+    int32_t i[TD_DEM_BATCH];                 /* row of each pair of the batch */
+    int32_t hit[TD_DEM_BATCH];               /* 1 = touching */
+    int32_t k[TD_DEM_BATCH];                 /* contact -> pair of the batch */
+    double dx[TD_DEM_BATCH], dy[TD_DEM_BATCH], dz[TD_DEM_BATCH], d2[TD_DEM_BATCH];  /* m, m^2 per pair */
+    double sx[TD_DEM_BATCH], sy[TD_DEM_BATCH], sz[TD_DEM_BATCH];                    /* m  spring per contact */
+    double f[6][TD_DEM_BATCH];                                                      /* N  slot per contact */
 } td_dem_batch;
 
-/* Pass B over contacts 0 .. n-1 of the batch. */
-static void dem_batch_law(const td_dem_pair_arrays *a, td_dem_batch *b, int n)
+/* Pass A over the m pairs q0 .. q0+m-1. */
+static void dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict b, int64_t q0, int m)
+{
+    const double *restrict x = a->x, *restrict y = a->y, *restrict z = a->z, *restrict rad = a->radius;
+    const int32_t *restrict pj = a->pair_j + q0;
+    const double px = a->period_x, py = a->period_y;
+    const int32_t *restrict bi = b->i;
+    int32_t *restrict hit = b->hit;
+    double *restrict bdx = b->dx, *restrict bdy = b->dy, *restrict bdz = b->dz, *restrict bd2 = b->d2;
+#pragma omp simd
+    for (int k = 0; k < m; ++k) {
+        int i = bi[k], j = pj[k];
+        double dx = dem_min_image(x[j] - x[i], px);
+        double dy = dem_min_image(y[j] - y[i], py);
+        double dz = z[j] - z[i];
+        double rsum = rad[i] + rad[j];
+        double d2 = dx * dx + dy * dy + dz * dz;
+        bdx[k] = dx, bdy[k] = dy, bdz[k] = dz, bd2[k] = d2;
+        hit[k] = (d2 < rsum * rsum) & (d2 != 0.0);
+    }
+}
+
+/* Pass C over contacts 0 .. n-1 of the batch whose first pair is q0. */
+static void dem_batch_law(const td_dem_pair_arrays *a, td_dem_batch *restrict b, int64_t q0, int n)
 {
     const double *restrict vxa = a->vx, *restrict vya = a->vy, *restrict vza = a->vz;
     const double *restrict wxa = a->wx, *restrict wya = a->wy, *restrict wza = a->wz;
     const double *restrict rad = a->radius, *restrict im = a->inv_mass;
-    const int32_t *restrict mat = a->material;
+    const double *restrict hist = a->history + 3 * q0;
+    const int32_t *restrict mat = a->material, *restrict pj = a->pair_j + q0;
     const td_dem_pair_coef *restrict coef = a->coef;
     const int stride = a->law_stride;
     const double dt = a->dt;
+    const int32_t *restrict bk = b->k, *restrict bi = b->i;
+    const double *restrict bdx = b->dx, *restrict bdy = b->dy, *restrict bdz = b->dz, *restrict bd2 = b->d2;
+    double *restrict osx = b->sx, *restrict osy = b->sy, *restrict osz = b->sz;
+    double *restrict of0 = b->f[0], *restrict of1 = b->f[1], *restrict of2 = b->f[2];
+    double *restrict of3 = b->f[3], *restrict of4 = b->f[4], *restrict of5 = b->f[5];
 #pragma omp simd
-    for (int k = 0; k < n; ++k) {
-        int i = b->i[k], j = b->j[k];
-        double dx = b->dx[k], dy = b->dy[k], dz = b->dz[k], d2 = b->d2[k];
+    for (int t = 0; t < n; ++t) {
+        int k = bk[t];
+        int i = bi[k], j = pj[k];
+        double dx = bdx[k], dy = bdy[k], dz = bdz[k], d2 = bd2[k];
         double ri = rad[i], rj = rad[j];
         double rsum = ri + rj;
         const td_dem_pair_coef *c = &coef[mat[i] * stride + mat[j]];
@@ -123,7 +154,7 @@ static void dem_batch_law(const td_dem_pair_arrays *a, td_dem_batch *b, int n)
         double tx = vx - vn * nx, ty = vy - vn * ny, tz = vz - vn * nz;
         /* the spring turned into the tangent plane with its length kept: a zero spring stays
            exactly zero through the projection, and a scale of 1 is exact */
-        double sx = b->sx[k], sy = b->sy[k], sz = b->sz[k];
+        double sx = hist[3 * k], sy = hist[3 * k + 1], sz = hist[3 * k + 2];
         double s2 = sx * sx + sy * sy + sz * sz;
         double sn = sx * nx + sy * ny + sz * nz;
         double px = sx - sn * nx, py = sy - sn * ny, pz = sz - sn * nz;
@@ -144,30 +175,49 @@ static void dem_batch_law(const td_dem_pair_arrays *a, td_dem_batch *b, int n)
         double is = -1.0 / (stiff ? St : 1.0);
         double qx = stiff ? (ftx + gt * tx) * is : 0.0, qy = stiff ? (fty + gt * ty) * is : 0.0;
         double qz = stiff ? (ftz + gt * tz) * is : 0.0;
-        b->sx[k] = slip ? qx : sx, b->sy[k] = slip ? qy : sy, b->sz[k] = slip ? qz : sz;
+        osx[t] = slip ? qx : sx, osy[t] = slip ? qy : sy, osz[t] = slip ? qz : sz;
         double Fx = ftx + fn * nx, Fy = fty + fn * ny, Fz = ftz + fn * nz;
-        b->f[0][k] = Fx, b->f[1][k] = Fy, b->f[2][k] = Fz;
-        b->f[3][k] = ny * Fz - nz * Fy;
-        b->f[4][k] = nz * Fx - nx * Fz;
-        b->f[5][k] = nx * Fy - ny * Fx;
+        of0[t] = Fx, of1[t] = Fy, of2[t] = Fz;
+        of3[t] = ny * Fz - nz * Fy;
+        of4[t] = nz * Fx - nx * Fz;
+        of5[t] = nx * Fy - ny * Fx;
     }
 }
 
-/* Pass C for rows r0 .. r1-1, whose contacts are the whole batch (n of them); returns n. */
-static int dem_batch_commit(const td_dem_pair_arrays *a, const td_dem_batch *b, int n, int r0, int r1)
+/* Rows r0 .. r1-1, whose pairs q0 .. q0+m-1 (m <= TD_DEM_BATCH) form one batch; returns the
+   contacts. */
+static int dem_batch_rows(const td_dem_pair_arrays *a, td_dem_batch *b, int r0, int r1, int64_t q0, int m)
 {
-    int k = 0;
+    for (int i = r0; i < r1; ++i)
+        for (int64_t p = a->pair_start[i]; p < a->pair_start[i + 1]; ++p) b->i[p - q0] = i;
+    dem_batch_overlap(a, b, q0, m);
+    /* B: compaction; a pair that stopped touching forgets its spring (as dem_pair_force_one) */
+    int n = 0;
+    for (int k = 0; k < m; ++k) {
+        b->k[n] = k;
+        n += b->hit[k];
+        int64_t p = q0 + k;
+        if (!b->hit[k] && a->touch[p]) {
+            double *h = a->history + 3 * p, *f = a->force + 6 * (a->slot ? (int64_t)a->slot[p] : p);
+            h[0] = h[1] = h[2] = 0.0;
+            f[0] = f[1] = f[2] = f[3] = f[4] = f[5] = 0.0;
+            a->touch[p] = 0;
+        }
+    }
+    dem_batch_law(a, b, q0, n);
+    /* D: write-back and the i sides, row by row in pair order */
+    int t = 0;
     for (int i = r0; i < r1; ++i) {
         double fx = 0.0, fy = 0.0, fz = 0.0, cx = 0.0, cy = 0.0, cz = 0.0;
-        for (; k < n && b->i[k] == i; ++k) {
-            int64_t p = b->p[k];
-            double *h = a->history + 3 * p, *f = a->force + 6 * p;
-            h[0] = b->sx[k], h[1] = b->sy[k], h[2] = b->sz[k];
-            f[0] = b->f[0][k], f[1] = b->f[1][k], f[2] = b->f[2][k];
-            f[3] = b->f[3][k], f[4] = b->f[4][k], f[5] = b->f[5][k];
+        for (; t < n && b->i[b->k[t]] == i; ++t) {
+            int64_t p = q0 + b->k[t];
+            double *h = a->history + 3 * p, *f = a->force + 6 * (a->slot ? (int64_t)a->slot[p] : p);
+            double f0 = b->f[0][t], f1 = b->f[1][t], f2 = b->f[2][t], f3 = b->f[3][t], f4 = b->f[4][t], f5 = b->f[5][t];
+            h[0] = b->sx[t], h[1] = b->sy[t], h[2] = b->sz[t];
+            f[0] = f0, f[1] = f1, f[2] = f2, f[3] = f3, f[4] = f4, f[5] = f5;
             a->touch[p] = 1;
-            fx -= f[0], fy -= f[1], fz -= f[2];
-            cx += f[3], cy += f[4], cz += f[5];
+            fx -= f0, fy -= f1, fz -= f2;
+            cx += f3, cy += f4, cz += f5;
         }
         double r = a->radius[i];
         a->fx[i] += fx, a->fy[i] += fy, a->fz[i] += fz;
@@ -178,52 +228,24 @@ static int dem_batch_commit(const td_dem_pair_arrays *a, const td_dem_batch *b, 
 
 int dem_pair_forces_rows(const td_dem_pair_arrays *a, int i0, int i1)
 {
+    int touching = 0;
     if (!a->hertz_only) {
-        int touching = 0;
         for (int i = i0; i < i1; ++i) touching += dem_pair_forces_row(a, i);
         return touching;
     }
     td_dem_batch b;
-    const double *x = a->x, *y = a->y, *z = a->z, *rad = a->radius;
-    const double px = a->period_x, py = a->period_y;
-    int touching = 0, n = 0, r0 = i0;
-    for (int i = i0; i < i1; ++i) {
-        int64_t p0 = a->pair_start[i], p1 = a->pair_start[i + 1];
-        if (n + (p1 - p0) > TD_DEM_BATCH) {
-            /* the batch is full before this row: finish the rows so far */
-            dem_batch_law(a, &b, n);
-            touching += dem_batch_commit(a, &b, n, r0, i);
-            n = 0, r0 = i;
-            if (p1 - p0 > TD_DEM_BATCH) {  /* a row longer than a batch: the per-pair path */
-                touching += dem_pair_forces_row(a, i);
-                r0 = i + 1;
-                continue;
-            }
-        }
-        double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
-        for (int64_t p = p0; p < p1; ++p) {
-            int j = a->pair_j[p];
-            double dx = dem_min_image(x[j] - xi, px);
-            double dy = dem_min_image(y[j] - yi, py);
-            double dz = z[j] - zi;
-            double rsum = ri + rad[j];
-            double d2 = dx * dx + dy * dy + dz * dz;
-            bool hit = d2 < rsum * rsum && d2 != 0.0;
-            const double *h = a->history + 3 * p;
-            b.p[n] = (int32_t)p, b.i[n] = i, b.j[n] = j;
-            b.dx[n] = dx, b.dy[n] = dy, b.dz[n] = dz, b.d2[n] = d2;
-            b.sx[n] = h[0], b.sy[n] = h[1], b.sz[n] = h[2];
-            n += hit;
-            if (!hit && a->touch[p]) {
-                /* apart: the contact ends and its spring is forgotten (as dem_pair_force_one) */
-                double *hw = a->history + 3 * p, *f = a->force + 6 * p;
-                hw[0] = hw[1] = hw[2] = 0.0;
-                f[0] = f[1] = f[2] = f[3] = f[4] = f[5] = 0.0;
-                a->touch[p] = 0;
-            }
+    int r0 = i0;
+    for (int i = i0; i <= i1; ++i) {
+        /* rows r0 .. i-1 make a batch when row i would overflow it (or at the end) */
+        int64_t q0 = a->pair_start[r0], q = a->pair_start[i];
+        bool last = i == i1;
+        if (!last && a->pair_start[i + 1] - q0 <= TD_DEM_BATCH) continue;
+        if (i > r0) touching += dem_batch_rows(a, &b, r0, i, q0, (int)(q - q0));
+        r0 = i;
+        if (!last && a->pair_start[i + 1] - q > TD_DEM_BATCH) {  /* a row longer than a batch */
+            touching += dem_pair_forces_row(a, i);
+            r0 = i + 1;
         }
     }
-    dem_batch_law(a, &b, n);
-    touching += dem_batch_commit(a, &b, n, r0, i1);
     return touching;
 }

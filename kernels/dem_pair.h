@@ -64,7 +64,9 @@ typedef struct td_dem_pair_arrays {
     double *roll;                   /* N*m 3 per pair: EPSD rolling spring torque on j (i gets the
                                            opposite); NULL when no material pair rolls (then the
                                            step is the same bits as without the rolling law) */
-    double *force;                  /* 6 per pair: F on j (N), n x F (N) */
+    double *force;                  /* 6 per slot: F on j (N), n x F (N) */
+    const int32_t *slot;            /* pair -> its slot in force (the transpose order, so that the
+                                       gather streams); NULL: slot = pair */
     uint8_t *touch;                 /* 1 per pair: 0 = apart at the last step and slot, history zero */
     double *fx, *fy, *fz;           /* N   i-side sums are added here (dem_pair_forces) */
     double *tx, *ty, *tz;           /* N*m */
@@ -105,7 +107,7 @@ static inline int dem_pair_force_one(const td_dem_pair_arrays *a, int i, int j, 
     double rsum = ri + rj;
     double d2 = dx * dx + dy * dy + dz * dz;
     double *h = a->history + 3 * p;
-    double *f = a->force + 6 * p;
+    double *f = a->force + 6 * (a->slot ? (int64_t)a->slot[p] : p);
     if (d2 >= rsum * rsum || d2 == 0.0) {
         /* apart: the contact ends and its spring is forgotten (already zero when touch is 0) */
         if (a->touch[p]) {
@@ -187,10 +189,12 @@ static inline int dem_pair_force_one(const td_dem_pair_arrays *a, int i, int j, 
 }
 
 /* Per-particle fixed-order gather of the j-side slots: F_j += F, T_j -= r_j (n x F), in ascending
-   pair order. OpenMP inside; each particle writes only its own entries. */
+   pair order. OpenMP inside; each particle writes only its own entries. The slots are in the
+   transpose order (slot k of particle j for k in rev_start[j] .. rev_start[j+1], the pair
+   rev_pair[k]), so the gather reads them as one stream. */
 typedef struct td_dem_gather_arrays {
     const int32_t *rev_start, *rev_pair;
-    const double *force;            /* 6 per pair */
+    const double *force;            /* 6 per slot, transpose order */
     const double *radius;           /* m */
     const double *roll;             /* N*m 3 per pair: rolling torque on j (NULL: none) */
     double *fx, *fy, *fz;           /* N   */

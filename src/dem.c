@@ -176,7 +176,7 @@ static td_dem_pair_arrays dem_pair_arrays(td_particles *ps)
         .x = ps->x, .y = ps->y, .z = ps->z, .vx = ps->vx, .vy = ps->vy, .vz = ps->vz,
         .wx = ps->wx, .wy = ps->wy, .wz = ps->wz, .radius = ps->radius, .inv_mass = ps->inv_mass,
         .material = ps->material, .pair_start = ps->pair_start, .pair_j = ps->pair_j,
-        .history = ps->pair_history, .roll = ps->rolling ? ps->pair_roll : NULL, .force = ps->pair_force, .touch = ps->pair_touch,
+        .history = ps->pair_history, .roll = ps->rolling ? ps->pair_roll : NULL, .force = ps->pair_force, .slot = ps->pair_slot, .touch = ps->pair_touch,
         .fx = ps->fx, .fy = ps->fy, .fz = ps->fz, .tx = ps->tx, .ty = ps->ty, .tz = ps->tz,
         .coef = ps->coef, .law_stride = TD_DEM_MATERIAL_MAX, .count = ps->count,
         .period_x = ps->spec.periodic_x ? ps->spec.hi.x - ps->spec.lo.x : 0.0,

@@ -78,6 +78,7 @@ void particles_destroy(td_particles *ps)
     td_free(ps->pair_history);
     td_free(ps->pair_roll);
     td_free(ps->pair_force);
+    td_free(ps->pair_slot);
     td_free(ps->pair_touch);
     td_free(ps->cell_start);
     td_free(ps->scratch_cell);
@@ -492,6 +493,7 @@ void particles_rebuild(td_particles *ps)
         ps->pair_history = td_realloc(ps->pair_history, (size_t)pc * 3 * sizeof(double));
         ps->pair_roll = td_realloc(ps->pair_roll, (size_t)pc * 3 * sizeof(double));
         ps->pair_force = td_realloc(ps->pair_force, (size_t)pc * 6 * sizeof(double));
+        ps->pair_slot = td_realloc(ps->pair_slot, (size_t)pc * sizeof(int32_t));
         ps->pair_touch = td_realloc(ps->pair_touch, (size_t)pc);
         ps->pair_capacity = pc;
     }
@@ -505,7 +507,11 @@ void particles_rebuild(td_particles *ps)
     for (int i = 0; i < n; ++i) ps->rev_start[i + 1] += ps->rev_start[i];
     memcpy(cnt, ps->rev_start, (size_t)(n + 1) * sizeof(int32_t));
     for (int i = 0; i < n; ++i)
-        for (int64_t p = ps->pair_start[i]; p < ps->pair_start[i + 1]; ++p) ps->rev_pair[cnt[ps->pair_j[p]]++] = (int32_t)p;
+        for (int64_t p = ps->pair_start[i]; p < ps->pair_start[i + 1]; ++p) {
+            int32_t k = cnt[ps->pair_j[p]]++;
+            ps->rev_pair[k] = (int32_t)p;
+            ps->pair_slot[p] = k;
+        }
 
     /* 7. history back by key */
     const td_dem_history_entry *old = ps->old;
@@ -562,7 +568,7 @@ size_t particles_memory_bytes(const td_particles *ps)
     b += (size_t)ps->capacity * (TD_DEM_D_ARRAYS * sizeof(double) + TD_DEM_I_ARRAYS * sizeof(int32_t));
     b += (size_t)ps->capacity * (size_t)ps->plane_count * 6 * sizeof(double);
     b += (size_t)ps->capacity * (3 * sizeof(int32_t) + 4 * sizeof(int32_t) + sizeof(double) * 4);  /* index, scratch */
-    b += (size_t)ps->pair_capacity * (2 * sizeof(int32_t) + 12 * sizeof(double) + 1);
+    b += (size_t)ps->pair_capacity * (3 * sizeof(int32_t) + 12 * sizeof(double) + 1);
     b += (size_t)ps->cell_capacity * sizeof(int32_t);
     b += (size_t)ps->old_capacity * sizeof(td_dem_history_entry);
     b += (size_t)ps->block_capacity * TD_DEM_WALL_MAX * 6 * sizeof(double);

@@ -419,7 +419,8 @@ static void test_batched_pair_kernel_same_bits(void **state)
         td_dem_pair_arrays a = {
             .x = ps->x, .y = ps->y, .z = ps->z, .vx = ps->vx, .vy = ps->vy, .vz = ps->vz, .wx = ps->wx,
             .wy = ps->wy, .wz = ps->wz, .radius = ps->radius, .inv_mass = ps->inv_mass, .material = ps->material,
-            .pair_start = ps->pair_start, .pair_j = ps->pair_j, .history = h[k], .force = f[k], .touch = touch[k],
+            .pair_start = ps->pair_start, .pair_j = ps->pair_j, .history = h[k], .force = f[k], .slot = ps->pair_slot,
+            .touch = touch[k],
             .fx = ft[k], .fy = ft[k] + n, .fz = ft[k] + 2 * n, .tx = ft[k] + 3 * n, .ty = ft[k] + 4 * n,
             .tz = ft[k] + 5 * n, .coef = ps->coef, .law_stride = TD_DEM_MATERIAL_MAX, .count = n,
             .period_x = 0.03, .period_y = 0.03, .dt = ps->spec.dt, .hertz_only = k == 1,
