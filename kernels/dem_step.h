@@ -16,11 +16,17 @@
 #include "dem_pair.h"
 #include "dem_wall.h"
 
+/* Both stages deal the blocks to the threads round-robin, TD_DEM_STEP_CHUNK at a time: the bed's
+   blocks are in cell order (z slowest), so halves would give one thread the dense, floor-touching
+   bottom and the other the loose top; dealt in chunks, each thread gets both (load balance). */
+enum { TD_DEM_STEP_CHUNK = 8 };
+
 /* Stage 1; returns the pair contacts and writes the wall contacts. wa->block sets the blocks. */
 int dem_step_forces(const td_dem_wall_arrays *wa, const td_dem_pair_arrays *pa, int *wall_contacts);
-/* Stage 2; returns the largest squared displacement (m^2) from x0, y0, z0 after the move (the
-   skin criterion of the next step: a max is exact in any order). */
+/* Stage 2 over the blocks of stage 1 (block particles each); returns the largest squared
+   displacement (m^2) from x0, y0, z0 after the move (the skin criterion of the next step: a max is
+   exact in any order). */
 double dem_step_gather_integrate(const td_dem_gather_arrays *g, const td_dem_integrate_arrays *ia, const double *x0,
-                                 const double *y0, const double *z0);
+                                 const double *y0, const double *z0, int block);
 
 #endif

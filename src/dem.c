@@ -272,7 +272,7 @@ static void dem_step_fused(td_particles *ps)
     ps->profile.pairs += t2 - t1;
     td_dem_gather_arrays ga = dem_gather_arrays(ps);
     td_dem_integrate_arrays ia = dem_integrate_arrays(ps);
-    ps->moved2 = dem_step_gather_integrate(&ga, &ia, ps->x0, ps->y0, ps->z0);
+    ps->moved2 = dem_step_gather_integrate(&ga, &ia, ps->x0, ps->y0, ps->z0, TD_DEM_BLOCK);
     ps->has_moved2 = true;  /* the next neighbour update needs no pass of its own */
     ps->step++;
     ps->profile.gather += td_wall_time() - t2;

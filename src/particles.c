@@ -126,7 +126,11 @@ td_status particles_set_pair(td_particles *ps, int a, int b, const td_dem_pair_s
         *c = dem_pair_coef(h);
         c->mu_r = spec->rolling_friction;
         c->k_c = spec->cohesion;
-        if (spec->rolling_friction > 0.0) ps->rolling = true;
+        if (spec->rolling_friction > 0.0 && !ps->rolling) {
+            /* the rolling springs exist only once some pair rolls (3 doubles per pair) */
+            ps->rolling = true;
+            if (ps->pair_capacity > 0) ps->pair_roll = td_calloc((size_t)ps->pair_capacity * 3, sizeof(double));
+        }
         if (spec->cohesion > 0.0) ps->cohesive = true;
         td_dem_pair_law *l = &ps->pair_law[p * TD_DEM_MATERIAL_MAX + q];
         l->rolling_friction = spec->rolling_friction;
@@ -305,7 +309,8 @@ static int64_t particles_save_history(td_particles *ps)
     int64_t n = 0;
     for (int i = 0; i < ps->list_count && ps->pair_count > 0; ++i) {
         for (int64_t p = ps->pair_start[i]; p < ps->pair_start[i + 1]; ++p) {
-            const double *h = ps->pair_history + 3 * p, *m = ps->pair_roll + 3 * p;
+            static const double none[3] = {0.0, 0.0, 0.0};
+            const double *h = ps->pair_history + 3 * p, *m = ps->pair_roll ? ps->pair_roll + 3 * p : none;
             if (h[0] == 0.0 && h[1] == 0.0 && h[2] == 0.0 && m[0] == 0.0 && m[1] == 0.0 && m[2] == 0.0) continue;
             if (n >= ps->old_capacity) {
                 ps->old_capacity = ps->old_capacity ? 2 * ps->old_capacity : 1024;
@@ -491,7 +496,7 @@ void particles_rebuild(td_particles *ps)
         ps->pair_j = td_realloc(ps->pair_j, (size_t)pc * sizeof(int32_t));
         ps->rev_pair = td_realloc(ps->rev_pair, (size_t)pc * sizeof(int32_t));
         ps->pair_history = td_realloc(ps->pair_history, (size_t)pc * 3 * sizeof(double));
-        ps->pair_roll = td_realloc(ps->pair_roll, (size_t)pc * 3 * sizeof(double));
+        if (ps->rolling) ps->pair_roll = td_realloc(ps->pair_roll, (size_t)pc * 3 * sizeof(double));
         ps->pair_force = td_realloc(ps->pair_force, (size_t)pc * 6 * sizeof(double));
         ps->pair_slot = td_realloc(ps->pair_slot, (size_t)pc * sizeof(int32_t));
         ps->pair_touch = td_realloc(ps->pair_touch, (size_t)pc);
@@ -526,10 +531,12 @@ void particles_rebuild(td_particles *ps)
             h[0] = e ? sign * e->h[0] : 0.0;
             h[1] = e ? sign * e->h[1] : 0.0;
             h[2] = e ? sign * e->h[2] : 0.0;
-            double *m = ps->pair_roll + 3 * p;
-            m[0] = e ? sign * e->roll[0] : 0.0;
-            m[1] = e ? sign * e->roll[1] : 0.0;
-            m[2] = e ? sign * e->roll[2] : 0.0;
+            if (ps->pair_roll) {
+                double *m = ps->pair_roll + 3 * p;
+                m[0] = e ? sign * e->roll[0] : 0.0;
+                m[1] = e ? sign * e->roll[1] : 0.0;
+                m[2] = e ? sign * e->roll[2] : 0.0;
+            }
             ps->pair_touch[p] = 1;  /* slot not yet written: the first step writes it */
         }
     }
@@ -568,7 +575,7 @@ size_t particles_memory_bytes(const td_particles *ps)
     b += (size_t)ps->capacity * (TD_DEM_D_ARRAYS * sizeof(double) + TD_DEM_I_ARRAYS * sizeof(int32_t));
     b += (size_t)ps->capacity * (size_t)ps->plane_count * 6 * sizeof(double);
     b += (size_t)ps->capacity * (3 * sizeof(int32_t) + 4 * sizeof(int32_t) + sizeof(double) * 4);  /* index, scratch */
-    b += (size_t)ps->pair_capacity * (3 * sizeof(int32_t) + 12 * sizeof(double) + 1);
+    b += (size_t)ps->pair_capacity * (3 * sizeof(int32_t) + (ps->pair_roll ? 12 : 9) * sizeof(double) + 1);
     b += (size_t)ps->cell_capacity * sizeof(int32_t);
     b += (size_t)ps->old_capacity * sizeof(td_dem_history_entry);
     b += (size_t)ps->block_capacity * TD_DEM_WALL_MAX * 6 * sizeof(double);

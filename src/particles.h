@@ -183,7 +183,8 @@ typedef struct td_particles {
     int32_t *rev_start;        /* count + 1: pairs where the particle is the j side */
     int32_t *rev_pair;         /* pair_count: their pair indices, ascending */
     double *pair_history;      /* m   3 per pair: tangential spring, in the (i -> j) orientation */
-    double *pair_roll;         /* N*m 3 per pair: EPSD rolling spring torque on j */
+    double *pair_roll;         /* N*m 3 per pair: EPSD rolling spring torque on j (NULL until some
+                                         material pair rolls) */
     double *pair_force;        /* 6 per pair: force on j (N), then n x F_t (N) for the torques; in the
                                   transpose order (pair p at slot pair_slot[p]: the gather streams) */
     int32_t *pair_slot;        /* pair_count: the pair's slot in pair_force (its place in rev_pair) */
