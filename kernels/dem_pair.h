@@ -3,8 +3,14 @@
  * One streaming pass over the pairs of each particle i (contiguous in the half list): each pair's
  * force on j goes into its own slot (6 doubles: the force on j, then n x F, which is n x F_t since
  * n x n = 0, for both torques), and i's side is summed on the fly into i's own force. A second pass
- * (dem_gather_forces) adds each particle's j-side slots in ascending pair order. No write conflict,
- * one fixed order of every sum: bit-identical for any thread count.
+ * (dem_gather_forces) adds each particle's j-side slots in ascending pair order. The slots are laid
+ * out in that second pass's order (the transpose of the list), so the gather reads one stream and
+ * only touching pairs write. No write conflict, one fixed order of every sum: bit-identical for any
+ * thread count.
+ *
+ * Two paths with the same bits: dem_pair_force_one per pair (any law mix: rolling, cohesion), and
+ * for plain Hertz-Mindlin systems the batched kernel of dem_pair.c (dem_pair_forces_rows), which
+ * runs the overlap test and the law as branch-free loops vectorised over pairs and contacts.
  *
  * The contact law is hertz_mindlin_force of law_hertz.h with the tangential spring of
  * tangential_history.h, reorganised so that a contact costs 4 square roots and 3 divisions instead
