@@ -96,8 +96,14 @@ static void pin_force(td_element *e, const td_bushing_params *p, const td_kin *a
     bushing_force(p, &in, &out);
     e->state[6] = out.theta;
     element_apply(a, b, out.point, out.force, out.torque, on_a, on_b);
-    /* tension positive: the pull on b points back towards a */
-    e->report[0] = -v3_dot(out.force, element_line(e, a, b, in.p_a, in.p_b));
+    /* Tension, positive when the pull on b points back towards a: the force along the markers'
+       offset (the direction the pin spring pulls in), signed by the line between the two bodies.
+       Projected on that line instead, a track bushing on a wheel, where two shoes meet at an angle,
+       read ~5 % low (987 N carried, 944 N reported on the weeder's idler). */
+    td_vec3 line = element_line(e, a, b, in.p_a, in.p_b), offset = v3_sub(in.p_b, in.p_a);
+    double off_len = v3_len(offset);
+    td_vec3 along = off_len > 1e-12 ? v3_scale(offset, (v3_dot(offset, line) >= 0.0 ? 1.0 : -1.0) / off_len) : line;
+    e->report[0] = -v3_dot(out.force, along);
     e->report[1] = out.pin_torque;
     e->report[2] = out.theta;
     e->report[3] = v3_len(v3_sub(in.p_b, in.p_a));

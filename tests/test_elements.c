@@ -77,6 +77,32 @@ static void test_bushing_static_stiffness(void **state)
     assert_close(e.report[1], 0.0, 0, 0);  /* no pin rotation */
 }
 
+/* The tension a bushing reports is the pull along its markers' offset, not along the line
+   between the two bodies: two track shoes meeting at 45 degrees on a wheel (pins at +-36 mm from
+   their centres, stretched by 0.2 mm across the pin) carry k_rad * 0.2 mm, while the line between
+   their centres is 22.5 degrees off (that projection would read 7.6 % low). */
+static void test_bushing_tension_along_the_pin_offset(void **state)
+{
+    (void)state;
+    td_bushing_params p = weeder_bushing();
+    td_element e = element_make("bushing", &p);
+    e.anchor_a = v3(0.036, 0, 0);
+    e.anchor_b = v3(-0.036, 0, 0);
+    double phi = 0.7853981633974483, delta = 2e-4;  /* 45 degrees */
+    td_quat qb = quat_from_axis_angle(v3(0, 0, 1), phi);
+    td_kin a = kin_at(v3(-0.036, 0, 0), quat_identity());
+    td_kin b = kin_at(v3_add(v3(delta, 0, 0), quat_rotate(qb, v3(0.036, 0, 0))), qb);
+    td_elements[e.kind].init(&e, &a, &b);
+    td_wrench wa, wb;
+    element_eval(&e, &a, &b, 0, 1e-4, &wa, &wb);
+    assert_close(e.report[3], delta, 1e-9, 0);
+    assert_close(e.report[0], p.k_radial * delta, 1e-9, 0);
+    /* compressed by the same amount: the same magnitude, negative */
+    b.x = v3_add(v3(-delta, 0, 0), quat_rotate(qb, v3(0.036, 0, 0)));
+    element_eval(&e, &a, &b, 0, 1e-4, &wa, &wb);
+    assert_close(e.report[0], -p.k_radial * delta, 1e-9, 0);
+}
+
 /* Damping: F_b = -(c_rad v_rad + c_ax v_ax) for b's anchor moving at v relative to a's. */
 static void test_bushing_damping(void **state)
 {
@@ -320,6 +346,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bushing_static_stiffness),
+        cmocka_unit_test(test_bushing_tension_along_the_pin_offset),
         cmocka_unit_test(test_bushing_damping),
         cmocka_unit_test(test_bushing_free_angle_band),
         cmocka_unit_test(test_bushing_bending),
