@@ -142,32 +142,38 @@ static td_status track_check(const td_track_spec *s, int *sprocket, int *idler, 
 void track_layout_free(td_track_layout *layout)
 {
     td_free(layout->s_pin);
+    td_free(layout->s_front);
     td_free(layout->shoe);
     layout->s_pin = NULL;
+    layout->s_front = NULL;
     layout->shoe = NULL;
 }
 
 td_status track_layout(const td_track_spec *s, td_track_layout *L, td_error *err)
 {
     L->s_pin = NULL;
+    L->s_front = NULL;
     L->shoe = NULL;
     td_status st = track_check(s, &L->sprocket, &L->idler, err);
     if (st != TD_OK) return st;
     char ctx[TD_NAME_MAX + 16];
     snprintf(ctx, sizeof ctx, "track '%s'", s->name);
-    /* 1. The link as built: stretched so that each zero-length bushing spring starts at F_t. */
-    L->link = s->shoe.pitch + s->pretension / s->bushing.stiffness;
-    /* 2. Pitch circles: a shoe is a flat link, so where it lies across a wheel the middle of its
-       inner face is closest to the axle. With that middle on the rim, its pins (pin_depth inside
-       the inner face, half a link either side) are at R = sqrt((r + pin_depth)^2 + (link/2)^2):
-       laying the pins on circles of that radius puts no plate inside a wheel (on the straights
-       the belt then starts R - r - pin_depth clear of the rims, closed by the settle). */
+    /* 1. The link as built: each zero-length bushing spring stretched by F_t / k, so that it starts
+       at F_t. The shoes themselves keep their pitch between their pin markers. */
+    double gap = s->pretension / s->bushing.stiffness;
+    L->link = s->shoe.pitch + gap;
+    /* 2. Pitch circles: a shoe is a flat plate, so where it lies across a wheel the middle of its
+       inner face is closest to the axle. With that middle on the rim, its pin markers (pin_depth
+       inside the inner face, half a pitch either side) are at R = sqrt((r + pin_depth)^2 +
+       (pitch/2)^2): laying the markers on circles of that radius puts no plate inside a wheel (on
+       the straights the belt then starts R - r - pin_depth clear of the rims, closed by the
+       settle). */
     const char *names[TD_WRAP_MAX];
     for (int i = 0; i < s->wheel_count; ++i) {
         double rp = s->wheels[i].radius + s->shoe.pin_depth;
         L->circles[i].x = s->wheels[i].x;
         L->circles[i].z = s->wheels[i].z;
-        L->circles[i].r = sqrt(rp * rp + 0.25 * L->link * L->link);
+        L->circles[i].r = sqrt(rp * rp + 0.25 * s->shoe.pitch * s->shoe.pitch);
         names[i] = s->wheels[i].name;
     }
     /* 3. The sprocket's pitch radius must carry that link on its teeth, or they would not engage. */
@@ -178,11 +184,12 @@ td_status track_layout(const td_track_spec *s, td_track_layout *L, td_error *err
                             "%s: sprocket '%s': %d teeth at a link of %.4f m need a pitch radius of %.4f "
                             "m (a wheel radius of %.4f m), got %.4f m",
                             ctx, s->wheels[L->sprocket].name, s->sprocket.teeth, L->link, r_need,
-                            sqrt(r_need * r_need - 0.25 * L->link * L->link) - s->shoe.pin_depth, sp->r);
-    /* 4. The idler's travel that closes the chain of stretched links. */
-    st = wrap_tension_travel(L->circles, s->wheel_count, names, ctx, L->idler, s->tensioner.dir_x,
-                             s->tensioner.dir_z, s->tensioner.travel_min, s->tensioner.travel_max,
-                             s->shoe.count, L->link, &L->travel, &L->path, err);
+                            sqrt(r_need * r_need - 0.25 * s->shoe.pitch * s->shoe.pitch) - s->shoe.pin_depth,
+                            sp->r);
+    /* 4. The idler's travel that closes the belt of shoes and stretched bushings. */
+    st = wrap_belt_travel(L->circles, s->wheel_count, names, ctx, L->idler, s->tensioner.dir_x,
+                          s->tensioner.dir_z, s->tensioner.travel_min, s->tensioner.travel_max,
+                          s->shoe.count, s->shoe.pitch, gap, &L->travel, &L->path, err);
     if (st != TD_OK) return st;
     double dl = hypot(s->tensioner.dir_x, s->tensioner.dir_z);
     double ux = s->tensioner.dir_x / dl, uz = s->tensioner.dir_z / dl;
@@ -192,12 +199,16 @@ td_status track_layout(const td_track_spec *s, td_track_layout *L, td_error *err
         return td_error_set(err, TD_ERR_INPUT, "%s: the belt path misses the %s '%s'", ctx,
                             L->path.on_path[L->sprocket] < 0 ? "sprocket" : "idler",
                             s->wheels[L->path.on_path[L->sprocket] < 0 ? L->sprocket : L->idler].name);
-    /* 5. Pins and shoes along the closed path. */
+    /* 5. Pin markers and shoes along the closed path. */
     int n = s->shoe.count;
     L->s_pin = td_alloc(sizeof(double) * (size_t)(n + 1));
+    L->s_front = td_alloc(sizeof(double) * (size_t)n);
     L->shoe = td_alloc(sizeof(td_wrap_point) * (size_t)n);
-    wrap_chain_walk(&L->path, n, L->link, 0.0, L->s_pin);
-    for (int k = 0; k < n; ++k) L->shoe[k] = wrap_chain_link(&L->path, L->s_pin, k);
+    wrap_belt_walk(&L->path, n, s->shoe.pitch, gap, 0.0, L->s_pin, L->s_front);
+    for (int k = 0; k < n; ++k) {
+        td_wrap_point a = wrap_path_point(&L->path, L->s_pin[k]), b = wrap_path_point(&L->path, L->s_front[k]);
+        L->shoe[k] = (td_wrap_point){0.5 * (a.x + b.x), 0.5 * (a.z + b.z), atan2(b.z - a.z, b.x - a.x)};
+    }
     /* 6. The spring balances the belt's pull on the idler along the slide: F_t (t_out - t_in). dir. */
     double fx, fz;
     wrap_path_strand_pull(&L->path, L->path.on_path[L->idler], &fx, &fz);
@@ -207,16 +218,19 @@ td_status track_layout(const td_track_spec *s, td_track_layout *L, td_error *err
                             "%s: tensioner: the slide direction (%g, %g) does not push the idler against "
                             "the belt (it would have to pull)",
                             ctx, s->tensioner.dir_x, s->tensioner.dir_z);
-    /* 7. Tooth phase: the angle of a pin that lies on the sprocket's arc. */
+    /* 7. Tooth phase: the angle of a pin (the middle of a bushing's gap, half a stretch behind the
+       next shoe's back marker) that lies on the sprocket's arc. */
     L->tooth_phase = 0.0;
     int ks = L->path.on_path[L->sprocket];
     double best = INFINITY;
     for (int k = 0; k < n; ++k) {
-        td_wrap_point p = wrap_path_point(&L->path, L->s_pin[k]);
+        td_wrap_point p = wrap_path_point(&L->path, L->s_pin[k] - 0.5 * gap);
         double off = fabs(hypot(p.x - sp->x, p.z - sp->z) - sp->r);
-        double s_rel = fmod(L->s_pin[k] - L->path.s_arc[ks] + 2.0 * L->path.length, L->path.length);
-        if (s_rel <= sp->r * L->path.wrap[ks] && off < best) {
-            best = off;
+        /* the first pin may sit half a stretch before the arc (the walk starts at the arc) */
+        double s_rel = remainder(L->s_pin[k] - 0.5 * gap - L->path.s_arc[ks], L->path.length);
+        if (s_rel >= -gap && s_rel <= sp->r * L->path.wrap[ks] + gap && off < best) {
+            /* any pin within a micron of the pitch circle will do: the first one is kept */
+            best = off < 1e-6 ? -1.0 : off;
             L->tooth_phase = atan2(p.z - sp->z, p.x - sp->x);
         }
     }

@@ -120,9 +120,13 @@ typedef struct td_track_layout {
     td_circle circles[TD_WRAP_MAX];    /* per wheel: pitch circle, idler moved by the travel */
     td_wrap_path path;                 /* the pin path around them */
     double travel;                     /* m    idler travel along the slide */
-    double link;                       /* m    pin-to-pin as built: pitch + F_t / stiffness */
-    double *s_pin;                     /* count + 1 path coordinates of the pins (owned) */
-    td_wrap_point *shoe;               /* count link poses: pin midpoint and chord direction (owned) */
+    double link;                       /* m    pin-to-pin along a straight as built: pitch + F_t / stiffness */
+    double *s_pin;                     /* count + 1 path coordinates of the shoes' back pin markers (owned;
+                                               s_pin[count]: where the belt closes on s_pin[0]) */
+    double *s_front;                   /* count path coordinates of their front pin markers (owned): shoe
+                                               k is the chord s_pin[k] -> s_front[k] of length pitch, bushing
+                                               k the chord s_front[k] -> s_pin[k + 1] of length F_t / k */
+    td_wrap_point *shoe;               /* count shoe poses: middle of its markers and chord direction (owned) */
     double preload;                    /* N    tensioner spring force along dir at the built pose */
     double tooth_phase;                /* rad  angle (from +x towards +z, about the sprocket centre) of
                                                a pin on the sprocket: teeth at phase + 2 pi j / teeth */

@@ -9,9 +9,10 @@
  *  4. shoes: one body each at its chord pose, the parts of track_shoe_parts about its centre of
  *     mass;
  *  5. bushings: shoe k's front pin marker to shoe k+1's back pin marker. The markers sit half a
- *     pitch (unstretched) either side of the shoe's pin-line middle, while the shoes were laid at
- *     the stretched link, so each zero-length bushing spring starts at F_t: the track is built
- *     pre-tensioned and needs no run-in.
+ *     pitch either side of the shoe's pin-line middle, and the layout put every marker on the
+ *     path with each bushing's two markers a chord of F_t / k apart (wrap_belt_walk), also where
+ *     the belt turns on a wheel, so every zero-length bushing spring starts at F_t: the track is
+ *     built pre-tensioned and needs no run-in.
  *
  * Element parameters are set by name through each kind's descriptor table (src/element.c), so this
  * file depends on the element kinds' parameter names, not on their structs. The names used:

@@ -183,38 +183,56 @@ static double chord_to(const td_wrap_path *path, double x, double z, double s)
     return hypot(p.x - x, p.z - z);
 }
 
+/* The first path coordinate ahead of s whose point is at straight distance len from the point at
+   s. A chord is never longer than its arc, so it is at least len ahead; the distance from a point
+   of a convex curve grows along it up to the far side, so the first crossing is bracketed by
+   stepping ahead in half lengths and then found by bisection. */
+static double chord_ahead(const td_wrap_path *path, double s, double len)
+{
+    td_wrap_point a = wrap_path_point(path, s);
+    double lo = s + len, hi = lo;
+    while (chord_to(path, a.x, a.z, hi) < len && hi - s < 0.5 * path->length) { lo = hi; hi += 0.5 * len; }
+    for (int it = 0; it < 200 && hi - lo > 1e-13 * (1.0 + fabs(hi)); ++it) {
+        double mid = 0.5 * (lo + hi);
+        if (chord_to(path, a.x, a.z, mid) < len) lo = mid; else hi = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
 void wrap_chain_walk(const td_wrap_path *path, int link_count, double pitch, double s0, double *s_pin)
 {
     s_pin[0] = s0;
+    for (int k = 0; k < link_count; ++k) s_pin[k + 1] = chord_ahead(path, s_pin[k], pitch);
+}
+
+void wrap_belt_walk(const td_wrap_path *path, int link_count, double pitch, double gap, double s0,
+                    double *s_back, double *s_front)
+{
+    s_back[0] = s0;
     for (int k = 0; k < link_count; ++k) {
-        td_wrap_point a = wrap_path_point(path, s_pin[k]);
-        /* A chord is never longer than its arc, so the pin is at least pitch ahead; the distance
-           from a point of a convex curve grows along it up to the far side, so the first crossing
-           is bracketed by stepping ahead in half pitches and then found by bisection. */
-        double lo = s_pin[k] + pitch, hi = lo;
-        while (chord_to(path, a.x, a.z, hi) < pitch && hi - s_pin[k] < 0.5 * path->length)
-            { lo = hi; hi += 0.5 * pitch; }
-        for (int it = 0; it < 200 && hi - lo > 1e-13 * (1.0 + fabs(hi)); ++it) {
-            double mid = 0.5 * (lo + hi);
-            if (chord_to(path, a.x, a.z, mid) < pitch) lo = mid; else hi = mid;
-        }
-        s_pin[k + 1] = 0.5 * (lo + hi);
+        s_front[k] = chord_ahead(path, s_back[k], pitch);
+        s_back[k + 1] = gap > 0.0 ? chord_ahead(path, s_front[k], gap) : s_front[k];
     }
+}
+
+double wrap_belt_mismatch(const td_wrap_path *path, int link_count, double pitch, double gap, double s0)
+{
+    /* walked in blocks so that no allocation is needed for long chains */
+    double s = s0;
+    double back[65], front[64];
+    int left = link_count;
+    while (left > 0) {
+        int now = left < 64 ? left : 64;
+        wrap_belt_walk(path, now, pitch, gap, s, back, front);
+        s = back[now];
+        left -= now;
+    }
+    return s - (s0 + path->length);
 }
 
 double wrap_chain_mismatch(const td_wrap_path *path, int link_count, double pitch, double s0)
 {
-    /* walked in blocks so that no allocation is needed for long chains */
-    double s = s0;
-    double buf[65];
-    int left = link_count;
-    while (left > 0) {
-        int now = left < 64 ? left : 64;
-        wrap_chain_walk(path, now, pitch, s, buf);
-        s = buf[now];
-        left -= now;
-    }
-    return s - (s0 + path->length);
+    return wrap_belt_mismatch(path, link_count, pitch, 0.0, s0);
 }
 
 td_wrap_point wrap_chain_link(const td_wrap_path *path, const double *s_pin, int k)
@@ -236,7 +254,7 @@ void wrap_path_strand_pull(const td_wrap_path *path, int k, double *fx, double *
 /* The chain's mismatch with circle `moving` displaced by travel along dir. */
 static td_status mismatch_at(const td_circle *circles, int n, const char *const *names, const char *ctx,
                              int moving, double dir_x, double dir_z, double travel, int link_count,
-                             double pitch, td_wrap_path *path, double *g, td_error *err)
+                             double pitch, double gap, td_wrap_path *path, double *g, td_error *err)
 {
     td_circle moved[TD_WRAP_MAX];
     for (int i = 0; i < n && i < TD_WRAP_MAX; ++i) moved[i] = circles[i];
@@ -244,7 +262,7 @@ static td_status mismatch_at(const td_circle *circles, int n, const char *const 
     moved[moving].z += travel * dir_z;
     td_status st = wrap_path_build(moved, n, names, ctx, path, err);
     if (st != TD_OK) return st;
-    *g = wrap_chain_mismatch(path, link_count, pitch, 0.0);
+    *g = wrap_belt_mismatch(path, link_count, pitch, gap, 0.0);
     return TD_OK;
 }
 
@@ -253,12 +271,21 @@ td_status wrap_tension_travel(const td_circle *circles, int n, const char *const
                               double travel_max, int link_count, double pitch, double *travel,
                               td_wrap_path *path, td_error *err)
 {
+    return wrap_belt_travel(circles, n, names, ctx, moving, dir_x, dir_z, travel_min, travel_max, link_count,
+                            pitch, 0.0, travel, path, err);
+}
+
+td_status wrap_belt_travel(const td_circle *circles, int n, const char *const *names, const char *ctx,
+                           int moving, double dir_x, double dir_z, double travel_min, double travel_max,
+                           int link_count, double pitch, double gap, double *travel, td_wrap_path *path,
+                           td_error *err)
+{
     const char *where = ctx ? ctx : "track";
     char b1[32];
     if (moving < 0 || moving >= n)
         return td_error_set(err, TD_ERR_INPUT, "%s: the tensioned wheel is not one of the %d wheels",
                             where, n);
-    if (link_count < 3 || !(pitch > 0.0))
+    if (link_count < 3 || !(pitch > 0.0) || !(gap >= 0.0))
         return td_error_set(err, TD_ERR_INPUT,
                             "%s: expected at least 3 shoes of positive pitch, got %d of %g m", where,
                             link_count, pitch);
@@ -269,14 +296,14 @@ td_status wrap_tension_travel(const td_circle *circles, int n, const char *const
                             where);
     dir_x /= dl;
     dir_z /= dl;
-    double chain = link_count * pitch;
+    double link = pitch + gap, chain = link_count * link;
     td_wrap_path p_lo, p_hi;
     double g_lo, g_hi;
     td_status st = mismatch_at(circles, n, names, ctx, moving, dir_x, dir_z, travel_min, link_count,
-                               pitch, &p_lo, &g_lo, err);
+                               pitch, gap, &p_lo, &g_lo, err);
     if (st != TD_OK) return st;
     st = mismatch_at(circles, n, names, ctx, moving, dir_x, dir_z, travel_max, link_count, pitch,
-                     &p_hi, &g_hi, err);
+                     gap, &p_hi, &g_hi, err);
     if (st != TD_OK) return st;
     const char *wheel = circle_name(names, moving, b1, sizeof b1);
     if (g_lo < 0.0 && g_hi < 0.0) {
@@ -286,7 +313,7 @@ td_status wrap_tension_travel(const td_circle *circles, int n, const char *const
                             "%s: track too short to wrap: %d shoes at a link of %.4f m (%.4f m of chain) "
                             "miss %.1f mm of the belt path (%.4f m with %s at its travel %.4f m); add "
                             "shoes or move the wheels closer together",
-                            where, link_count, pitch, chain, missing * 1e3,
+                            where, link_count, link, chain, missing * 1e3,
                             shorter == 0 ? p_lo.length : p_hi.length, wheel,
                             shorter == 0 ? travel_min : travel_max);
     }
@@ -297,7 +324,7 @@ td_status wrap_tension_travel(const td_circle *circles, int n, const char *const
                             "%s: track too long for the tensioner: %d shoes at a link of %.4f m (%.4f m "
                             "of chain) leave %.1f mm of slack with %s at its travel %.4f m (path "
                             "%.4f m); remove shoes or lengthen the tensioner travel",
-                            where, link_count, pitch, chain, extra * 1e3, wheel,
+                            where, link_count, link, chain, extra * 1e3, wheel,
                             tighter == 0 ? travel_min : travel_max,
                             tighter == 0 ? p_lo.length : p_hi.length);
     }
@@ -308,13 +335,13 @@ td_status wrap_tension_travel(const td_circle *circles, int n, const char *const
     else if (g_hi == 0.0) { mid = hi; lo = hi; }
     for (int it = 0; it < 200 && hi - lo > 1e-12 * (1.0 + fabs(hi)); ++it) {
         mid = 0.5 * (lo + hi);
-        st = mismatch_at(circles, n, names, ctx, moving, dir_x, dir_z, mid, link_count, pitch, path,
+        st = mismatch_at(circles, n, names, ctx, moving, dir_x, dir_z, mid, link_count, pitch, gap, path,
                          &g, err);
         if (st != TD_OK) return st;
         if ((g < 0.0) == (glo < 0.0)) { lo = mid; glo = g; } else hi = mid;
     }
     *travel = 0.5 * (lo + hi);
-    return mismatch_at(circles, n, names, ctx, moving, dir_x, dir_z, *travel, link_count, pitch, path,
+    return mismatch_at(circles, n, names, ctx, moving, dir_x, dir_z, *travel, link_count, pitch, gap, path,
                        &g, err);
 }
 

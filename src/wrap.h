@@ -64,6 +64,20 @@ td_wrap_point wrap_path_point(const td_wrap_path *path, double s);
    link_count + 1 unwrapped coordinates (s_pin[link_count] is where the chain's last pin falls). */
 void wrap_chain_walk(const td_wrap_path *path, int link_count, double pitch, double s0, double *s_pin);
 
+/* A belt of link_count shoes whose pin markers lie on the path: shoe k is a chord of length pitch
+   from its back marker s_back[k] to its front marker s_front[k], and the bushing after it a chord of
+   length gap (its stretch, F_t / k) from s_front[k] to the next shoe's back marker s_back[k + 1].
+   Every bushing then starts at the same stretch, also where the belt turns on a wheel (with both
+   markers of a bushing on one pin, each half a stretch along its own shoe, a turn of dtheta between
+   the shoes would shorten the stretch to gap cos(dtheta / 2)). s_back receives link_count + 1
+   coordinates (s_back[link_count]: where the belt closes), s_front link_count; gap 0 is the chain
+   walk above. */
+void wrap_belt_walk(const td_wrap_path *path, int link_count, double pitch, double gap, double s0,
+                    double *s_back, double *s_front);
+
+/* s_back[N] - (s0 + length) of that belt, in m of path; zero: the belt closes. */
+double wrap_belt_mismatch(const td_wrap_path *path, int link_count, double pitch, double gap, double s0);
+
 /* How much the chain overshoots the path: s_pin[N] - (s0 + length), in m of path. Zero: the chain
    closes. Positive: the chain is longer than the path (slack to take up). Negative: too short. */
 double wrap_chain_mismatch(const td_wrap_path *path, int link_count, double pitch, double s0);
@@ -85,6 +99,13 @@ td_status wrap_tension_travel(const td_circle *circles, int n, const char *const
                               int moving, double dir_x, double dir_z, double travel_min,
                               double travel_max, int link_count, double pitch, double *travel,
                               td_wrap_path *path, td_error *err);
+
+/* The same for a belt of shoes of length pitch joined by bushings stretched by gap (wrap_belt_walk);
+   the messages give the link as pitch + gap. wrap_tension_travel is gap 0. */
+td_status wrap_belt_travel(const td_circle *circles, int n, const char *const *names, const char *ctx,
+                           int moving, double dir_x, double dir_z, double travel_min, double travel_max,
+                           int link_count, double pitch, double gap, double *travel, td_wrap_path *path,
+                           td_error *err);
 
 /* Rotation of a shoe whose travel direction in the track plane is angle (rad): about world y by
    -angle, so local x follows the path and local z points towards the wheels. */

@@ -232,9 +232,22 @@ static void test_wrap_orientation_frames(void **state)
 }
 
 
-/* A two-wheel track whose sprocket pitch radius carries exactly 4 stretched links per half turn
-   (8 teeth): the chain then closes with q links on each straight when the centres are q links apart
-   (header comment), and the idler's two parallel strands pull it with exactly 2 F_t. */
+/* The radius R on which a shoe chord p and a bushing chord g turn by exactly pi/4 together:
+   2 asin(p/2R) + 2 asin(g/2R) = pi/4 (bisection; the turn falls as R grows). */
+static double pitch_radius_for_eighth_turn(double p, double g)
+{
+    double lo = 0.5 * p, hi = 10.0 * p;
+    for (int it = 0; it < 200; ++it) {
+        double R = 0.5 * (lo + hi);
+        if (2 * asin(p / (2 * R)) + 2 * asin(g / (2 * R)) > TD_PI / 4) lo = R; else hi = R;
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* A two-wheel track whose sprocket pitch radius carries exactly 4 shoes and 4 stretched bushings
+   per half turn (8 teeth): the belt then closes with q shoes on each straight when the centres are
+   q links (pitch + stretch) apart (header comment), and the idler's two parallel strands pull it
+   with exactly 2 F_t. */
 static td_track_spec two_wheel_spec(double pretension, int q)
 {
     td_track_spec s = td_track_spec_default();
@@ -246,14 +259,14 @@ static td_track_spec two_wheel_spec(double pretension, int q)
     s.bushing = (td_bushing_spec){.stiffness = 5e6, .damping = 500, .rot_stiffness = 10, .rot_damping = 1};
     s.pretension = pretension;
     double link = 0.072 + pretension / 5e6;
-    double R = link / (2 * sin(TD_PI / 8));
+    double R = pitch_radius_for_eighth_turn(0.072, pretension / 5e6);
     s.sprocket = (td_sprocket_spec){.teeth = 8, .tooth_height = 0.015, .tooth_thickness = 0.016};
     s.tensioner = (td_tensioner_spec){.dir_x = -1, .dir_z = 0, .travel_min = -0.05, .travel_max = 0.2,
                                       .stiffness = 1e5, .damping = 1e3, .carrier_mass = 1.0};
     s.wheel_count = 2;
-    /* a flat link whose inner face's middle rests on the rim has its pins at
-       sqrt((r + pin_depth)^2 + (link/2)^2) = R when r + pin_depth = R cos(pi/8) */
-    double r = R * cos(TD_PI / 8) - 0.00925;
+    /* a flat shoe whose inner face's middle rests on the rim has its pin markers at
+       sqrt((r + pin_depth)^2 + (pitch/2)^2) = R */
+    double r = sqrt(R * R - 0.25 * 0.072 * 0.072) - 0.00925;
     s.wheels[0] = (td_wheel_spec){.name = "sprocket", .role = TD_WHEEL_SPROCKET, .x = 0.3, .z = 0.15,
                                   .radius = r, .width = 0.04, .mass = 5};
     s.wheels[1] = (td_wheel_spec){.name = "idler", .role = TD_WHEEL_IDLER, .x = 0.3 - 0.9 * q * link,
@@ -275,19 +288,24 @@ static void test_layout_closes_stretched_chain(void **state)
     /* the idler ends q links behind the sprocket */
     assert_close(s.wheels[0].x - L.circles[L.idler].x, q * link, 1e-9, 0);
     assert_close(L.travel, 0.1 * q * link, 1e-8, 0);
-    /* every link is a chord of the stretched length, and the last pin is the first one */
+    /* every shoe is a chord of its pitch and every bushing one of its stretch F_t / k, on the
+       wheels too (so each starts at F_t), and the last pin is the first one */
     for (int k = 0; k < s.shoe.count; ++k) {
-        td_wrap_point a = wrap_path_point(&L.path, L.s_pin[k]), b = wrap_path_point(&L.path, L.s_pin[k + 1]);
-        assert_close(hypot(b.x - a.x, b.z - a.z), link, 1e-10, 0);
+        td_wrap_point a = wrap_path_point(&L.path, L.s_pin[k]), b = wrap_path_point(&L.path, L.s_front[k]);
+        td_wrap_point c = wrap_path_point(&L.path, L.s_pin[k + 1]);
+        assert_close(hypot(b.x - a.x, b.z - a.z), 0.072, 1e-10, 0);
+        assert_close(hypot(c.x - b.x, c.z - b.z), Ft / 5e6, 1e-8, 0);
     }
     td_wrap_point first = wrap_path_point(&L.path, L.s_pin[0]);
     td_wrap_point last = wrap_path_point(&L.path, L.s_pin[s.shoe.count]);
     assert_close(hypot(last.x - first.x, last.z - first.z), 0.0, 0, 1e-8);
     /* two parallel strands: the spring holds 2 F_t */
     assert_close(L.preload, 2 * Ft, 1e-9, 0);
-    /* the path starts where it arrives on the sprocket from the bottom run: a pin at -pi/2 */
-    assert_close(cos(L.tooth_phase), 0.0, 0, 1e-8);
-    assert_close(sin(L.tooth_phase), -1.0, 0, 1e-8);
+    /* the path starts where it arrives on the sprocket from the bottom run, at -pi/2, with shoe 0's
+       back marker; the pin (middle of the last bushing's gap) is half a stretch before it on the
+       straight, so the teeth are phased at -pi/2 - atan(g / 2R) */
+    double g = Ft / 5e6;
+    assert_close(L.tooth_phase, -0.5 * TD_PI - atan(0.5 * g / L.circles[0].r), 0, 1e-9);
     /* bottom-run shoes are level, moving forward; top-run shoes travel backwards */
     int bottom = 0, top = 0;
     for (int k = 0; k < s.shoe.count; ++k) {

@@ -55,7 +55,8 @@ static void test_weeder_cases_load_and_close(void **state)
         assert_close(c.terrain->exciters[0].diameter, table2_h[g - 1], 1e-12, 0);
         double link = 0.072 + v->tracks[0].pretension / v->tracks[0].bushing.stiffness;
         assert_close(v->tracks[0].drive.w1 * 8 * link / (2 * TD_PI), table2_v[g - 1], 1e-4, 0);
-        /* both tracks close: every link at the stretched length, last pin on the first */
+        /* both tracks close: every shoe a chord of its pitch, every bushing one of its stretch,
+           last pin on the first */
         for (int t = 0; t < 2; ++t) {
             td_track_layout L;
             td_error e2 = {0};
@@ -65,8 +66,10 @@ static void test_weeder_cases_load_and_close(void **state)
             assert_close(L.link, link, 1e-15, 0);
             for (int k = 0; k < 30; ++k) {
                 td_wrap_point a = wrap_path_point(&L.path, L.s_pin[k]);
-                td_wrap_point b = wrap_path_point(&L.path, L.s_pin[k + 1]);
-                assert_close(hypot(b.x - a.x, b.z - a.z), link, 1e-9, 0);
+                td_wrap_point b = wrap_path_point(&L.path, L.s_front[k]);
+                td_wrap_point d = wrap_path_point(&L.path, L.s_pin[k + 1]);
+                assert_close(hypot(b.x - a.x, b.z - a.z), 0.072, 1e-9, 0);
+                assert_close(hypot(d.x - b.x, d.z - b.z), link - 0.072, 1e-6, 0);
             }
             td_wrap_point a = wrap_path_point(&L.path, L.s_pin[0]), b = wrap_path_point(&L.path, L.s_pin[30]);
             assert_close(hypot(b.x - a.x, b.z - a.z), 0.0, 0, 1e-8);
@@ -129,9 +132,9 @@ static void test_terrain_check_refuses_overlapping_exciters(void **state)
 }
 
 /* The builder end to end, without contacts: at assembly every bushing's markers are apart by the
-   stretch F_t / k along a straight run, and by (F_t / k) cos(dtheta / 2) where the two shoes meet at
-   an angle dtheta on a wheel (each marker sits half the stretch back along its own shoe's chord);
-   the tensioner spring starts at its preload. Skipped until the element rows are in the build. */
+   stretch F_t / k, on the straights and where the two shoes meet at an angle on a wheel (the layout
+   lays the bushings' gaps as chords of that length, wrap_belt_walk), so the whole belt starts at
+   F_t; the tensioner spring starts at its preload. Skipped until the element rows are in the build. */
 static void test_build_starts_stretched_to_pretension(void **state)
 {
     (void)state;
@@ -160,11 +163,9 @@ static void test_build_starts_stretched_to_pretension(void **state)
     assert_int_equal(world_step(w, &err), TD_OK);
     double delta = s.pretension / s.bushing.stiffness;
     for (int k = 0; k < ids.shoe_count; ++k) {
-        double dth = ids.layout.shoe[(k + 1) % ids.shoe_count].angle - ids.layout.shoe[k].angle;
-        dth = remainder(dth, 2 * TD_PI);
         const td_element *e = &w->elements[ids.bushing[k].index];
         /* one step of 10 us moves a marker by < 0.1 um against a 200 um stretch */
-        assert_close(e->report[3], delta * cos(0.5 * dth), 2e-3, 0);
+        assert_close(e->report[3], delta, 2e-3, 0);
     }
     assert_close(w->elements[ids.spring.index].report[0], ids.layout.preload, 1e-3, 0);
     track_ids_free(&ids);
