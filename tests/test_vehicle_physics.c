@@ -300,6 +300,16 @@ typedef struct planar_vehicle {
     double belt_mass;  /* kg  the shoes */
 } planar_vehicle;
 
+/* The weeder g5 drive's final speed (rad/s), read from the case. */
+static double pv_case_w1(void)
+{
+    td_case c;
+    load_case(WEEDER, NULL, 0, &c);
+    double w1 = c.vehicle->tracks[0].drive.w1;
+    case_free(&c);
+    return w1;
+}
+
 static void planar_vehicle_build(planar_vehicle *pv, double drop, double t0, double t1, double w1)
 {
     load_case(WEEDER, NULL, 0, &pv->c);
@@ -346,32 +356,71 @@ static double wheel_contact_z(const planar_vehicle *pv)
    reaction, down), and the wheels receive from the belt the weight of everything but the belt,
    (m - m_belt) g: the belt is in equilibrium under the floor's push, the wheels' push and its own
    weight, its bushings being internal to it (the tension's pushes on the sprocket and idler cancel
-   in the sum). Averaged over 0.1 s against the contacts' chatter; at rest means the chassis moves
-   at < 1 mm/s. 0.5 % as the issue asks: what is left of the drop's bounce after 0.8 s. */
+   in the sum). Averaged over 0.1 s, because the contacts chatter (instantaneous wheel forces swing
+   between 0.1 and 2 times the mean, see /work/notes/tracktests.md); settled means the chassis'
+   mean vertical speed over that window is below 1 mm/s. 0.5 % as the issue asks. */
 static void test_vehicle_at_rest_carries_its_weight_through_its_wheels(void **state)
 {
     (void)state;
     planar_vehicle pv;
     planar_vehicle_build(&pv, 0.002, 100.0, 101.0, 0.0);
-    run_until(pv.w, 0.7);
-    double floor = 0.0, wheels = 0.0;
+    run_until(pv.w, 0.9);
+    double floor = 0.0, wheels = 0.0, vz = 0.0;
     int n = 0;
-    while (world_time(pv.w) < 0.8) {
+    while (world_time(pv.w) < 1.0) {
         run_until(pv.w, world_time(pv.w) + world_dt(pv.w));
         floor += -pv.w->load[pv.ground.index].contact_force.z;
         wheels += wheel_contact_z(&pv);
+        vz += world_body_velocity(pv.w, pv.ids.chassis).z;
         ++n;
     }
     floor /= n;
     wheels /= n;
+    vz /= n;
     double g = 9.8;
     td_vec3 vc = world_body_velocity(pv.w, pv.ids.chassis);
     print_message("vehicle at rest: m = %.2f kg (belt %.2f kg): floor %.2f N vs m g %.2f N; wheels %.2f N vs "
-                  "(m - m_belt) g %.2f N; chassis |v| %.2g m/s\n", pv.mass, pv.belt_mass, floor, pv.mass * g,
-                  wheels, (pv.mass - pv.belt_mass) * g, v3_len(vc));
-    assert_true(v3_len(vc) < 1e-3);
+                  "(m - m_belt) g %.2f N; chassis mean v_z %.2g m/s, v at the end (%.2g, %.2g) m/s\n", pv.mass,
+                  pv.belt_mass, floor, pv.mass * g, wheels, (pv.mass - pv.belt_mass) * g, vz, vc.x, vc.z);
+    assert_true(fabs(vz) < 1e-3);
     assert_close(floor, pv.mass * g, 0.005, 0);
     assert_close(wheels, (pv.mass - pv.belt_mass) * g, 0.005, 0);
+    planar_vehicle_free(&pv);
+}
+
+/* Driven at constant sprocket speed omega on the flat floor. The belt is a chain on an n-tooth
+   sprocket: each tooth passage (2 pi / n of a turn) moves one link (shoe + bushing gap, p + T / k)
+   past the chassis, so the bottom run lies still on the floor while the chassis moves at
+   V = omega n (p + T / k) / (2 pi), the chain's mean speed; omega r_pitch with r_pitch = link /
+   (2 sin(pi / n)), the pitch circle's radius, is faster by (pi / n) / sin(pi / n) - 1 = 2.6 % for
+   n = 8 (the polygon effect). The slip on top of that: at constant speed on a flat floor the
+   floor only has to push against the drivetrain's damping losses, a small fraction of mu N, and
+   the regularised friction (kernels/law_penalty.h) gives a fraction f of mu_s N at a slip speed
+   below the stiction speed v_s = 10 mm/s (STEP(v, 0, 0, v_s, mu_s) reaches mu_s at v_s). So
+   |V - omega n link / (2 pi)| < v_s, 2 % of V here, while omega r_pitch is 12.7 mm/s off. V is
+   averaged over two tooth periods, which removes the polygon's speed ripple. The STEP ramp takes
+   omega from 0 at 0.2 s to the weeder g5's 5.3 rad/s at 0.5 s. */
+static void test_vehicle_driven_runs_at_chain_speed_within_regularised_slip(void **state)
+{
+    (void)state;
+    planar_vehicle pv;
+    double w1 = pv_case_w1();
+    planar_vehicle_build(&pv, 0.002, 0.2, 0.5, w1);
+    const td_track_spec *t = &pv.c.vehicle->tracks[0];
+    int n = t->sprocket.teeth;
+    double link = t->shoe.pitch + t->pretension / t->bushing.stiffness;
+    double v_chain = w1 * n * link / (2 * TD_PI), v_pitch = w1 * link / (2 * sin(TD_PI / n));
+    double period = 2 * TD_PI / (n * w1), t_end = 1.3;
+    run_until(pv.w, t_end - 2 * period);
+    double x0 = world_body_pose(pv.w, pv.ids.chassis).p.x;
+    run_until(pv.w, t_end);
+    double V = (world_body_pose(pv.w, pv.ids.chassis).p.x - x0) / (2 * period);
+    const td_element *motor = &pv.w->elements[pv.ids.tracks[0].motor.index];
+    const td_penalty_params *law = pv.c.contacts[0].params;
+    print_message("driven at %.4f rad/s: V = %.4f m/s; chain speed omega n link / 2 pi = %.4f m/s, omega r_pitch = "
+                  "%.4f m/s; sprocket at %.4f rad/s, torque %.1f N*m\n", w1, V, v_chain, v_pitch, motor->report[1],
+                  motor->report[0]);
+    assert_close(V, v_chain, 0, law->v_s);
     planar_vehicle_free(&pv);
 }
 
@@ -463,6 +512,7 @@ int main(void)
         cmocka_unit_test(test_two_wheel_track_at_rest_carries_uniform_pretension),
         cmocka_unit_test(test_weeder_track_at_rest_balances_tensioner_and_wheels),
         cmocka_unit_test(test_vehicle_at_rest_carries_its_weight_through_its_wheels),
+        cmocka_unit_test(test_vehicle_driven_runs_at_chain_speed_within_regularised_slip),
         cmocka_unit_test(test_roller_over_exciter_reproduces_penalty_law),
     };
     return cmocka_run_group_tests_name("vehicle_physics", tests, NULL, NULL);
