@@ -77,6 +77,14 @@ td_status wrap_path_build(const td_circle *circles, int n, const char *const *na
         for (int j = i + 1; j < n; ++j) {
             double d = hypot(circles[j].x - circles[i].x, circles[j].z - circles[i].z);
             double gap = d - circles[i].r - circles[j].r;
+            if (gap < -tol && d + fmin(circles[i].r, circles[j].r) <= fmax(circles[i].r, circles[j].r)) {
+                int in = circles[i].r < circles[j].r ? i : j, out = in == i ? j : i;
+                return td_error_set(err, TD_ERR_INPUT,
+                                    "%s: %s lies inside %s (centres %.4f m apart, pitch radii %.4f and "
+                                    "%.4f m); a wheel needs its own place on the frame",
+                                    where, circle_name(names, in, b1, sizeof b1),
+                                    circle_name(names, out, b2, sizeof b2), d, circles[in].r, circles[out].r);
+            }
             if (gap < -tol)
                 return td_error_set(err, TD_ERR_INPUT,
                                     "%s: %s and %s overlap by %.1f mm (centres %.4f m apart, pitch "

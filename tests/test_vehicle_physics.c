@@ -28,6 +28,9 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "bushing.h"
 #include "element.h"
@@ -506,6 +509,69 @@ static void test_roller_over_exciter_reproduces_penalty_law(void **state)
     case_free(&c);
 }
 
+/* ---- 5. impossible geometry -------------------------------------------------------------------- */
+
+/* Each tests/bad/ case below is the weeder g5 with one impossible change; `trackdem run` must exit
+   with 2, print one message naming the file, the track's JSON path and what is wrong with how much,
+   and write nothing. (tests/test_case.c's corpus test checks the same messages in-process.) The
+   valid twin, the unmodified case, builds. */
+static void test_builder_refuses_impossible_geometry_from_the_command_line(void **state)
+{
+    (void)state;
+    static const struct { const char *file, *message; } bad[] = {
+        {"track_too_short.json", "vehicle.tracks[0] (mirrored as 'right'): track 'left': track too short to wrap: "
+                                 "27 shoes at a link of 0.0722 m (1.9494 m of chain) miss"},
+        {"track_too_long.json", "vehicle.tracks[0] (mirrored as 'right'): track 'left': track too long for the "
+                                "tensioner: 33 shoes"},
+        {"wheels_overlap.json", "vehicle.tracks[0] (mirrored as 'right'): track 'left': roller_front and "
+                                "roller_mid overlap by"},
+        {"wheel_inside_wheel.json", "vehicle.tracks[0] (mirrored as 'right'): track 'left': hub lies inside sprocket"},
+        {"tracks_overlap.json", "vehicle.tracks[0].y (mirrored as 'right'): track 'right' overlaps track 'left' by "
+                                "30.0 mm"},
+    };
+    const char *bin = getenv("TRACKDEM");
+    if (!bin) bin = "./trackdem";
+    char dir[] = "/tmp/td_vphys_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    for (int i = 0; i < TD_COUNT(bad); ++i) {
+        char cmd[1024], path[600];
+        snprintf(cmd, sizeof cmd, "%s run tests/bad/%s --out '%s/out' --quiet 2>'%s/err.txt' >/dev/null", bin,
+                 bad[i].file, dir, dir);
+        int rc = system(cmd);
+        assert_true(WIFEXITED(rc));
+        assert_int_equal(WEXITSTATUS(rc), 2);
+        snprintf(path, sizeof path, "%s/err.txt", dir);
+        FILE *f = fopen(path, "rb");
+        assert_non_null(f);
+        char msg[2048] = "";
+        size_t n = fread(msg, 1, sizeof msg - 1, f);
+        msg[n] = 0;
+        fclose(f);
+        char head[256];
+        snprintf(head, sizeof head, "trackdem: error: tests/bad/%s: ", bad[i].file);
+        if (!strstr(msg, head) || !strstr(msg, bad[i].message))
+            print_error("%s: stderr was: %s\nwanted: %s%s\n", bad[i].file, msg, head, bad[i].message);
+        assert_non_null(strstr(msg, head));
+        assert_non_null(strstr(msg, bad[i].message));
+        struct stat st;
+        snprintf(path, sizeof path, "%s/out", dir);
+        assert_true(stat(path, &st) != 0);  /* nothing written */
+    }
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+    /* the valid twin */
+    td_case c;
+    load_case(WEEDER, NULL, 0, &c);
+    td_world *w = NULL;
+    td_error err = {0};
+    td_status st = case_build(&c, &w, &err);
+    if (st != TD_OK) print_error("%s\n", err.msg);
+    assert_int_equal(st, TD_OK);
+    world_destroy(w);
+    case_free(&c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -514,6 +580,7 @@ int main(void)
         cmocka_unit_test(test_vehicle_at_rest_carries_its_weight_through_its_wheels),
         cmocka_unit_test(test_vehicle_driven_runs_at_chain_speed_within_regularised_slip),
         cmocka_unit_test(test_roller_over_exciter_reproduces_penalty_law),
+        cmocka_unit_test(test_builder_refuses_impossible_geometry_from_the_command_line),
     };
     return cmocka_run_group_tests_name("vehicle_physics", tests, NULL, NULL);
 }
