@@ -359,9 +359,10 @@ static double wheel_contact_z(const planar_vehicle *pv)
    reaction, down), and the wheels receive from the belt the weight of everything but the belt,
    (m - m_belt) g: the belt is in equilibrium under the floor's push, the wheels' push and its own
    weight, its bushings being internal to it (the tension's pushes on the sprocket and idler cancel
-   in the sum). Averaged over 0.1 s, because the contacts chatter (instantaneous wheel forces swing
-   between 0.1 and 2 times the mean, see /work/notes/tracktests.md); settled means the chassis'
-   mean vertical speed over that window is below 1 mm/s. 0.5 % as the issue asks. */
+   in the sum). Averaged over 0.1 s, because what is left of the drop's bounce still rings at
+   +-0.6 % at 1 s (before the penalty law's rate limit, at dt = 35 us, the contacts chattered at
+   +-55 % for good and the machine crept at 5 mm/s); at rest means the chassis' mean vertical speed
+   over the window and its speed at the end are below 1 mm/s. 0.5 % as the issue asks. */
 static void test_vehicle_at_rest_carries_its_weight_through_its_wheels(void **state)
 {
     (void)state;
@@ -386,6 +387,7 @@ static void test_vehicle_at_rest_carries_its_weight_through_its_wheels(void **st
                   "(m - m_belt) g %.2f N; chassis mean v_z %.2g m/s, v at the end (%.2g, %.2g) m/s\n", pv.mass,
                   pv.belt_mass, floor, pv.mass * g, wheels, (pv.mass - pv.belt_mass) * g, vz, vc.x, vc.z);
     assert_true(fabs(vz) < 1e-3);
+    assert_true(v3_len(vc) < 1e-3);
     assert_close(floor, pv.mass * g, 0.005, 0);
     assert_close(wheels, (pv.mass - pv.belt_mass) * g, 0.005, 0);
     planar_vehicle_free(&pv);
@@ -400,9 +402,12 @@ static void test_vehicle_at_rest_carries_its_weight_through_its_wheels(void **st
    floor only has to push against the drivetrain's damping losses, a small fraction of mu N, and
    the regularised friction (kernels/law_penalty.h) gives a fraction f of mu_s N at a slip speed
    below the stiction speed v_s = 10 mm/s (STEP(v, 0, 0, v_s, mu_s) reaches mu_s at v_s). So
-   |V - omega n link / (2 pi)| < v_s, 2 % of V here, while omega r_pitch is 12.7 mm/s off. V is
-   averaged over two tooth periods, which removes the polygon's speed ripple. The STEP ramp takes
-   omega from 0 at 0.2 s to the weeder g5's 5.3 rad/s at 0.5 s. */
+   |V - omega n link / (2 pi)| < v_s, 2 % of V here, while omega r_pitch is 12.7 mm/s off. V and
+   the sprocket's speed omega (relative to the chassis, from the motor) are averaged over twelve
+   tooth periods from 0.8 s: the polygon's ripple repeats every period, and the machine's pitch
+   and bounce beat with it (V alternates between about 0.47 and 0.52 m/s from one period to the
+   next), so short windows would measure the beat, not the slip. The STEP ramp takes omega from 0
+   at 0.2 s to the weeder g5's 5.3 rad/s at 0.5 s. */
 static void test_vehicle_driven_runs_at_chain_speed_within_regularised_slip(void **state)
 {
     (void)state;
@@ -412,17 +417,22 @@ static void test_vehicle_driven_runs_at_chain_speed_within_regularised_slip(void
     const td_track_spec *t = &pv.c.vehicle->tracks[0];
     int n = t->sprocket.teeth;
     double link = t->shoe.pitch + t->pretension / t->bushing.stiffness;
-    double v_chain = w1 * n * link / (2 * TD_PI), v_pitch = w1 * link / (2 * sin(TD_PI / n));
-    double period = 2 * TD_PI / (n * w1), t_end = 1.3;
-    run_until(pv.w, t_end - 2 * period);
-    double x0 = world_body_pose(pv.w, pv.ids.chassis).p.x;
-    run_until(pv.w, t_end);
-    double V = (world_body_pose(pv.w, pv.ids.chassis).p.x - x0) / (2 * period);
+    double period = 2 * TD_PI / (n * w1), t0 = 0.8, t_end = t0 + 12 * period;
     const td_element *motor = &pv.w->elements[pv.ids.tracks[0].motor.index];
+    run_until(pv.w, t0);
+    double x0 = world_body_pose(pv.w, pv.ids.chassis).p.x, turned = 0.0;
+    while (world_time(pv.w) < t_end - 0.5 * world_dt(pv.w)) {
+        run_until(pv.w, world_time(pv.w) + world_dt(pv.w));
+        turned += motor->report[1] * world_dt(pv.w);
+    }
+    double span = world_time(pv.w) - t0;
+    double V = (world_body_pose(pv.w, pv.ids.chassis).p.x - x0) / span, omega = turned / span;
+    double v_chain = omega * n * link / (2 * TD_PI), v_pitch = omega * link / (2 * sin(TD_PI / n));
     const td_penalty_params *law = pv.c.contacts[0].params;
-    print_message("driven at %.4f rad/s: V = %.4f m/s; chain speed omega n link / 2 pi = %.4f m/s, omega r_pitch = "
-                  "%.4f m/s; sprocket at %.4f rad/s, torque %.1f N*m\n", w1, V, v_chain, v_pitch, motor->report[1],
-                  motor->report[0]);
+    print_message("driven at %.4f rad/s (profile %.4f rad/s): V = %.4f m/s; chain speed omega n link / 2 pi = %.4f "
+                  "m/s, omega r_pitch = %.4f m/s\n", omega, w1, V, v_chain, v_pitch);
+    /* the motor tracks its profile's angle, so on average it turns at the profile's speed */
+    assert_close(omega, w1, 0.01, 0);
     assert_close(V, v_chain, 0, law->v_s);
     planar_vehicle_free(&pv);
 }
