@@ -402,12 +402,12 @@ static void test_vehicle_at_rest_carries_its_weight_through_its_wheels(void **st
    floor only has to push against the drivetrain's damping losses, a small fraction of mu N, and
    the regularised friction (kernels/law_penalty.h) gives a fraction f of mu_s N at a slip speed
    below the stiction speed v_s = 10 mm/s (STEP(v, 0, 0, v_s, mu_s) reaches mu_s at v_s). So
-   |V - omega n link / (2 pi)| < v_s, 2 % of V here, while omega r_pitch is 12.7 mm/s off. V and
+   |V - omega n link / (2 pi)| < v_s, 2 % of V here, while omega r_pitch is 13 mm/s off. V and
    the sprocket's speed omega (relative to the chassis, from the motor) are averaged over twelve
    tooth periods from 0.8 s: the polygon's ripple repeats every period, and the machine's pitch
    and bounce beat with it (V alternates between about 0.47 and 0.52 m/s from one period to the
    next), so short windows would measure the beat, not the slip. The STEP ramp takes omega from 0
-   at 0.2 s to the weeder g5's 5.3 rad/s at 0.5 s. */
+   at 0.2 s to the weeder g5 drive's w1 at 0.5 s (5.44 rad/s: 0.50 m/s at the chain's speed). */
 static void test_vehicle_driven_runs_at_chain_speed_within_regularised_slip(void **state)
 {
     (void)state;
