@@ -21,8 +21,7 @@
  *
  * Tension of a bushing: the bushings are zero-length springs between a shoe's front pin marker and
  * the next shoe's back marker, so at rest (no damping force) the force they carry is k |offset|
- * (element report[3] is |offset|). report[0] projects the force on the line between the two shoes'
- * centres, which is not the belt's direction where two shoes meet at an angle on a wheel.
+ * (element report[3] is |offset|), whatever the direction the two shoes meet at.
  */
 #include "test_util.h"
 
