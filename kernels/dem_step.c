@@ -1,36 +1,56 @@
 /* kernels/dem_step.c: see dem_step.h. */
 #include "dem_step.h"
 
-int dem_step_forces(const td_dem_wall_arrays *wa, const td_dem_pair_arrays *pa, int *wall_contacts)
-{
-    int nblocks = (wa->count + wa->block - 1) / wa->block;
-    int touching = 0, walls = 0;
-#pragma omp parallel for schedule(static, TD_DEM_STEP_CHUNK) reduction(+ : touching, walls)
-    for (int b = 0; b < nblocks; ++b) {
-        walls += dem_wall_forces_block(wa, b);
-        int i1 = (b + 1) * wa->block < wa->count ? (b + 1) * wa->block : wa->count;
-        touching += dem_pair_forces_rows(pa, b * wa->block, i1);
-    }
-    *wall_contacts = walls;
-    return touching;
-}
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
-double dem_step_gather_integrate(const td_dem_gather_arrays *g, const td_dem_integrate_arrays *ia, const double *x0,
-                                 const double *y0, const double *z0, int block)
+/* Gather and move particles i0 .. i1-1; returns the largest squared displacement. */
+static double dem_step_finish(const td_dem_gather_arrays *g, const td_dem_integrate_arrays *ia, const double *x0,
+                              const double *y0, const double *z0, int i0, int i1)
 {
     double m2 = 0.0;
-    int nblocks = (g->count + block - 1) / block;
-    /* the same blocks to the same threads as stage 1: each thread reads back what it wrote */
-#pragma omp parallel for schedule(static, TD_DEM_STEP_CHUNK) reduction(max : m2)
-    for (int b = 0; b < nblocks; ++b) {
-        int i1 = (b + 1) * block < g->count ? (b + 1) * block : g->count;
-        for (int i = b * block; i < i1; ++i) {
-            dem_gather_one(g, i);
-            dem_integrate_one(ia, i);
-            double dx = ia->x[i] - x0[i], dy = ia->y[i] - y0[i], dz = ia->z[i] - z0[i];
-            double d2 = dx * dx + dy * dy + dz * dz;
-            m2 = d2 > m2 ? d2 : m2;
-        }
+    for (int i = i0; i < i1; ++i) {
+        dem_gather_one(g, i);
+        dem_integrate_one(ia, i);
+        double dx = ia->x[i] - x0[i], dy = ia->y[i] - y0[i], dz = ia->z[i] - z0[i];
+        double d2 = dx * dx + dy * dy + dz * dz;
+        m2 = d2 > m2 ? d2 : m2;
     }
     return m2;
+}
+
+int dem_step_fused_pass(const td_dem_wall_arrays *wa, const td_dem_pair_arrays *pa, const td_dem_gather_arrays *g,
+                        const td_dem_integrate_arrays *ia, const double *x0, const double *y0, const double *z0,
+                        const int32_t *reach, int *wall_contacts, double *moved2)
+{
+    const int n = wa->count, block = wa->block;
+    const int nblocks = (n + block - 1) / block;
+    int touching = 0, walls = 0;
+    double m2 = 0.0;
+#pragma omp parallel reduction(+ : touching, walls) reduction(max : m2)
+    {
+        int t = 0, nt = 1;
+#ifdef _OPENMP
+        t = omp_get_thread_num(), nt = omp_get_num_threads();
+#endif
+        int b0 = (int)((int64_t)nblocks * t / nt), b1 = (int)((int64_t)nblocks * (t + 1) / nt);
+        int s = b0 * block < n ? b0 * block : n, e = b1 * block < n ? b1 * block : n;
+        /* the halo: particles from s on that rows before s pair with */
+        int h = s > 0 ? reach[s - 1] : s;
+        h = h < s ? s : h > e ? e : h;
+        for (int b = b0; b < b1; ++b) {
+            int i0 = b * block, i1 = i0 + block < n ? i0 + block : n;
+            walls += dem_wall_forces_block(wa, b);
+            touching += dem_pair_forces_rows(pa, i0, i1);
+            double d = dem_step_finish(g, ia, x0, y0, z0, i0 > h ? i0 : h, i1);
+            m2 = d > m2 ? d : m2;
+        }
+#pragma omp barrier
+        double d = dem_step_finish(g, ia, x0, y0, z0, s, h);
+        m2 = d > m2 ? d : m2;
+    }
+    *wall_contacts = walls;
+    *moved2 = m2;
+    return touching;
 }

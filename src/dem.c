@@ -256,9 +256,9 @@ void dem_integrate(td_particles *ps)
     ps->profile.integrate += td_wall_time() - t0;
 }
 
-/* One step by the fused kernels (kernels/dem_step.h): the same bits as dem_forces + dem_integrate
-   with two barriers instead of four. Its profile books walls + pairs under pairs and gather +
-   integration under gather (profile_kernels selects the separate, per-kernel timed path). */
+/* One step by the fused pass (kernels/dem_step.h): the same bits as dem_forces + dem_integrate
+   with one barrier instead of four. Its profile books the whole pass under pairs (profile_kernels
+   selects the separate, per-kernel timed path). */
 static void dem_step_fused(td_particles *ps)
 {
     dem_neighbours(ps);
@@ -266,16 +266,14 @@ static void dem_step_fused(td_particles *ps)
     td_dem_wall_geom geom[TD_DEM_WALL_MAX];
     td_dem_wall_arrays wa = dem_wall_arrays(ps, geom);
     td_dem_pair_arrays pa = dem_pair_arrays(ps);
-    ps->contacts = dem_step_forces(&wa, &pa, &ps->wall_contacts);
-    dem_wall_reactions(ps);
-    double t2 = td_wall_time();
-    ps->profile.pairs += t2 - t1;
     td_dem_gather_arrays ga = dem_gather_arrays(ps);
     td_dem_integrate_arrays ia = dem_integrate_arrays(ps);
-    ps->moved2 = dem_step_gather_integrate(&ga, &ia, ps->x0, ps->y0, ps->z0, TD_DEM_BLOCK);
+    ps->contacts = dem_step_fused_pass(&wa, &pa, &ga, &ia, ps->x0, ps->y0, ps->z0, ps->pair_reach, &ps->wall_contacts,
+                                       &ps->moved2);
+    dem_wall_reactions(ps);
     ps->has_moved2 = true;  /* the next neighbour update needs no pass of its own */
     ps->step++;
-    ps->profile.gather += td_wall_time() - t2;
+    ps->profile.pairs += td_wall_time() - t1;
 }
 
 td_status dem_check(const td_particles *ps, td_error *err)

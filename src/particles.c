@@ -71,6 +71,7 @@ void particles_destroy(td_particles *ps)
     for (int w = 0; w < ps->plane_count; ++w)
         td_free(ps->planes[w].mesh_local), td_free(ps->planes[w].mesh_world), td_free(ps->planes[w].mesh_triangles);
     td_free(ps->index_of_tag);
+    td_free(ps->pair_reach);
     td_free(ps->pair_start);
     td_free(ps->pair_j);
     td_free(ps->rev_start);
@@ -155,6 +156,7 @@ static void particles_grow(td_particles *ps, int need)
         ps->wall_history[w] = td_realloc(ps->wall_history[w], (size_t)cap * 3 * sizeof(double)),
         ps->wall_roll[w] = td_realloc(ps->wall_roll[w], (size_t)cap * 3 * sizeof(double));
     ps->index_of_tag = td_realloc(ps->index_of_tag, (size_t)cap * sizeof(int32_t));
+    ps->pair_reach = td_realloc(ps->pair_reach, (size_t)cap * sizeof(int32_t));
     ps->scratch_cell = td_realloc(ps->scratch_cell, (size_t)cap * sizeof(int32_t));
     ps->scratch_order = td_realloc(ps->scratch_order, (size_t)cap * sizeof(int32_t));
     ps->scratch_i = td_realloc(ps->scratch_i, (size_t)cap * sizeof(int32_t));
@@ -506,6 +508,14 @@ void particles_rebuild(td_particles *ps)
 #pragma omp parallel for schedule(dynamic, 256)
     for (int i = 0; i < n; ++i) particles_pairs_of(ps, i, ps->pair_j + ps->pair_start[i]);
 
+    /* how far the rows reach (the fused step's halos) */
+    int32_t reach = 0;
+    for (int i = 0; i < n; ++i) {
+        for (int64_t p = ps->pair_start[i]; p < ps->pair_start[i + 1]; ++p)
+            reach = ps->pair_j[p] + 1 > reach ? ps->pair_j[p] + 1 : reach;
+        ps->pair_reach[i] = reach > i + 1 ? reach : i + 1;
+    }
+
     /* 6. transpose */
     memset(ps->rev_start, 0, (size_t)(n + 1) * sizeof(int32_t));
     for (int64_t p = 0; p < total; ++p) ps->rev_start[ps->pair_j[p] + 1]++;
@@ -574,7 +584,7 @@ size_t particles_memory_bytes(const td_particles *ps)
     size_t b = sizeof *ps;
     b += (size_t)ps->capacity * (TD_DEM_D_ARRAYS * sizeof(double) + TD_DEM_I_ARRAYS * sizeof(int32_t));
     b += (size_t)ps->capacity * (size_t)ps->plane_count * 6 * sizeof(double);
-    b += (size_t)ps->capacity * (3 * sizeof(int32_t) + 4 * sizeof(int32_t) + sizeof(double) * 4);  /* index, scratch */
+    b += (size_t)ps->capacity * (4 * sizeof(int32_t) + 4 * sizeof(int32_t) + sizeof(double) * 4);  /* index, reach, scratch */
     b += (size_t)ps->pair_capacity * (3 * sizeof(int32_t) + (ps->pair_roll ? 12 : 9) * sizeof(double) + 1);
     b += (size_t)ps->cell_capacity * sizeof(int32_t);
     b += (size_t)ps->old_capacity * sizeof(td_dem_history_entry);

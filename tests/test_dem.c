@@ -438,6 +438,42 @@ static void test_batched_pair_kernel_same_bits(void **state)
     particles_destroy(ps);
 }
 
+/* The fused pass moves a particle as soon as its rows are done, except a thread's halo (the
+   particles that earlier threads' rows still pair with): on a bed wide enough that the halo of the
+   second thread is a small part of its range, 1 and 2 threads must still give the same bytes. */
+static void test_fused_pass_halo_bit_identical(void **state)
+{
+    (void)state;
+    enum { K = 12, N = K * K * K };
+    td_particle_state *s[2];
+    for (int k = 0; k < 2; ++k) {
+        double a = 4.8e-3, L = K * a;  /* 2.5 mm spheres 0.2 mm apart: a dense, touching lattice */
+        td_particles *ps = make_system(v3(0, 0, 0), v3(L, L, 0.1), true, true, 0.5, 0.5, v3(0, 0, -9.81));
+        td_rng r = td_rng_seed(3);
+        for (int i = 0; i < N; ++i) {
+            td_vec3 x = v3((i % K + 0.5) * a + td_rng_uniform(&r, -2e-4, 2e-4), (i / K % K + 0.5) * a + td_rng_uniform(&r, -2e-4, 2e-4),
+                           (i / (K * K) + 0.5) * a + td_rng_uniform(&r, -2e-4, 2e-4));
+            add(ps, x, v3(td_rng_uniform(&r, -0.05, 0.05), 0, 0), v3(0, td_rng_uniform(&r, -5, 5), 0), 2.5e-3);
+        }
+        td_error err = {0};
+        assert_int_equal(dem_add_plane(ps, v3(0, 0, 0), v3(0, 0, 1), 0, &err), 0);
+        ps->spec.threads = k + 1;
+        run_cloud(ps, 40, 0);
+        /* thread 1 of 2 starts at block 3 of 7; its halo ends well before its last block */
+        int start = (N / TD_DEM_BLOCK + 1) / 2 * TD_DEM_BLOCK;
+        assert_true(ps->pair_reach[start - 1] < N - TD_DEM_BLOCK);
+        assert_true(ps->contacts > N);
+        s[k] = calloc(N, sizeof *s[k]);
+        for (int t = 0; t < N; ++t) particles_get(ps, t, &s[k][t]);
+        particles_destroy(ps);
+    }
+    assert_memory_equal(s[0], s[1], N * sizeof *s[0]);
+    for (int k = 0; k < 2; ++k) free(s[k]);
+#ifdef _OPENMP
+    omp_set_num_threads(1);
+#endif
+}
+
 /* The same case on 1 and 2 threads, and by the separate kernels (--profile) on 2 threads instead
    of the fused step: every byte of the final state by tag. */
 static void test_one_and_two_threads_bit_identical(void **state)
@@ -482,6 +518,7 @@ int main(void)
         cmocka_unit_test(test_history_survives_rebuilds),
         cmocka_unit_test(test_batched_pair_kernel_same_bits),
         cmocka_unit_test(test_one_and_two_threads_bit_identical),
+        cmocka_unit_test(test_fused_pass_halo_bit_identical),
     };
     return cmocka_run_group_tests_name("dem", tests, NULL, NULL);
 }
