@@ -56,6 +56,8 @@ typedef struct td_contact_output {
     double tangential;  /* N    tangential force magnitude */
     td_vec3 torque;     /* N*m  torque on b from rolling resistance (a receives the opposite), world */
     double k_t;         /* N/m  tangential stiffness the base law used here (0: none; rolling uses it) */
+    double limited;     /* 1    1 when a rate limit capped a force at this point this step, else 0
+                               (the engine zeroes it before the law runs: laws without one skip it) */
 } td_contact_output;
 
 #endif

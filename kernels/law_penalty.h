@@ -79,18 +79,20 @@ static inline void penalty_force(const td_penalty_params *p, const td_contact_in
     double spring = p->e == 1.0 ? p->k * d : p->k * pow(d, p->e);
     double c = td_step(d, 0.0, 0.0, p->d_ramp, p->c);
     bool is_limited = p->rate_limit == TD_PENALTY_LIMIT_STEP && in->dt > 0.0;
-    if (is_limited && in->m_normal > 0.0 && c > in->m_normal / in->dt) c = in->m_normal / in->dt;
+    double limited = 0.0;
+    if (is_limited && in->m_normal > 0.0 && c > in->m_normal / in->dt) c = in->m_normal / in->dt, limited = 1.0;
     double fn = spring + c * in->depth_rate;
     if (fn < 0.0) fn = 0.0;  /* a contact pushes, never pulls */
     td_vec3 vt = v3_reject(in->v_rel, in->normal);
     double v = v3_len(vt);
     double ft = v > 0.0 ? penalty_friction(p, v) * fn : 0.0;
-    if (is_limited && in->m_tangent > 0.0 && ft > in->m_tangent * v / in->dt) ft = in->m_tangent * v / in->dt;
+    if (is_limited && in->m_tangent > 0.0 && ft > in->m_tangent * v / in->dt) ft = in->m_tangent * v / in->dt, limited = 1.0;
     out->force = v3_madd(v > 0.0 ? v3_scale(vt, -ft / v) : v3_zero(), in->normal, fn);
     out->normal = fn;
     out->tangential = ft;
     out->torque = v3_zero();
     out->k_t = 0.0;  /* no tangential spring: a rolling law after this one adds nothing */
+    out->limited = limited;
 }
 
 /* sqrt(m_eff / k_tan), k_tan = e k d^(e-1) the tangent stiffness at max_depth, s; without the

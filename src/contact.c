@@ -126,6 +126,7 @@ void contact_apply(td_world *w)
             if (w->contacts[i].pair_law != pl) continue;
             w->scratch_index[m] = i;
             w->scratch_in[m] = w->contacts[i].in;
+            w->scratch_out[m].limited = 0.0;
             memcpy(w->scratch_history + (size_t)m * TD_HISTORY_MAX, w->contacts[i].history, sizeof w->contacts[i].history);
             ++m;
         }
@@ -149,6 +150,8 @@ void contact_apply(td_world *w)
     /* 3. forces in key order: +F on b, -F on a, at the contact point */
     for (int i = 0; i < n; ++i) {
         const td_contact *c = &w->contacts[i];
+        w->contact_point_steps++;
+        if (c->out.limited != 0.0) w->contact_limited_steps++;
         int ba = w->shapes[c->geo.shape_a].body, bb = w->shapes[c->geo.shape_b].body;
         world_apply_force(w, bb, c->out.force, c->geo.point);
         world_apply_force(w, ba, v3_neg(c->out.force), c->geo.point);

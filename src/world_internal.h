@@ -124,6 +124,8 @@ struct td_world {
     int32_t *body_points;           /* per body: contact points acting on it this step (rate limit) */
     int body_points_capacity;
     struct td_wrench *element_wrench; /* per element: on a, on b (2 each), computed on threads */
+    int64_t contact_point_steps;    /* contact points summed over the steps run */
+    int64_t contact_limited_steps;  /* of those, points where a law's rate limit capped a force */
     int element_wrench_capacity;
 
     double critical_dt;              /* s  smallest critical time found at finalize */
