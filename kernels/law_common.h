@@ -56,8 +56,9 @@ typedef struct td_contact_output {
     double tangential;  /* N    tangential force magnitude */
     td_vec3 torque;     /* N*m  torque on b from rolling resistance (a receives the opposite), world */
     double k_t;         /* N/m  tangential stiffness the base law used here (0: none; rolling uses it) */
-    double limited;     /* 1    1 when a rate limit capped a force at this point this step, else 0
-                               (the engine zeroes it before the law runs: laws without one skip it) */
+    double limited;     /* 1    rate limits that capped a force at this point this step: 1 the
+                               normal dashpot, 2 the friction, 3 both, 0 none (the engine zeroes
+                               it before the law runs: laws without a limit skip it) */
 } td_contact_output;
 
 #endif

@@ -86,7 +86,7 @@ static inline void penalty_force(const td_penalty_params *p, const td_contact_in
     td_vec3 vt = v3_reject(in->v_rel, in->normal);
     double v = v3_len(vt);
     double ft = v > 0.0 ? penalty_friction(p, v) * fn : 0.0;
-    if (is_limited && in->m_tangent > 0.0 && ft > in->m_tangent * v / in->dt) ft = in->m_tangent * v / in->dt, limited = 1.0;
+    if (is_limited && in->m_tangent > 0.0 && ft > in->m_tangent * v / in->dt) ft = in->m_tangent * v / in->dt, limited += 2.0;
     out->force = v3_madd(v > 0.0 ? v3_scale(vt, -ft / v) : v3_zero(), in->normal, fn);
     out->normal = fn;
     out->tangential = ft;

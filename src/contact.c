@@ -151,7 +151,9 @@ void contact_apply(td_world *w)
     for (int i = 0; i < n; ++i) {
         const td_contact *c = &w->contacts[i];
         w->contact_point_steps++;
-        if (c->out.limited != 0.0) w->contact_limited_steps++;
+        int lim = (int)c->out.limited;
+        w->contact_limited_steps[0] += lim & 1;
+        w->contact_limited_steps[1] += (lim >> 1) & 1;
         int ba = w->shapes[c->geo.shape_a].body, bb = w->shapes[c->geo.shape_b].body;
         world_apply_force(w, bb, c->out.force, c->geo.point);
         world_apply_force(w, ba, v3_neg(c->out.force), c->geo.point);

@@ -429,9 +429,13 @@ td_status run_case(const td_run_options *opt, td_run_result *result, td_error *e
             snprintf(status, sizeof status, "failed: %s", run_err.msg);
         td_error werr;
         td_error_clear(&werr);
-        if (w->contact_point_steps > 0 && value_count < TD_RUN_VALUES_MAX)
-            values[value_count++] = (td_summary_value){"contact_rate_limited_fraction", "1",
-                                                       (double)w->contact_limited_steps / (double)w->contact_point_steps};
+        if (w->contact_point_steps > 0 && value_count + 2 <= TD_RUN_VALUES_MAX) {
+            double n = (double)w->contact_point_steps;
+            values[value_count++] = (td_summary_value){"contact_damping_limited_fraction", "1",
+                                                       (double)w->contact_limited_steps[0] / n};
+            values[value_count++] = (td_summary_value){"contact_friction_limited_fraction", "1",
+                                                       (double)w->contact_limited_steps[1] / n};
+        }
         if (write_summary(result->out_dir, &c, result, w, status, values, value_count, &werr) != TD_OK && st == TD_OK) {
             st = werr.status;
             run_err = werr;

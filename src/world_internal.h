@@ -125,7 +125,8 @@ struct td_world {
     int body_points_capacity;
     struct td_wrench *element_wrench; /* per element: on a, on b (2 each), computed on threads */
     int64_t contact_point_steps;    /* contact points summed over the steps run */
-    int64_t contact_limited_steps;  /* of those, points where a law's rate limit capped a force */
+    int64_t contact_limited_steps[2]; /* of those, points where a rate limit capped the normal
+                                          dashpot [0] / the friction [1] */
     int element_wrench_capacity;
 
     double critical_dt;              /* s  smallest critical time found at finalize */

@@ -324,7 +324,7 @@ static void test_penalty_rate_limit_caps_at_one_step_stop(void **state)
     assert_close(out.normal, p.k * 5e-4 + m / dt * v, 1e-13, 0);
     /* friction mu_d F_n = 0.2 * 4743 N = 949 N > m |v_t| / dt = 371 N: capped too */
     assert_close(out.tangential, m * 0.1 / dt, 1e-13, 0);
-    assert_close(out.limited, 1.0, 0, 0);  /* and it says so (summary.json counts these) */
+    assert_close(out.limited, 3.0, 0, 0);  /* both, and it says so (summary.json counts these) */
     /* a heavier point is under the cap: the law as written */
     in.m_normal = in.m_tangent = 100.0;
     penalty_force(&p, &in, &out);
