@@ -1,5 +1,5 @@
-/* kernels/dem_wall.h: particle-wall forces of the DEM step: planes, boxes and finite cylinders,
- * each moving rigidly.
+/* kernels/dem_wall.h: particle-wall forces of the DEM step: planes, boxes, finite cylinders and
+ * triangle meshes, each moving rigidly.
  *
  * A particle touches a wall when the distance from its centre to the wall's solid is below r. The
  * wall is shape a, the particle shape b, so the law's normal points from the wall to the particle
@@ -32,6 +32,30 @@ typedef enum td_dem_wall_kind {
     TD_DEM_WALL_KIND_COUNT
 } td_dem_wall_kind;
 
+/* Triangle bins of a mesh wall (built by src/dem_mesh.c), a uniform grid in the mesh's own frame.
+   Each triangle is listed, in ascending order, in every cell its local AABB inflated by `inflate`
+   overlaps. A sphere whose radius is at most `radius` (< inflate) touches a triangle only if its
+   centre lies in that inflated box, so the triangles of the centre's cell are all it can touch; a
+   centre outside the grid touches none. */
+typedef struct td_dem_mesh_grid {
+    td_vec3 lo;                 /* m    grid corner, mesh frame */
+    td_vec3 inv_cell;           /* 1/m  cells per metre along each local axis */
+    int n[3];                   /*      cells along each local axis */
+    double radius;              /* m    largest sphere radius the bins are valid for */
+    double inflate;             /* m    AABB inflation: radius + a skin for rounding and growth */
+    const int32_t *cell_start;  /*      n[0] n[1] n[2] + 1 offsets into cell_tris */
+    const int32_t *cell_tris;   /*      triangle indices, ascending within each cell */
+} td_dem_mesh_grid;
+
+/* Cell (x fastest) of the mesh-frame point p, or -1 outside the grid (also for a non-finite p). */
+static inline int dem_mesh_grid_cell(const td_dem_mesh_grid *g, td_vec3 p)
+{
+    double u = (p.x - g->lo.x) * g->inv_cell.x, v = (p.y - g->lo.y) * g->inv_cell.y,
+           w = (p.z - g->lo.z) * g->inv_cell.z;
+    if (!(u >= 0.0 && u < g->n[0] && v >= 0.0 && v < g->n[1] && w >= 0.0 && w < g->n[2])) return -1;
+    return ((int)w * g->n[1] + (int)v) * g->n[0] + (int)u;
+}
+
 /* The geometry and motion of a wall at this step. */
 typedef struct td_dem_wall_geom {
     td_dem_wall_kind kind;
@@ -47,6 +71,8 @@ typedef struct td_dem_wall_geom {
     const td_vec3 *mesh_vertices;  /* m  mesh: vertices in world axes at this step */
     const int32_t *mesh_triangles; /*    mesh: 3 vertex indices per triangle */
     int mesh_triangle_count;
+    const td_dem_mesh_grid *mesh_grid; /* mesh: triangle bins (mesh frame = origin, rot); NULL:
+                                          every triangle is tested (the reference of the bins) */
 } td_dem_wall_geom;
 typedef td_dem_wall_geom td_dem_halfspace;  /* the first name of this type (planes only) */
 
@@ -178,7 +204,10 @@ static inline int dem_mesh_feature_contains(const td_dem_mesh_hit *a, const td_d
    two triangles, or on a face next to a neighbour's edge) and is dropped, so the sphere counts
    once. Springs: the deepest kept contact carries the particle's history slot for this wall;
    further contacts (a concave corner) get fresh springs every step (no history: a known
-   simplification). Loops over every triangle: meant for small meshes. */
+   simplification). Candidates: with bins (pl->mesh_grid, valid for this radius) only the
+   triangles of the cell holding the centre, seen in the mesh frame; otherwise every triangle.
+   Either way in ascending triangle order, so both give the same hits in the same order: the same
+   contacts and bits. */
 static inline int dem_mesh_force_one(const td_dem_wall_arrays *a, int i, int w, td_vec3 *f, td_vec3 *t, td_vec3 *rf,
                                      td_vec3 *rt)
 {
@@ -187,7 +216,16 @@ static inline int dem_mesh_force_one(const td_dem_wall_arrays *a, int i, int w, 
     double r = a->radius[i];
     td_dem_mesh_hit hit[TD_DEM_MESH_CONTACT_MAX];
     int nh = 0;
-    for (int k = 0; k < pl->mesh_triangle_count && nh < TD_DEM_MESH_CONTACT_MAX; ++k) {
+    const int32_t *cand = NULL;      /* NULL: candidate q is triangle q */
+    int ncand = pl->mesh_triangle_count;
+    const td_dem_mesh_grid *gr = pl->mesh_grid;
+    if (gr && r <= gr->radius) {
+        int cell = dem_mesh_grid_cell(gr, m3_tmul_v(pl->rot, v3_sub(x, pl->origin)));
+        ncand = cell < 0 ? 0 : gr->cell_start[cell + 1] - gr->cell_start[cell];
+        cand = cell < 0 ? NULL : gr->cell_tris + gr->cell_start[cell];
+    }
+    for (int q = 0; q < ncand && nh < TD_DEM_MESH_CONTACT_MAX; ++q) {
+        int k = cand ? cand[q] : q;
         const int32_t *tv = pl->mesh_triangles + 3 * (int64_t)k;
         td_triangle_region reg;
         td_dem_mesh_hit hc;

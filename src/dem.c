@@ -69,13 +69,6 @@ int dem_add_cylinder(td_particles *ps, td_vec3 centre, td_quat orientation, doub
     return dem_add_solid(ps, TD_DEM_WALL_CYLINDER, centre, orientation, v3(radius, radius, half_length), material, err);
 }
 
-/* A mesh wall's world vertices from its pose (geom.origin, geom.rot): once per step, serial. */
-void dem_mesh_place(td_dem_plane *pl)
-{
-    for (int k = 0; k < pl->mesh_vertex_count; ++k)
-        pl->mesh_world[k] = v3_add(pl->geom.origin, m3_mul_v(pl->geom.rot, pl->mesh_local[k]));
-}
-
 int dem_add_mesh(td_particles *ps, const td_mesh *mesh, td_vec3 origin, td_quat orientation, int material, td_error *err)
 {
     if (!mesh || mesh->triangle_count <= 0 || mesh->vertex_count <= 0 || !v3_is_finite(origin)) {
@@ -105,6 +98,7 @@ int dem_add_mesh(td_particles *ps, const td_mesh *mesh, td_vec3 origin, td_quat 
     pl->geom.mesh_triangles = pl->mesh_triangles;
     pl->geom.mesh_triangle_count = mesh->triangle_count;
     dem_mesh_place(pl);
+    dem_mesh_refresh(ps);  /* the triangle bins (dem_mesh.h) */
     return w;
 }
 
@@ -225,6 +219,7 @@ static void dem_neighbours(td_particles *ps)
     dem_set_threads(ps);
     double t0 = td_wall_time();
     particles_update_neighbours(ps);
+    dem_mesh_refresh(ps);  /* mesh bins for the largest radius: allocates only when it grew */
     ps->profile.neighbour += td_wall_time() - t0;
 }
 

@@ -25,6 +25,7 @@
 #ifndef TD_DEM_H
 #define TD_DEM_H
 
+#include "dem_mesh.h"  /* mesh walls: placement (dem_mesh_place), triangle bins */
 #include "mesh.h"
 #include "particles.h"
 #include "quat.h"
@@ -42,10 +43,9 @@ int dem_add_cylinder(td_particles *ps, td_vec3 centre, td_quat orientation, doub
                      int material, td_error *err);
 /* Adds a triangle-mesh wall (two-sided triangles; the mesh is copied, in the wall frame) at pose
    origin (m), orientation; one contact per mesh feature (kernels/dem_wall.h). Returns its index or
-   -1 with err set (empty mesh, bad vertex index, too many walls, unknown material). */
+   -1 with err set (empty mesh, bad vertex index, too many walls, unknown material). A particle
+   tests only the triangles binned near it (dem_mesh.h). */
 int dem_add_mesh(td_particles *ps, const td_mesh *mesh, td_vec3 origin, td_quat orientation, int material, td_error *err);
-/* Recomputes a mesh wall's world vertices from its geom pose (dem_set_wall_pose, the world coupling). */
-void dem_mesh_place(td_dem_plane *pl);
 /* Places wall at a new pose: origin (m, the centre of a box or cylinder) and orientation. A plane
    turns and moves rigidly from its previous pose. The velocity is set by dem_set_plane_motion. */
 void dem_set_wall_pose(td_particles *ps, int wall, td_vec3 origin, td_quat orientation);

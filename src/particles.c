@@ -69,7 +69,8 @@ void particles_destroy(td_particles *ps)
     for (int k = 0; k < TD_DEM_I_ARRAYS; ++k) td_free(*n[k]);
     for (int w = 0; w < TD_DEM_WALL_MAX; ++w) td_free(ps->wall_history[w]), td_free(ps->wall_roll[w]);
     for (int w = 0; w < ps->plane_count; ++w)
-        td_free(ps->planes[w].mesh_local), td_free(ps->planes[w].mesh_world), td_free(ps->planes[w].mesh_triangles);
+        td_free(ps->planes[w].mesh_local), td_free(ps->planes[w].mesh_world), td_free(ps->planes[w].mesh_triangles),
+            td_free(ps->planes[w].mesh_bins);
     td_free(ps->index_of_tag);
     td_free(ps->pair_reach);
     td_free(ps->pair_start);

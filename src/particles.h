@@ -115,6 +115,10 @@ typedef struct td_dem_plane {
     td_vec3 *mesh_world;       /* m      mesh wall: the same at the current pose (geom points here) */
     int32_t *mesh_triangles;   /*        mesh wall: 3 vertex indices per triangle (owned) */
     int mesh_vertex_count;
+    td_dem_mesh_grid mesh_grid;  /*       mesh wall: triangle bins (src/dem_mesh.h); geom.mesh_grid
+                                          points here once they are built */
+    int32_t *mesh_bins;        /*        mesh wall: mesh_grid's cell_start, then cell_tris (owned) */
+    bool mesh_brute;           /*        mesh wall: bins off, every triangle tested (the reference) */
 } td_dem_plane;
 
 /* Resolved contact parameters of a material pair (hertz params plus the extra laws). */
