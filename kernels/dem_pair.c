@@ -170,11 +170,12 @@ static void dem_batch_law(const td_dem_pair_arrays *a, td_dem_batch *restrict b,
         double kc_all = ftmax / sqrt(slip ? ft2 : 1.0);
         double kc = slip ? kc_all : 1.0;
         ftx *= kc, fty *= kc, ftz *= kc;
-        /* sliding: the spring stores exactly the capped force, -k_t s - c_t v_t = F_t */
-        bool stiff = St > 0.0;
+        /* sliding: the spring holds the capped force (tangential_cap coulomb, -k_t s = F_t) or it
+           minus the damping (lammps, -k_t s - c_t v_t = F_t); liggghts takes the per-pair path */
+        bool stiff = St > 0.0, lammps = c->cap == TD_TANGENTIAL_CAP_LAMMPS;
         double is = -1.0 / (stiff ? St : 1.0);
-        double qx = stiff ? (ftx + gt * tx) * is : 0.0, qy = stiff ? (fty + gt * ty) * is : 0.0;
-        double qz = stiff ? (ftz + gt * tz) * is : 0.0;
+        double qx = stiff ? (lammps ? ftx + gt * tx : ftx) * is : 0.0, qy = stiff ? (lammps ? fty + gt * ty : fty) * is : 0.0;
+        double qz = stiff ? (lammps ? ftz + gt * tz : ftz) * is : 0.0;
         osx[t] = slip ? qx : sx, osy[t] = slip ? qy : sy, osz[t] = slip ? qz : sz;
         double Fx = ftx + fn * nx, Fy = fty + fn * ny, Fz = ftz + fn * nz;
         of0[t] = Fx, of1[t] = Fy, of2[t] = Fz;

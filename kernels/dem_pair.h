@@ -18,7 +18,8 @@
  *   gamma_n = -2 sqrt(5/6) beta sqrt(2 Y* sRd m*) = c_n sqrt(sRd m*),  c_n = -2 sqrt(5/6) beta sqrt(2 Y*)
  *   gamma_t = -2 sqrt(5/6) beta sqrt(8 G* sRd m*) = gamma_n sqrt(4 G* / Y*)
  *   the spring's length-keeping scale s_len / s_len_new = sqrt(s_len^2 / s_len_new^2)
- *   the Coulomb test |F_t| > mu F_n on squares, the root taken only when sliding.
+ *   the Coulomb test |F_t| > mu F_n on squares, the root taken only when sliding (where: the
+ *   law's "tangential_cap", tangential_history.h).
  * tests/test_dem.c checks it against hertz_mindlin_force on random pair states to rounding.
  */
 #ifndef TD_DEM_PAIR_H
@@ -40,6 +41,10 @@ typedef struct td_dem_pair_coef {
     double mu;         /* 1          Coulomb friction */
     double mu_r;       /* 1          EPSD rolling friction (law_rolling.h; 0 = none), set by the owner */
     double k_c;        /* J/m^3      SJKR cohesion energy density (law_cohesion.h; 0 = none), set by the owner */
+    double cap;        /* -          TD_TANGENTIAL_CAP_* of the law (tangential_history.h) */
+    double eta_r;      /* 1          EPSD rolling damping ratio (law_rolling.h), set by the owner; the
+                                     wall kernel applies it, the pair kernel not yet (a pair would
+                                     need a torque slot: the gather reads the spring as the couple) */
 } td_dem_pair_coef;
 
 static inline td_dem_pair_coef dem_pair_coef(const td_hertz_params *p)
@@ -53,6 +58,8 @@ static inline td_dem_pair_coef dem_pair_coef(const td_hertz_params *p)
     c.mu = p->friction;
     c.mu_r = 0.0;
     c.k_c = 0.0;
+    c.cap = p->tangential_cap;
+    c.eta_r = 0.0;
     return c;
 }
 
@@ -159,18 +166,22 @@ static inline int dem_pair_force_one(const td_dem_pair_arrays *a, int i, int j, 
         }
     }
     sx += tx * a->dt, sy += ty * a->dt, sz += tz * a->dt;
-    double ftx = -St * sx - gt * tx, fty = -St * sy - gt * ty, ftz = -St * sz - gt * tz;
-    double ft2 = ftx * ftx + fty * fty + ftz * ftz, ftmax = c->mu * fn;
+    double ftx = -St * sx, fty = -St * sy, ftz = -St * sz, ftmax = c->mu * fn;
+    if (c->cap != TD_TANGENTIAL_CAP_LIGGGHTS) ftx -= gt * tx, fty -= gt * ty, ftz -= gt * tz;
+    double ft2 = ftx * ftx + fty * fty + ftz * ftz;
     if (ft2 > ftmax * ftmax) {
         double k = ftmax / sqrt(ft2);
         ftx *= k, fty *= k, ftz *= k;
-        /* the spring stores exactly the capped force: -k_t s - c_t v_t = F_t */
+        /* the spring holds the capped force (coulomb, liggghts) or it minus the damping (lammps) */
         if (St > 0.0) {
             double is = -1.0 / St;
-            sx = (ftx + gt * tx) * is, sy = (fty + gt * ty) * is, sz = (ftz + gt * tz) * is;
+            if (c->cap == TD_TANGENTIAL_CAP_LAMMPS) sx = (ftx + gt * tx) * is, sy = (fty + gt * ty) * is, sz = (ftz + gt * tz) * is;
+            else sx = ftx * is, sy = fty * is, sz = ftz * is;
         } else {
             sx = sy = sz = 0.0;
         }
+    } else if (c->cap == TD_TANGENTIAL_CAP_LIGGGHTS) {
+        ftx -= gt * tx, fty -= gt * ty, ftz -= gt * tz;  /* damping added below the cap only */
     }
     h[0] = sx, h[1] = sy, h[2] = sz;
     /* SJKR cohesion after the Coulomb cap (LIGGGHTS tangential_reduce on: the cap sees the

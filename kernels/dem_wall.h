@@ -171,10 +171,13 @@ static inline void dem_wall_contact(const td_dem_wall_arrays *a, int i, const td
     *rf = v3_sub(*rf, out.force);
     *rt = v3_sub(*rt, v3_cross(v3_sub(cp, pl->origin), out.force));
     if (a->roll && a->coef[law].mu_r > 0.0) {
-        /* EPSD rolling couple, eta_r = 0 (LIGGGHTS epsd2): on the particle M, on the wall -M */
-        td_rolling_params rp = {.mu_r = a->coef[law].mu_r, .eta_r = 0.0};
+        /* EPSD rolling couple (eta_r = 0: LIGGGHTS epsd2): on the particle M, on the wall -M. The
+           dashpot's rolling inertia is the sphere's about its contact point, I + m r^2 = 7/5 m r^2
+           (Ai et al. 2011 eq. 13 with the wall's term infinite) */
+        td_rolling_params rp = {.mu_r = a->coef[law].mu_r, .eta_r = a->coef[law].eta_r};
         td_rolling_input rin = {.normal = n, .w_rel = v3_sub(v3(a->wx[i], a->wy[i], a->wz[i]), pl->angular_velocity),
-                                .r_eff = r, .fn = out.normal, .k_t = out.k_t, .i_eff = 0.0, .dt = a->dt};
+                                .r_eff = r, .fn = out.normal, .k_t = out.k_t,
+                                .i_eff = 1.4 * r * r / a->inv_mass[i], .dt = a->dt};
         td_vec3 m = rolling_epsd_torque(&rp, &rin, hr);
         *t = v3_add(*t, m);
         *rt = v3_sub(*rt, m);

@@ -13,6 +13,9 @@ const td_param_desc hertz_params_desc[] = {
     {"damping_mapping", TD_Q_CHOICE, offsetof(td_hertz_params, damping_mapping), TD_ANY, TD_OPTIONAL,
      TD_HERTZ_MAPPING_EXACT,
      "exact|liggghts: e -> damping solved for the clamped law (default), or LIGGGHTS' beta(e)"},
+    {"tangential_cap", TD_Q_CHOICE, offsetof(td_hertz_params, tangential_cap), TD_ANY, TD_OPTIONAL,
+     TD_TANGENTIAL_CAP_COULOMB,
+     "coulomb|liggghts|lammps: where the Coulomb cap applies: spring + damping, the spring holding the capped force (default: |F_t| <= mu F_n); the spring force alone (LIGGGHTS); spring + damping, the spring holding the capped force minus the damping (LAMMPS)"},
 };
 const int hertz_params_desc_count = (int)(sizeof hertz_params_desc / sizeof hertz_params_desc[0]);
 

@@ -8,9 +8,14 @@
  *   k_n = 4/3 Y* sqrt(R* d),   gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*)
  *   k_t = S_t,                 gamma_t = -2 sqrt(5/6) beta sqrt(S_t m*)
  *   F_n = k_n d + gamma_n d'                                (d' = depth_rate, > 0 approaching)
- *   history s += v_t dt (kept in the tangent plane); F_t = -k_t s - gamma_t v_t, capped at mu F_n
- *   with the spring rescaled so that it stores exactly the capped force (Coulomb slip;
- *   kernels/tangential_history.h, shared with the linear law).
+ *   history s += v_t dt (kept in the tangent plane); F_t = -k_t s - gamma_t v_t, capped at mu F_n.
+ *   Where the cap applies is "tangential_cap" (kernels/tangential_history.h): "coulomb" (default)
+ *   caps spring + damping and lets the spring hold the whole capped force, so |F_t| <= mu F_n and a
+ *   sliding contact carries exactly mu F_n; "liggghts" tests the spring force alone (LIGGGHTS
+ *   tangential_model_history.h: |F_t| may exceed mu F_n while the spring is below the cap);
+ *   "lammps" caps spring + damping but keeps the damping out of the spring (LAMMPS
+ *   gran/hertz/history, our first convention: a damped sliding contact can fall below mu F_n).
+ *   docs/dem-tangential-cap.md has the measurements (Chung & Ooi 2011 two-sphere oblique impact).
  *
  * One deliberate difference from LIGGGHTS' default: the normal force is clamped at zero
  * (a contact pushes, never pulls). LIGGGHTS lets the damping term pull at the end of an impact
@@ -48,6 +53,8 @@ typedef struct td_hertz_params {
     double restitution;  /* 1   coefficient of restitution e, in (0, 1] */
     double friction;     /* 1   Coulomb coefficient mu */
     double damping_mapping; /* -  TD_HERTZ_MAPPING_*: how e becomes beta (TD_Q_CHOICE index) */
+    double tangential_cap;  /* -  TD_TANGENTIAL_CAP_*: where the Coulomb cap applies (TD_Q_CHOICE
+                                  index; coulomb = 0 default, liggghts, lammps: tangential_history.h) */
     /* derived when the law is resolved for a material pair (hertz_resolve): */
     double Y_eff;        /* Pa  Y* */
     double G_eff;        /* Pa  G* */
@@ -99,7 +106,8 @@ static inline void hertz_mindlin_force(const td_hertz_params *p, const td_contac
     if (fn < 0.0) fn = 0.0;
 
     double ft_len;
-    td_vec3 ft = tangential_history_force(St, gt, p->friction * fn, n, in->v_rel, in->dt, history, &ft_len);
+    td_vec3 ft = tangential_history_force_cap(St, gt, p->friction * fn, n, in->v_rel, in->dt, history, &ft_len,
+                                              (int)p->tangential_cap);
     out->force = v3_madd(ft, n, fn);
     out->normal = fn;
     out->tangential = ft_len;
@@ -108,7 +116,7 @@ static inline void hertz_mindlin_force(const td_hertz_params *p, const td_contac
 }
 
 /* the case-facing keys (sized so that the registry row can take TD_TABLE of it) */
-enum { TD_HERTZ_PARAM_COUNT = 3 };
+enum { TD_HERTZ_PARAM_COUNT = 4 };
 extern const td_param_desc hertz_params_desc[TD_HERTZ_PARAM_COUNT];
 extern const int hertz_params_desc_count;
 void hertz_batch(const void *params, int count, const td_contact_input *in, double *history,

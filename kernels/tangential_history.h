@@ -15,19 +15,27 @@
 
 enum { TD_TANGENTIAL_HISTORY = 3 };  /* doubles: the spring s (m), world axes */
 
+/* The spring turned into the current tangent plane with its length kept, then advanced by
+   v_t dt; *vt gets the tangential relative velocity. */
+static inline td_vec3 tangential_spring_advance(td_vec3 n, td_vec3 v_rel, double dt, const double *history, td_vec3 *vt)
+{
+    *vt = v3_reject(v_rel, n);
+    td_vec3 s = v3(history[0], history[1], history[2]);
+    double s_len = v3_len(s);
+    s = v3_reject(s, n);
+    double s_len_new = v3_len(s);
+    if (s_len_new > 0.0) s = v3_scale(s, s_len / s_len_new);
+    return v3_madd(s, *vt, dt);
+}
+
 /* k_t (N/m), c_t (N*s/m), ft_max = mu F_n (N), n the unit normal, v_rel (m/s) b relative to a,
    dt (s). Updates history; returns F_t on b (N) and writes its magnitude to *ft_len. */
 static inline td_vec3 tangential_history_force(double k_t, double c_t, double ft_max, td_vec3 n,
                                                td_vec3 v_rel, double dt, double *history,
                                                double *ft_len)
 {
-    td_vec3 vt = v3_reject(v_rel, n);
-    td_vec3 s = v3(history[0], history[1], history[2]);
-    double s_len = v3_len(s);
-    s = v3_reject(s, n);
-    double s_len_new = v3_len(s);
-    if (s_len_new > 0.0) s = v3_scale(s, s_len / s_len_new);
-    s = v3_madd(s, vt, dt);
+    td_vec3 vt;
+    td_vec3 s = tangential_spring_advance(n, v_rel, dt, history, &vt);
 
     td_vec3 ft = v3_add(v3_scale(s, -k_t), v3_scale(vt, -c_t));
     double len = v3_len(ft);
@@ -38,6 +46,52 @@ static inline td_vec3 tangential_history_force(double k_t, double c_t, double ft
             s = k_t > 0.0 ? v3_scale(v3_add(ft, v3_scale(vt, c_t)), -1.0 / k_t) : v3_zero();
         }
         len = ft_max;
+    }
+    history[0] = s.x;
+    history[1] = s.y;
+    history[2] = s.z;
+    *ft_len = len;
+    return ft;
+}
+
+/* Where the Coulomb cap applies (the Hertz law's "tangential_cap", law_hertz.h). The stick phase
+   is the same in all three, F_t = -k_t s - c_t v_t; they differ in what slides and what the spring
+   keeps:
+   TD_TANGENTIAL_CAP_COULOMB  test |F_t| > mu F_n on spring + damping; sliding: F_t scaled to
+                              mu F_n and the spring rewritten to hold all of it (s = -F_t / k_t).
+                              |F_t| <= mu F_n always, and a sliding contact transmits exactly
+                              mu F_n: the Coulomb impulse of rigid-body impact theory.
+   TD_TANGENTIAL_CAP_LIGGGHTS LIGGGHTS tangential_model_history.h: the test is on the spring force
+                              k_t |s| alone; sliding: the spring force scaled to mu F_n, undamped;
+                              below the cap the damping is added uncapped, so early in an impact
+                              (small spring, large c_t v_t) |F_t| exceeds mu F_n.
+   TD_TANGENTIAL_CAP_LAMMPS   LAMMPS gran/hertz/history (tangential_history_force above): the
+                              test is on spring + damping; the spring keeps the capped total minus
+                              the damping, so with large c_t |v_t| it may point against the slip
+                              and |F_t| falls below mu F_n while the contact still slides.
+   Chung & Ooi (2011) two-sphere oblique impact, e = 0.5, sliding throughout: spin vs the Coulomb
+   value +0.0 %, +12 %, -17 % (trackdem validate --only chung_ooi_6; docs/dem-tangential-cap.md). */
+enum { TD_TANGENTIAL_CAP_COULOMB = 0, TD_TANGENTIAL_CAP_LIGGGHTS = 1, TD_TANGENTIAL_CAP_LAMMPS = 2 };
+
+/* The same inputs as tangential_history_force, with the cap convention cap (TD_TANGENTIAL_CAP_*). */
+static inline td_vec3 tangential_history_force_cap(double k_t, double c_t, double ft_max, td_vec3 n, td_vec3 v_rel,
+                                                   double dt, double *history, double *ft_len, int cap)
+{
+    if (cap == TD_TANGENTIAL_CAP_LAMMPS) return tangential_history_force(k_t, c_t, ft_max, n, v_rel, dt, history, ft_len);
+    td_vec3 vt;
+    td_vec3 s = tangential_spring_advance(n, v_rel, dt, history, &vt);
+
+    td_vec3 ft = v3_scale(s, -k_t);
+    if (cap == TD_TANGENTIAL_CAP_COULOMB) ft = v3_madd(ft, vt, -c_t);
+    double len = v3_len(ft);
+    if (len > ft_max) {
+        /* sliding: F_t at the cap, held by the spring; LIGGGHTS: the spring force alone, undamped */
+        ft = len > 0.0 ? v3_scale(ft, ft_max / len) : v3_zero();
+        s = k_t > 0.0 ? v3_scale(ft, -1.0 / k_t) : v3_zero();
+        len = ft_max;
+    } else if (cap == TD_TANGENTIAL_CAP_LIGGGHTS) {
+        ft = v3_madd(ft, vt, -c_t);
+        len = v3_len(ft);
     }
     history[0] = s.x;
     history[1] = s.y;

@@ -175,7 +175,7 @@ static td_dem_pair_arrays dem_pair_arrays(td_particles *ps)
         .coef = ps->coef, .law_stride = TD_DEM_MATERIAL_MAX, .count = ps->count,
         .period_x = ps->spec.periodic_x ? ps->spec.hi.x - ps->spec.lo.x : 0.0,
         .period_y = ps->spec.periodic_y ? ps->spec.hi.y - ps->spec.lo.y : 0.0, .dt = ps->spec.dt,
-        .hertz_only = !ps->rolling && !ps->cohesive,
+        .hertz_only = !ps->rolling && !ps->cohesive && !ps->cap_liggghts,
     };
     return pa;
 }

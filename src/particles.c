@@ -113,27 +113,36 @@ td_status particles_set_pair(td_particles *ps, int a, int b, const td_dem_pair_s
     if (spec->damping_mapping != TD_HERTZ_MAPPING_EXACT && spec->damping_mapping != TD_HERTZ_MAPPING_LIGGGHTS)
         return td_error_set(err, TD_ERR_INPUT, "particles: damping_mapping: expected exact (0) or liggghts (1), got %d",
                             spec->damping_mapping);
-    if (!(spec->friction >= 0.0) || !(spec->rolling_friction >= 0.0) || !(spec->cohesion >= 0.0))
+    if (spec->tangential_cap < TD_TANGENTIAL_CAP_COULOMB || spec->tangential_cap > TD_TANGENTIAL_CAP_LAMMPS)
         return td_error_set(err, TD_ERR_INPUT,
-                            "particles: friction, rolling_friction, cohesion: expected non-negative values, got %g, %g, %g",
-                            spec->friction, spec->rolling_friction, spec->cohesion);
+                            "particles: tangential_cap: expected coulomb (0), liggghts (1) or lammps (2), got %d",
+                            spec->tangential_cap);
+    if (!(spec->friction >= 0.0) || !(spec->rolling_friction >= 0.0) || !(spec->cohesion >= 0.0) ||
+        !(spec->rolling_damping >= 0.0))
+        return td_error_set(err, TD_ERR_INPUT,
+                            "particles: friction, rolling_friction, cohesion, rolling_damping: expected non-negative "
+                            "values, got %g, %g, %g, %g",
+                            spec->friction, spec->rolling_friction, spec->cohesion, spec->rolling_damping);
     for (int k = 0; k < 2; ++k) {
         int p = k == 0 ? a : b, q = k == 0 ? b : a;
         td_hertz_params *h = &ps->hertz[p * TD_DEM_MATERIAL_MAX + q];
         h->restitution = spec->restitution;
         h->friction = spec->friction;
         h->damping_mapping = spec->damping_mapping;
+        h->tangential_cap = spec->tangential_cap;
         hertz_resolve(h, &ps->materials[p], &ps->materials[q]);
         td_dem_pair_coef *c = &ps->coef[p * TD_DEM_MATERIAL_MAX + q];
         *c = dem_pair_coef(h);
         c->mu_r = spec->rolling_friction;
         c->k_c = spec->cohesion;
+        c->eta_r = spec->rolling_damping;
         if (spec->rolling_friction > 0.0 && !ps->rolling) {
             /* the rolling springs exist only once some pair rolls (3 doubles per pair) */
             ps->rolling = true;
             if (ps->pair_capacity > 0) ps->pair_roll = td_calloc((size_t)ps->pair_capacity * 3, sizeof(double));
         }
         if (spec->cohesion > 0.0) ps->cohesive = true;
+        if (spec->tangential_cap == TD_TANGENTIAL_CAP_LIGGGHTS) ps->cap_liggghts = true;
         td_dem_pair_law *l = &ps->pair_law[p * TD_DEM_MATERIAL_MAX + q];
         l->rolling_friction = spec->rolling_friction;
         l->cohesion = spec->cohesion;

@@ -73,9 +73,15 @@ typedef struct td_dem_pair_spec {
     double restitution;       /* 1      coefficient of restitution e, in (0, 1] */
     double friction;          /* 1      Coulomb sliding friction mu */
     double rolling_friction;  /* 1      rolling friction mu_r (EPSD; 0 = none) */
+    double rolling_damping;   /* 1      EPSD rolling damping ratio eta_r (Ai et al. 2011 eqs. 11-13;
+                                        0 = none, LIGGGHTS epsd2, the default); acts on
+                                        particle-wall contacts (dem_wall.h), not yet on pairs */
     double cohesion;          /* J/m^3  SJKR cohesion energy density (0 = none) */
     int damping_mapping;      /* TD_HERTZ_MAPPING_EXACT (0, default: the restitution is e for the
                                  clamped law) or TD_HERTZ_MAPPING_LIGGGHTS (LIGGGHTS' beta(e)) */
+    int tangential_cap;       /* TD_TANGENTIAL_CAP_COULOMB (0, default: |F_t| <= mu F_n, a sliding
+                                 contact carries mu F_n), _LIGGGHTS (cap on the spring force alone) or
+                                 _LAMMPS (gran/hertz/history); kernels/tangential_history.h */
 } td_dem_pair_spec;
 
 /* One particle to add. */
@@ -171,6 +177,8 @@ typedef struct td_particles {
     bool rolling;              /* some material pair has rolling_friction > 0 (the kernels then run
                                   law_rolling.h; otherwise they skip it, same bits as before) */
     bool cohesive;             /* some material pair has cohesion > 0 (with rolling: no batched pair kernel) */
+    bool cap_liggghts;         /* some material pair has tangential_cap liggghts (no batched pair kernel:
+                                  it has the coulomb and lammps caps only) */
     td_dem_pair_law pair_law[TD_DEM_MATERIAL_MAX * TD_DEM_MATERIAL_MAX];
     /* resolved Hertz-Mindlin params, [a * TD_DEM_MATERIAL_MAX + b] */
     td_hertz_params hertz[TD_DEM_MATERIAL_MAX * TD_DEM_MATERIAL_MAX];

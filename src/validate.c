@@ -46,8 +46,9 @@ const td_validate_test td_validate_tests[] = {
     {"chung_ooi_6", "Chung & Ooi (2011) tests 7-8 / issue 3: impact of two spheres of different size and "
      "material, normal and oblique",
      "normal: Hertz with R* = RaRb/(Ra+Rb), m* = mamb/(ma+mb), 1/E* = sum (1-nu^2)/E, tolerance 0.5%; "
-     "oblique sliding (e = 1): J_t = mu J_n, dw_i = R_i J_t / I_i for each sphere, tolerance 1% + delta_max/(2R) "
-     "; momentum exact. e = 0.5 printed only (see validate_impact.c)",
+     "oblique sliding (e = 1 and 0.5, default tangential_cap coulomb): J_t = mu J_n, dw_i = R_i J_t / I_i for "
+     "each sphere, tolerance 1% + delta_max/(2R); momentum exact; the liggghts and lammps caps printed "
+     "(docs/dem-tangential-cap.md)",
      validate_chung_ooi_6},
     {"repose", "angle of repose: a column of polydisperse grains released into a box (quasi-2-D, periodic y), "
      "mu = 0.1 and 0.5",

@@ -52,6 +52,7 @@ typedef struct impact_setup {
     double restitution;   /* 1 */
     double friction;      /* 1 */
     int damping_mapping;  /* TD_HERTZ_MAPPING_* */
+    int tangential_cap;   /* TD_TANGENTIAL_CAP_* */
     int steps_per_contact; /* dt = t_hertz / steps_per_contact */
 } impact_setup;
 
@@ -130,7 +131,7 @@ static impact_result impact_run(const impact_setup *su)
     td_error err = {0};
     int ma = particles_add_material(ps, &su->mat_a), mb = particles_add_material(ps, &su->mat_b);
     td_dem_pair_spec pair = {.restitution = su->restitution, .friction = su->friction,
-                             .damping_mapping = su->damping_mapping};
+                             .damping_mapping = su->damping_mapping, .tangential_cap = su->tangential_cap};
     particles_set_pair(ps, ma, mb, &pair, &err);
     particles_set_pair(ps, mb, mb, &pair, &err);
     particles_set_pair(ps, ma, ma, &pair, &err);
@@ -416,27 +417,37 @@ void validate_chung_ooi_6(const td_validate_options *opt, td_validate_report *r)
                        .restitution = 1.0, .friction = mu, .steps_per_contact = steps};
     check_hertz(r, "glass-limestone", &su, effective_modulus(&mat_glass, &mat_limestone), R_eff, m_eff, v);
 
-    /* oblique, elastic and damped. The damped case is printed, not claimed: the kernel caps spring
-       plus damping and stores the rest in the spring (LAMMPS gran/hertz/history), which can leave the
-       spring opposed to the slip while the normal stiffness grows, so friction falls below mu F_n
-       although the contact keeps sliding (LIGGGHTS caps the spring alone) */
+    /* oblique, elastic and damped: sliding throughout, so rigid-body Coulomb impact theory gives
+       J_t = mu J_n and each spin R J_t / I whatever e is (Chung & Ooi's analytical reference). The
+       default cap ("coulomb", tangential_history.h) keeps |F_t| <= mu F_n and a sliding contact
+       at exactly mu F_n, so both restitutions are checked at the 1 % of the elastic case. The
+       other two conventions are printed, not claimed: "liggghts" tests the spring alone and adds
+       the damping uncapped while the spring is small (friction above mu F_n early in the impact),
+       "lammps" keeps the capped total minus the damping in the spring, which can point against
+       the slip (friction below mu F_n while sliding); docs/dem-tangential-cap.md. */
     const double es[2] = {1.0, 0.5};
-    for (int k = 0; k < 2; ++k) {
-        su.v_b = v3(2.0, 0, -v);
-        su.restitution = es[k];
-        impact_result res = impact_run(&su);
-        double e_n = (res.b.v.z - res.a.v.z) / v;
-        double J_n = m_eff * (1.0 + e_n) * v;
-        double J_t = mu * J_n;
-        td_check_kind kind = k == 0 ? TD_CHECK_REL : TD_CHECK_INFO;
-        validate_check(r, TD_CHECK_REL, res.J_n, J_n, 0.005, "oblique e=%.1f: normal impulse [N*s]", es[k]);
-        /* friction on b acts in -x at the contact point below its centre, on a in +x above its
-           centre: both spin +y, w = R J_t / I */
-        validate_check(r, kind, res.b.w.y, Rb * J_t / b0.I, 0.01, "oblique e=%.1f: spin of the small sphere [rad/s]",
-                       es[k]);
-        validate_check(r, kind, res.a.w.y, Ra * J_t / a0.I, 0.01, "oblique e=%.1f: spin of the large sphere [rad/s]",
-                       es[k]);
-        double p_before = b0.m * 2.0, p_after = a0.m * res.a.v.x + b0.m * res.b.v.x;
-        validate_check(r, TD_CHECK_REL, p_after, p_before, 1e-12, "oblique e=%.1f: tangential momentum [kg*m/s]", es[k]);
+    const int caps[3] = {TD_TANGENTIAL_CAP_COULOMB, TD_TANGENTIAL_CAP_LIGGGHTS, TD_TANGENTIAL_CAP_LAMMPS};
+    const char *cap_names[3] = {"", " (cap: liggghts)", " (cap: lammps)"};
+    for (int c = 0; c < 3; ++c) {
+        for (int k = 0; k < 2; ++k) {
+            su.v_b = v3(2.0, 0, -v);
+            su.restitution = es[k];
+            su.tangential_cap = caps[c];
+            impact_result res = impact_run(&su);
+            double e_n = (res.b.v.z - res.a.v.z) / v;
+            double J_n = m_eff * (1.0 + e_n) * v;
+            double J_t = mu * J_n;
+            td_check_kind kind = c == 0 ? TD_CHECK_REL : TD_CHECK_INFO;
+            validate_check(r, kind, res.J_n, J_n, 0.005, "oblique e=%.1f%s: normal impulse [N*s]", es[k], cap_names[c]);
+            /* friction on b acts in -x at the contact point below its centre, on a in +x above its
+               centre: both spin +y, w = R J_t / I */
+            validate_check(r, kind, res.b.w.y, Rb * J_t / b0.I, 0.01,
+                           "oblique e=%.1f%s: spin of the small sphere [rad/s]", es[k], cap_names[c]);
+            validate_check(r, kind, res.a.w.y, Ra * J_t / a0.I, 0.01,
+                           "oblique e=%.1f%s: spin of the large sphere [rad/s]", es[k], cap_names[c]);
+            double p_before = b0.m * 2.0, p_after = a0.m * res.a.v.x + b0.m * res.b.v.x;
+            validate_check(r, TD_CHECK_REL, p_after, p_before, 1e-12, "oblique e=%.1f%s: tangential momentum [kg*m/s]",
+                           es[k], cap_names[c]);
+        }
     }
 }

@@ -6,6 +6,8 @@
  *     "periodic": ["y"],                                      periodic axes (walls elsewhere)
  *     "material": "soil",                                     a name from "materials"
  *     "restitution": 0.5, "friction": 0.5,                    grain-grain and grain-wall
+ *     "rolling_friction": 0, "rolling_damping": 0, "cohesion": "0 J/m^3",   added laws (optional)
+ *     "tangential_cap": "coulomb", "damping_mapping": "exact",   Hertz-Mindlin options (optional)
  *     "size_distribution": [{"radius": "2.5 mm", "fraction": 1}],   number fractions
  *     "porosity": 0.4, "height": "0.06 m",                    sets the particle count
  *     "jitter": 0.4, "drop_speed": "0.5 m/s", "seed": 1,      the rain
@@ -28,6 +30,17 @@ static const td_param_desc soil_desc[] = {
      "coefficient of restitution of grain contacts (1)"},
     {"friction", TD_Q_NUMBER, offsetof(td_case_soil, pair.friction), TD_NONNEG, TD_REQUIRED, 0.5,
      "Coulomb friction of grain contacts (1)"},
+    {"rolling_friction", TD_Q_NUMBER, offsetof(td_case_soil, pair.rolling_friction), TD_NONNEG, TD_OPTIONAL, 0.0,
+     "EPSD rolling friction mu_r of grain contacts, 0 = none (1)"},
+    {"rolling_damping", TD_Q_NUMBER, offsetof(td_case_soil, pair.rolling_damping), TD_NONNEG, TD_OPTIONAL, 0.0,
+     "EPSD rolling damping ratio eta_r (Ai et al. 2011), 0 = none as LIGGGHTS epsd2; grain-wall contacts (1)"},
+    {"cohesion", TD_Q_ENERGY_DENSITY, offsetof(td_case_soil, pair.cohesion), TD_NONNEG, TD_OPTIONAL, 0.0,
+     "SJKR cohesion energy density of grain contacts, 0 = none (J/m^3)"},
+    {"tangential_cap", TD_Q_CHOICE, offsetof(td_case_soil, tangential_cap), TD_ANY, TD_OPTIONAL,
+     TD_TANGENTIAL_CAP_COULOMB, "coulomb|liggghts|lammps: where the Coulomb cap applies (law_hertz.h, "
+     "docs/dem-tangential-cap.md)"},
+    {"damping_mapping", TD_Q_CHOICE, offsetof(td_case_soil, damping_mapping), TD_ANY, TD_OPTIONAL,
+     TD_HERTZ_MAPPING_EXACT, "exact|liggghts: e -> damping solved for the clamped law (default), or LIGGGHTS' beta(e)"},
     {"porosity", TD_Q_NUMBER, offsetof(td_case_soil, deposit.porosity_target), TD_UNIT, TD_OPTIONAL, 0.4,
      "settled porosity aimed at; sets the particle count (1)"},
     {"height", TD_Q_LENGTH, offsetof(td_case_soil, deposit.height), TD_POSITIVE, TD_REQUIRED, 0.05,
@@ -74,6 +87,8 @@ bool case_read_soil_bin(case_reader *r, const cJSON *v, const char *path)
     s->deposit.gravity = r->c->world.gravity;
     s->deposit.threads = r->c->world.threads;
     if (!case_params(r, path, v, soil_desc, TD_COUNT(soil_desc), s, soil_extra, TD_COUNT(soil_extra))) return false;
+    s->pair.tangential_cap = (int)s->tangential_cap;
+    s->pair.damping_mapping = (int)s->damping_mapping;
     if (!(s->deposit.porosity_target > 0.0 && s->deposit.porosity_target < 1.0)) {
         char p[CASE_PATH_MAX];
         case_path_key(p, path, "porosity");

@@ -14,6 +14,8 @@ typedef struct td_case_soil {
     char save_bed[512];        /* bed file to write once made ("" = none); relative to --out */
     double cut_height;         /* m  remove grains with centre above, 0 = no cut */
     double resettle_time;      /* s  settling after a load or a cut */
+    double tangential_cap;     /* -  TD_Q_CHOICE index, copied into pair.tangential_cap */
+    double damping_mapping;    /* -  TD_Q_CHOICE index, copied into pair.damping_mapping */
 } td_case_soil;
 
 #endif
