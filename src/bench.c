@@ -129,7 +129,7 @@ static void bench_help(void)
            "    --bed CSV   base bed x,y,z,r,vx,vy,vz (default %s when readable,\n"
            "                else our own settling of the same recipe; both cached)\n"
            "    --profile   time each kernel (neighbour, pairs, walls, gather, integrate) in its own\n"
-           "                loop; by default walls+pairs and gather+integrate run fused (same bits)\n"
+           "                loop; by default they run as one pass, booked under pairs (same bits)\n"
            "prints one JSON line.\n",
            TD_DEFAULT_BED);
 }

@@ -235,7 +235,7 @@ typedef struct td_particles {
     bool has_moved2;           /* set by the fused step, used and cleared by the next update; code that
                                   moves particles outside dem_step sets needs_rebuild instead */
     bool profile_kernels;      /* dem_step runs each kernel in its own timed loop (--profile); the
-                                  default fuses them into two loops (same bits, fewer barriers) */
+                                  default fuses them into one pass (kernels/dem_step.h; same bits) */
     td_dem_profile profile;
 } td_particles;
 
