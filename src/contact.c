@@ -16,11 +16,12 @@
 
 #include <string.h>
 
-/* A parallel region costs a few microseconds on a quiet machine (far more on a busy one), so only
-   work that outweighs it goes on threads: building a point's input (~0.2 us) from 128 points on;
-   a penalty or Hertz law call (~0.05 us a point) in chunks of 512. */
-enum { TD_CONTACTS_PARALLEL_MIN = 128 };  /* points from which the inputs are built on threads */
-enum { TD_CONTACTS_CHUNK = 512 };         /* points per law call on a thread */
+/* A parallel region costs a few microseconds on a quiet machine and far more on a busy one (the
+   weeder's ~200 points: 12 us/step on 1 thread, 2 threads slower under load), so only work that
+   outweighs it goes on threads: inputs (~0.2 us a point) from 1024 points on, laws (~0.05 us a
+   point) in chunks of 2048. */
+enum { TD_CONTACTS_PARALLEL_MIN = 1024 };  /* points from which the inputs are built on threads */
+enum { TD_CONTACTS_CHUNK = 2048 };         /* points per law call on a thread */
 
 static int key_cmp(const td_contact_point *a, const td_contact_point *b)
 {

@@ -403,7 +403,10 @@ td_status world_finalize(td_world *w, td_error *err)
 /* Elements are independent given the bodies' states (each writes only its own report and
    state), so they run on threads, each into its own pair of wrench slots; the sums onto the bodies
    then go in element order, so 1 and 2 threads give the same bytes. */
-enum { TD_ELEMENTS_PARALLEL_MIN = 32 };
+/* From this many elements: a vehicle's ~60 bushings take ~10 us, less than what a thread team's
+   fork and join cost on a busy machine (measured: 1 thread 11 us/step, 2 threads 290 us/step on
+   the weeder under load 5), so they stay serial */
+enum { TD_ELEMENTS_PARALLEL_MIN = 512 };
 
 static void elements_apply(td_world *w)
 {
