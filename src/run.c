@@ -7,6 +7,8 @@
  */
 #include "run.h"
 
+#include "io/case_analytic.h"
+
 #include <errno.h>
 #include <math.h>
 #include <omp.h>
@@ -429,6 +431,13 @@ td_status run_case(const td_run_options *opt, td_run_result *result, td_error *e
             snprintf(status, sizeof status, "failed: %s", run_err.msg);
         td_error werr;
         td_error_clear(&werr);
+        /* a case that names one TCPCA group (a weeder row) reports that row's TCPCA: Table 2's
+           V^2 / H_R and eq 2's 2 V^2 / H_R (docs/analytic-tcpca.md) */
+        if (c.analytic && c.analytic->group_count == 1 && value_count + 2 <= TD_RUN_VALUES_MAX) {
+            td_tcpca_result tr = tcpca_evaluate(&c.analytic->tcpca, &c.analytic->groups[0]);
+            values[value_count++] = (td_summary_value){"tcpca_table2", "m/s^2", tr.a_c_table};
+            values[value_count++] = (td_summary_value){"tcpca_eq2", "m/s^2", tr.a_c_eq2};
+        }
         if (w->contact_point_steps > 0 && value_count + 2 <= TD_RUN_VALUES_MAX) {
             double n = (double)w->contact_point_steps;
             values[value_count++] = (td_summary_value){"contact_damping_limited_fraction", "1",

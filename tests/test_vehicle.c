@@ -8,6 +8,7 @@
  */
 #include "test_util.h"
 
+#include <cJSON.h>
 #include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,6 +18,7 @@
 #include "io/case.h"
 #include "world.h"
 #include "world_internal.h"
+#include "run.h"
 #include "terrain.h"
 #include "track.h"
 #include "vehicle.h"
@@ -282,6 +284,41 @@ static void test_sprung_arms_balance_the_roller_loads(void **state)
     case_free(&c);
 }
 
+/* A weeder row's summary.json carries that row's TCPCA (Table 2's V^2 / H_R and eq 2's 2 V^2 / H_R),
+   here g5: V = 0.50 m/s, H_R = 60 mm; a 0.05 s run (the drop) is enough to write it. */
+static void test_weeder_summary_reports_the_rows_tcpca(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/trackdem_tcpca_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    const char *sets[] = {"duration=0.05 s"};
+    td_run_options o = {.case_path = "cases/weeder_exciter_g5.json", .overrides = sets, .override_count = 1,
+                        .out_dir = dir, .threads = 1, .quiet = true, .write_outputs = true};
+    td_run_result r;
+    td_error err = {0};
+    td_status st = run_case(&o, &r, &err);
+    if (st != TD_OK) print_error("%s\n", err.msg);
+    assert_int_equal(st, TD_OK);
+    run_result_free(&r);
+    char path[256];
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    static char text[1 << 20];
+    size_t n = fread(text, 1, sizeof text - 1, f);
+    fclose(f);
+    text[n] = 0;
+    cJSON *root = cJSON_Parse(text);
+    assert_non_null(root);
+    const cJSON *res = cJSON_GetObjectItemCaseSensitive(root, "results");
+    const cJSON *t2 = cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(res, "tcpca_table2"), "value");
+    const cJSON *e2 = cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(res, "tcpca_eq2"), "value");
+    assert_true(cJSON_IsNumber(t2) && cJSON_IsNumber(e2));
+    assert_close(t2->valuedouble, 0.5 * 0.5 / 0.06, 1e-9, 0);
+    assert_close(e2->valuedouble, 2 * 0.5 * 0.5 / 0.06, 1e-9, 0);
+    cJSON_Delete(root);
+}
+
 /* The harvester speed cases: Table 2's ten speeds, the paper's pitch 0.036 m, and a chain that
    closes (with the plate count the path needs, not Table 1's 28, which cannot wrap: docs). */
 static void test_harvester_cases_load_and_close(void **state)
@@ -331,6 +368,7 @@ int main(void)
         cmocka_unit_test(test_harvester_cases_load_and_close),
         cmocka_unit_test(test_weeder_one_and_two_threads_identical),
         cmocka_unit_test(test_sprung_arms_balance_the_roller_loads),
+        cmocka_unit_test(test_weeder_summary_reports_the_rows_tcpca),
     };
     return cmocka_run_group_tests_name("vehicle", tests, NULL, NULL);
 }
