@@ -2,6 +2,7 @@
  * stderr, and nothing written on bad input. Runs the real binary ($TRACKDEM, set by
  * scripts/run_tests.sh) in a scratch folder. */
 #include "test_util.h"
+#include "test_scratch.h"
 
 #include "core.h"
 
@@ -14,21 +15,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-static char scratch[256];
-
 static int setup(void **state)
 {
     (void)state;
-    snprintf(scratch, sizeof scratch, "/tmp/trackdem_cli_XXXXXX");
-    return mkdtemp(scratch) ? 0 : -1;
+    return scratch_make("trackdem_cli");
 }
 
 static int teardown(void **state)
 {
     (void)state;
-    char cmd[512];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", scratch);
-    return system(cmd) == 0 ? 0 : -1;
+    return scratch_remove();
 }
 
 /* Runs `trackdem ARGS`, stderr into scratch/err.txt, stdout into scratch/out.txt; returns the exit code. */

@@ -9,6 +9,7 @@
  *    nothing written.
  */
 #include "test_util.h"
+#include "test_scratch.h"
 
 #include <math.h>
 #include <stdbool.h>
@@ -23,21 +24,16 @@
 #include "analytic/tension.h"
 #include "compare.h"
 
-static char scratch[256];
-
 static int setup(void **state)
 {
     (void)state;
-    snprintf(scratch, sizeof scratch, "/tmp/trackdem_compare_XXXXXX");
-    return mkdtemp(scratch) ? 0 : -1;
+    return scratch_make("trackdem_compare");
 }
 
 static int teardown(void **state)
 {
     (void)state;
-    char cmd[512];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", scratch);
-    return system(cmd) == 0 ? 0 : -1;
+    return scratch_remove();
 }
 
 /* Runs `trackdem compare ARGS` in scratch (stdout, stderr into out.txt, err.txt); the exit code. */

@@ -8,6 +8,7 @@
  * - bad sensor specs: file, JSON path and what was expected, exit code 2.
  */
 #include "test_util.h"
+#include "test_scratch.h"
 
 #include <cJSON.h>
 #include <stdlib.h>
@@ -23,21 +24,16 @@
 #include "world_builders.h"
 #include "world_internal.h"
 
-static char scratch[256];
-
 static int setup(void **state)
 {
     (void)state;
-    snprintf(scratch, sizeof scratch, "/tmp/td_test_sensor_XXXXXX");
-    return mkdtemp(scratch) ? 0 : -1;
+    return scratch_make("td_test_sensor");
 }
 
 static int teardown(void **state)
 {
     (void)state;
-    char cmd[512];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", scratch);
-    return system(cmd) == 0 ? 0 : -1;
+    return scratch_remove();
 }
 
 static void write_file(const char *path, const char *text)

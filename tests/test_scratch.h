@@ -1,0 +1,26 @@
+/* tests/test_scratch.h: a scratch directory per test group (cmocka group setup and teardown),
+   shared by the tests that run the trackdem binary or write files. */
+#ifndef TD_TEST_SCRATCH_H
+#define TD_TEST_SCRATCH_H
+
+#include <stdio.h>
+#include <stdlib.h>
+
+static char scratch[256];
+
+/* Makes /tmp/<prefix>_XXXXXX as `scratch`; 0 on success (a cmocka setup's return). */
+static inline int scratch_make(const char *prefix)
+{
+    snprintf(scratch, sizeof scratch, "/tmp/%s_XXXXXX", prefix);
+    return mkdtemp(scratch) ? 0 : -1;
+}
+
+/* Removes `scratch` and everything in it; 0 on success (a cmocka teardown's return). */
+static inline int scratch_remove(void)
+{
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", scratch);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+#endif
