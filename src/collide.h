@@ -1,7 +1,7 @@
 /* src/collide.h: contact detection between the shapes of rigid bodies (SPEC 2.2).
  *
- * Broadphase: candidate shape pairs whose world AABBs overlap (FCL's dynamic AABB tree manager,
- * through fcl_bridge). Narrowphase: the pair table picks an analytic fast path from kernels/
+ * Broadphase: candidate shape pairs whose world AABBs overlap (sweep and prune along x, the order
+ * kept between calls). Narrowphase: the pair table picks an analytic fast path from kernels/
  * (manifold_*.c) where one exists and falls back to FCL otherwise.
  *
  * Determinism: FCL returns pairs in any order, so the output is sorted by (shape_a, shape_b,

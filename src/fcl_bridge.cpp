@@ -7,13 +7,12 @@
 //    (defaults: off and 1), so both are set on every request.
 //  - meshes are BVHModel<OBBRSS>: FCL copies and rebuilds AABB/KDOP trees on every mesh query.
 //  - requests and results live on the stack of each call, so concurrent queries on different
-//    objects share nothing of ours; the manager is single-threaded.
+//    objects share nothing of ours (collide.c's broadphase is its own sweep and prune).
 //  - no exception crosses into C: every entry point catches and reports "nothing".
 #include "fcl_bridge.h"
 
 #include <ccd/config.h>
 
-#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
@@ -39,12 +38,6 @@ struct td_fcl_object {
     explicit td_fcl_object(const std::shared_ptr<fcl::CollisionGeometryd> &g) : geometry(g), object(g) {}
 };
 
-struct td_fcl_manager {
-    fcl::DynamicAABBTreeCollisionManagerd manager;
-    std::vector<int32_t> pairs;  // flat id pairs of the last broadphase
-    bool is_stale = true;        // poses changed since pairs was filled
-};
-
 namespace {
 
 fcl::Vector3d to_fcl(td_vec3 v) { return fcl::Vector3d(v.x, v.y, v.z); }
@@ -65,17 +58,6 @@ template <class F> td_fcl_object *make(F f) noexcept
     } catch (...) {
         return nullptr;
     }
-}
-
-int32_t id_of(const fcl::CollisionObjectd *o) { return (int32_t)(intptr_t)o->getUserData(); }
-
-// Broadphase callback: records the pair, does no narrowphase (collide.c picks that per pair).
-bool record_pair(fcl::CollisionObjectd *a, fcl::CollisionObjectd *b, void *data)
-{
-    auto *pairs = static_cast<std::vector<int32_t> *>(data);
-    pairs->push_back(id_of(a));
-    pairs->push_back(id_of(b));
-    return false;  // not done: every pair
 }
 
 }  // namespace
@@ -203,49 +185,6 @@ double fcl_bridge_distance(const td_fcl_object *a, const td_fcl_object *b, td_ve
     } catch (...) {
         return -1.0;
     }
-}
-
-td_fcl_manager *fcl_bridge_manager_create(void)
-{
-    try {
-        return new td_fcl_manager();
-    } catch (...) {
-        return nullptr;
-    }
-}
-
-void fcl_bridge_manager_destroy(td_fcl_manager *manager) { delete manager; }
-
-void fcl_bridge_manager_add(td_fcl_manager *manager, td_fcl_object *object, int32_t id)
-{
-    object->object.setUserData((void *)(intptr_t)id);
-    manager->manager.registerObject(&object->object);
-    manager->is_stale = true;
-}
-
-void fcl_bridge_manager_update(td_fcl_manager *manager)
-{
-    manager->manager.update();  // refits the tree to every object's current AABB
-    manager->is_stale = true;
-}
-
-int fcl_bridge_manager_pairs(td_fcl_manager *manager, int32_t *pairs, int capacity)
-{
-    try {
-        if (manager->is_stale) {
-            manager->pairs.clear();  // keeps its capacity: no allocation in the steady state
-            manager->manager.collide(&manager->pairs, record_pair);
-            manager->is_stale = false;
-        }
-    } catch (...) {
-        manager->pairs.clear();
-    }
-    int n = (int)(manager->pairs.size() / 2);
-    for (int i = 0; i < n && i < capacity; ++i) {
-        pairs[2 * i] = manager->pairs[2 * (size_t)i];
-        pairs[2 * i + 1] = manager->pairs[2 * (size_t)i + 1];
-    }
-    return n;
 }
 
 }  // extern "C"

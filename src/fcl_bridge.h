@@ -7,8 +7,8 @@
  * mesh trees on every query against a mesh (SPEC 2.2 pitfalls), OBBRSS trees are queried in place.
  *
  * Threads: every query builds its own CollisionRequest/Result on the stack, so two threads may
- * query different object pairs at once; a manager must be driven from one thread and never from
- * inside an OpenMP loop. Queries allocate inside FCL: keep them out of per-particle hot loops.
+ * query different object pairs at once (poses are set serially first: collide.c). Queries
+ * allocate inside FCL: keep them out of per-particle hot loops.
  */
 #ifndef TD_FCL_BRIDGE_H
 #define TD_FCL_BRIDGE_H
@@ -22,7 +22,6 @@ extern "C" {
 #endif
 
 typedef struct td_fcl_object td_fcl_object;    /* a geometry with a world pose */
-typedef struct td_fcl_manager td_fcl_manager;  /* FCL's DynamicAABBTreeCollisionManager */
 
 /* One contact point as FCL reports it (its point is FCL's, not necessarily midway). */
 typedef struct td_fcl_contact {
@@ -61,18 +60,6 @@ int fcl_bridge_intersect(const td_fcl_object *a, const td_fcl_object *b);
 /* Minimum distance (m) between separated objects with the nearest points (world) when asked;
    <= 0 when they overlap (FCL gives -1 or an unreliable value then: use collide for depth). */
 double fcl_bridge_distance(const td_fcl_object *a, const td_fcl_object *b, td_vec3 *point_a, td_vec3 *point_b);
-
-/* Broadphase. Objects are registered with a caller id; after their poses change, call
-   fcl_bridge_manager_update once, then fcl_bridge_manager_pairs. */
-td_fcl_manager *fcl_bridge_manager_create(void);
-void fcl_bridge_manager_destroy(td_fcl_manager *manager);
-/* The manager keeps a pointer to object: destroy the manager first. */
-void fcl_bridge_manager_add(td_fcl_manager *manager, td_fcl_object *object, int32_t id);
-void fcl_bridge_manager_update(td_fcl_manager *manager);
-/* Candidate pairs (overlapping world AABBs) as id pairs: pairs[2k], pairs[2k+1], in FCL's order
-   (callers sort). Writes at most capacity pairs and returns how many there are in all, so a caller
-   whose array was too small grows it and asks again. */
-int fcl_bridge_manager_pairs(td_fcl_manager *manager, int32_t *pairs, int capacity);
 
 #ifdef __cplusplus
 }
