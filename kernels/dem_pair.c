@@ -67,29 +67,95 @@ void dem_gather_one(const td_dem_gather_arrays *g, int i)
  *
  * A row has ~4 pairs, ~2 of them touching: too short for 8-wide vectors and full of unpredictable
  * branches. So consecutive rows are taken together, up to TD_DEM_BATCH pairs (a contiguous range
- * of the half list), through four passes:
- *   A. per pair, one straight-line vector loop: separation (minimum image) and overlap test;
- *   B. scalar compaction of the touching pairs into a contact list (written always, counted when
- *      touching: no branch), and the slot and spring of a pair that stopped touching zeroed;
- *   C. per contact, one straight-line vector loop (selects only, no branch): the law of
- *      dem_pair_force_one, operation for operation;
- *   D. per row in pair order: slot and spring written back, the i side summed.
+ * of the half list), through three passes:
+ *   A. per pair: separation (minimum image) and overlap test, and the touching pairs compacted
+ *      into a contact list (row, partner, pair, separation); the slot and spring of a pair that
+ *      stopped touching zeroed. With AVX-512 one vector loop with compress stores (no branch but
+ *      the rare ended contact); otherwise a vector loop and a branch-free scalar compaction;
+ *   B. per contact, one straight-line vector loop (selects only, no branch): the law of
+ *      dem_pair_force_one, operation for operation; one material pair: the coefficients are
+ *      loop constants instead of gathers;
+ *   C. per row in pair order: slot and spring written back, the i side summed.
  * IEEE +, -, *, / and sqrt round the same in a vector lane as in a scalar register, and the C
- * build contracts no multiply-add (ISO C mode: -ffp-contract=off), so this is the same bits as
- * dem_pair_forces_row (tests/test_dem.c compares them byte for byte), wherever batches are cut. */
+ * build contracts no multiply-add (ISO C mode: -ffp-contract=off; the intrinsics name each
+ * operation), so this is the same bits as dem_pair_forces_row (tests/test_dem.c compares them byte
+ * for byte), wherever batches are cut. */
 enum { TD_DEM_BATCH = 256 };
 
 typedef struct td_dem_batch {
     int32_t i[TD_DEM_BATCH];                 /* row of each pair of the batch */
-    int32_t hit[TD_DEM_BATCH];               /* 1 = touching */
-    int32_t k[TD_DEM_BATCH];                 /* contact -> pair of the batch */
-    double dx[TD_DEM_BATCH], dy[TD_DEM_BATCH], dz[TD_DEM_BATCH], d2[TD_DEM_BATCH];  /* m, m^2 per pair */
-    double sx[TD_DEM_BATCH], sy[TD_DEM_BATCH], sz[TD_DEM_BATCH];                    /* m  spring per contact */
-    double f[6][TD_DEM_BATCH];                                                      /* N  slot per contact */
+    int32_t hit[TD_DEM_BATCH];               /* 1 = touching (portable pass A only) */
+    double dx[TD_DEM_BATCH], dy[TD_DEM_BATCH], dz[TD_DEM_BATCH], d2[TD_DEM_BATCH];  /* per pair (portable A) */
+    /* per contact, in pair order */
+    int32_t ck[TD_DEM_BATCH], ci[TD_DEM_BATCH], cj[TD_DEM_BATCH];                   /* pair of the batch, i, j */
+    double cdx[TD_DEM_BATCH], cdy[TD_DEM_BATCH], cdz[TD_DEM_BATCH], cd2[TD_DEM_BATCH];  /* m, m^2 */
+    double sx[TD_DEM_BATCH], sy[TD_DEM_BATCH], sz[TD_DEM_BATCH];                    /* m  spring */
+    double f[6][TD_DEM_BATCH];                                                      /* N  slot */
 } td_dem_batch;
 
-/* Pass A over the m pairs q0 .. q0+m-1. */
-static void dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict b, int64_t q0, int m)
+/* A pair that stopped touching forgets its spring and slot (as dem_pair_force_one). */
+static inline void dem_batch_forget(const td_dem_pair_arrays *a, int64_t p)
+{
+    double *h = a->history + 3 * p, *f = a->force + 6 * (a->slot ? (int64_t)a->slot[p] : p);
+    h[0] = h[1] = h[2] = 0.0;
+    f[0] = f[1] = f[2] = f[3] = f[4] = f[5] = 0.0;
+    a->touch[p] = 0;
+}
+
+#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
+#include <immintrin.h>
+
+/* Minimum image of 8 separations on an axis of period per (> 0), as dem_min_image. */
+static inline __m512d dem_min_image8(__m512d d, double per)
+{
+    __m512d p = _mm512_set1_pd(per), h = _mm512_set1_pd(0.5 * per), mh = _mm512_set1_pd(-0.5 * per);
+    __mmask8 hi = _mm512_cmp_pd_mask(d, h, _CMP_GT_OQ);
+    __mmask8 lo = _mm512_cmp_pd_mask(d, mh, _CMP_LT_OQ) & (__mmask8)~hi;
+    d = _mm512_mask_sub_pd(d, hi, d, p);
+    return _mm512_mask_add_pd(d, lo, d, p);
+}
+
+/* Pass A over the m pairs q0 .. q0+m-1 of the batch: returns the contacts. */
+static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict b, int64_t q0, int m)
+{
+    const double px = a->period_x, py = a->period_y;
+    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m512d zero = _mm512_setzero_pd();
+    int n = 0;
+    for (int k = 0; k < m; k += 8) {
+        __mmask8 live = m - k >= 8 ? (__mmask8)0xff : (__mmask8)((1u << (m - k)) - 1u);
+        __m256i vi = _mm256_maskz_loadu_epi32(live, b->i + k);
+        __m256i vj = _mm256_maskz_loadu_epi32(live, a->pair_j + q0 + k);
+        __m512d dx = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, vj, a->x, 8),
+                                   _mm512_mask_i32gather_pd(zero, live, vi, a->x, 8));
+        __m512d dy = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, vj, a->y, 8),
+                                   _mm512_mask_i32gather_pd(zero, live, vi, a->y, 8));
+        __m512d dz = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, vj, a->z, 8),
+                                   _mm512_mask_i32gather_pd(zero, live, vi, a->z, 8));
+        if (px > 0.0) dx = dem_min_image8(dx, px);
+        if (py > 0.0) dy = dem_min_image8(dy, py);
+        __m512d rsum = _mm512_add_pd(_mm512_mask_i32gather_pd(zero, live, vi, a->radius, 8),
+                                     _mm512_mask_i32gather_pd(zero, live, vj, a->radius, 8));
+        __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+        __mmask8 hit = _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(rsum, rsum), _CMP_LT_OQ) &
+                       _mm512_cmp_pd_mask(d2, zero, _CMP_NEQ_UQ);
+        _mm256_mask_compressstoreu_epi32(b->ck + n, hit, _mm256_add_epi32(lane, _mm256_set1_epi32(k)));
+        _mm256_mask_compressstoreu_epi32(b->ci + n, hit, vi);
+        _mm256_mask_compressstoreu_epi32(b->cj + n, hit, vj);
+        _mm512_mask_compressstoreu_pd(b->cdx + n, hit, dx);
+        _mm512_mask_compressstoreu_pd(b->cdy + n, hit, dy);
+        _mm512_mask_compressstoreu_pd(b->cdz + n, hit, dz);
+        _mm512_mask_compressstoreu_pd(b->cd2 + n, hit, d2);
+        n += __builtin_popcount(hit);
+        __mmask8 was = _mm_test_epi8_mask(_mm_maskz_loadu_epi8(live, a->touch + q0 + k), _mm_set1_epi8(-1));
+        for (unsigned ended = was & (__mmask8)~hit; ended; ended &= ended - 1u)
+            dem_batch_forget(a, q0 + k + __builtin_ctz(ended));
+    }
+    return n;
+}
+#else
+/* Pass A over the m pairs q0 .. q0+m-1 of the batch: returns the contacts. */
+static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict b, int64_t q0, int m)
 {
     const double *restrict x = a->x, *restrict y = a->y, *restrict z = a->z, *restrict rad = a->radius;
     const int32_t *restrict pj = a->pair_j + q0;
@@ -108,32 +174,51 @@ static void dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restric
         bdx[k] = dx, bdy[k] = dy, bdz[k] = dz, bd2[k] = d2;
         hit[k] = (d2 < rsum * rsum) & (d2 != 0.0);
     }
+    /* compaction: written always, counted when touching (no branch) */
+    int n = 0;
+    for (int k = 0; k < m; ++k) {
+        b->ck[n] = k, b->ci[n] = bi[k], b->cj[n] = pj[k];
+        b->cdx[n] = bdx[k], b->cdy[n] = bdy[k], b->cdz[n] = bdz[k], b->cd2[n] = bd2[k];
+        n += hit[k];
+        if (!hit[k] && a->touch[q0 + k]) dem_batch_forget(a, q0 + k);
+    }
+    return n;
 }
+#endif
 
-/* Pass C over contacts 0 .. n-1 of the batch whose first pair is q0. */
-static void dem_batch_law(const td_dem_pair_arrays *a, td_dem_batch *restrict b, int64_t q0, int n)
+/* Pass B over contacts 0 .. n-1 of the batch whose first pair is q0; one: a single material pair
+   (coef[0], a loop constant). Always inlined with a constant one, so each loop is specialised. */
+static inline __attribute__((always_inline)) void dem_batch_law_body(const td_dem_pair_arrays *a,
+                                                                     td_dem_batch *restrict b, int64_t q0, int n,
+                                                                     bool one)
 {
     const double *restrict vxa = a->vx, *restrict vya = a->vy, *restrict vza = a->vz;
     const double *restrict wxa = a->wx, *restrict wya = a->wy, *restrict wza = a->wz;
     const double *restrict rad = a->radius, *restrict im = a->inv_mass;
     const double *restrict hist = a->history + 3 * q0;
-    const int32_t *restrict mat = a->material, *restrict pj = a->pair_j + q0;
+    const int32_t *restrict mat = a->material;
     const td_dem_pair_coef *restrict coef = a->coef;
     const int stride = a->law_stride;
     const double dt = a->dt;
-    const int32_t *restrict bk = b->k, *restrict bi = b->i;
-    const double *restrict bdx = b->dx, *restrict bdy = b->dy, *restrict bdz = b->dz, *restrict bd2 = b->d2;
+    const int32_t *restrict bk = b->ck, *restrict bi = b->ci, *restrict bj = b->cj;
+    const double *restrict bdx = b->cdx, *restrict bdy = b->cdy, *restrict bdz = b->cdz, *restrict bd2 = b->cd2;
     double *restrict osx = b->sx, *restrict osy = b->sy, *restrict osz = b->sz;
     double *restrict of0 = b->f[0], *restrict of1 = b->f[1], *restrict of2 = b->f[2];
     double *restrict of3 = b->f[3], *restrict of4 = b->f[4], *restrict of5 = b->f[5];
+    const double k43y0 = coef[0].k43y, c_n0 = coef[0].c_n, t_ratio0 = coef[0].t_ratio, g80 = coef[0].g8;
+    const double mu0 = coef[0].mu;
+    const bool lammps0 = coef[0].cap == TD_TANGENTIAL_CAP_LAMMPS;
 #pragma omp simd
     for (int t = 0; t < n; ++t) {
         int k = bk[t];
-        int i = bi[k], j = pj[k];
-        double dx = bdx[k], dy = bdy[k], dz = bdz[k], d2 = bd2[k];
+        int i = bi[t], j = bj[t];
+        double dx = bdx[t], dy = bdy[t], dz = bdz[t], d2 = bd2[t];
         double ri = rad[i], rj = rad[j];
         double rsum = ri + rj;
-        const td_dem_pair_coef *c = &coef[mat[i] * stride + mat[j]];
+        const td_dem_pair_coef *c = one ? coef : &coef[mat[i] * stride + mat[j]];
+        double k43y = one ? k43y0 : c->k43y, c_n = one ? c_n0 : c->c_n, t_ratio = one ? t_ratio0 : c->t_ratio;
+        double g8 = one ? g80 : c->g8, mu = one ? mu0 : c->mu;
+        bool lammps = one ? lammps0 : c->cap == TD_TANGENTIAL_CAP_LAMMPS;
         double dist = sqrt(d2);
         double inv = 1.0 / dist;
         double nx = dx * inv, ny = dy * inv, nz = dz * inv;
@@ -141,15 +226,15 @@ static void dem_batch_law(const td_dem_pair_arrays *a, td_dem_batch *restrict b,
         double m_eff = 1.0 / (im[i] + im[j]);
         double r_eff = ri * rj / rsum;
         double sRd = sqrt(r_eff * depth);
-        double gn = c->c_n * sqrt(sRd * m_eff);
-        double gt = c->t_ratio * gn;
-        double St = c->g8 * sRd;
+        double gn = c_n * sqrt(sRd * m_eff);
+        double gt = t_ratio * gn;
+        double St = g8 * sRd;
         double ox = ri * wxa[i] + rj * wxa[j], oy = ri * wya[i] + rj * wya[j], oz = ri * wza[i] + rj * wza[j];
         double vx = vxa[j] - vxa[i] - (oy * nz - oz * ny);
         double vy = vya[j] - vya[i] - (oz * nx - ox * nz);
         double vz = vza[j] - vza[i] - (ox * ny - oy * nx);
         double vn = vx * nx + vy * ny + vz * nz;
-        double fn = c->k43y * sRd * depth - gn * vn;
+        double fn = k43y * sRd * depth - gn * vn;
         fn = fn < 0.0 ? 0.0 : fn;
         double tx = vx - vn * nx, ty = vy - vn * ny, tz = vz - vn * nz;
         /* the spring turned into the tangent plane with its length kept: a zero spring stays
@@ -165,14 +250,14 @@ static void dem_batch_law(const td_dem_pair_arrays *a, td_dem_batch *restrict b,
         sx = turn ? px * ks : sx, sy = turn ? py * ks : sy, sz = turn ? pz * ks : sz;
         sx += tx * dt, sy += ty * dt, sz += tz * dt;
         double ftx = -St * sx - gt * tx, fty = -St * sy - gt * ty, ftz = -St * sz - gt * tz;
-        double ft2 = ftx * ftx + fty * fty + ftz * ftz, ftmax = c->mu * fn;
+        double ft2 = ftx * ftx + fty * fty + ftz * ftz, ftmax = mu * fn;
         bool slip = ft2 > ftmax * ftmax;
         double kc_all = ftmax / sqrt(slip ? ft2 : 1.0);
         double kc = slip ? kc_all : 1.0;
         ftx *= kc, fty *= kc, ftz *= kc;
         /* sliding: the spring holds the capped force (tangential_cap coulomb, -k_t s = F_t) or it
            minus the damping (lammps, -k_t s - c_t v_t = F_t); liggghts takes the per-pair path */
-        bool stiff = St > 0.0, lammps = c->cap == TD_TANGENTIAL_CAP_LAMMPS;
+        bool stiff = St > 0.0;
         double is = -1.0 / (stiff ? St : 1.0);
         double qx = stiff ? (lammps ? ftx + gt * tx : ftx) * is : 0.0, qy = stiff ? (lammps ? fty + gt * ty : fty) * is : 0.0;
         double qz = stiff ? (lammps ? ftz + gt * tz : ftz) * is : 0.0;
@@ -185,33 +270,26 @@ static void dem_batch_law(const td_dem_pair_arrays *a, td_dem_batch *restrict b,
     }
 }
 
+static void dem_batch_law(const td_dem_pair_arrays *a, td_dem_batch *b, int64_t q0, int n)
+{
+    if (a->one_material) dem_batch_law_body(a, b, q0, n, true);
+    else dem_batch_law_body(a, b, q0, n, false);
+}
+
 /* Rows r0 .. r1-1, whose pairs q0 .. q0+m-1 (m <= TD_DEM_BATCH) form one batch; returns the
    contacts. */
 static int dem_batch_rows(const td_dem_pair_arrays *a, td_dem_batch *b, int r0, int r1, int64_t q0, int m)
 {
     for (int i = r0; i < r1; ++i)
         for (int64_t p = a->pair_start[i]; p < a->pair_start[i + 1]; ++p) b->i[p - q0] = i;
-    dem_batch_overlap(a, b, q0, m);
-    /* B: compaction; a pair that stopped touching forgets its spring (as dem_pair_force_one) */
-    int n = 0;
-    for (int k = 0; k < m; ++k) {
-        b->k[n] = k;
-        n += b->hit[k];
-        int64_t p = q0 + k;
-        if (!b->hit[k] && a->touch[p]) {
-            double *h = a->history + 3 * p, *f = a->force + 6 * (a->slot ? (int64_t)a->slot[p] : p);
-            h[0] = h[1] = h[2] = 0.0;
-            f[0] = f[1] = f[2] = f[3] = f[4] = f[5] = 0.0;
-            a->touch[p] = 0;
-        }
-    }
+    int n = dem_batch_overlap(a, b, q0, m);
     dem_batch_law(a, b, q0, n);
-    /* D: write-back and the i sides, row by row in pair order */
+    /* C: write-back and the i sides, row by row in pair order */
     int t = 0;
     for (int i = r0; i < r1; ++i) {
         double fx = 0.0, fy = 0.0, fz = 0.0, cx = 0.0, cy = 0.0, cz = 0.0;
-        for (; t < n && b->i[b->k[t]] == i; ++t) {
-            int64_t p = q0 + b->k[t];
+        for (; t < n && b->ci[t] == i; ++t) {
+            int64_t p = q0 + b->ck[t];
             double *h = a->history + 3 * p, *f = a->force + 6 * (a->slot ? (int64_t)a->slot[p] : p);
             double f0 = b->f[0][t], f1 = b->f[1][t], f2 = b->f[2][t], f3 = b->f[3][t], f4 = b->f[4][t], f5 = b->f[5][t];
             h[0] = b->sx[t], h[1] = b->sy[t], h[2] = b->sz[t];

@@ -88,6 +88,7 @@ typedef struct td_dem_pair_arrays {
     int count;                      /* particles */
     double period_x, period_y;      /* m  period on a periodic axis, 0 otherwise */
     double dt;                      /* s  */
+    bool one_material;              /* every particle of one material: coef[0] is every pair's */
     bool hertz_only;                /* no material pair rolls or coheres: dem_pair_forces_rows may
                                        run the batched kernel (false: the per-pair path throughout) */
 } td_dem_pair_arrays;

@@ -5,9 +5,10 @@
  * gathered and moved at once, while its data is still in cache. Each thread takes a contiguous
  * range of blocks and runs, block by block: the wall forces (they write f, t), the pair rows (each
  * adds its i side and writes its pairs' slots), then the gather and the move of the block's
- * particles. The only exception is a thread's halo: its first particles that rows of the threads
- * before it still pair with (reach[]: how far the rows up to i reach). Those wait for the one
- * barrier of the step, then are gathered and moved by their own thread.
+ * particles. The only exception is a thread's halo: its particles that rows of the threads before
+ * it pair with (first[j] < the thread's first particle: the first row that pairs with j). Those
+ * wait for the one barrier of the step, then are gathered and moved by their own thread. On a
+ * periodic axis the halo is two slabs, the start of the range and its wrap-around partners.
  *
  * Every particle sees exactly the operations of the separate kernels (dem_forces + dem_integrate)
  * in the same order, whichever thread and whenever: the same bits for any thread count. One pass
@@ -21,12 +22,12 @@
 #include "dem_pair.h"
 #include "dem_wall.h"
 
-/* The fused step over wa->block-sized blocks. reach[i] (count entries): 1 + the largest particle
-   that any row <= i pairs with (at least i + 1). Returns the pair contacts, writes the wall
+/* The fused step over wa->block-sized blocks. first[j] (count entries): the first row that pairs
+   with j (j itself when none). Returns the pair contacts, writes the wall
    contacts and the largest squared displacement (m^2) from x0, y0, z0 after the move (the skin
    criterion of the next step: a max is exact in any order). */
 int dem_step_fused_pass(const td_dem_wall_arrays *wa, const td_dem_pair_arrays *pa, const td_dem_gather_arrays *g,
                         const td_dem_integrate_arrays *ia, const double *x0, const double *y0, const double *z0,
-                        const int32_t *reach, int *wall_contacts, double *moved2);
+                        const int32_t *first, int *wall_contacts, double *moved2);
 
 #endif

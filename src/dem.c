@@ -175,6 +175,7 @@ static td_dem_pair_arrays dem_pair_arrays(td_particles *ps)
         .coef = ps->coef, .law_stride = TD_DEM_MATERIAL_MAX, .count = ps->count,
         .period_x = ps->spec.periodic_x ? ps->spec.hi.x - ps->spec.lo.x : 0.0,
         .period_y = ps->spec.periodic_y ? ps->spec.hi.y - ps->spec.lo.y : 0.0, .dt = ps->spec.dt,
+        .one_material = ps->material_count == 1,
         .hertz_only = !ps->rolling && !ps->cohesive && !ps->cap_liggghts,
     };
     return pa;
@@ -263,7 +264,7 @@ static void dem_step_fused(td_particles *ps)
     td_dem_pair_arrays pa = dem_pair_arrays(ps);
     td_dem_gather_arrays ga = dem_gather_arrays(ps);
     td_dem_integrate_arrays ia = dem_integrate_arrays(ps);
-    ps->contacts = dem_step_fused_pass(&wa, &pa, &ga, &ia, ps->x0, ps->y0, ps->z0, ps->pair_reach, &ps->wall_contacts,
+    ps->contacts = dem_step_fused_pass(&wa, &pa, &ga, &ia, ps->x0, ps->y0, ps->z0, ps->pair_first, &ps->wall_contacts,
                                        &ps->moved2);
     dem_wall_reactions(ps);
     ps->has_moved2 = true;  /* the next neighbour update needs no pass of its own */

@@ -72,7 +72,7 @@ void particles_destroy(td_particles *ps)
         td_free(ps->planes[w].mesh_local), td_free(ps->planes[w].mesh_world), td_free(ps->planes[w].mesh_triangles),
             td_free(ps->planes[w].mesh_bins);
     td_free(ps->index_of_tag);
-    td_free(ps->pair_reach);
+    td_free(ps->pair_first);
     td_free(ps->pair_start);
     td_free(ps->pair_j);
     td_free(ps->rev_start);
@@ -166,7 +166,7 @@ static void particles_grow(td_particles *ps, int need)
         ps->wall_history[w] = td_realloc(ps->wall_history[w], (size_t)cap * 3 * sizeof(double)),
         ps->wall_roll[w] = td_realloc(ps->wall_roll[w], (size_t)cap * 3 * sizeof(double));
     ps->index_of_tag = td_realloc(ps->index_of_tag, (size_t)cap * sizeof(int32_t));
-    ps->pair_reach = td_realloc(ps->pair_reach, (size_t)cap * sizeof(int32_t));
+    ps->pair_first = td_realloc(ps->pair_first, (size_t)cap * sizeof(int32_t));
     ps->scratch_cell = td_realloc(ps->scratch_cell, (size_t)cap * sizeof(int32_t));
     ps->scratch_order = td_realloc(ps->scratch_order, (size_t)cap * sizeof(int32_t));
     ps->scratch_i = td_realloc(ps->scratch_i, (size_t)cap * sizeof(int32_t));
@@ -362,34 +362,48 @@ static inline int particles_cell_coord(double x, double lo, double size, int n)
     return (int)c;
 }
 
-/* Pairs of particle i (count only when out is NULL). The stencil order is fixed. */
+/* Cell index of cell coordinates c (x, y, z) in the grid's axis order (particles_rebuild, step 3). */
+static inline int particles_cell_index(const td_particles *ps, const int c[3])
+{
+    const int *o = ps->cell_order, *n = ps->cells;
+    return (c[o[0]] * n[o[1]] + c[o[1]]) * n[o[2]] + c[o[2]];
+}
+
+/* Cell coordinate k on axis a shifted by d: false when it leaves a non-periodic grid. A periodic axis
+   has at least 3 cells (particles_add), so the 27-cell stencil visits no cell twice. */
+static inline bool particles_stencil_axis(const td_particles *ps, int a, int k, int d, int *out)
+{
+    int n = ps->cells[a];
+    k += d;
+    if (k < 0 || k >= n) {
+        bool periodic = a == 0 ? ps->spec.periodic_x : a == 1 ? ps->spec.periodic_y : false;
+        if (!periodic || n < 3) return false;
+        k = (k + n) % n;
+    }
+    *out = k;
+    return true;
+}
+
+/* Pairs of particle i (count only when out is NULL). The stencil runs in the cell order (slowest
+   axis outermost), so partners come in ascending index. */
 static int particles_pairs_of(const td_particles *ps, int i, int32_t *out)
 {
     const td_particles_spec *s = &ps->spec;
     double px = s->periodic_x ? s->hi.x - s->lo.x : 0.0, py = s->periodic_y ? s->hi.y - s->lo.y : 0.0;
-    int nx = ps->cells[0], ny = ps->cells[1], nz = ps->cells[2];
-    int cx = particles_cell_coord(ps->x[i], s->lo.x, ps->cell_size[0], nx);
-    int cy = particles_cell_coord(ps->y[i], s->lo.y, ps->cell_size[1], ny);
-    int cz = particles_cell_coord(ps->z[i], s->lo.z, ps->cell_size[2], nz);
+    const int *o = ps->cell_order;
+    int c[3] = {particles_cell_coord(ps->x[i], s->lo.x, ps->cell_size[0], ps->cells[0]),
+                particles_cell_coord(ps->y[i], s->lo.y, ps->cell_size[1], ps->cells[1]),
+                particles_cell_coord(ps->z[i], s->lo.z, ps->cell_size[2], ps->cells[2])};
     double xi = ps->x[i], yi = ps->y[i], zi = ps->z[i], ri = ps->radius[i] + s->skin;
-    int n = 0;
-    for (int dz = -1; dz <= 1; ++dz) {
-        int z = cz + dz;
-        if (z < 0 || z >= nz) continue;
-        for (int dy = -1; dy <= 1; ++dy) {
-            int y = cy + dy;
-            if (y < 0 || y >= ny) {
-                if (!s->periodic_y || ny < 3) continue;
-                y = (y + ny) % ny;
-            }
-            for (int dx = -1; dx <= 1; ++dx) {
-                int x = cx + dx;
-                if (x < 0 || x >= nx) {
-                    if (!s->periodic_x || nx < 3) continue;
-                    x = (x + nx) % nx;
-                }
-                int c = (z * ny + y) * nx + x;
-                for (int j = ps->cell_start[c]; j < ps->cell_start[c + 1]; ++j) {
+    int n = 0, q[3];
+    for (int d0 = -1; d0 <= 1; ++d0) {
+        if (!particles_stencil_axis(ps, o[0], c[o[0]], d0, &q[o[0]])) continue;
+        for (int d1 = -1; d1 <= 1; ++d1) {
+            if (!particles_stencil_axis(ps, o[1], c[o[1]], d1, &q[o[1]])) continue;
+            for (int d2 = -1; d2 <= 1; ++d2) {
+                if (!particles_stencil_axis(ps, o[2], c[o[2]], d2, &q[o[2]])) continue;
+                int cell = particles_cell_index(ps, q);
+                for (int j = ps->cell_start[cell]; j < ps->cell_start[cell + 1]; ++j) {
                     if (j <= i) continue;
                     double ex = dem_min_image(ps->x[j] - xi, px), ey = dem_min_image(ps->y[j] - yi, py);
                     double ez = ps->z[j] - zi, rc = ri + ps->radius[j];
@@ -439,6 +453,27 @@ void particles_rebuild(td_particles *ps)
         ps->cells[a] = (ps->cells[a] + 1) / 2;
     }
     for (int a = 0; a < 3; ++a) ps->cell_size[a] = len[a] / ps->cells[a];
+    /* axis order of the cell index: the axis the particles span in the fewest cells runs fastest
+       (in a bed, z: a column of cells is contiguous), so that a row's partners lie within about
+       one plane of the two fastest axes: a window that stays in cache while the rows sweep it */
+    double lo3[3] = {INFINITY, INFINITY, INFINITY}, hi3[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (int i = 0; i < n; ++i) {
+        double q[3] = {ps->x[i], ps->y[i], ps->z[i]};
+        for (int a = 0; a < 3; ++a) lo3[a] = fmin(lo3[a], q[a]), hi3[a] = fmax(hi3[a], q[a]);
+    }
+    int span[3];
+    const double lo_box[3] = {s->lo.x, s->lo.y, s->lo.z};
+    for (int a = 0; a < 3; ++a)
+        span[a] = particles_cell_coord(hi3[a], lo_box[a], ps->cell_size[a], ps->cells[a]) -
+                  particles_cell_coord(lo3[a], lo_box[a], ps->cell_size[a], ps->cells[a]) + 1;
+    int order3[3] = {2, 1, 0};  /* ties: z slowest, then y, then x */
+    for (int u = 0; u < 3; ++u)
+        for (int v = u + 1; v < 3; ++v)
+            if (span[order3[v]] > span[order3[u]]) {
+                int t = order3[u];
+                order3[u] = order3[v], order3[v] = t;
+            }
+    for (int a = 0; a < 3; ++a) ps->cell_order[a] = order3[a];
     int ncell = ps->cells[0] * ps->cells[1] * ps->cells[2];
     if (ncell + 1 > ps->cell_capacity) {
         ps->cell_capacity = ncell + 1;
@@ -449,10 +484,10 @@ void particles_rebuild(td_particles *ps)
     int32_t *cell = ps->scratch_cell, *order = ps->scratch_order;
     memset(ps->cell_start, 0, (size_t)(ncell + 1) * sizeof(int32_t));
     for (int i = 0; i < n; ++i) {
-        int cx = particles_cell_coord(ps->x[i], s->lo.x, ps->cell_size[0], ps->cells[0]);
-        int cy = particles_cell_coord(ps->y[i], s->lo.y, ps->cell_size[1], ps->cells[1]);
-        int cz = particles_cell_coord(ps->z[i], s->lo.z, ps->cell_size[2], ps->cells[2]);
-        cell[i] = (cz * ps->cells[1] + cy) * ps->cells[0] + cx;
+        int c[3] = {particles_cell_coord(ps->x[i], s->lo.x, ps->cell_size[0], ps->cells[0]),
+                    particles_cell_coord(ps->y[i], s->lo.y, ps->cell_size[1], ps->cells[1]),
+                    particles_cell_coord(ps->z[i], s->lo.z, ps->cell_size[2], ps->cells[2])};
+        cell[i] = particles_cell_index(ps, c);
         ps->cell_start[cell[i] + 1]++;
     }
     for (int c = 0; c < ncell; ++c) ps->cell_start[c + 1] += ps->cell_start[c];
@@ -518,22 +553,16 @@ void particles_rebuild(td_particles *ps)
 #pragma omp parallel for schedule(dynamic, 256)
     for (int i = 0; i < n; ++i) particles_pairs_of(ps, i, ps->pair_j + ps->pair_start[i]);
 
-    /* how far the rows reach (the fused step's halos) */
-    int32_t reach = 0;
-    for (int i = 0; i < n; ++i) {
-        for (int64_t p = ps->pair_start[i]; p < ps->pair_start[i + 1]; ++p)
-            reach = ps->pair_j[p] + 1 > reach ? ps->pair_j[p] + 1 : reach;
-        ps->pair_reach[i] = reach > i + 1 ? reach : i + 1;
-    }
-
     /* 6. transpose */
     memset(ps->rev_start, 0, (size_t)(n + 1) * sizeof(int32_t));
     for (int64_t p = 0; p < total; ++p) ps->rev_start[ps->pair_j[p] + 1]++;
     for (int i = 0; i < n; ++i) ps->rev_start[i + 1] += ps->rev_start[i];
     memcpy(cnt, ps->rev_start, (size_t)(n + 1) * sizeof(int32_t));
+    for (int i = 0; i < n; ++i) ps->pair_first[i] = i;
     for (int i = 0; i < n; ++i)
         for (int64_t p = ps->pair_start[i]; p < ps->pair_start[i + 1]; ++p) {
-            int32_t k = cnt[ps->pair_j[p]]++;
+            int32_t j = ps->pair_j[p], k = cnt[j]++;
+            if (k == ps->rev_start[j]) ps->pair_first[j] = i;  /* rows come in ascending order */
             ps->rev_pair[k] = (int32_t)p;
             ps->pair_slot[p] = k;
         }
@@ -594,7 +623,7 @@ size_t particles_memory_bytes(const td_particles *ps)
     size_t b = sizeof *ps;
     b += (size_t)ps->capacity * (TD_DEM_D_ARRAYS * sizeof(double) + TD_DEM_I_ARRAYS * sizeof(int32_t));
     b += (size_t)ps->capacity * (size_t)ps->plane_count * 6 * sizeof(double);
-    b += (size_t)ps->capacity * (4 * sizeof(int32_t) + 4 * sizeof(int32_t) + sizeof(double) * 4);  /* index, reach, scratch */
+    b += (size_t)ps->capacity * (4 * sizeof(int32_t) + 4 * sizeof(int32_t) + sizeof(double) * 4);  /* index, first row, scratch */
     b += (size_t)ps->pair_capacity * (3 * sizeof(int32_t) + (ps->pair_roll ? 12 : 9) * sizeof(double) + 1);
     b += (size_t)ps->cell_capacity * sizeof(int32_t);
     b += (size_t)ps->old_capacity * sizeof(td_dem_history_entry);

@@ -200,12 +200,13 @@ typedef struct td_particles {
     double *pair_force;        /* 6 per pair: force on j (N), then n x F_t (N) for the torques; in the
                                   transpose order (pair p at slot pair_slot[p]: the gather streams) */
     int32_t *pair_slot;        /* pair_count: the pair's slot in pair_force (its place in rev_pair) */
-    int32_t *pair_reach;       /* count: 1 + the largest j of the rows 0 .. i (at least i + 1), for
-                                  the fused step's halos (kernels/dem_step.h) */
+    int32_t *pair_first;       /* count: the first row that pairs with particle j (j itself when none),
+                                  for the fused step's halos (kernels/dem_step.h) */
     uint8_t *pair_touch;       /* 1 per pair: in contact at the last step (or slot not yet written) */
 
     /* cell grid */
     int cells[3];
+    int cell_order[3];         /* axes from the slowest to the fastest of the cell index */
     double cell_size[3];       /* m */
     int32_t *cell_start;       /* cells + 1 */
     int cell_capacity;

@@ -396,7 +396,8 @@ static void test_history_survives_rebuilds(void **state)
 
 /* The batched pair kernel (hertz_only) is the per-pair kernel operation for operation: on a dense
    cloud after 60 steps (springs built up, some sliding, some contacts just ended), one force pass
-   by each gives the same bytes in every slot, spring, touch flag, force and torque. */
+   by each gives the same bytes in every slot, spring, touch flag, force and torque; the batched
+   kernel with the coefficients gathered per pair and with them as loop constants alike. */
 static void test_batched_pair_kernel_same_bits(void **state)
 {
     (void)state;
@@ -405,10 +406,10 @@ static void test_batched_pair_kernel_same_bits(void **state)
     int n = ps->count;
     int64_t np = ps->pair_count;
     assert_true(ps->contacts > n);  /* dense: more than one contact per particle */
-    double *h[2], *f[2], *ft[2];
-    uint8_t *touch[2];
-    int touching[2];
-    for (int k = 0; k < 2; ++k) {
+    double *h[3], *f[3], *ft[3];
+    uint8_t *touch[3];
+    int touching[3];
+    for (int k = 0; k < 3; ++k) {
         h[k] = malloc((size_t)np * 3 * sizeof(double));
         f[k] = malloc((size_t)np * 6 * sizeof(double));
         ft[k] = calloc((size_t)n * 6, sizeof(double));
@@ -423,18 +424,21 @@ static void test_batched_pair_kernel_same_bits(void **state)
             .touch = touch[k],
             .fx = ft[k], .fy = ft[k] + n, .fz = ft[k] + 2 * n, .tx = ft[k] + 3 * n, .ty = ft[k] + 4 * n,
             .tz = ft[k] + 5 * n, .coef = ps->coef, .law_stride = TD_DEM_MATERIAL_MAX, .count = n,
-            .period_x = 0.03, .period_y = 0.03, .dt = ps->spec.dt, .hertz_only = k == 1,
+            .period_x = 0.03, .period_y = 0.03, .dt = ps->spec.dt, .hertz_only = k > 0,
+            .one_material = k == 2,  /* the coefficients as loop constants, or gathered per pair */
         };
         /* uneven row ranges, so that batches are cut at other places than in dem_step */
         touching[k] = dem_pair_forces_rows(&a, 0, 37) + dem_pair_forces_rows(&a, 37, n);
     }
-    assert_int_equal(touching[0], touching[1]);
     assert_true(touching[0] > n);
-    assert_memory_equal(h[0], h[1], (size_t)np * 3 * sizeof(double));
-    assert_memory_equal(f[0], f[1], (size_t)np * 6 * sizeof(double));
-    assert_memory_equal(touch[0], touch[1], (size_t)np);
-    assert_memory_equal(ft[0], ft[1], (size_t)n * 6 * sizeof(double));
-    for (int k = 0; k < 2; ++k) free(h[k]), free(f[k]), free(ft[k]), free(touch[k]);
+    for (int k = 1; k < 3; ++k) {
+        assert_int_equal(touching[0], touching[k]);
+        assert_memory_equal(h[0], h[k], (size_t)np * 3 * sizeof(double));
+        assert_memory_equal(f[0], f[k], (size_t)np * 6 * sizeof(double));
+        assert_memory_equal(touch[0], touch[k], (size_t)np);
+        assert_memory_equal(ft[0], ft[k], (size_t)n * 6 * sizeof(double));
+    }
+    for (int k = 0; k < 3; ++k) free(h[k]), free(f[k]), free(ft[k]), free(touch[k]);
     particles_destroy(ps);
 }
 
@@ -459,9 +463,11 @@ static void test_fused_pass_halo_bit_identical(void **state)
         assert_int_equal(dem_add_plane(ps, v3(0, 0, 0), v3(0, 0, 1), 0, &err), 0);
         ps->spec.threads = k + 1;
         run_cloud(ps, 40, 0);
-        /* thread 1 of 2 starts at block 3 of 7; its halo ends well before its last block */
-        int start = (N / TD_DEM_BLOCK + 1) / 2 * TD_DEM_BLOCK;
-        assert_true(ps->pair_reach[start - 1] < N - TD_DEM_BLOCK);
+        /* thread 1 of 2 starts at block 3 of 7; its halo (the particles that rows before it pair
+           with) is a small part of its range, so most of it is moved before the barrier */
+        int start = (N / TD_DEM_BLOCK + 1) / 2 * TD_DEM_BLOCK, halo = 0;
+        for (int i = start; i < N; ++i) halo += ps->pair_first[i] < start;
+        assert_true(halo > 0 && halo < (N - start) / 2);
         assert_true(ps->contacts > N);
         s[k] = calloc(N, sizeof *s[k]);
         for (int t = 0; t < N; ++t) particles_get(ps, t, &s[k][t]);
