@@ -8,8 +8,10 @@ int dem_pair_forces_row(const td_dem_pair_arrays *a, int i)
     int touching = 0;
     double fx = 0.0, fy = 0.0, fz = 0.0, cx = 0.0, cy = 0.0, cz = 0.0, mx = 0.0, my = 0.0, mz = 0.0;
     for (int64_t p = a->pair_start[i]; p < a->pair_start[i + 1]; ++p) {
-        if (!dem_pair_force_one(a, i, a->pair_j[p], p)) continue;
-        const double *f = a->force + 6 * (a->slot ? (int64_t)a->slot[p] : p);
+        double f[6];
+        int j = a->pair_j[p];
+        if (!dem_pair_force_one(a, i, j, p, f)) continue;
+        dem_pair_deliver(a, j, p, f);
         fx -= f[0], fy -= f[1], fz -= f[2];
         cx += f[3], cy += f[4], cz += f[5];
         if (a->roll) mx += a->roll[3 * p], my += a->roll[3 * p + 1], mz += a->roll[3 * p + 2];
@@ -25,14 +27,14 @@ int dem_pair_forces_row(const td_dem_pair_arrays *a, int i)
 int dem_pair_forces(const td_dem_pair_arrays *a)
 {
     int touching = 0;
-    /* static schedule over blocks of rows: the half list is cell sorted, so each thread streams
-       through a contiguous range of pair slots. The integer count is order-free. */
-    enum { ROWS = 256 };
-    int nblocks = (a->count + ROWS - 1) / ROWS;
-#pragma omp parallel for schedule(static) reduction(+ : touching)
-    for (int blk = 0; blk < nblocks; ++blk) {
-        int i1 = (blk + 1) * ROWS < a->count ? (blk + 1) * ROWS : a->count;
-        touching += dem_pair_forces_rows(a, blk * ROWS, i1);
+    /* chunks in parallel: a chunk's rows add only to its own particles (and to slots), in order.
+       The integer count is order-free. */
+    int chunk = a->chunk > 0 ? a->chunk : (a->count > 0 ? a->count : 1);
+    int nchunks = (a->count + chunk - 1) / chunk;
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : touching)
+    for (int c = 0; c < nchunks; ++c) {
+        int i1 = (c + 1) * chunk < a->count ? (c + 1) * chunk : a->count;
+        touching += dem_pair_forces_rows(a, c * chunk, i1);
     }
     return touching;
 }
@@ -75,7 +77,8 @@ void dem_gather_one(const td_dem_gather_arrays *g, int i)
  *   B. per contact, one straight-line vector loop (selects only, no branch): the law of
  *      dem_pair_force_one, operation for operation; one material pair: the coefficients are
  *      loop constants instead of gathers;
- *   C. per row in pair order: slot and spring written back, the i side summed.
+ *   C. per row in pair order: spring written back, the j side delivered (its slot, or j's force
+ *      directly: dem_pair_deliver), the i side summed.
  * IEEE +, -, *, / and sqrt round the same in a vector lane as in a scalar register, and the C
  * build contracts no multiply-add (ISO C mode: -ffp-contract=off; the intrinsics name each
  * operation), so this is the same bits as dem_pair_forces_row (tests/test_dem.c compares them byte
@@ -96,9 +99,13 @@ typedef struct td_dem_batch {
 /* A pair that stopped touching forgets its spring and slot (as dem_pair_force_one). */
 static inline void dem_batch_forget(const td_dem_pair_arrays *a, int64_t p)
 {
-    double *h = a->history + 3 * p, *f = a->force + 6 * (a->slot ? (int64_t)a->slot[p] : p);
+    double *h = a->history + 3 * p;
     h[0] = h[1] = h[2] = 0.0;
-    f[0] = f[1] = f[2] = f[3] = f[4] = f[5] = 0.0;
+    int32_t s = dem_pair_slot(a, p);
+    if (s >= 0) {
+        double *f = a->force + 6 * (int64_t)s;
+        f[0] = f[1] = f[2] = f[3] = f[4] = f[5] = 0.0;
+    }
     a->touch[p] = 0;
 }
 
@@ -290,11 +297,20 @@ static int dem_batch_rows(const td_dem_pair_arrays *a, td_dem_batch *b, int r0, 
         double fx = 0.0, fy = 0.0, fz = 0.0, cx = 0.0, cy = 0.0, cz = 0.0;
         for (; t < n && b->ci[t] == i; ++t) {
             int64_t p = q0 + b->ck[t];
-            double *h = a->history + 3 * p, *f = a->force + 6 * (a->slot ? (int64_t)a->slot[p] : p);
+            double *h = a->history + 3 * p;
             double f0 = b->f[0][t], f1 = b->f[1][t], f2 = b->f[2][t], f3 = b->f[3][t], f4 = b->f[4][t], f5 = b->f[5][t];
             h[0] = b->sx[t], h[1] = b->sy[t], h[2] = b->sz[t];
-            f[0] = f0, f[1] = f1, f[2] = f2, f[3] = f3, f[4] = f4, f[5] = f5;
             a->touch[p] = 1;
+            int32_t s = dem_pair_slot(a, p);
+            if (s >= 0) {
+                double *f = a->force + 6 * (int64_t)s;
+                f[0] = f0, f[1] = f1, f[2] = f2, f[3] = f3, f[4] = f4, f[5] = f5;
+            } else {  /* as dem_pair_deliver */
+                int j = b->cj[t];
+                double rj = a->radius[j];
+                a->fx[j] += f0, a->fy[j] += f1, a->fz[j] += f2;
+                a->tx[j] -= rj * f3, a->ty[j] -= rj * f4, a->tz[j] -= rj * f5;
+            }
             fx -= f0, fy -= f1, fz -= f2;
             cx += f3, cy += f4, cz += f5;
         }

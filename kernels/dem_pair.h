@@ -1,12 +1,15 @@
 /* kernels/dem_pair.h: particle-particle forces of the DEM step over a cell-sorted half pair list.
  *
- * One streaming pass over the pairs of each particle i (contiguous in the half list): each pair's
- * force on j goes into its own slot (6 doubles: the force on j, then n x F, which is n x F_t since
- * n x n = 0, for both torques), and i's side is summed on the fly into i's own force. A second pass
- * (dem_gather_forces) adds each particle's j-side slots in ascending pair order. The slots are laid
- * out in that second pass's order (the transpose of the list), so the gather reads one stream and
- * only touching pairs write. No write conflict, one fixed order of every sum: bit-identical for any
- * thread count.
+ * One streaming pass over the pairs of each particle i (contiguous in the half list). The particles
+ * are cut into chunks (a fixed number of consecutive particles, the step's unit of work, never the
+ * thread count). A pair within a chunk adds its force and torque to j at once and sums i's side on
+ * the fly into i's own force; the chunk's rows run in order on one thread, so every sum has one
+ * fixed order. A pair between chunks (j in a later chunk: about one plane of cells per chunk, and
+ * the wrap-around partners of a periodic axis) writes its force on j into its own slot (6 doubles:
+ * the force, then n x F, which is n x F_t since n x n = 0, for the torque); dem_gather_forces adds
+ * each particle's slots in ascending pair order when it is moved. The slots are laid out in that
+ * order (the transpose of the cross pairs), so the gather reads one stream. No write conflict, one
+ * fixed order of every sum: bit-identical for any thread count.
  *
  * Two paths with the same bits: dem_pair_force_one per pair (any law mix: rolling, cohesion), and
  * for plain Hertz-Mindlin systems the batched kernel of dem_pair.c (dem_pair_forces_rows), which
@@ -79,13 +82,15 @@ typedef struct td_dem_pair_arrays {
                                            step is the same bits as without the rolling law) */
     double *force;                  /* 6 per slot: F on j (N), n x F (N) */
     const int32_t *slot;            /* pair -> its slot in force (the transpose order, so that the
-                                       gather streams); NULL: slot = pair */
+                                       gather streams), -1: within a chunk, added to j directly;
+                                       NULL: every pair is added directly */
     uint8_t *touch;                 /* 1 per pair: 0 = apart at the last step and slot, history zero */
-    double *fx, *fy, *fz;           /* N   i-side sums are added here (dem_pair_forces) */
+    double *fx, *fy, *fz;           /* N   i sides and direct j sides are added here */
     double *tx, *ty, *tz;           /* N*m */
     const td_dem_pair_coef *coef;   /* [a * law_stride + b] */
     int law_stride;                 /* row length of coef[] */
     int count;                      /* particles */
+    int chunk;                      /* particles per chunk (dem_pair_forces' unit; 0: one chunk) */
     double period_x, period_y;      /* m  period on a periodic axis, 0 otherwise */
     double dt;                      /* s  */
     bool one_material;              /* every particle of one material: coef[0] is every pair's */
@@ -103,16 +108,26 @@ static inline double dem_min_image(double d, double period)
     return d;
 }
 
-/* Forces of every pair into its slot, i-sides added to f and t; returns the pairs in contact. */
+/* Forces of every pair: i sides and direct j sides added to f and t, the others into their slots;
+   returns the pairs in contact. Chunks in parallel, rows in order within each. */
 int dem_pair_forces(const td_dem_pair_arrays *a);
-/* The same for rows i0 .. i1-1 (serial): the batched kernel below when a->hertz_only, else
-   dem_pair_forces_row for each row. Either way the same bits (see dem_pair.c). */
+/* The same for rows i0 .. i1-1 (serial; within one chunk, after its earlier rows): the batched
+   kernel below when a->hertz_only, else dem_pair_forces_row for each row. Either way the same bits
+   (see dem_pair.c). */
 int dem_pair_forces_rows(const td_dem_pair_arrays *a, int i0, int i1);
 /* The same for the pairs of particle i only (serial): the body of dem_pair_forces. */
 int dem_pair_forces_row(const td_dem_pair_arrays *a, int i);
 
-/* One pair (i, j) at slot p: writes the slot and the history; returns 1 in contact. */
-static inline int dem_pair_force_one(const td_dem_pair_arrays *a, int i, int j, int64_t p)
+/* The pair's slot, or -1 when its force goes to j directly. */
+static inline int32_t dem_pair_slot(const td_dem_pair_arrays *a, int64_t p)
+{
+    return a->slot ? a->slot[p] : -1;
+}
+
+/* One pair (i, j) at pair p: updates its springs and touch flag, writes the force on j and n x F to
+   out; returns 1 in contact. Apart, the springs and the slot are zeroed (already zero when touch
+   is 0). */
+static inline int dem_pair_force_one(const td_dem_pair_arrays *a, int i, int j, int64_t p, double out[6])
 {
     double dx = dem_min_image(a->x[j] - a->x[i], a->period_x);
     double dy = dem_min_image(a->y[j] - a->y[i], a->period_y);
@@ -121,17 +136,21 @@ static inline int dem_pair_force_one(const td_dem_pair_arrays *a, int i, int j, 
     double rsum = ri + rj;
     double d2 = dx * dx + dy * dy + dz * dz;
     double *h = a->history + 3 * p;
-    double *f = a->force + 6 * (a->slot ? (int64_t)a->slot[p] : p);
     if (d2 >= rsum * rsum || d2 == 0.0) {
-        /* apart: the contact ends and its spring is forgotten (already zero when touch is 0) */
+        /* apart: the contact ends and its spring is forgotten */
         if (a->touch[p]) {
             h[0] = h[1] = h[2] = 0.0;
-            f[0] = f[1] = f[2] = f[3] = f[4] = f[5] = 0.0;
+            int32_t s = dem_pair_slot(a, p);
+            if (s >= 0) {
+                double *f = a->force + 6 * (int64_t)s;
+                f[0] = f[1] = f[2] = f[3] = f[4] = f[5] = 0.0;
+            }
             if (a->roll) a->roll[3 * p] = a->roll[3 * p + 1] = a->roll[3 * p + 2] = 0.0;
             a->touch[p] = 0;
         }
         return 0;
     }
+    double *f = out;
     const td_dem_pair_coef *c = &a->coef[a->material[i] * a->law_stride + a->material[j]];
     double dist = sqrt(d2);
     double inv = 1.0 / dist;
@@ -194,8 +213,8 @@ static inline int dem_pair_force_one(const td_dem_pair_arrays *a, int i, int j, 
     f[4] = nz * Fx - nx * Fz;
     f[5] = nx * Fy - ny * Fx;
     if (a->roll && c->mu_r > 0.0) {
-        /* EPSD with eta_r = 0 (LIGGGHTS epsd2): the torque on j is the stored spring itself, so the
-           gather reads it from a->roll and no slot is needed */
+        /* EPSD with eta_r = 0 (LIGGGHTS epsd2): the torque on j is the stored spring itself, so it
+           is read from a->roll (directly, or by the gather for a pair between chunks) */
         td_rolling_params rp = {.mu_r = c->mu_r, .eta_r = 0.0};
         td_rolling_input rin = {.normal = v3(nx, ny, nz),
                                 .w_rel = v3(a->wx[j] - a->wx[i], a->wy[j] - a->wy[i], a->wz[j] - a->wz[i]),
@@ -206,10 +225,26 @@ static inline int dem_pair_force_one(const td_dem_pair_arrays *a, int i, int j, 
     return 1;
 }
 
-/* Per-particle fixed-order gather of the j-side slots: F_j += F, T_j -= r_j (n x F), in ascending
-   pair order. OpenMP inside; each particle writes only its own entries. The slots are in the
-   transpose order (slot k of particle j for k in rev_start[j] .. rev_start[j+1], the pair
-   rev_pair[k]), so the gather reads them as one stream. */
+/* The j side of a pair in contact: its slot (between chunks) or straight into j's force and torque:
+   F_j += F, T_j -= r_j (n x F), plus the rolling couple on j. */
+static inline void dem_pair_deliver(const td_dem_pair_arrays *a, int j, int64_t p, const double f[6])
+{
+    int32_t s = dem_pair_slot(a, p);
+    if (s >= 0) {
+        double *o = a->force + 6 * (int64_t)s;
+        o[0] = f[0], o[1] = f[1], o[2] = f[2], o[3] = f[3], o[4] = f[4], o[5] = f[5];
+        return;
+    }
+    double rj = a->radius[j];
+    a->fx[j] += f[0], a->fy[j] += f[1], a->fz[j] += f[2];
+    a->tx[j] -= rj * f[3], a->ty[j] -= rj * f[4], a->tz[j] -= rj * f[5];
+    if (a->roll) a->tx[j] += a->roll[3 * p], a->ty[j] += a->roll[3 * p + 1], a->tz[j] += a->roll[3 * p + 2];
+}
+
+/* Per-particle fixed-order gather of the j-side slots (pairs between chunks): F_j += F,
+   T_j -= r_j (n x F), in ascending pair order. OpenMP inside; each particle writes only its own
+   entries. The slots are in the transpose order (slot k of particle j for k in rev_start[j] ..
+   rev_start[j+1], the pair rev_pair[k]), so the gather reads them as one stream. */
 typedef struct td_dem_gather_arrays {
     const int32_t *rev_start, *rev_pair;
     const double *force;            /* 6 per slot, transpose order */

@@ -2,36 +2,116 @@
 #include "dem_step.h"
 
 #include <stdbool.h>
+#include <string.h>
 
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
-/* Gather and move the particles i0 .. i1-1 whose first row is at or after s (now: every row that
-   pairs with them has run) or, with late, those before s (after the barrier: rows of earlier
-   threads paired with them); returns the largest squared displacement. */
-static double dem_step_finish(const td_dem_gather_arrays *g, const td_dem_integrate_arrays *ia, const double *x0,
-                              const double *y0, const double *z0, const int32_t *first, int s, bool late, int i0,
-                              int i1)
+/* Have the rows of chunks cf .. c-1 all run? (acquire: their slots and reads are then done) */
+static bool dem_chunks_done(const int32_t *done, int cf, int c)
 {
+    for (int k = cf; k < c; ++k)
+        if (!__atomic_load_n(&done[k], __ATOMIC_ACQUIRE)) return false;
+    return true;
+}
+
+typedef struct dem_step_ctx {
+    const td_dem_wall_arrays *wa;
+    const td_dem_pair_arrays *pa;
+    const td_dem_gather_arrays *g;
+    const td_dem_integrate_arrays *ia;
+    const double *x0, *y0, *z0;
+    const td_dem_chunks *ch;
+    int n, nchunks;
+} dem_step_ctx;
+
+/* Gather and move particle i; returns its squared displacement from x0. */
+static inline double dem_step_move(const dem_step_ctx *s, int i)
+{
+    dem_gather_one(s->g, i);
+    dem_integrate_one(s->ia, i);
+    double dx = s->ia->x[i] - s->x0[i], dy = s->ia->y[i] - s->y0[i], dz = s->ia->z[i] - s->z0[i];
+    return dx * dx + dy * dy + dz * dz;
+}
+
+/* May particle i of chunk c move? Every row that reads it (first[i] .. i) must have run. */
+static inline bool dem_step_ready(const dem_step_ctx *s, int i, int c)
+{
+    int cf = s->ch->first[i] / s->ch->size;
+    return cf == c || dem_chunks_done(s->ch->done, cf, c);
+}
+
+/* Move the deferred particles of the chunks this thread ran (claim t + 1) that may move now (all:
+   every chunk is done). Returns the largest squared displacement. */
+static double dem_step_retry(const dem_step_ctx *s, int t, bool all)
+{
+    const td_dem_chunks *ch = s->ch;
     double m2 = 0.0;
-    for (int i = i0; i < i1; ++i) {
-        if ((first[i] < s) != late) continue;
-        dem_gather_one(g, i);
-        dem_integrate_one(ia, i);
-        double dx = ia->x[i] - x0[i], dy = ia->y[i] - y0[i], dz = ia->z[i] - z0[i];
-        double d2 = dx * dx + dy * dy + dz * dz;
-        m2 = d2 > m2 ? d2 : m2;
+    for (int c = 0; c < s->nchunks; ++c) {
+        if (__atomic_load_n(&ch->claim[c], __ATOMIC_RELAXED) != t + 1 || ch->deferred_count[c] == 0) continue;
+        int32_t *list = ch->deferred + (int64_t)c * ch->size;
+        int keep = 0;
+        for (int k = 0; k < ch->deferred_count[c]; ++k) {
+            int i = list[k];
+            if (all || dem_step_ready(s, i, c)) {
+                double d = dem_step_move(s, i);
+                m2 = d > m2 ? d : m2;
+            } else {
+                list[keep++] = i;
+            }
+        }
+        ch->deferred_count[c] = keep;
     }
     return m2;
 }
 
+/* Chunk c: walls of all its blocks (they write f, t), then block by block the pair rows and the
+   moves of the block's particles that may move, the others deferred. */
+static void dem_step_chunk(const dem_step_ctx *s, int c, int t, int *touching, int *walls, double *m2)
+{
+    const td_dem_chunks *ch = s->ch;
+    const int block = s->wa->block;
+    int i0 = c * ch->size, i1 = i0 + ch->size < s->n ? i0 + ch->size : s->n;
+    for (int b = i0 / block; b * block < i1; ++b) *walls += dem_wall_forces_block(s->wa, b);
+    int32_t *list = ch->deferred + (int64_t)c * ch->size;
+    int nd = 0;
+    for (int b0 = i0; b0 < i1; b0 += block) {
+        int b1 = b0 + block < i1 ? b0 + block : i1;
+        *touching += dem_pair_forces_rows(s->pa, b0, b1);
+        for (int i = b0; i < b1; ++i) {
+            if (dem_step_ready(s, i, c)) {
+                double d = dem_step_move(s, i);
+                *m2 = d > *m2 ? d : *m2;
+            } else {
+                list[nd++] = i;
+            }
+        }
+    }
+    ch->deferred_count[c] = nd;
+    __atomic_store_n(&ch->done[c], 1, __ATOMIC_RELEASE);
+    double d = dem_step_retry(s, t, false);
+    *m2 = d > *m2 ? d : *m2;
+}
+
+static bool dem_step_claim(const td_dem_chunks *ch, int c, int t)
+{
+    int32_t free_ = 0;
+    return __atomic_compare_exchange_n(&ch->claim[c], &free_, t + 1, false, __ATOMIC_ACQ_REL, __ATOMIC_RELAXED);
+}
+
 int dem_step_fused_pass(const td_dem_wall_arrays *wa, const td_dem_pair_arrays *pa, const td_dem_gather_arrays *g,
                         const td_dem_integrate_arrays *ia, const double *x0, const double *y0, const double *z0,
-                        const int32_t *first, int *wall_contacts, double *moved2)
+                        const td_dem_chunks *ch, int *wall_contacts, double *moved2)
 {
-    const int n = wa->count, block = wa->block;
-    const int nblocks = (n + block - 1) / block;
+    const int n = wa->count;
+    dem_step_ctx s = {.wa = wa, .pa = pa, .g = g, .ia = ia, .x0 = x0, .y0 = y0, .z0 = z0, .ch = ch, .n = n,
+                      .nchunks = (n + ch->size - 1) / ch->size};
+    if (s.nchunks > 0) {
+        memset(ch->claim, 0, (size_t)s.nchunks * sizeof(int32_t));
+        memset(ch->done, 0, (size_t)s.nchunks * sizeof(int32_t));
+        memset(ch->deferred_count, 0, (size_t)s.nchunks * sizeof(int32_t));
+    }
     int touching = 0, walls = 0;
     double m2 = 0.0;
 #pragma omp parallel reduction(+ : touching, walls) reduction(max : m2)
@@ -40,18 +120,18 @@ int dem_step_fused_pass(const td_dem_wall_arrays *wa, const td_dem_pair_arrays *
 #ifdef _OPENMP
         t = omp_get_thread_num(), nt = omp_get_num_threads();
 #endif
-        int b0 = (int)((int64_t)nblocks * t / nt), b1 = (int)((int64_t)nblocks * (t + 1) / nt);
-        int s = b0 * block < n ? b0 * block : n, e = b1 * block < n ? b1 * block : n;
-        for (int b = b0; b < b1; ++b) {
-            int i0 = b * block, i1 = i0 + block < n ? i0 + block : n;
-            walls += dem_wall_forces_block(wa, b);
-            touching += dem_pair_forces_rows(pa, i0, i1);
-            double d = dem_step_finish(g, ia, x0, y0, z0, first, s, false, i0, i1);
-            m2 = d > m2 ? d : m2;
+        /* own chunks first, in order (each waits on the one before only at the range's start);
+           then help the other threads from the back of their ranges */
+        int k = s.nchunks;
+        for (int c = k * t / nt; c < k * (t + 1) / nt && dem_step_claim(ch, c, t); ++c)
+            dem_step_chunk(&s, c, t, &touching, &walls, &m2);
+        for (int u = 1; u < nt; ++u) {
+            int v = (t + u) % nt;
+            for (int c = k * (v + 1) / nt - 1; c >= k * v / nt && dem_step_claim(ch, c, t); --c)
+                dem_step_chunk(&s, c, t, &touching, &walls, &m2);
         }
 #pragma omp barrier
-        /* the halo: particles of this range that rows of earlier threads pair with */
-        double d = s > 0 ? dem_step_finish(g, ia, x0, y0, z0, first, s, true, s, e) : 0.0;
+        double d = dem_step_retry(&s, t, true);
         m2 = d > m2 ? d : m2;
     }
     *wall_contacts = walls;

@@ -1,19 +1,20 @@
 /* kernels/dem_step.h: the DEM step in one pass over the particles (dem_step's path).
  *
- * In the cell-sorted half list a row i pairs i only with particles j > i. So once the rows up to i
- * are done, particle i has every force it will get this step and no later row reads it: it can be
- * gathered and moved at once, while its data is still in cache. Each thread takes a contiguous
- * range of blocks and runs, block by block: the wall forces (they write f, t), the pair rows (each
- * adds its i side and writes its pairs' slots), then the gather and the move of the block's
- * particles. The only exception is a thread's halo: its particles that rows of the threads before
- * it pair with (first[j] < the thread's first particle: the first row that pairs with j). Those
- * wait for the one barrier of the step, then are gathered and moved by their own thread. On a
- * periodic axis the halo is two slabs, the start of the range and its wrap-around partners.
+ * In the cell-sorted half list a row i pairs i only with particles j > i. So once the rows that
+ * pair with i are done (rows first[i] .. i), particle i has every force it will get this step and
+ * no later row reads it: it can be gathered and moved at once, while its data is still in cache.
+ * The work comes in chunks of consecutive particles (dem_pair.h); a chunk runs on one thread: the
+ * wall forces of its blocks (they write f, t), then block by block the pair rows and the moves of
+ * the block's particles. A particle whose first row lies in an earlier chunk (the chunk's first
+ * plane of cells, and on a periodic axis the wrap-around partners) moves only once those chunks
+ * are done (a release/acquire flag per chunk); until then it waits in its chunk's deferred list,
+ * retried after each chunk and at the end, after the one barrier of the step.
  *
- * Every particle sees exactly the operations of the separate kernels (dem_forces + dem_integrate)
- * in the same order, whichever thread and whenever: the same bits for any thread count. One pass
- * instead of two: the forces, slots and state are read back from cache, not from memory, and one
- * barrier per step instead of two.
+ * Scheduling: each thread runs its own contiguous range of chunks in order, then takes chunks from
+ * the back of the other threads' ranges (a claim per chunk): a thread slowed by the machine is
+ * helped instead of waited for. Every particle sees exactly the operations of the separate kernels
+ * (dem_forces + dem_integrate) in the same order, whichever thread and whenever: the same bits for
+ * any thread count and any schedule.
  */
 #ifndef TD_DEM_STEP_H
 #define TD_DEM_STEP_H
@@ -22,12 +23,21 @@
 #include "dem_pair.h"
 #include "dem_wall.h"
 
-/* The fused step over wa->block-sized blocks. first[j] (count entries): the first row that pairs
-   with j (j itself when none). Returns the pair contacts, writes the wall
-   contacts and the largest squared displacement (m^2) from x0, y0, z0 after the move (the skin
-   criterion of the next step: a max is exact in any order). */
+/* The chunks of the step and their scratch (owned by the particle system). */
+typedef struct td_dem_chunks {
+    int size;                  /* particles per chunk, a multiple of the wall block */
+    const int32_t *first;      /* count: the first row that pairs with j (j itself when none) */
+    int32_t *claim;            /* chunks: 0 free, t + 1 claimed by thread t */
+    int32_t *done;             /* chunks: 1 when its rows have run */
+    int32_t *deferred_count;   /* chunks */
+    int32_t *deferred;         /* count: chunk c's deferred particles from c * size on */
+} td_dem_chunks;
+
+/* The fused step. Returns the pair contacts, writes the wall contacts and the largest squared
+   displacement (m^2) from x0, y0, z0 after the move (the skin criterion of the next step: a max is
+   exact in any order). */
 int dem_step_fused_pass(const td_dem_wall_arrays *wa, const td_dem_pair_arrays *pa, const td_dem_gather_arrays *g,
                         const td_dem_integrate_arrays *ia, const double *x0, const double *y0, const double *z0,
-                        const int32_t *first, int *wall_contacts, double *moved2);
+                        const td_dem_chunks *ch, int *wall_contacts, double *moved2);
 
 #endif

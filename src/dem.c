@@ -172,7 +172,7 @@ static td_dem_pair_arrays dem_pair_arrays(td_particles *ps)
         .material = ps->material, .pair_start = ps->pair_start, .pair_j = ps->pair_j,
         .history = ps->pair_history, .roll = ps->rolling ? ps->pair_roll : NULL, .force = ps->pair_force, .slot = ps->pair_slot, .touch = ps->pair_touch,
         .fx = ps->fx, .fy = ps->fy, .fz = ps->fz, .tx = ps->tx, .ty = ps->ty, .tz = ps->tz,
-        .coef = ps->coef, .law_stride = TD_DEM_MATERIAL_MAX, .count = ps->count,
+        .coef = ps->coef, .law_stride = TD_DEM_MATERIAL_MAX, .count = ps->count, .chunk = particles_chunk(ps),
         .period_x = ps->spec.periodic_x ? ps->spec.hi.x - ps->spec.lo.x : 0.0,
         .period_y = ps->spec.periodic_y ? ps->spec.hi.y - ps->spec.lo.y : 0.0, .dt = ps->spec.dt,
         .one_material = ps->material_count == 1,
@@ -264,8 +264,10 @@ static void dem_step_fused(td_particles *ps)
     td_dem_pair_arrays pa = dem_pair_arrays(ps);
     td_dem_gather_arrays ga = dem_gather_arrays(ps);
     td_dem_integrate_arrays ia = dem_integrate_arrays(ps);
-    ps->contacts = dem_step_fused_pass(&wa, &pa, &ga, &ia, ps->x0, ps->y0, ps->z0, ps->pair_first, &ps->wall_contacts,
-                                       &ps->moved2);
+    td_dem_chunks ch = {.size = particles_chunk(ps), .first = ps->pair_first, .claim = ps->chunk_claim,
+                        .done = ps->chunk_done, .deferred_count = ps->chunk_deferred_count,
+                        .deferred = ps->chunk_deferred};
+    ps->contacts = dem_step_fused_pass(&wa, &pa, &ga, &ia, ps->x0, ps->y0, ps->z0, &ch, &ps->wall_contacts, &ps->moved2);
     dem_wall_reactions(ps);
     ps->has_moved2 = true;  /* the next neighbour update needs no pass of its own */
     ps->step++;

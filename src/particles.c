@@ -73,6 +73,10 @@ void particles_destroy(td_particles *ps)
             td_free(ps->planes[w].mesh_bins);
     td_free(ps->index_of_tag);
     td_free(ps->pair_first);
+    td_free(ps->chunk_claim);
+    td_free(ps->chunk_done);
+    td_free(ps->chunk_deferred);
+    td_free(ps->chunk_deferred_count);
     td_free(ps->pair_start);
     td_free(ps->pair_j);
     td_free(ps->rev_start);
@@ -167,6 +171,7 @@ static void particles_grow(td_particles *ps, int need)
         ps->wall_roll[w] = td_realloc(ps->wall_roll[w], (size_t)cap * 3 * sizeof(double));
     ps->index_of_tag = td_realloc(ps->index_of_tag, (size_t)cap * sizeof(int32_t));
     ps->pair_first = td_realloc(ps->pair_first, (size_t)cap * sizeof(int32_t));
+    ps->chunk_deferred = td_realloc(ps->chunk_deferred, (size_t)cap * sizeof(int32_t));
     ps->scratch_cell = td_realloc(ps->scratch_cell, (size_t)cap * sizeof(int32_t));
     ps->scratch_order = td_realloc(ps->scratch_order, (size_t)cap * sizeof(int32_t));
     ps->scratch_i = td_realloc(ps->scratch_i, (size_t)cap * sizeof(int32_t));
@@ -418,6 +423,12 @@ static int particles_pairs_of(const td_particles *ps, int i, int32_t *out)
     return n;
 }
 
+int particles_chunk(const td_particles *ps)
+{
+    int c = ps->spec.chunk > 0 ? ps->spec.chunk : TD_DEM_CHUNK;
+    return (c + TD_DEM_BLOCK - 1) / TD_DEM_BLOCK * TD_DEM_BLOCK;
+}
+
 void particles_rebuild(td_particles *ps)
 {
     const td_particles_spec *s = &ps->spec;
@@ -541,10 +552,8 @@ void particles_rebuild(td_particles *ps)
         while (pc < total) pc *= 2;
         pc += pc / 8;
         ps->pair_j = td_realloc(ps->pair_j, (size_t)pc * sizeof(int32_t));
-        ps->rev_pair = td_realloc(ps->rev_pair, (size_t)pc * sizeof(int32_t));
         ps->pair_history = td_realloc(ps->pair_history, (size_t)pc * 3 * sizeof(double));
         if (ps->rolling) ps->pair_roll = td_realloc(ps->pair_roll, (size_t)pc * 3 * sizeof(double));
-        ps->pair_force = td_realloc(ps->pair_force, (size_t)pc * 6 * sizeof(double));
         ps->pair_slot = td_realloc(ps->pair_slot, (size_t)pc * sizeof(int32_t));
         ps->pair_touch = td_realloc(ps->pair_touch, (size_t)pc);
         ps->pair_capacity = pc;
@@ -553,19 +562,44 @@ void particles_rebuild(td_particles *ps)
 #pragma omp parallel for schedule(dynamic, 256)
     for (int i = 0; i < n; ++i) particles_pairs_of(ps, i, ps->pair_j + ps->pair_start[i]);
 
-    /* 6. transpose */
+    /* 6. chunks, and the transpose of the pairs between chunks (their slots, for the gather) */
+    int chunk = particles_chunk(ps), nchunks = (n + chunk - 1) / chunk;
+    if (nchunks > ps->chunk_capacity) {
+        ps->chunk_claim = td_realloc(ps->chunk_claim, (size_t)nchunks * sizeof(int32_t));
+        ps->chunk_done = td_realloc(ps->chunk_done, (size_t)nchunks * sizeof(int32_t));
+        ps->chunk_deferred_count = td_realloc(ps->chunk_deferred_count, (size_t)nchunks * sizeof(int32_t));
+        ps->chunk_capacity = nchunks;
+    }
     memset(ps->rev_start, 0, (size_t)(n + 1) * sizeof(int32_t));
-    for (int64_t p = 0; p < total; ++p) ps->rev_start[ps->pair_j[p] + 1]++;
+    int64_t cross = 0;
+    for (int i = 0; i < n; ++i)
+        for (int64_t p = ps->pair_start[i]; p < ps->pair_start[i + 1]; ++p) {
+            int32_t j = ps->pair_j[p];
+            if (j / chunk != i / chunk) ps->rev_start[j + 1]++, ++cross;
+        }
     for (int i = 0; i < n; ++i) ps->rev_start[i + 1] += ps->rev_start[i];
+    ps->cross_count = cross;
+    if (cross > ps->slot_capacity) {
+        int64_t sc = cross + cross / 8 + 64;
+        ps->rev_pair = td_realloc(ps->rev_pair, (size_t)sc * sizeof(int32_t));
+        ps->pair_force = td_realloc(ps->pair_force, (size_t)sc * 6 * sizeof(double));
+        ps->slot_capacity = sc;
+    }
     memcpy(cnt, ps->rev_start, (size_t)(n + 1) * sizeof(int32_t));
     for (int i = 0; i < n; ++i) ps->pair_first[i] = i;
     for (int i = 0; i < n; ++i)
         for (int64_t p = ps->pair_start[i]; p < ps->pair_start[i + 1]; ++p) {
-            int32_t j = ps->pair_j[p], k = cnt[j]++;
-            if (k == ps->rev_start[j]) ps->pair_first[j] = i;  /* rows come in ascending order */
+            int32_t j = ps->pair_j[p];
+            if (i < ps->pair_first[j]) ps->pair_first[j] = i;  /* rows come in ascending order */
+            if (j / chunk == i / chunk) {
+                ps->pair_slot[p] = -1;
+                continue;
+            }
+            int32_t k = cnt[j]++;
             ps->rev_pair[k] = (int32_t)p;
             ps->pair_slot[p] = k;
         }
+    if (cross > 0) memset(ps->pair_force, 0, (size_t)cross * 6 * sizeof(double));
 
     /* 7. history back by key */
     const td_dem_history_entry *old = ps->old;
@@ -623,8 +657,10 @@ size_t particles_memory_bytes(const td_particles *ps)
     size_t b = sizeof *ps;
     b += (size_t)ps->capacity * (TD_DEM_D_ARRAYS * sizeof(double) + TD_DEM_I_ARRAYS * sizeof(int32_t));
     b += (size_t)ps->capacity * (size_t)ps->plane_count * 6 * sizeof(double);
-    b += (size_t)ps->capacity * (4 * sizeof(int32_t) + 4 * sizeof(int32_t) + sizeof(double) * 4);  /* index, first row, scratch */
-    b += (size_t)ps->pair_capacity * (3 * sizeof(int32_t) + (ps->pair_roll ? 12 : 9) * sizeof(double) + 1);
+    b += (size_t)ps->capacity * (5 * sizeof(int32_t) + 4 * sizeof(int32_t) + sizeof(double) * 4);  /* index, first row, deferred, scratch */
+    b += (size_t)ps->pair_capacity * (2 * sizeof(int32_t) + (ps->pair_roll ? 6 : 3) * sizeof(double) + 1);
+    b += (size_t)ps->slot_capacity * (sizeof(int32_t) + 6 * sizeof(double));
+    b += (size_t)ps->chunk_capacity * 3 * sizeof(int32_t);
     b += (size_t)ps->cell_capacity * sizeof(int32_t);
     b += (size_t)ps->old_capacity * sizeof(td_dem_history_entry);
     b += (size_t)ps->block_capacity * TD_DEM_WALL_MAX * 6 * sizeof(double);

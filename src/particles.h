@@ -53,6 +53,7 @@ enum {
                                   the fused force loop): sums are fixed-order per block, then over
                                   blocks, whatever the thread count (STYLE 5); small enough that
                                   blocks split evenly over 2 threads */
+    TD_DEM_CHUNK = 8192,       /* particles per chunk (default of td_particles_spec.chunk) */
 };
 
 /* Creation data of a particle system. */
@@ -65,6 +66,10 @@ typedef struct td_particles_spec {
     bool periodic_y;       /* periodic in y */
     double skin;           /* m      Verlet skin (LIGGGHTS `neighbor 0.001 bin`: 1 mm) */
     int threads;           /* OpenMP threads for stepping, 0 = OpenMP default */
+    int chunk;             /* particles per chunk, the unit of work of the step (0 = TD_DEM_CHUNK;
+                              rounded up to whole blocks). A pair within a chunk adds its force to
+                              both particles at once; a pair between chunks goes through a slot.
+                              The result depends on the chunk, never on the thread count */
 } td_particles_spec;
 td_particles_spec td_particles_spec_default(void);
 
@@ -192,16 +197,25 @@ typedef struct td_particles {
     int32_t *pair_j;           /* pair_count */
     int64_t pair_count, pair_capacity;
     int list_count;            /* particles when the list was built (particles_add invalidates it) */
-    int32_t *rev_start;        /* count + 1: pairs where the particle is the j side */
-    int32_t *rev_pair;         /* pair_count: their pair indices, ascending */
+    int32_t *rev_start;        /* count + 1: pairs between chunks where the particle is the j side */
+    int32_t *rev_pair;         /* cross_count: their pair indices, ascending */
     double *pair_history;      /* m   3 per pair: tangential spring, in the (i -> j) orientation */
     double *pair_roll;         /* N*m 3 per pair: EPSD rolling spring torque on j (NULL until some
                                          material pair rolls) */
-    double *pair_force;        /* 6 per pair: force on j (N), then n x F_t (N) for the torques; in the
-                                  transpose order (pair p at slot pair_slot[p]: the gather streams) */
-    int32_t *pair_slot;        /* pair_count: the pair's slot in pair_force (its place in rev_pair) */
-    int32_t *pair_first;       /* count: the first row that pairs with particle j (j itself when none),
-                                  for the fused step's halos (kernels/dem_step.h) */
+    double *pair_force;        /* 6 per slot: force on j (N), then n x F (N) for its torque; slots of
+                                  the pairs between chunks only, in the transpose order (the gather
+                                  streams) */
+    int32_t *pair_slot;        /* pair_count: the pair's slot in pair_force (its place in rev_pair),
+                                  -1 for a pair within a chunk (added to both particles directly) */
+    int32_t *pair_first;       /* count: the first row that pairs with particle j (j itself when none):
+                                  when j may move in the fused step (kernels/dem_step.h) */
+    int32_t *chunk_claim;      /* chunks: work claims of the fused step */
+    int32_t *chunk_done;       /* chunks: rows done (the fused step) */
+    int32_t *chunk_deferred;   /* count: per chunk, the particles the fused step moves late */
+    int32_t *chunk_deferred_count;  /* chunks */
+    int chunk_capacity;
+    int64_t cross_count;       /* pairs between chunks (they have slots) */
+    int64_t slot_capacity;
     uint8_t *pair_touch;       /* 1 per pair: in contact at the last step (or slot not yet written) */
 
     /* cell grid */
@@ -271,6 +285,8 @@ int particles_wall_contact_count(const td_particles *ps);
    carries the history over by tag pair. Called by dem_step; exposed for tests and benchmarks. */
 void particles_update_neighbours(td_particles *ps);
 /* Forces a rebuild now (tests: history must survive it). */
+/* Particles per chunk (spec.chunk rounded up to whole blocks, TD_DEM_CHUNK by default). */
+int particles_chunk(const td_particles *ps);
 void particles_rebuild(td_particles *ps);
 
 /* Bytes held by the system (arrays, lists, scratch) for the memory-per-particle figure. */

@@ -23,6 +23,7 @@ static td_particles *make_system(td_vec3 lo, td_vec3 hi, bool px, bool py, doubl
     s.periodic_x = px;
     s.periodic_y = py;
     s.gravity = g;
+    s.chunk = 256;  /* clouds of a few hundred particles still have pairs between chunks */
     td_particles *ps = particles_create(&s);
     int m = particles_add_material(ps, &glass);
     td_error err = {0};
@@ -83,14 +84,14 @@ static void test_pair_kernel_matches_hertz_mindlin(void **state)
             im[k] = 1.0 / (2500 * 4.0 / 3.0 * TD_PI * rad[k] * rad[k] * rad[k]);
         }
         double h0[3] = {td_rng_uniform(&r, -1e-4, 1e-4), td_rng_uniform(&r, -1e-4, 1e-4), td_rng_uniform(&r, -1e-4, 1e-4)};
-        double h[3] = {h0[0], h0[1], h0[2]}, f[6];
+        double h[3] = {h0[0], h0[1], h0[2]}, f[6] = {0, 0, 0, 0, 0, 0};
         uint8_t touch = 1;
         td_dem_pair_coef coef = dem_pair_coef(&law);
         td_dem_pair_arrays a = {.x = x, .y = y, .z = z, .vx = vx, .vy = vy, .vz = vz, .wx = wx, .wy = wy, .wz = wz,
                                 .radius = rad, .inv_mass = im, .material = mat, .pair_start = start, .pair_j = pj,
                                 .history = h, .force = f, .touch = &touch, .coef = &coef, .law_stride = 1,
                                 .count = 2, .dt = 1e-5};
-        int in_contact = dem_pair_force_one(&a, 0, 1, 0);
+        int in_contact = dem_pair_force_one(&a, 0, 1, 0, f);
 
         td_vec3 d = v3(x[1] - x[0], y[1] - y[0], z[1] - z[0]);
         double dist = v3_len(d);
@@ -406,16 +407,18 @@ static void test_batched_pair_kernel_same_bits(void **state)
     int n = ps->count;
     int64_t np = ps->pair_count;
     assert_true(ps->contacts > n);  /* dense: more than one contact per particle */
+    int64_t ns = ps->cross_count;
+    assert_true(ns > 0 && ns < np);  /* pairs within and between chunks */
     double *h[3], *f[3], *ft[3];
     uint8_t *touch[3];
     int touching[3];
     for (int k = 0; k < 3; ++k) {
         h[k] = malloc((size_t)np * 3 * sizeof(double));
-        f[k] = malloc((size_t)np * 6 * sizeof(double));
+        f[k] = malloc((size_t)ns * 6 * sizeof(double));
         ft[k] = calloc((size_t)n * 6, sizeof(double));
         touch[k] = malloc((size_t)np);
         memcpy(h[k], ps->pair_history, (size_t)np * 3 * sizeof(double));
-        memcpy(f[k], ps->pair_force, (size_t)np * 6 * sizeof(double));
+        memcpy(f[k], ps->pair_force, (size_t)ns * 6 * sizeof(double));
         memcpy(touch[k], ps->pair_touch, (size_t)np);
         td_dem_pair_arrays a = {
             .x = ps->x, .y = ps->y, .z = ps->z, .vx = ps->vx, .vy = ps->vy, .vz = ps->vz, .wx = ps->wx,
@@ -434,7 +437,7 @@ static void test_batched_pair_kernel_same_bits(void **state)
     for (int k = 1; k < 3; ++k) {
         assert_int_equal(touching[0], touching[k]);
         assert_memory_equal(h[0], h[k], (size_t)np * 3 * sizeof(double));
-        assert_memory_equal(f[0], f[k], (size_t)np * 6 * sizeof(double));
+        assert_memory_equal(f[0], f[k], (size_t)ns * 6 * sizeof(double));
         assert_memory_equal(touch[0], touch[k], (size_t)np);
         assert_memory_equal(ft[0], ft[k], (size_t)n * 6 * sizeof(double));
     }
@@ -442,9 +445,9 @@ static void test_batched_pair_kernel_same_bits(void **state)
     particles_destroy(ps);
 }
 
-/* The fused pass moves a particle as soon as its rows are done, except a thread's halo (the
-   particles that earlier threads' rows still pair with): on a bed wide enough that the halo of the
-   second thread is a small part of its range, 1 and 2 threads must still give the same bytes. */
+/* The fused pass moves a particle as soon as the rows that pair with it are done, and defers those
+   whose first row lies in an earlier chunk that is not done yet (another thread may be running
+   it): on a bed of 4 chunks, 1 and 2 threads must still give the same bytes. */
 static void test_fused_pass_halo_bit_identical(void **state)
 {
     (void)state;
@@ -462,12 +465,13 @@ static void test_fused_pass_halo_bit_identical(void **state)
         td_error err = {0};
         assert_int_equal(dem_add_plane(ps, v3(0, 0, 0), v3(0, 0, 1), 0, &err), 0);
         ps->spec.threads = k + 1;
+        ps->spec.chunk = 512;  /* a plane of cells is 144 particles */
         run_cloud(ps, 40, 0);
-        /* thread 1 of 2 starts at block 3 of 7; its halo (the particles that rows before it pair
-           with) is a small part of its range, so most of it is moved before the barrier */
-        int start = (N / TD_DEM_BLOCK + 1) / 2 * TD_DEM_BLOCK, halo = 0;
-        for (int i = start; i < N; ++i) halo += ps->pair_first[i] < start;
-        assert_true(halo > 0 && halo < (N - start) / 2);
+        /* 4 chunks of 512: many particles must wait for the chunk before theirs (and some, the
+           wrap-around partners, for chunk 0), most need not */
+        int chunk = particles_chunk(ps), late = 0;
+        for (int i = 0; i < N; ++i) late += ps->pair_first[i] / chunk < i / chunk;
+        assert_true(late > N / 10 && late < N / 2);
         assert_true(ps->contacts > N);
         s[k] = calloc(N, sizeof *s[k]);
         for (int t = 0; t < N; ++t) particles_get(ps, t, &s[k][t]);

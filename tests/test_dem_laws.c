@@ -86,7 +86,7 @@ static void test_pair_rolling_couple_elastic_then_plastic(void **state)
     coef.mu_r = mu_r;
     double x[2] = {0, 0}, y[2] = {0, 0}, z[2] = {0, 2 * r - d}, zero[2] = {0, 0}, wy[2] = {0, w};
     double rad[2] = {r, r}, im[2] = {1.0, 1.0};
-    int32_t mat[2] = {0, 0}, start[3] = {0, 1, 1}, pj[1] = {1}, rstart[3] = {0, 0, 1}, rpair[1] = {0};
+    int32_t mat[2] = {0, 0}, start[3] = {0, 1, 1}, pj[1] = {1}, rstart[3] = {0, 0, 0}, rpair[1] = {0};  /* no slots: j gets its side directly */
     double hist[3] = {0}, roll[3] = {0}, force[6] = {0};
     uint8_t touch[1] = {0};
     double fx[2], fy[2], fz[2], tx[2], ty[2], tz[2];
@@ -150,7 +150,7 @@ static void test_pair_cohesion_hertz_minus_kc_area(void **state)
                                  .dt = 1e-5};
         assert_int_equal(dem_pair_forces(&pa), 1);
         double rs = r / 2, push = (4.0 / 3.0) * hp.Y_eff * sqrt(rs * d) * d, pull = kc * TD_PI * (r * r - D * D / 4);
-        assert_close(force[2], push - pull, 1e-9, 0);  /* on j, along n = +z */
+        assert_close(fz[1], push - pull, 1e-9, 0);  /* on j, along n = +z */
         assert_close(fz[0], -(push - pull), 1e-9, 0);
         if (k == 0) assert_true(push < pull);          /* a shallow contact is pulled together */
     }

@@ -16,6 +16,7 @@ static td_particles *make_cloud(int n, uint64_t seed, bool px, bool py)
     s.periodic_x = px;
     s.periodic_y = py;
     s.skin = 1e-3;
+    s.chunk = 256;  /* several chunks: pairs within and between chunks */
     td_particles *ps = particles_create(&s);
     int m = particles_add_material(ps, &(td_material){2500, 5e6, 0.3});
     assert_int_equal(m, 0);
@@ -68,14 +69,32 @@ static void check_list_against_brute_force(td_particles *ps)
     qsort(want, (size_t)nw, sizeof *want, cmp_u64);
     qsort(got, (size_t)nw, sizeof *got, cmp_u64);
     for (int64_t k = 0; k < nw; ++k) assert_true(want[k] == got[k]);
-    /* the transpose holds every pair once, at its j side */
-    int64_t seen = 0;
+    /* the transpose holds every pair between chunks once, at its j side, and their slots point
+       back at it; a pair within a chunk has no slot; the first row of each particle is right */
+    int chunk = particles_chunk(ps);
+    int64_t seen = 0, cross = 0;
     for (int j = 0; j < n; ++j)
         for (int64_t k = ps->rev_start[j]; k < ps->rev_start[j + 1]; ++k) {
-            assert_int_equal(ps->pair_j[ps->rev_pair[k]], j);
+            int64_t p = ps->rev_pair[k];
+            assert_int_equal(ps->pair_j[p], j);
+            assert_int_equal(ps->pair_slot[p], k);
             ++seen;
         }
-    assert_int_equal(seen, nw);
+    for (int i = 0; i < n; ++i)
+        for (int64_t p = ps->pair_start[i]; p < ps->pair_start[i + 1]; ++p) {
+            int j = ps->pair_j[p];
+            if (i / chunk != j / chunk) ++cross;
+            else assert_int_equal(ps->pair_slot[p], -1);
+            assert_true(ps->pair_first[j] <= i);
+            if (ps->pair_first[j] < j) {
+                int f = ps->pair_first[j], found = 0;
+                for (int64_t q = ps->pair_start[f]; q < ps->pair_start[f + 1]; ++q) found |= ps->pair_j[q] == j;
+                assert_true(found);
+            }
+        }
+    assert_int_equal(seen, cross);
+    assert_int_equal(ps->cross_count, cross);
+    assert_true(cross > 0 && cross < nw);  /* both kinds are tested (the clouds use small chunks) */
     free(want);
     free(got);
 }
