@@ -24,17 +24,19 @@ void dem_integrate_euler(const td_dem_integrate_arrays *a);
 /* Particle i only (the body of dem_integrate_euler and of the fused step). */
 static inline void dem_integrate_one(const td_dem_integrate_arrays *a, int i)
 {
-    const double dt = a->dt;
-    double im = a->inv_mass[i], ii = a->inv_inertia[i];
-    a->vx[i] += dt * (a->fx[i] * im + a->gravity.x);
-    a->vy[i] += dt * (a->fy[i] * im + a->gravity.y);
-    a->vz[i] += dt * (a->fz[i] * im + a->gravity.z);
-    a->x[i] += dt * a->vx[i];
-    a->y[i] += dt * a->vy[i];
-    a->z[i] += dt * a->vz[i];
-    a->wx[i] += dt * a->tx[i] * ii;
-    a->wy[i] += dt * a->ty[i] * ii;
-    a->wz[i] += dt * a->tz[i] * ii;
+    /* locals first: a store through a double pointer may alias a->dt and a->gravity, so the
+       compiler would reload every field after each store */
+    const double dt = a->dt, gx = a->gravity.x, gy = a->gravity.y, gz = a->gravity.z;
+    const double im = a->inv_mass[i], ii = a->inv_inertia[i];
+    const double fx = a->fx[i], fy = a->fy[i], fz = a->fz[i], tx = a->tx[i], ty = a->ty[i], tz = a->tz[i];
+    double vx = a->vx[i] + dt * (fx * im + gx);
+    double vy = a->vy[i] + dt * (fy * im + gy);
+    double vz = a->vz[i] + dt * (fz * im + gz);
+    double x = a->x[i] + dt * vx, y = a->y[i] + dt * vy, z = a->z[i] + dt * vz;
+    double wx = a->wx[i] + dt * tx * ii, wy = a->wy[i] + dt * ty * ii, wz = a->wz[i] + dt * tz * ii;
+    a->vx[i] = vx, a->vy[i] = vy, a->vz[i] = vz;
+    a->x[i] = x, a->y[i] = y, a->z[i] = z;
+    a->wx[i] = wx, a->wy[i] = wy, a->wz[i] = wz;
 }
 
 #endif

@@ -122,6 +122,20 @@ static inline __m512d dem_min_image8(__m512d d, double per)
     return _mm512_mask_add_pd(d, lo, d, p);
 }
 
+/* The row of each pair of rows r0 .. r1-1 (a row of up to 8 pairs in one masked store). */
+static void dem_batch_fill(const td_dem_pair_arrays *a, td_dem_batch *restrict b, int r0, int r1, int64_t q0)
+{
+    for (int i = r0; i < r1; ++i) {
+        int64_t p0 = a->pair_start[i], len = a->pair_start[i + 1] - p0;
+        int32_t *o = b->i + (p0 - q0);
+        if (len <= 8) {
+            _mm256_mask_storeu_epi32(o, (__mmask8)((1u << len) - 1u), _mm256_set1_epi32(i));
+        } else {
+            for (int64_t k = 0; k < len; ++k) o[k] = i;
+        }
+    }
+}
+
 /* Pass A over the m pairs q0 .. q0+m-1 of the batch: returns the contacts. */
 static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict b, int64_t q0, int m)
 {
@@ -161,6 +175,13 @@ static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict
     return n;
 }
 #else
+/* The row of each pair of rows r0 .. r1-1. */
+static void dem_batch_fill(const td_dem_pair_arrays *a, td_dem_batch *restrict b, int r0, int r1, int64_t q0)
+{
+    for (int i = r0; i < r1; ++i)
+        for (int64_t p = a->pair_start[i]; p < a->pair_start[i + 1]; ++p) b->i[p - q0] = i;
+}
+
 /* Pass A over the m pairs q0 .. q0+m-1 of the batch: returns the contacts. */
 static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict b, int64_t q0, int m)
 {
@@ -287,8 +308,7 @@ static void dem_batch_law(const td_dem_pair_arrays *a, td_dem_batch *b, int64_t 
    contacts. */
 static int dem_batch_rows(const td_dem_pair_arrays *a, td_dem_batch *b, int r0, int r1, int64_t q0, int m)
 {
-    for (int i = r0; i < r1; ++i)
-        for (int64_t p = a->pair_start[i]; p < a->pair_start[i + 1]; ++p) b->i[p - q0] = i;
+    dem_batch_fill(a, b, r0, r1, q0);
     int n = dem_batch_overlap(a, b, q0, m);
     dem_batch_law(a, b, q0, n);
     /* C: write-back and the i sides, row by row in pair order */

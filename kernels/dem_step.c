@@ -35,11 +35,12 @@ static inline double dem_step_move(const dem_step_ctx *s, int i)
     return dx * dx + dy * dy + dz * dz;
 }
 
-/* May particle i of chunk c move? Every row that reads it (first[i] .. i) must have run. */
+/* May particle i of chunk c move? Every row that reads it (first[i] .. i) must have run: those of
+   its own chunk (from c * size on) have, the earlier chunks must be done. */
 static inline bool dem_step_ready(const dem_step_ctx *s, int i, int c)
 {
-    int cf = s->ch->first[i] / s->ch->size;
-    return cf == c || dem_chunks_done(s->ch->done, cf, c);
+    int f = s->ch->first[i];
+    return f >= c * s->ch->size || dem_chunks_done(s->ch->done, f / s->ch->size, c);
 }
 
 /* Move the deferred particles of the chunks this thread ran (claim t + 1) that may move now (all:

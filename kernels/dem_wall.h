@@ -283,8 +283,8 @@ static inline int dem_wall_force_one(const td_dem_wall_arrays *a, int i, int w, 
     double *h = a->history[w] + 3 * (int64_t)i;
     double *hr = a->roll ? a->roll[w] + 3 * (int64_t)i : NULL;
     if (gap >= r) {
-        h[0] = h[1] = h[2] = 0.0;
-        if (hr) hr[0] = hr[1] = hr[2] = 0.0;
+        if (h[0] != 0.0 || h[1] != 0.0 || h[2] != 0.0) h[0] = h[1] = h[2] = 0.0;  /* as dem_wall_plane_block */
+        if (hr && (hr[0] != 0.0 || hr[1] != 0.0 || hr[2] != 0.0)) hr[0] = hr[1] = hr[2] = 0.0;
         return 0;
     }
     dem_wall_contact(a, i, pl, n, r - gap, h, hr, f, t, rf, rt);
