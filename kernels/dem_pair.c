@@ -92,6 +92,9 @@ typedef struct td_dem_batch {
     /* per contact, in pair order */
     int32_t ck[TD_DEM_BATCH], ci[TD_DEM_BATCH], cj[TD_DEM_BATCH];                   /* pair of the batch, i, j */
     double cdx[TD_DEM_BATCH], cdy[TD_DEM_BATCH], cdz[TD_DEM_BATCH], cd2[TD_DEM_BATCH];  /* m, m^2 */
+    double ir[TD_DEM_BATCH], iim[TD_DEM_BATCH];                                     /* m, 1/kg  i side */
+    double ivx[TD_DEM_BATCH], ivy[TD_DEM_BATCH], ivz[TD_DEM_BATCH];                 /* m/s      i side */
+    double iwx[TD_DEM_BATCH], iwy[TD_DEM_BATCH], iwz[TD_DEM_BATCH];                 /* rad/s    i side */
     double sx[TD_DEM_BATCH], sy[TD_DEM_BATCH], sz[TD_DEM_BATCH];                    /* m  spring */
     double f[6][TD_DEM_BATCH];                                                      /* N  slot */
 } td_dem_batch;
@@ -136,6 +139,50 @@ static void dem_batch_fill(const td_dem_pair_arrays *a, td_dem_batch *restrict b
     }
 }
 
+/* arr[base + rel[lane]] for rel in 0 .. 15: two loads and a permute instead of a gather (a gather
+   of 8 costs several times that here). Rows of the batch are consecutive particles, so the i sides
+   of 8 lanes almost always lie in such a window. */
+static inline __m512d dem_window16(const double *arr, int base, int count, __m512i rel)
+{
+    int valid = count - base;
+    __m512d lo, hi;
+    if (valid >= 16) {
+        lo = _mm512_loadu_pd(arr + base), hi = _mm512_loadu_pd(arr + base + 8);
+    } else {
+        lo = _mm512_maskz_loadu_pd(valid >= 8 ? (__mmask8)0xff : (__mmask8)((1u << valid) - 1u), arr + base);
+        hi = _mm512_maskz_loadu_pd(valid > 8 ? (__mmask8)((1u << (valid - 8)) - 1u) : (__mmask8)0, arr + base + 8);
+    }
+    return _mm512_permutex2var_pd(lo, rel, hi);
+}
+
+/* Lanes 0 .. live-1 of rows vi (ascending, from ri[0]): the window offsets, or false when the rows
+   span more than 16 particles. */
+static inline bool dem_window_rel(const int32_t *ri, __mmask8 live, __m256i vi, __m512i *rel)
+{
+    int last = 31 - __builtin_clz((unsigned)live);
+    if (ri[last] - ri[0] >= 16) return false;
+    *rel = _mm512_cvtepi32_epi64(_mm256_sub_epi32(vi, _mm256_set1_epi32(ri[0])));
+    return true;
+}
+
+/* The i sides of contacts 0 .. n-1 (rows ascending) into the batch: windows, gathers if need be. */
+static void dem_batch_iside(const td_dem_pair_arrays *a, td_dem_batch *restrict b, int n)
+{
+    const double *src[8] = {a->radius, a->inv_mass, a->vx, a->vy, a->vz, a->wx, a->wy, a->wz};
+    double *dst[8] = {b->ir, b->iim, b->ivx, b->ivy, b->ivz, b->iwx, b->iwy, b->iwz};
+    const __m512d zero = _mm512_setzero_pd();
+    for (int t = 0; t < n; t += 8) {
+        __mmask8 live = n - t >= 8 ? (__mmask8)0xff : (__mmask8)((1u << (n - t)) - 1u);
+        __m256i vi = _mm256_maskz_loadu_epi32(live, b->ci + t);
+        __m512i rel;
+        if (dem_window_rel(b->ci + t, live, vi, &rel)) {
+            for (int q = 0; q < 8; ++q) _mm512_storeu_pd(dst[q] + t, dem_window16(src[q], b->ci[t], a->count, rel));
+        } else {
+            for (int q = 0; q < 8; ++q) _mm512_storeu_pd(dst[q] + t, _mm512_mask_i32gather_pd(zero, live, vi, src[q], 8));
+        }
+    }
+}
+
 /* Pass A over the m pairs q0 .. q0+m-1 of the batch: returns the contacts. */
 static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict b, int64_t q0, int m)
 {
@@ -147,16 +194,22 @@ static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict
         __mmask8 live = m - k >= 8 ? (__mmask8)0xff : (__mmask8)((1u << (m - k)) - 1u);
         __m256i vi = _mm256_maskz_loadu_epi32(live, b->i + k);
         __m256i vj = _mm256_maskz_loadu_epi32(live, a->pair_j + q0 + k);
-        __m512d dx = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, vj, a->x, 8),
-                                   _mm512_mask_i32gather_pd(zero, live, vi, a->x, 8));
-        __m512d dy = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, vj, a->y, 8),
-                                   _mm512_mask_i32gather_pd(zero, live, vi, a->y, 8));
-        __m512d dz = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, vj, a->z, 8),
-                                   _mm512_mask_i32gather_pd(zero, live, vi, a->z, 8));
+        __m512d xi, yi, zi, ri;
+        __m512i rel;
+        if (dem_window_rel(b->i + k, live, vi, &rel)) {
+            int base = b->i[k];
+            xi = dem_window16(a->x, base, a->count, rel), yi = dem_window16(a->y, base, a->count, rel);
+            zi = dem_window16(a->z, base, a->count, rel), ri = dem_window16(a->radius, base, a->count, rel);
+        } else {
+            xi = _mm512_mask_i32gather_pd(zero, live, vi, a->x, 8), yi = _mm512_mask_i32gather_pd(zero, live, vi, a->y, 8);
+            zi = _mm512_mask_i32gather_pd(zero, live, vi, a->z, 8), ri = _mm512_mask_i32gather_pd(zero, live, vi, a->radius, 8);
+        }
+        __m512d dx = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, vj, a->x, 8), xi);
+        __m512d dy = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, vj, a->y, 8), yi);
+        __m512d dz = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, vj, a->z, 8), zi);
         if (px > 0.0) dx = dem_min_image8(dx, px);
         if (py > 0.0) dy = dem_min_image8(dy, py);
-        __m512d rsum = _mm512_add_pd(_mm512_mask_i32gather_pd(zero, live, vi, a->radius, 8),
-                                     _mm512_mask_i32gather_pd(zero, live, vj, a->radius, 8));
+        __m512d rsum = _mm512_add_pd(ri, _mm512_mask_i32gather_pd(zero, live, vj, a->radius, 8));
         __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
         __mmask8 hit = _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(rsum, rsum), _CMP_LT_OQ) &
                        _mm512_cmp_pd_mask(d2, zero, _CMP_NEQ_UQ);
@@ -214,6 +267,19 @@ static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict
 }
 #endif
 
+#if !(defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__))
+/* The i sides of contacts 0 .. n-1 into the batch. */
+static void dem_batch_iside(const td_dem_pair_arrays *a, td_dem_batch *restrict b, int n)
+{
+    for (int t = 0; t < n; ++t) {
+        int i = b->ci[t];
+        b->ir[t] = a->radius[i], b->iim[t] = a->inv_mass[i];
+        b->ivx[t] = a->vx[i], b->ivy[t] = a->vy[i], b->ivz[t] = a->vz[i];
+        b->iwx[t] = a->wx[i], b->iwy[t] = a->wy[i], b->iwz[t] = a->wz[i];
+    }
+}
+#endif
+
 /* Pass B over contacts 0 .. n-1 of the batch whose first pair is q0; one: a single material pair
    (coef[0], a loop constant). Always inlined with a constant one, so each loop is specialised. */
 static inline __attribute__((always_inline)) void dem_batch_law_body(const td_dem_pair_arrays *a,
@@ -229,6 +295,9 @@ static inline __attribute__((always_inline)) void dem_batch_law_body(const td_de
     const int stride = a->law_stride;
     const double dt = a->dt;
     const int32_t *restrict bk = b->ck, *restrict bi = b->ci, *restrict bj = b->cj;
+    const double *restrict iri = b->ir, *restrict iimi = b->iim;
+    const double *restrict ivx = b->ivx, *restrict ivy = b->ivy, *restrict ivz = b->ivz;
+    const double *restrict iwx = b->iwx, *restrict iwy = b->iwy, *restrict iwz = b->iwz;
     const double *restrict bdx = b->cdx, *restrict bdy = b->cdy, *restrict bdz = b->cdz, *restrict bd2 = b->cd2;
     double *restrict osx = b->sx, *restrict osy = b->sy, *restrict osz = b->sz;
     double *restrict of0 = b->f[0], *restrict of1 = b->f[1], *restrict of2 = b->f[2];
@@ -241,7 +310,7 @@ static inline __attribute__((always_inline)) void dem_batch_law_body(const td_de
         int k = bk[t];
         int i = bi[t], j = bj[t];
         double dx = bdx[t], dy = bdy[t], dz = bdz[t], d2 = bd2[t];
-        double ri = rad[i], rj = rad[j];
+        double ri = iri[t], rj = rad[j];
         double rsum = ri + rj;
         const td_dem_pair_coef *c = one ? coef : &coef[mat[i] * stride + mat[j]];
         double k43y = one ? k43y0 : c->k43y, c_n = one ? c_n0 : c->c_n, t_ratio = one ? t_ratio0 : c->t_ratio;
@@ -251,16 +320,16 @@ static inline __attribute__((always_inline)) void dem_batch_law_body(const td_de
         double inv = 1.0 / dist;
         double nx = dx * inv, ny = dy * inv, nz = dz * inv;
         double depth = rsum - dist;
-        double m_eff = 1.0 / (im[i] + im[j]);
+        double m_eff = 1.0 / (iimi[t] + im[j]);
         double r_eff = ri * rj / rsum;
         double sRd = sqrt(r_eff * depth);
         double gn = c_n * sqrt(sRd * m_eff);
         double gt = t_ratio * gn;
         double St = g8 * sRd;
-        double ox = ri * wxa[i] + rj * wxa[j], oy = ri * wya[i] + rj * wya[j], oz = ri * wza[i] + rj * wza[j];
-        double vx = vxa[j] - vxa[i] - (oy * nz - oz * ny);
-        double vy = vya[j] - vya[i] - (oz * nx - ox * nz);
-        double vz = vza[j] - vza[i] - (ox * ny - oy * nx);
+        double ox = ri * iwx[t] + rj * wxa[j], oy = ri * iwy[t] + rj * wya[j], oz = ri * iwz[t] + rj * wza[j];
+        double vx = vxa[j] - ivx[t] - (oy * nz - oz * ny);
+        double vy = vya[j] - ivy[t] - (oz * nx - ox * nz);
+        double vz = vza[j] - ivz[t] - (ox * ny - oy * nx);
         double vn = vx * nx + vy * ny + vz * nz;
         double fn = k43y * sRd * depth - gn * vn;
         fn = fn < 0.0 ? 0.0 : fn;
@@ -310,6 +379,7 @@ static int dem_batch_rows(const td_dem_pair_arrays *a, td_dem_batch *b, int r0, 
 {
     dem_batch_fill(a, b, r0, r1, q0);
     int n = dem_batch_overlap(a, b, q0, m);
+    dem_batch_iside(a, b, n);
     dem_batch_law(a, b, q0, n);
     /* C: write-back and the i sides, row by row in pair order */
     int t = 0;
