@@ -411,6 +411,17 @@ static int dem_batch_rows(const td_dem_pair_arrays *a, td_dem_batch *b, int r0, 
     return n;
 }
 
+const char *dem_pair_isa(void)
+{
+#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
+    return "avx512";
+#elif defined(__AVX2__)
+    return "avx2";
+#else
+    return "portable";
+#endif
+}
+
 int dem_pair_forces_rows(const td_dem_pair_arrays *a, int i0, int i1)
 {
     int touching = 0;

@@ -118,6 +118,10 @@ int dem_pair_forces_rows(const td_dem_pair_arrays *a, int i0, int i1);
 /* The same for the pairs of particle i only (serial): the body of dem_pair_forces. */
 int dem_pair_forces_row(const td_dem_pair_arrays *a, int i);
 
+/* The instruction set the batched kernel was built for ("avx512": compress stores and windows;
+   "avx2", "portable": the plain C passes). */
+const char *dem_pair_isa(void);
+
 /* The pair's slot, or -1 when its force goes to j directly. */
 static inline int32_t dem_pair_slot(const td_dem_pair_arrays *a, int64_t p)
 {

@@ -106,14 +106,15 @@ static int bench_dem_settle(int n, int steps, int threads, int warm, const char 
     const td_dem_profile *p = &ps->profile;
     printf("{\"bench\":\"dem-settle\",\"n\":%d,\"steps\":%d,\"warm\":%d,\"threads\":%d,"
            "\"particle_steps_per_s\":%.4g,\"wall_s\":%.4g,\"cpu_s\":%.4g,\"particle_steps_per_cpu_s\":%.4g,\"contacts_per_particle\":%.4f,"
-           "\"contact_pairs_per_particle\":%.4f,\"wall_contacts\":%d,\"pairs_per_particle\":%.4f,"
+           "\"contact_pairs_per_particle\":%.4f,\"wall_contacts\":%d,\"pairs_per_particle\":%.4f,\"cross_chunk_pair_fraction\":%.4f,"
            "\"rebuilds\":%lld,\"memory_bytes_per_particle\":%.0f,\"kinetic_energy_J\":%.4g,"
            "\"fused\":%s,\"profile_s\":{\"neighbour\":%.4g,\"pairs\":%.4g,\"walls\":%.4g,\"gather\":%.4g,\"integrate\":%.4g},"
-           "\"build\":\"%s\"}\n",
+           "\"build\":\"%s, pair kernel %s\"}\n",
            n, steps, warm, threads, (double)n * steps / wall, wall, cpu, (double)n * steps / cpu, 2.0 * ps->contacts / n, (double)ps->contacts / n,
-           ps->wall_contacts, (double)ps->pair_count / n, (long long)(ps->rebuilds - r0),
+           ps->wall_contacts, (double)ps->pair_count / n, ps->pair_count ? (double)ps->cross_count / ps->pair_count : 0.0,
+           (long long)(ps->rebuilds - r0),
            (double)particles_memory_bytes(ps) / n, particles_kinetic_energy(ps), profile ? "false" : "true", p->neighbour, p->pairs, p->walls,
-           p->gather, p->integrate, bench_build_flags());
+           p->gather, p->integrate, bench_build_flags(), dem_pair_isa());
     particles_destroy(ps);
     return TD_EXIT_OK;
 }
