@@ -7,11 +7,12 @@ int dem_pair_forces_row(const td_dem_pair_arrays *a, int i)
 {
     int touching = 0;
     double fx = 0.0, fy = 0.0, fz = 0.0, cx = 0.0, cy = 0.0, cz = 0.0, mx = 0.0, my = 0.0, mz = 0.0;
+    int32_t cross_from = dem_pair_cross_from(a, i);
     for (int64_t p = a->pair_start[i]; p < a->pair_start[i + 1]; ++p) {
         double f[6];
         int j = a->pair_j[p];
         if (!dem_pair_force_one(a, i, j, p, f)) continue;
-        dem_pair_deliver(a, j, p, f);
+        dem_pair_deliver(a, j, p, cross_from, f);
         fx -= f[0], fy -= f[1], fz -= f[2];
         cx += f[3], cy += f[4], cz += f[5];
         if (a->roll) mx += a->roll[3 * p], my += a->roll[3 * p + 1], mz += a->roll[3 * p + 2];
@@ -381,32 +382,39 @@ static int dem_batch_rows(const td_dem_pair_arrays *a, td_dem_batch *b, int r0, 
     int n = dem_batch_overlap(a, b, q0, m);
     dem_batch_iside(a, b, n);
     dem_batch_law(a, b, q0, n);
-    /* C: write-back and the i sides, row by row in pair order */
+    /* C: write-back and the i sides, row by row in pair order. Locals, because a store through a
+       double pointer may alias the double fields of *a and the compiler would reload them all */
+    double *restrict hist = a->history + 3 * q0, *restrict slots = a->force;
+    double *restrict fxa = a->fx, *restrict fya = a->fy, *restrict fza = a->fz;
+    double *restrict txa = a->tx, *restrict tya = a->ty, *restrict tza = a->tz;
+    const double *restrict rad = a->radius;
+    const int32_t *restrict slot = a->slot;
+    uint8_t *restrict touch = a->touch + q0;
+    const int32_t cross_from = dem_pair_cross_from(a, r0);  /* the batch lies in one chunk */
     int t = 0;
     for (int i = r0; i < r1; ++i) {
         double fx = 0.0, fy = 0.0, fz = 0.0, cx = 0.0, cy = 0.0, cz = 0.0;
         for (; t < n && b->ci[t] == i; ++t) {
-            int64_t p = q0 + b->ck[t];
-            double *h = a->history + 3 * p;
+            int k = b->ck[t];
+            double *h = hist + 3 * k;
             double f0 = b->f[0][t], f1 = b->f[1][t], f2 = b->f[2][t], f3 = b->f[3][t], f4 = b->f[4][t], f5 = b->f[5][t];
             h[0] = b->sx[t], h[1] = b->sy[t], h[2] = b->sz[t];
-            a->touch[p] = 1;
-            int32_t s = dem_pair_slot(a, p);
-            if (s >= 0) {
-                double *f = a->force + 6 * (int64_t)s;
+            touch[k] = 1;
+            int j = b->cj[t];
+            if (j >= cross_from) {  /* as dem_pair_deliver */
+                double *f = slots + 6 * (int64_t)slot[q0 + k];
                 f[0] = f0, f[1] = f1, f[2] = f2, f[3] = f3, f[4] = f4, f[5] = f5;
-            } else {  /* as dem_pair_deliver */
-                int j = b->cj[t];
-                double rj = a->radius[j];
-                a->fx[j] += f0, a->fy[j] += f1, a->fz[j] += f2;
-                a->tx[j] -= rj * f3, a->ty[j] -= rj * f4, a->tz[j] -= rj * f5;
+            } else {
+                double rj = rad[j];
+                fxa[j] += f0, fya[j] += f1, fza[j] += f2;
+                txa[j] -= rj * f3, tya[j] -= rj * f4, tza[j] -= rj * f5;
             }
             fx -= f0, fy -= f1, fz -= f2;
             cx += f3, cy += f4, cz += f5;
         }
-        double r = a->radius[i];
-        a->fx[i] += fx, a->fy[i] += fy, a->fz[i] += fz;
-        a->tx[i] -= r * cx, a->ty[i] -= r * cy, a->tz[i] -= r * cz;
+        double r = rad[i];
+        fxa[i] += fx, fya[i] += fy, fza[i] += fz;
+        txa[i] -= r * cx, tya[i] -= r * cy, tza[i] -= r * cz;
     }
     return n;
 }
@@ -422,13 +430,10 @@ const char *dem_pair_isa(void)
 #endif
 }
 
-int dem_pair_forces_rows(const td_dem_pair_arrays *a, int i0, int i1)
+/* Rows i0 .. i1-1 of one chunk by batches. */
+static int dem_pair_forces_batched(const td_dem_pair_arrays *a, int i0, int i1)
 {
     int touching = 0;
-    if (!a->hertz_only) {
-        for (int i = i0; i < i1; ++i) touching += dem_pair_forces_row(a, i);
-        return touching;
-    }
     td_dem_batch b;
     int r0 = i0;
     for (int i = i0; i <= i1; ++i) {
@@ -442,6 +447,23 @@ int dem_pair_forces_rows(const td_dem_pair_arrays *a, int i0, int i1)
             touching += dem_pair_forces_row(a, i);
             r0 = i + 1;
         }
+    }
+    return touching;
+}
+
+int dem_pair_forces_rows(const td_dem_pair_arrays *a, int i0, int i1)
+{
+    int touching = 0;
+    if (!a->hertz_only) {
+        for (int i = i0; i < i1; ++i) touching += dem_pair_forces_row(a, i);
+        return touching;
+    }
+    /* a batch's write-back takes one chunk's cross_from: cut the range at chunk ends */
+    for (int c0 = i0; c0 < i1;) {
+        int c1 = dem_pair_cross_from(a, c0);
+        c1 = c1 < i1 ? c1 : i1;
+        touching += dem_pair_forces_batched(a, c0, c1);
+        c0 = c1;
     }
     return touching;
 }

@@ -111,9 +111,9 @@ static inline double dem_min_image(double d, double period)
 /* Forces of every pair: i sides and direct j sides added to f and t, the others into their slots;
    returns the pairs in contact. Chunks in parallel, rows in order within each. */
 int dem_pair_forces(const td_dem_pair_arrays *a);
-/* The same for rows i0 .. i1-1 (serial; within one chunk, after its earlier rows): the batched
+/* The same for rows i0 .. i1-1 (serial; after the earlier rows of their chunks): the batched
    kernel below when a->hertz_only, else dem_pair_forces_row for each row. Either way the same bits
-   (see dem_pair.c). */
+   (see dem_pair.c). A batch never spans two chunks. */
 int dem_pair_forces_rows(const td_dem_pair_arrays *a, int i0, int i1);
 /* The same for the pairs of particle i only (serial): the body of dem_pair_forces. */
 int dem_pair_forces_row(const td_dem_pair_arrays *a, int i);
@@ -126,6 +126,15 @@ const char *dem_pair_isa(void);
 static inline int32_t dem_pair_slot(const td_dem_pair_arrays *a, int64_t p)
 {
     return a->slot ? a->slot[p] : -1;
+}
+
+/* The first particle whose pairs with row i go through slots: the start of the next chunk (the
+   rebuild gives exactly those pairs a slot), or never without slots or chunks. */
+static inline int32_t dem_pair_cross_from(const td_dem_pair_arrays *a, int i)
+{
+    if (!a->slot || a->chunk <= 0) return INT32_MAX;
+    int64_t e = ((int64_t)i / a->chunk + 1) * a->chunk;
+    return e < INT32_MAX ? (int32_t)e : INT32_MAX;
 }
 
 /* One pair (i, j) at pair p: updates its springs and touch flag, writes the force on j and n x F to
@@ -229,13 +238,12 @@ static inline int dem_pair_force_one(const td_dem_pair_arrays *a, int i, int j, 
     return 1;
 }
 
-/* The j side of a pair in contact: its slot (between chunks) or straight into j's force and torque:
-   F_j += F, T_j -= r_j (n x F), plus the rolling couple on j. */
-static inline void dem_pair_deliver(const td_dem_pair_arrays *a, int j, int64_t p, const double f[6])
+/* The j side of a pair in contact: its slot (j from cross_from on: between chunks) or straight into
+   j's force and torque: F_j += F, T_j -= r_j (n x F), plus the rolling couple on j. */
+static inline void dem_pair_deliver(const td_dem_pair_arrays *a, int j, int64_t p, int32_t cross_from, const double f[6])
 {
-    int32_t s = dem_pair_slot(a, p);
-    if (s >= 0) {
-        double *o = a->force + 6 * (int64_t)s;
+    if (j >= cross_from) {
+        double *o = a->force + 6 * (int64_t)a->slot[p];
         o[0] = f[0], o[1] = f[1], o[2] = f[2], o[3] = f[3], o[4] = f[4], o[5] = f[5];
         return;
     }

@@ -427,11 +427,16 @@ static void test_batched_pair_kernel_same_bits(void **state)
             .touch = touch[k],
             .fx = ft[k], .fy = ft[k] + n, .fz = ft[k] + 2 * n, .tx = ft[k] + 3 * n, .ty = ft[k] + 4 * n,
             .tz = ft[k] + 5 * n, .coef = ps->coef, .law_stride = TD_DEM_MATERIAL_MAX, .count = n,
-            .period_x = 0.03, .period_y = 0.03, .dt = ps->spec.dt, .hertz_only = k > 0,
+            .chunk = particles_chunk(ps), .period_x = 0.03, .period_y = 0.03, .dt = ps->spec.dt, .hertz_only = k > 0,
             .one_material = k == 2,  /* the coefficients as loop constants, or gathered per pair */
         };
-        /* uneven row ranges, so that batches are cut at other places than in dem_step */
-        touching[k] = dem_pair_forces_rows(&a, 0, 37) + dem_pair_forces_rows(&a, 37, n);
+        /* row ranges cut unevenly within each chunk, so that batches are cut at other places than
+           in dem_step (a range never spans two chunks) */
+        touching[k] = 0;
+        for (int c0 = 0; c0 < n; c0 += a.chunk) {
+            int c1 = c0 + a.chunk < n ? c0 + a.chunk : n, cut = c0 + 37 < c1 ? c0 + 37 : c1;
+            touching[k] += dem_pair_forces_rows(&a, c0, cut) + dem_pair_forces_rows(&a, cut, c1);
+        }
     }
     assert_true(touching[0] > n);
     for (int k = 1; k < 3; ++k) {
