@@ -274,6 +274,16 @@ static void dem_step_fused(td_particles *ps)
     ps->profile.pairs += td_wall_time() - t1;
 }
 
+bool dem_forces_and_move(td_particles *ps)
+{
+    if (ps->profile_kernels) {
+        dem_forces(ps);
+        return false;
+    }
+    dem_step_fused(ps);
+    return true;
+}
+
 td_status dem_check(const td_particles *ps, td_error *err)
 {
     for (int i = 0; i < ps->count; ++i) {

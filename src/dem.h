@@ -69,6 +69,10 @@ td_status dem_step(td_particles *ps, int steps, td_error *err);
    dem_forces = stages 1-4, dem_integrate = stage 5. */
 void dem_forces(td_particles *ps);
 void dem_integrate(td_particles *ps);
+/* Forces and, where the step allows, the move in the same pass: returns true when the particles
+   have moved (the fused step), false when dem_integrate must still follow (profile_kernels: the
+   separate, timed kernels). The same bits either way. */
+bool dem_forces_and_move(td_particles *ps);
 
 /* World coupling (dem_world.c): world_step calls these in TD_STAGE_PARTICLES and
    TD_STAGE_INTEGRATE when world->particles is set. dem_world_forces places walls attached to

@@ -1,7 +1,8 @@
 /* src/dem_world.c: the DEM particles inside a world (SPEC 1 stages; world_internal.h).
  *
  * world_step calls dem_world_forces in TD_STAGE_PARTICLES and dem_world_integrate in
- * TD_STAGE_INTEGRATE when world->particles is set. A wall attached to a body keeps its pose in the
+ * TD_STAGE_INTEGRATE when world->particles is set. The particles normally move already in the
+ * first (the fused DEM step); with profile_kernels they move in the second. A wall attached to a body keeps its pose in the
  * body frame; each step it is placed at the body's current pose and moves with the body's velocity
  * field, and the particles' reaction (force and torque about the wall origin) is applied to the
  * body. The torque is applied as a couple of two forces through world_apply_force, so fixed and
@@ -61,7 +62,9 @@ td_status dem_world_forces(td_world *world, td_error *err)
         g->velocity = world_point_velocity(world, pl->body, g->origin);
         g->angular_velocity = k.w;
     }
-    dem_forces(ps);
+    /* the particles move in the same pass when they can: nothing between this stage and the
+       integration stage reads them (the bodies integrate from their own forces) */
+    world->particles_moved = dem_forces_and_move(ps);
     for (int w = 0; w < ps->plane_count; ++w) {
         const td_dem_plane *pl = &ps->planes[w];
         if (pl->body < 0) continue;
@@ -73,5 +76,6 @@ td_status dem_world_forces(td_world *world, td_error *err)
 
 void dem_world_integrate(td_world *world)
 {
-    if (world->particles) dem_integrate(world->particles);
+    if (world->particles && !world->particles_moved) dem_integrate(world->particles);
+    world->particles_moved = false;
 }

@@ -133,6 +133,7 @@ struct td_world {
     char critical_what[512];         /* which law or element gives it */
 
     struct td_particles *particles;  /* DEM soil, or NULL */
+    bool particles_moved;            /* the DEM stage moved them already (dem_forces_and_move) */
     struct td_terrain *terrain;      /* continuum soil, or NULL */
 
     td_profile profile;

@@ -363,6 +363,47 @@ static void test_world_wall_on_body_conserves_momentum(void **state)
     world_destroy(w);  /* owns the particles */
 }
 
+/* In a world the particles move in the DEM stage (the fused step) unless profile_kernels asks for
+   the separate kernels, which move them in the integration stage: a cloud on a floor that is a
+   free body, 300 world steps each way, 2 threads: the same bytes for every particle and the body. */
+static void test_world_fused_step_same_bits_as_separate_kernels(void **state)
+{
+    (void)state;
+    td_particle_state *s[2];
+    td_vec3 v[2];
+    for (int k = 0; k < 2; ++k) {
+        td_world_spec ws = td_world_spec_default();
+        ws.dt = 1e-5;
+        ws.gravity = v3(0, 0, -9.81);
+        ws.threads = 2;
+        td_world *w = world_create(&ws);
+        td_body_spec bs = td_body_spec_default();
+        snprintf(bs.name, sizeof bs.name, "floor");
+        bs.mass = 0.5;
+        bs.inertia = m3_diag(v3(1e-3, 1e-3, 1e-3));
+        td_body_id b = world_add_body(w, &bs);
+        td_error err = {0};
+        assert_int_equal(world_finalize(w, &err), TD_OK);
+        td_particles *ps = make_cloud(400, 21, true);
+        ps->profile_kernels = k == 1;
+        dem_world_set_particles(w, ps);
+        dem_attach_plane(w, 0, b.index);
+        for (int t = 0; t < 300; ++t) assert_int_equal(world_step(w, &err), TD_OK);
+        assert_true(ps->contacts > 100 && ps->wall_contacts > 0);
+        s[k] = calloc(400, sizeof *s[k]);
+        for (int t = 0; t < 400; ++t) particles_get(ps, t, &s[k][t]);
+        v[k] = world_body_velocity(w, b);
+        world_destroy(w);
+    }
+    assert_memory_equal(s[0], s[1], 400 * sizeof *s[0]);
+    assert_memory_equal(&v[0], &v[1], sizeof v[0]);
+    assert_true(v[0].z < 0.0);  /* the floor falls, pushed by the grains on it and by gravity */
+    for (int k = 0; k < 2; ++k) free(s[k]);
+#ifdef _OPENMP
+    omp_set_num_threads(1);
+#endif
+}
+
 static void run_cloud(td_particles *ps, int steps, int rebuild_every)
 {
     td_error err = {0};
@@ -532,6 +573,7 @@ int main(void)
         cmocka_unit_test(test_world_wall_on_body_conserves_momentum),
         cmocka_unit_test(test_history_survives_rebuilds),
         cmocka_unit_test(test_batched_pair_kernel_same_bits),
+        cmocka_unit_test(test_world_fused_step_same_bits_as_separate_kernels),
         cmocka_unit_test(test_one_and_two_threads_bit_identical),
         cmocka_unit_test(test_fused_pass_halo_bit_identical),
     };
