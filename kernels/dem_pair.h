@@ -118,6 +118,61 @@ int dem_pair_forces_rows(const td_dem_pair_arrays *a, int i0, int i1);
 /* The same for the pairs of particle i only (serial): the body of dem_pair_forces. */
 int dem_pair_forces_row(const td_dem_pair_arrays *a, int i);
 
+/* The law of one contact, regrouped (see the top of this file): overlap depth (m), R* (m), m*
+   (kg), the unit normal n from the first body to the second and the relative velocity v of the
+   second's material point (m/s); advances the spring h (3 doubles, m) and writes the tangential
+   force on the second body into ft (N); returns the normal force (N, >= 0, before any cohesion),
+   *kt the tangential stiffness (N/m). The pair kernel and the wall contacts both use it; the
+   batched kernel of dem_pair.c is the same operations over 8 lanes. */
+static inline double dem_hertz_law(const td_dem_pair_coef *c, double depth, double r_eff, double m_eff, double nx,
+                                   double ny, double nz, double vx, double vy, double vz, double dt, double *h,
+                                   double ft[3], double *kt)
+{
+    double sRd = sqrt(r_eff * depth);
+    double gn = c->c_n * sqrt(sRd * m_eff);
+    double gt = c->t_ratio * gn;
+    double St = c->g8 * sRd;
+    double vn = vx * nx + vy * ny + vz * nz;
+    double fn = c->k43y * sRd * depth - gn * vn;  /* depth rate = -v_n */
+    if (fn < 0.0) fn = 0.0;
+    double tx = vx - vn * nx, ty = vy - vn * ny, tz = vz - vn * nz;
+
+    /* the spring turned into the tangent plane with its length kept, then advanced */
+    double sx = h[0], sy = h[1], sz = h[2];
+    double s2 = sx * sx + sy * sy + sz * sz;
+    if (s2 > 0.0) {
+        double sn = sx * nx + sy * ny + sz * nz;
+        sx -= sn * nx, sy -= sn * ny, sz -= sn * nz;
+        double s2n = sx * sx + sy * sy + sz * sz;
+        if (s2n > 0.0) {
+            double k = sqrt(s2 / s2n);
+            sx *= k, sy *= k, sz *= k;
+        }
+    }
+    sx += tx * dt, sy += ty * dt, sz += tz * dt;
+    double ftx = -St * sx, fty = -St * sy, ftz = -St * sz, ftmax = c->mu * fn;
+    if (c->cap != TD_TANGENTIAL_CAP_LIGGGHTS) ftx -= gt * tx, fty -= gt * ty, ftz -= gt * tz;
+    double ft2 = ftx * ftx + fty * fty + ftz * ftz;
+    if (ft2 > ftmax * ftmax) {
+        double k = ftmax / sqrt(ft2);
+        ftx *= k, fty *= k, ftz *= k;
+        /* the spring holds the capped force (coulomb, liggghts) or it minus the damping (lammps) */
+        if (St > 0.0) {
+            double is = -1.0 / St;
+            if (c->cap == TD_TANGENTIAL_CAP_LAMMPS) sx = (ftx + gt * tx) * is, sy = (fty + gt * ty) * is, sz = (ftz + gt * tz) * is;
+            else sx = ftx * is, sy = fty * is, sz = ftz * is;
+        } else {
+            sx = sy = sz = 0.0;
+        }
+    } else if (c->cap == TD_TANGENTIAL_CAP_LIGGGHTS) {
+        ftx -= gt * tx, fty -= gt * ty, ftz -= gt * tz;  /* damping added below the cap only */
+    }
+    h[0] = sx, h[1] = sy, h[2] = sz;
+    ft[0] = ftx, ft[1] = fty, ft[2] = ftz;
+    *kt = St;
+    return fn;
+}
+
 /* The instruction set the batched kernel was built for ("avx512": compress stores and windows;
    "avx2", "portable": the plain C passes). */
 const char *dem_pair_isa(void);
@@ -171,52 +226,14 @@ static inline int dem_pair_force_one(const td_dem_pair_arrays *a, int i, int j, 
     double depth = rsum - dist;
     double m_eff = 1.0 / (a->inv_mass[i] + a->inv_mass[j]);
     double r_eff = ri * rj / rsum;
-    double sRd = sqrt(r_eff * depth);
-    double gn = c->c_n * sqrt(sRd * m_eff);
-    double gt = c->t_ratio * gn;
-    double St = c->g8 * sRd;
-
     /* v_rel = v_j - v_i - (r_i w_i + r_j w_j) x n: material points at r from each centre */
     double ox = ri * a->wx[i] + rj * a->wx[j], oy = ri * a->wy[i] + rj * a->wy[j], oz = ri * a->wz[i] + rj * a->wz[j];
     double vx = a->vx[j] - a->vx[i] - (oy * nz - oz * ny);
     double vy = a->vy[j] - a->vy[i] - (oz * nx - ox * nz);
     double vz = a->vz[j] - a->vz[i] - (ox * ny - oy * nx);
-    double vn = vx * nx + vy * ny + vz * nz;
-    double fn = c->k43y * sRd * depth - gn * vn;  /* depth rate = -v_n */
-    if (fn < 0.0) fn = 0.0;
-    double tx = vx - vn * nx, ty = vy - vn * ny, tz = vz - vn * nz;
-
-    /* the spring turned into the tangent plane with its length kept, then advanced */
-    double sx = h[0], sy = h[1], sz = h[2];
-    double s2 = sx * sx + sy * sy + sz * sz;
-    if (s2 > 0.0) {
-        double sn = sx * nx + sy * ny + sz * nz;
-        sx -= sn * nx, sy -= sn * ny, sz -= sn * nz;
-        double s2n = sx * sx + sy * sy + sz * sz;
-        if (s2n > 0.0) {
-            double k = sqrt(s2 / s2n);
-            sx *= k, sy *= k, sz *= k;
-        }
-    }
-    sx += tx * a->dt, sy += ty * a->dt, sz += tz * a->dt;
-    double ftx = -St * sx, fty = -St * sy, ftz = -St * sz, ftmax = c->mu * fn;
-    if (c->cap != TD_TANGENTIAL_CAP_LIGGGHTS) ftx -= gt * tx, fty -= gt * ty, ftz -= gt * tz;
-    double ft2 = ftx * ftx + fty * fty + ftz * ftz;
-    if (ft2 > ftmax * ftmax) {
-        double k = ftmax / sqrt(ft2);
-        ftx *= k, fty *= k, ftz *= k;
-        /* the spring holds the capped force (coulomb, liggghts) or it minus the damping (lammps) */
-        if (St > 0.0) {
-            double is = -1.0 / St;
-            if (c->cap == TD_TANGENTIAL_CAP_LAMMPS) sx = (ftx + gt * tx) * is, sy = (fty + gt * ty) * is, sz = (ftz + gt * tz) * is;
-            else sx = ftx * is, sy = fty * is, sz = ftz * is;
-        } else {
-            sx = sy = sz = 0.0;
-        }
-    } else if (c->cap == TD_TANGENTIAL_CAP_LIGGGHTS) {
-        ftx -= gt * tx, fty -= gt * ty, ftz -= gt * tz;  /* damping added below the cap only */
-    }
-    h[0] = sx, h[1] = sy, h[2] = sz;
+    double ft[3], St;
+    double fn = dem_hertz_law(c, depth, r_eff, m_eff, nx, ny, nz, vx, vy, vz, a->dt, h, ft, &St);
+    double ftx = ft[0], fty = ft[1], ftz = ft[2];
     /* SJKR cohesion after the Coulomb cap (LIGGGHTS tangential_reduce on: the cap sees the
        base law's push only); the couple and the cap of the rolling law see the net normal force */
     if (c->k_c > 0.0) fn -= cohesion_sjkr_force(&(td_cohesion_params){.k_c = c->k_c}, cohesion_sjkr_area(depth, ri, rj));

@@ -67,18 +67,26 @@ static double dem_step_retry(const dem_step_ctx *s, int t, bool all)
     return m2;
 }
 
-/* Chunk c: walls of all its blocks (they write f, t), then block by block the pair rows and the
-   moves of the block's particles that may move, the others deferred. */
+/* Chunk c, block by block: the walls of the blocks its rows reach (they write f, t), the pair
+   rows, and the moves of the block's particles that may move, the others deferred. */
 static void dem_step_chunk(const dem_step_ctx *s, int c, int t, int *touching, int *walls, double *m2)
 {
     const td_dem_chunks *ch = s->ch;
     const int block = s->wa->block;
     int i0 = c * ch->size, i1 = i0 + ch->size < s->n ? i0 + ch->size : s->n;
-    for (int b = i0 / block; b * block < i1; ++b) *walls += dem_wall_forces_block(s->wa, b);
     int32_t *list = ch->deferred + (int64_t)c * ch->size;
     int nd = 0;
+    int walled = i0;  /* the walls have run for the chunk's particles before this one */
     for (int b0 = i0; b0 < i1; b0 += block) {
         int b1 = b0 + block < i1 ? b0 + block : i1;
+        /* the walls write f and t, so they run before any row that adds to them: up to the
+           farthest partner of this block's rows, just ahead of the rows (their data is then still
+           in cache when the rows come) */
+        const int32_t *pj = s->pa->pair_j;
+        int32_t far = b1 - 1;
+        for (int64_t p = s->pa->pair_start[b0], e = s->pa->pair_start[b1]; p < e; ++p) far = pj[p] > far ? pj[p] : far;
+        int reach = far + 1 < i1 ? far + 1 : i1;
+        for (; walled < reach; walled += block) *walls += dem_wall_forces_block(s->wa, walled / block);
         *touching += dem_pair_forces_rows(s->pa, b0, b1);
         for (int i = b0; i < b1; ++i) {
             if (dem_step_ready(s, i, c)) {

@@ -3,9 +3,10 @@
  * In the cell-sorted half list a row i pairs i only with particles j > i. So once the rows that
  * pair with i are done (rows first[i] .. i), particle i has every force it will get this step and
  * no later row reads it: it can be gathered and moved at once, while its data is still in cache.
- * The work comes in chunks of consecutive particles (dem_pair.h); a chunk runs on one thread: the
- * wall forces of its blocks (they write f, t), then block by block the pair rows and the moves of
- * the block's particles. A particle whose first row lies in an earlier chunk (the chunk's first
+ * The work comes in chunks of consecutive particles (dem_pair.h); a chunk runs on one thread,
+ * block by block: the wall forces of the blocks that the block's rows reach (walls write f, t, so
+ * they come before any row adds to them), the pair rows, the moves of the block's particles. A
+ * particle whose first row lies in an earlier chunk (the chunk's first
  * plane of cells, and on a periodic axis the wrap-around partners) moves only once those chunks
  * are done (a release/acquire flag per chunk); until then it waits in its chunk's deferred list,
  * retried after each chunk and at the end, after the one barrier of the step.

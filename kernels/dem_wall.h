@@ -148,21 +148,17 @@ static inline void dem_wall_contact(const td_dem_wall_arrays *a, int i, const td
     td_vec3 vp = v3_add(v3(a->vx[i], a->vy[i], a->vz[i]), v3_cross(v3(a->wx[i], a->wy[i], a->wz[i]), arm));
     td_vec3 vw = v3_add(pl->velocity, v3_cross(pl->angular_velocity, v3_sub(cp, pl->origin)));
     td_vec3 vrel = v3_sub(vp, vw);
-    td_contact_input in;
-    in.depth = depth;
-    in.depth_rate = -v3_dot(vrel, n);
-    in.normal = n;
-    in.v_rel = vrel;
-    in.m_eff = 1.0 / a->inv_mass[i];
-    in.r_eff = r;                                     /* flat wall: R* = r */
-    in.dt = a->dt;
     td_contact_output out;
     int law = pl->material * a->law_stride + a->material[i];
-    hertz_mindlin_force(&a->law[law], &in, h, &out);
+    /* the pair kernel's law (the wall first, the particle second): flat wall R* = r, m* = m */
+    double ft[3];
+    out.normal = dem_hertz_law(&a->coef[law], depth, r, 1.0 / a->inv_mass[i], n.x, n.y, n.z, vrel.x, vrel.y, vrel.z,
+                               a->dt, h, ft, &out.k_t);
+    out.force = v3_madd(v3(ft[0], ft[1], ft[2]), n, out.normal);
     if (a->coef[law].k_c > 0.0) {
         /* SJKR pull over the sphere-flat intersection circle (law_cohesion.h, r_b = inf) */
         double fc = cohesion_sjkr_force(&(td_cohesion_params){.k_c = a->coef[law].k_c},
-                                        cohesion_sjkr_area(in.depth, r, INFINITY));
+                                        cohesion_sjkr_area(depth, r, INFINITY));
         out.force = v3_madd(out.force, n, -fc);
         out.normal -= fc;
     }
