@@ -52,9 +52,10 @@ endif
 # without errno and divisions that may be computed in every lane (no FP traps): neither changes a
 # result, only errno and exception flags. Plus the build machine's vector ISA
 # (AVX-512 on this project's machines; CI builds on the machine it runs on). `make DEM_ARCH=` builds
-# it for plain x86-64: the same bits, as ISO C mode contracts no multiply-add.
+# it for plain x86-64: the same bits, as ISO C mode contracts no multiply-add. -O3 (unrolling, more
+# vectorisation) changes no result either: no fast-math.
 DEM_ARCH ?= -march=native
-$(BUILD)/kernels/dem_pair.o: CFLAGS_ += -fno-math-errno -fno-trapping-math $(DEM_ARCH)
+$(BUILD)/kernels/dem_pair.o: CFLAGS_ += -O3 -fno-math-errno -fno-trapping-math $(DEM_ARCH)
 CFLAGS_   += $(CFLAGS)
 CXXFLAGS_ += $(CXXFLAGS)
 LDFLAGS_  += -fopenmp $(LDFLAGS)
