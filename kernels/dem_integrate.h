@@ -22,7 +22,7 @@ typedef struct td_dem_integrate_arrays {
 void dem_integrate_euler(const td_dem_integrate_arrays *a);
 
 /* Particle i only (the body of dem_integrate_euler and of the fused step). */
-static inline void dem_integrate_one(const td_dem_integrate_arrays *a, int i)
+static inline __attribute__((always_inline)) void dem_integrate_one(const td_dem_integrate_arrays *a, int i)
 {
     /* locals first: a store through a double pointer may alias a->dt and a->gravity, so the
        compiler would reload every field after each store */

@@ -82,10 +82,7 @@ static void dem_step_chunk(const dem_step_ctx *s, int c, int t, int *touching, i
         /* the walls write f and t, so they run before any row that adds to them: up to the
            farthest partner of this block's rows, just ahead of the rows (their data is then still
            in cache when the rows come) */
-        const int32_t *pj = s->pa->pair_j;
-        int32_t far = b1 - 1;
-        for (int64_t p = s->pa->pair_start[b0], e = s->pa->pair_start[b1]; p < e; ++p) far = pj[p] > far ? pj[p] : far;
-        int reach = far + 1 < i1 ? far + 1 : i1;
+        int reach = ch->block_reach[b0 / block] < i1 ? ch->block_reach[b0 / block] : i1;
         for (; walled < reach; walled += block) *walls += dem_wall_forces_block(s->wa, walled / block);
         *touching += dem_pair_forces_rows(s->pa, b0, b1);
         for (int i = b0; i < b1; ++i) {

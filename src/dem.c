@@ -264,7 +264,8 @@ static void dem_step_fused(td_particles *ps)
     td_dem_pair_arrays pa = dem_pair_arrays(ps);
     td_dem_gather_arrays ga = dem_gather_arrays(ps);
     td_dem_integrate_arrays ia = dem_integrate_arrays(ps);
-    td_dem_chunks ch = {.size = particles_chunk(ps), .first = ps->pair_first, .claim = ps->chunk_claim,
+    td_dem_chunks ch = {.size = particles_chunk(ps), .first = ps->pair_first, .block_reach = ps->block_reach,
+                        .claim = ps->chunk_claim,
                         .done = ps->chunk_done, .deferred_count = ps->chunk_deferred_count,
                         .deferred = ps->chunk_deferred};
     ps->contacts = dem_step_fused_pass(&wa, &pa, &ga, &ia, ps->x0, ps->y0, ps->z0, &ch, &ps->wall_contacts, &ps->moved2);

@@ -73,6 +73,7 @@ void particles_destroy(td_particles *ps)
             td_free(ps->planes[w].mesh_bins);
     td_free(ps->index_of_tag);
     td_free(ps->pair_first);
+    td_free(ps->block_reach);
     td_free(ps->chunk_claim);
     td_free(ps->chunk_done);
     td_free(ps->chunk_deferred);
@@ -182,6 +183,7 @@ static void particles_grow(td_particles *ps, int need)
     ps->rev_start = td_realloc(ps->rev_start, ((size_t)cap + 1) * sizeof(int32_t));
     int nblocks = (cap + TD_DEM_BLOCK - 1) / TD_DEM_BLOCK;
     ps->block_wall = td_realloc(ps->block_wall, (size_t)nblocks * TD_DEM_WALL_MAX * 6 * sizeof(double));
+    ps->block_reach = td_realloc(ps->block_reach, (size_t)nblocks * sizeof(int32_t));
     ps->block_capacity = nblocks;
     ps->capacity = cap;
 }
@@ -600,6 +602,12 @@ void particles_rebuild(td_particles *ps)
             ps->pair_slot[p] = k;
         }
     if (cross > 0) memset(ps->pair_force, 0, (size_t)cross * 6 * sizeof(double));
+    for (int b = 0; b * TD_DEM_BLOCK < n; ++b) {
+        int i0 = b * TD_DEM_BLOCK, i1 = i0 + TD_DEM_BLOCK < n ? i0 + TD_DEM_BLOCK : n;
+        int32_t far = i1 - 1;
+        for (int64_t p = ps->pair_start[i0]; p < ps->pair_start[i1]; ++p) far = ps->pair_j[p] > far ? ps->pair_j[p] : far;
+        ps->block_reach[b] = far + 1;
+    }
 
     /* 7. history back by key */
     const td_dem_history_entry *old = ps->old;
@@ -663,6 +671,6 @@ size_t particles_memory_bytes(const td_particles *ps)
     b += (size_t)ps->chunk_capacity * 3 * sizeof(int32_t);
     b += (size_t)ps->cell_capacity * sizeof(int32_t);
     b += (size_t)ps->old_capacity * sizeof(td_dem_history_entry);
-    b += (size_t)ps->block_capacity * TD_DEM_WALL_MAX * 6 * sizeof(double);
+    b += (size_t)ps->block_capacity * (TD_DEM_WALL_MAX * 6 * sizeof(double) + sizeof(int32_t));
     return b;
 }

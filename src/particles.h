@@ -209,6 +209,8 @@ typedef struct td_particles {
                                   -1 for a pair within a chunk (added to both particles directly) */
     int32_t *pair_first;       /* count: the first row that pairs with particle j (j itself when none):
                                   when j may move in the fused step (kernels/dem_step.h) */
+    int32_t *block_reach;      /* blocks: 1 + the farthest partner of the block's rows (at least the
+                                  block's end): the fused step's walls run that far ahead */
     int32_t *chunk_claim;      /* chunks: work claims of the fused step */
     int32_t *chunk_done;       /* chunks: rows done (the fused step) */
     int32_t *chunk_deferred;   /* count: per chunk, the particles the fused step moves late */
