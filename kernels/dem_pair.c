@@ -9,13 +9,13 @@ int dem_pair_forces_row(const td_dem_pair_arrays *a, int i)
     double fx = 0.0, fy = 0.0, fz = 0.0, cx = 0.0, cy = 0.0, cz = 0.0, mx = 0.0, my = 0.0, mz = 0.0;
     int32_t cross_from = dem_pair_cross_from(a, i);
     for (int64_t p = a->pair_start[i]; p < a->pair_start[i + 1]; ++p) {
-        double f[6];
+        double f[9];
         int j = a->pair_j[p];
         if (!dem_pair_force_one(a, i, j, p, f)) continue;
         dem_pair_deliver(a, j, p, cross_from, f);
         fx -= f[0], fy -= f[1], fz -= f[2];
         cx += f[3], cy += f[4], cz += f[5];
-        if (a->roll) mx += a->roll[3 * p], my += a->roll[3 * p + 1], mz += a->roll[3 * p + 2];
+        if (a->roll) mx += f[6], my += f[7], mz += f[8];
         ++touching;
     }
     double r = a->radius[i];
@@ -55,15 +55,15 @@ void dem_gather_one(const td_dem_gather_arrays *g, int i)
         const double *f = g->force + 6 * (int64_t)k;
         fx += f[0], fy += f[1], fz += f[2];
         cx += f[3], cy += f[4], cz += f[5];
-        if (g->roll) {
-            const double *m = g->roll + 3 * (int64_t)g->rev_pair[k];
+        if (g->couple) {
+            const double *m = g->couple + 3 * (int64_t)k;
             mx += m[0], my += m[1], mz += m[2];
         }
     }
     double r = g->radius[i];
     g->fx[i] += fx, g->fy[i] += fy, g->fz[i] += fz;
     g->tx[i] -= r * cx, g->ty[i] -= r * cy, g->tz[i] -= r * cz;
-    if (g->roll) g->tx[i] += mx, g->ty[i] += my, g->tz[i] += mz;
+    if (g->couple) g->tx[i] += mx, g->ty[i] += my, g->tz[i] += mz;
 }
 
 /* ---- the batched kernel (hertz_only) --------------------------------------------------------

@@ -45,9 +45,7 @@ typedef struct td_dem_pair_coef {
     double mu_r;       /* 1          EPSD rolling friction (law_rolling.h; 0 = none), set by the owner */
     double k_c;        /* J/m^3      SJKR cohesion energy density (law_cohesion.h; 0 = none), set by the owner */
     double cap;        /* -          TD_TANGENTIAL_CAP_* of the law (tangential_history.h) */
-    double eta_r;      /* 1          EPSD rolling damping ratio (law_rolling.h), set by the owner; the
-                                     wall kernel applies it, the pair kernel not yet (a pair would
-                                     need a torque slot: the gather reads the spring as the couple) */
+    double eta_r;      /* 1          EPSD rolling damping ratio (law_rolling.h), set by the owner */
 } td_dem_pair_coef;
 
 static inline td_dem_pair_coef dem_pair_coef(const td_hertz_params *p)
@@ -80,6 +78,8 @@ typedef struct td_dem_pair_arrays {
     double *roll;                   /* N*m 3 per pair: EPSD rolling spring torque on j (i gets the
                                            opposite); NULL when no material pair rolls (then the
                                            step is the same bits as without the rolling law) */
+    double *couple;                 /* N*m 3 per slot: the rolling couple on j (spring + dashpot)
+                                           of a pair between chunks; with roll */
     double *force;                  /* 6 per slot: F on j (N), n x F (N) */
     const int32_t *slot;            /* pair -> its slot in force (the transpose order, so that the
                                        gather streams), -1: within a chunk, added to j directly;
@@ -192,10 +192,10 @@ static inline int32_t dem_pair_cross_from(const td_dem_pair_arrays *a, int i)
     return e < INT32_MAX ? (int32_t)e : INT32_MAX;
 }
 
-/* One pair (i, j) at pair p: updates its springs and touch flag, writes the force on j and n x F to
-   out; returns 1 in contact. Apart, the springs and the slot are zeroed (already zero when touch
-   is 0). */
-static inline int dem_pair_force_one(const td_dem_pair_arrays *a, int i, int j, int64_t p, double out[6])
+/* One pair (i, j) at pair p: updates its springs and touch flag, writes the force on j, n x F and
+   the rolling couple on j (zero without rolling) to out; returns 1 in contact. Apart, the springs
+   and the slot are zeroed (already zero when touch is 0). */
+static inline int dem_pair_force_one(const td_dem_pair_arrays *a, int i, int j, int64_t p, double out[9])
 {
     double dx = dem_min_image(a->x[j] - a->x[i], a->period_x);
     double dy = dem_min_image(a->y[j] - a->y[i], a->period_y);
@@ -212,6 +212,7 @@ static inline int dem_pair_force_one(const td_dem_pair_arrays *a, int i, int j, 
             if (s >= 0) {
                 double *f = a->force + 6 * (int64_t)s;
                 f[0] = f[1] = f[2] = f[3] = f[4] = f[5] = 0.0;
+                if (a->couple) a->couple[3 * (int64_t)s] = a->couple[3 * (int64_t)s + 1] = a->couple[3 * (int64_t)s + 2] = 0.0;
             }
             if (a->roll) a->roll[3 * p] = a->roll[3 * p + 1] = a->roll[3 * p + 2] = 0.0;
             a->touch[p] = 0;
@@ -242,32 +243,38 @@ static inline int dem_pair_force_one(const td_dem_pair_arrays *a, int i, int j, 
     f[3] = ny * Fz - nz * Fy;
     f[4] = nz * Fx - nx * Fz;
     f[5] = nx * Fy - ny * Fx;
+    f[6] = f[7] = f[8] = 0.0;
     if (a->roll && c->mu_r > 0.0) {
-        /* EPSD with eta_r = 0 (LIGGGHTS epsd2): the torque on j is the stored spring itself, so it
-           is read from a->roll (directly, or by the gather for a pair between chunks) */
-        td_rolling_params rp = {.mu_r = c->mu_r, .eta_r = 0.0};
+        /* EPSD; the dashpot's rolling inertia is Ai et al. 2011 eq. 13 with each sphere's inertia
+           about its contact point, I + m r^2 = 7/5 m r^2: 1/I_r = sum of 1 / (7/5 m r^2) */
+        double ie = c->eta_r > 0.0 ? 1.4 / (a->inv_mass[i] / (ri * ri) + a->inv_mass[j] / (rj * rj)) : 0.0;
+        td_rolling_params rp = {.mu_r = c->mu_r, .eta_r = c->eta_r};
         td_rolling_input rin = {.normal = v3(nx, ny, nz),
                                 .w_rel = v3(a->wx[j] - a->wx[i], a->wy[j] - a->wy[i], a->wz[j] - a->wz[i]),
-                                .r_eff = r_eff, .fn = fn, .k_t = St, .i_eff = 0.0, .dt = a->dt};
-        (void)rolling_epsd_torque(&rp, &rin, a->roll + 3 * p);
+                                .r_eff = r_eff, .fn = fn, .k_t = St, .i_eff = ie, .dt = a->dt};
+        td_vec3 m = rolling_epsd_torque(&rp, &rin, a->roll + 3 * p);
+        f[6] = m.x, f[7] = m.y, f[8] = m.z;
     }
     a->touch[p] = 1;
     return 1;
 }
 
-/* The j side of a pair in contact: its slot (j from cross_from on: between chunks) or straight into
-   j's force and torque: F_j += F, T_j -= r_j (n x F), plus the rolling couple on j. */
-static inline void dem_pair_deliver(const td_dem_pair_arrays *a, int j, int64_t p, int32_t cross_from, const double f[6])
+/* The j side of a pair in contact (f as from dem_pair_force_one): its slot (j from cross_from on:
+   between chunks) or straight into j's force and torque: F_j += F, T_j -= r_j (n x F), plus the
+   rolling couple on j. */
+static inline void dem_pair_deliver(const td_dem_pair_arrays *a, int j, int64_t p, int32_t cross_from, const double f[9])
 {
     if (j >= cross_from) {
-        double *o = a->force + 6 * (int64_t)a->slot[p];
+        int64_t s = a->slot[p];
+        double *o = a->force + 6 * s;
         o[0] = f[0], o[1] = f[1], o[2] = f[2], o[3] = f[3], o[4] = f[4], o[5] = f[5];
+        if (a->roll) a->couple[3 * s] = f[6], a->couple[3 * s + 1] = f[7], a->couple[3 * s + 2] = f[8];
         return;
     }
     double rj = a->radius[j];
     a->fx[j] += f[0], a->fy[j] += f[1], a->fz[j] += f[2];
     a->tx[j] -= rj * f[3], a->ty[j] -= rj * f[4], a->tz[j] -= rj * f[5];
-    if (a->roll) a->tx[j] += a->roll[3 * p], a->ty[j] += a->roll[3 * p + 1], a->tz[j] += a->roll[3 * p + 2];
+    if (a->roll) a->tx[j] += f[6], a->ty[j] += f[7], a->tz[j] += f[8];
 }
 
 /* Per-particle fixed-order gather of the j-side slots (pairs between chunks): F_j += F,
@@ -278,7 +285,7 @@ typedef struct td_dem_gather_arrays {
     const int32_t *rev_start, *rev_pair;
     const double *force;            /* 6 per slot, transpose order */
     const double *radius;           /* m */
-    const double *roll;             /* N*m 3 per pair: rolling torque on j (NULL: none) */
+    const double *couple;           /* N*m 3 per slot: rolling couple on j (NULL: none) */
     double *fx, *fy, *fz;           /* N   */
     double *tx, *ty, *tz;           /* N*m */
     int count;

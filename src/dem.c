@@ -170,7 +170,7 @@ static td_dem_pair_arrays dem_pair_arrays(td_particles *ps)
         .x = ps->x, .y = ps->y, .z = ps->z, .vx = ps->vx, .vy = ps->vy, .vz = ps->vz,
         .wx = ps->wx, .wy = ps->wy, .wz = ps->wz, .radius = ps->radius, .inv_mass = ps->inv_mass,
         .material = ps->material, .pair_start = ps->pair_start, .pair_j = ps->pair_j,
-        .history = ps->pair_history, .roll = ps->rolling ? ps->pair_roll : NULL, .force = ps->pair_force, .slot = ps->pair_slot, .touch = ps->pair_touch,
+        .history = ps->pair_history, .roll = ps->rolling ? ps->pair_roll : NULL, .couple = ps->rolling ? ps->slot_couple : NULL, .force = ps->pair_force, .slot = ps->pair_slot, .touch = ps->pair_touch,
         .fx = ps->fx, .fy = ps->fy, .fz = ps->fz, .tx = ps->tx, .ty = ps->ty, .tz = ps->tz,
         .coef = ps->coef, .law_stride = TD_DEM_MATERIAL_MAX, .count = ps->count, .chunk = particles_chunk(ps),
         .period_x = ps->spec.periodic_x ? ps->spec.hi.x - ps->spec.lo.x : 0.0,
@@ -185,7 +185,7 @@ static td_dem_gather_arrays dem_gather_arrays(td_particles *ps)
 {
     td_dem_gather_arrays ga = {
         .rev_start = ps->rev_start, .rev_pair = ps->rev_pair,
-        .force = ps->pair_force, .radius = ps->radius, .roll = ps->rolling ? ps->pair_roll : NULL, .fx = ps->fx, .fy = ps->fy, .fz = ps->fz,
+        .force = ps->pair_force, .radius = ps->radius, .couple = ps->rolling ? ps->slot_couple : NULL, .fx = ps->fx, .fy = ps->fy, .fz = ps->fz,
         .tx = ps->tx, .ty = ps->ty, .tz = ps->tz, .count = ps->count,
     };
     return ga;

@@ -85,6 +85,7 @@ void particles_destroy(td_particles *ps)
     td_free(ps->pair_history);
     td_free(ps->pair_roll);
     td_free(ps->pair_force);
+    td_free(ps->slot_couple);
     td_free(ps->pair_slot);
     td_free(ps->pair_touch);
     td_free(ps->cell_start);
@@ -145,6 +146,7 @@ td_status particles_set_pair(td_particles *ps, int a, int b, const td_dem_pair_s
             /* the rolling springs exist only once some pair rolls (3 doubles per pair) */
             ps->rolling = true;
             if (ps->pair_capacity > 0) ps->pair_roll = td_calloc((size_t)ps->pair_capacity * 3, sizeof(double));
+            if (ps->slot_capacity > 0) ps->slot_couple = td_calloc((size_t)ps->slot_capacity * 3, sizeof(double));
         }
         if (spec->cohesion > 0.0) ps->cohesive = true;
         if (spec->tangential_cap == TD_TANGENTIAL_CAP_LIGGGHTS) ps->cap_liggghts = true;
@@ -585,6 +587,7 @@ void particles_rebuild(td_particles *ps)
         int64_t sc = cross + cross / 8 + 64;
         ps->rev_pair = td_realloc(ps->rev_pair, (size_t)sc * sizeof(int32_t));
         ps->pair_force = td_realloc(ps->pair_force, (size_t)sc * 6 * sizeof(double));
+        if (ps->rolling) ps->slot_couple = td_realloc(ps->slot_couple, (size_t)sc * 3 * sizeof(double));
         ps->slot_capacity = sc;
     }
     memcpy(cnt, ps->rev_start, (size_t)(n + 1) * sizeof(int32_t));
@@ -602,6 +605,7 @@ void particles_rebuild(td_particles *ps)
             ps->pair_slot[p] = k;
         }
     if (cross > 0) memset(ps->pair_force, 0, (size_t)cross * 6 * sizeof(double));
+    if (cross > 0 && ps->slot_couple) memset(ps->slot_couple, 0, (size_t)cross * 3 * sizeof(double));
     for (int b = 0; b * TD_DEM_BLOCK < n; ++b) {
         int i0 = b * TD_DEM_BLOCK, i1 = i0 + TD_DEM_BLOCK < n ? i0 + TD_DEM_BLOCK : n;
         int32_t far = i1 - 1;
@@ -667,7 +671,7 @@ size_t particles_memory_bytes(const td_particles *ps)
     b += (size_t)ps->capacity * (size_t)ps->plane_count * 6 * sizeof(double);
     b += (size_t)ps->capacity * (5 * sizeof(int32_t) + 4 * sizeof(int32_t) + sizeof(double) * 4);  /* index, first row, deferred, scratch */
     b += (size_t)ps->pair_capacity * (2 * sizeof(int32_t) + (ps->pair_roll ? 6 : 3) * sizeof(double) + 1);
-    b += (size_t)ps->slot_capacity * (sizeof(int32_t) + 6 * sizeof(double));
+    b += (size_t)ps->slot_capacity * (sizeof(int32_t) + (ps->slot_couple ? 9 : 6) * sizeof(double));
     b += (size_t)ps->chunk_capacity * 3 * sizeof(int32_t);
     b += (size_t)ps->cell_capacity * sizeof(int32_t);
     b += (size_t)ps->old_capacity * sizeof(td_dem_history_entry);

@@ -79,8 +79,8 @@ typedef struct td_dem_pair_spec {
     double friction;          /* 1      Coulomb sliding friction mu */
     double rolling_friction;  /* 1      rolling friction mu_r (EPSD; 0 = none) */
     double rolling_damping;   /* 1      EPSD rolling damping ratio eta_r (Ai et al. 2011 eqs. 11-13;
-                                        0 = none, LIGGGHTS epsd2, the default); acts on
-                                        particle-wall contacts (dem_wall.h), not yet on pairs */
+                                        0 = none, LIGGGHTS epsd2, the default); on particle-particle
+                                        and particle-wall contacts */
     double cohesion;          /* J/m^3  SJKR cohesion energy density (0 = none) */
     int damping_mapping;      /* TD_HERTZ_MAPPING_EXACT (0, default: the restitution is e for the
                                  clamped law) or TD_HERTZ_MAPPING_LIGGGHTS (LIGGGHTS' beta(e)) */
@@ -205,6 +205,8 @@ typedef struct td_particles {
     double *pair_force;        /* 6 per slot: force on j (N), then n x F (N) for its torque; slots of
                                   the pairs between chunks only, in the transpose order (the gather
                                   streams) */
+    double *slot_couple;       /* N*m 3 per slot: the rolling couple on j of a pair between chunks
+                                  (NULL until some material pair rolls) */
     int32_t *pair_slot;        /* pair_count: the pair's slot in pair_force (its place in rev_pair),
                                   -1 for a pair within a chunk (added to both particles directly) */
     int32_t *pair_first;       /* count: the first row that pairs with particle j (j itself when none):

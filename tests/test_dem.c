@@ -84,7 +84,7 @@ static void test_pair_kernel_matches_hertz_mindlin(void **state)
             im[k] = 1.0 / (2500 * 4.0 / 3.0 * TD_PI * rad[k] * rad[k] * rad[k]);
         }
         double h0[3] = {td_rng_uniform(&r, -1e-4, 1e-4), td_rng_uniform(&r, -1e-4, 1e-4), td_rng_uniform(&r, -1e-4, 1e-4)};
-        double h[3] = {h0[0], h0[1], h0[2]}, f[6] = {0, 0, 0, 0, 0, 0};
+        double h[3] = {h0[0], h0[1], h0[2]}, f[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
         uint8_t touch = 1;
         td_dem_pair_coef coef = dem_pair_coef(&law);
         td_dem_pair_arrays a = {.x = x, .y = y, .z = z, .vx = vx, .vy = vy, .vz = vz, .wx = wx, .wy = wy, .wz = wz,
@@ -531,19 +531,31 @@ static void test_fused_pass_halo_bit_identical(void **state)
 }
 
 /* The same case on 1 and 2 threads, and by the separate kernels (--profile) on 2 threads instead
-   of the fused step: every byte of the final state by tag. */
+   of the fused step: every byte of the final state by tag; once with the plain law (the batched
+   kernel), once with rolling resistance and its dashpot (the per-pair path). */
 static void test_one_and_two_threads_bit_identical(void **state)
 {
     (void)state;
     td_particle_state *s[3];
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k < 6; ++k) {
+        if (k == 3) {  /* again with rolling resistance and its dashpot: the per-pair path, couples in slots */
+            assert_memory_equal(s[0], s[1], 400 * sizeof *s[0]);
+            assert_memory_equal(s[0], s[2], 400 * sizeof *s[0]);
+            for (int q = 0; q < 3; ++q) free(s[q]);
+        }
         td_particles *ps = make_cloud(400, 17, true);
-        ps->spec.threads = k == 0 ? 1 : 2;
-        ps->profile_kernels = k == 2;
+        if (k >= 3) {
+            td_error err = {0};
+            td_dem_pair_spec pair = {.restitution = 0.5, .friction = 0.5, .rolling_friction = 0.1, .rolling_damping = 0.3};
+            assert_int_equal(particles_set_pair(ps, 0, 0, &pair, &err), TD_OK);
+        }
+        ps->spec.threads = k % 3 == 0 ? 1 : 2;
+        ps->profile_kernels = k % 3 == 2;
         run_cloud(ps, 200, 0);
-        s[k] = calloc(400, sizeof *s[k]);
-        for (int t = 0; t < 400; ++t) particles_get(ps, t, &s[k][t]);
+        s[k % 3] = calloc(400, sizeof *s[k % 3]);
+        for (int t = 0; t < 400; ++t) particles_get(ps, t, &s[k % 3][t]);
         assert_true(ps->rebuilds > 1);
+        assert_true(ps->cross_count > 0);
         particles_destroy(ps);
     }
     assert_memory_equal(s[0], s[1], 400 * sizeof *s[0]);

@@ -95,7 +95,7 @@ static void test_pair_rolling_couple_elastic_then_plastic(void **state)
                              .pair_j = pj, .history = hist, .roll = roll, .force = force, .touch = touch,
                              .fx = fx, .fy = fy, .fz = fz, .tx = tx, .ty = ty, .tz = tz, .coef = &coef,
                              .law_stride = 1, .count = 2, .dt = dt};
-    td_dem_gather_arrays ga = {.rev_start = rstart, .rev_pair = rpair, .force = force, .radius = rad, .roll = roll,
+    td_dem_gather_arrays ga = {.rev_start = rstart, .rev_pair = rpair, .force = force, .radius = rad, .couple = NULL,
                                .fx = fx, .fy = fy, .fz = fz, .tx = tx, .ty = ty, .tz = tz, .count = 2};
     double rs = r / 2, srd = sqrt(rs * d);
     double kr = 8 * hp.G_eff * srd * rs * rs, m_max = mu_r * rs * (4.0 / 3.0) * hp.Y_eff * srd * d;
@@ -123,6 +123,47 @@ static void test_pair_rolling_couple_elastic_then_plastic(void **state)
     dem_gather_forces(&ga);
     assert_true(roll[0] == 0.0 && roll[1] == 0.0 && roll[2] == 0.0);
     assert_true(ty[0] == 0.0 && ty[1] == 0.0);
+}
+
+/* The rolling dashpot between two spheres (Ai et al. 2011 eqs. 11-13): in the first, elastic step
+   the couple on j is -k_r w dt (the spring) - eta_r 2 sqrt(I_r k_r) w, with I_r = 1 / sum of
+   1 / (7/5 m r^2) = 0.7 m r^2 for equal spheres; i gets the opposite. The same through a slot and
+   the gather (the pair between two chunks) as straight into j. */
+static void test_pair_rolling_dashpot(void **state)
+{
+    (void)state;
+    double r = 2.5e-3, d = 1e-4, w = 10.0, mu_r = 0.2, dt = 1e-5, m = 1.0;
+    td_hertz_params hp = {.restitution = 0.5, .friction = 0.0};
+    hertz_resolve(&hp, &glass, &glass);
+    double rs = r / 2, srd = sqrt(rs * d), kr = 8 * hp.G_eff * srd * rs * rs;
+    const double etas[2] = {0.3, 1.0};
+    for (int e = 0; e < 2; ++e)
+        for (int via = 0; via < 2; ++via) {
+            td_dem_pair_coef coef = dem_pair_coef(&hp);
+            coef.mu_r = mu_r, coef.eta_r = etas[e];
+            double x[2] = {0, 0}, y[2] = {0, 0}, z[2] = {0, 2 * r - d}, zero[2] = {0, 0}, wy[2] = {0, w};
+            double rad[2] = {r, r}, im[2] = {1.0 / m, 1.0 / m}, hist[3] = {0}, roll[3] = {0}, force[6] = {0}, couple[3] = {0};
+            int32_t mat[2] = {0, 0}, start[3] = {0, 1, 1}, pj[1] = {1}, slot[1] = {0};
+            int32_t rstart[3] = {0, 0, via}, rpair[1] = {0};
+            uint8_t touch[1] = {0};
+            double fx[2] = {0}, fy[2] = {0}, fz[2] = {0}, tx[2] = {0}, ty[2] = {0}, tz[2] = {0};
+            td_dem_pair_arrays pa = {.x = x, .y = y, .z = z, .vx = zero, .vy = zero, .vz = zero, .wx = zero, .wy = wy,
+                                     .wz = zero, .radius = rad, .inv_mass = im, .material = mat, .pair_start = start,
+                                     .pair_j = pj, .history = hist, .roll = roll, .couple = couple, .force = force,
+                                     .slot = via ? slot : NULL, .touch = touch, .fx = fx, .fy = fy, .fz = fz, .tx = tx,
+                                     .ty = ty, .tz = tz, .coef = &coef, .law_stride = 1, .count = 2, .chunk = 1, .dt = dt};
+            td_dem_gather_arrays ga = {.rev_start = rstart, .rev_pair = rpair, .force = force, .radius = rad,
+                                       .couple = couple, .fx = fx, .fy = fy, .fz = fz, .tx = tx, .ty = ty, .tz = tz,
+                                       .count = 2};
+            assert_int_equal(dem_pair_forces(&pa), 1);
+            dem_gather_forces(&ga);
+            double spring = -kr * w * dt, expected = spring - etas[e] * 2.0 * sqrt(0.7 * m * r * r * kr) * w;
+            assert_close(ty[1], expected, 1e-12, 0);
+            assert_close(ty[0], -expected, 1e-12, 0);
+            assert_close(roll[1], spring, 1e-12, 0);  /* the spring alone is what carries over */
+            assert_true(fabs(expected) > 10.0 * fabs(spring));  /* the dashpot dominates one step's spring */
+            if (via) assert_close(couple[1], expected, 1e-12, 0);
+        }
 }
 
 /* Two equal spheres overlapping by d, at rest: the pair force is the Hertz push minus k_c A, A the
@@ -315,6 +356,7 @@ int main(void)
         cmocka_unit_test(test_rolling_sphere_decelerates_at_five_sevenths_mu_r_g),
         cmocka_unit_test(test_pair_rolling_couple_elastic_then_plastic),
         cmocka_unit_test(test_rolling_history_rebuilds_and_threads),
+        cmocka_unit_test(test_pair_rolling_dashpot),
         cmocka_unit_test(test_pair_cohesion_hertz_minus_kc_area),
         cmocka_unit_test(test_sphere_on_cohesive_floor_static_balance),
         cmocka_unit_test(test_sphere_on_two_triangle_square_counts_once),

@@ -33,7 +33,7 @@ static const td_param_desc soil_desc[] = {
     {"rolling_friction", TD_Q_NUMBER, offsetof(td_case_soil, pair.rolling_friction), TD_NONNEG, TD_OPTIONAL, 0.0,
      "EPSD rolling friction mu_r of grain contacts, 0 = none (1)"},
     {"rolling_damping", TD_Q_NUMBER, offsetof(td_case_soil, pair.rolling_damping), TD_NONNEG, TD_OPTIONAL, 0.0,
-     "EPSD rolling damping ratio eta_r (Ai et al. 2011), 0 = none as LIGGGHTS epsd2; grain-wall contacts (1)"},
+     "EPSD rolling damping ratio eta_r (Ai et al. 2011), 0 = none as LIGGGHTS epsd2; grain-grain and grain-wall contacts (1)"},
     {"cohesion", TD_Q_ENERGY_DENSITY, offsetof(td_case_soil, pair.cohesion), TD_NONNEG, TD_OPTIONAL, 0.0,
      "SJKR cohesion energy density of grain contacts, 0 = none (J/m^3)"},
     {"tangential_cap", TD_Q_CHOICE, offsetof(td_case_soil, tangential_cap), TD_ANY, TD_OPTIONAL,
