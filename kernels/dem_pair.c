@@ -100,6 +100,18 @@ typedef struct td_dem_batch {
     double f[6][TD_DEM_BATCH];                                                      /* N  slot */
 } td_dem_batch;
 
+/* The springs of the pairs TD_DEM_PREFETCH ahead (8 pairs: 3 lines). The law reads the springs of
+   the contacts only, by gathers, which the hardware does not prefetch: without this every line of
+   the spring stream came from memory at the law's gather (a third of the law's time). */
+enum { TD_DEM_PREFETCH = 2 * TD_DEM_BATCH };
+static inline void dem_prefetch_springs(const char *c, const char *end)
+{
+    if (c + 192 > end) return;
+    __builtin_prefetch(c, 1, 3);
+    __builtin_prefetch(c + 64, 1, 3);
+    __builtin_prefetch(c + 128, 1, 3);
+}
+
 /* A pair that stopped touching forgets its spring and slot (as dem_pair_force_one). */
 static inline void dem_batch_forget(const td_dem_pair_arrays *a, int64_t p)
 {
@@ -190,8 +202,11 @@ static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict
     const double px = a->period_x, py = a->period_y;
     const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     const __m512d zero = _mm512_setzero_pd();
+    const char *ahead = (const char *)(a->history + 3 * (q0 + TD_DEM_PREFETCH));
+    const char *hend = (const char *)(a->history + 3 * (int64_t)a->pair_start[a->count]);
     int n = 0;
     for (int k = 0; k < m; k += 8) {
+        dem_prefetch_springs(ahead + 24 * k, hend);
         __mmask8 live = m - k >= 8 ? (__mmask8)0xff : (__mmask8)((1u << (m - k)) - 1u);
         __m256i vi = _mm256_maskz_loadu_epi32(live, b->i + k);
         __m256i vj = _mm256_maskz_loadu_epi32(live, a->pair_j + q0 + k);
@@ -245,6 +260,9 @@ static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict
     const int32_t *restrict bi = b->i;
     int32_t *restrict hit = b->hit;
     double *restrict bdx = b->dx, *restrict bdy = b->dy, *restrict bdz = b->dz, *restrict bd2 = b->d2;
+    const char *ahead = (const char *)(a->history + 3 * (q0 + TD_DEM_PREFETCH));
+    const char *hend = (const char *)(a->history + 3 * (int64_t)a->pair_start[a->count]);
+    for (int k = 0; k < m; k += 8) dem_prefetch_springs(ahead + 24 * k, hend);
 #pragma omp simd
     for (int k = 0; k < m; ++k) {
         int i = bi[k], j = pj[k];
