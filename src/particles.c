@@ -427,9 +427,21 @@ static int particles_pairs_of(const td_particles *ps, int i, int32_t *out)
     return n;
 }
 
+static int particles_chunk_for(const td_particles *ps, int n);
+
 int particles_chunk(const td_particles *ps)
 {
-    int c = ps->spec.chunk > 0 ? ps->spec.chunk : TD_DEM_CHUNK;
+    if (ps->chunk_size > 0) return ps->chunk_size;  /* fixed by the last rebuild */
+    return particles_chunk_for(ps, ps->count);
+}
+
+/* The chunk for n particles: the spec's, or about n / 12 within [4, 32] blocks (TD_DEM_CHUNK), so
+   that a few thousand particles still make enough chunks for two threads to share. A function of
+   n only, never of the thread count: the results depend on it. */
+static int particles_chunk_for(const td_particles *ps, int n)
+{
+    int c = ps->spec.chunk > 0 ? ps->spec.chunk : n / 12;
+    if (ps->spec.chunk <= 0) c = c < 4 * TD_DEM_BLOCK ? 4 * TD_DEM_BLOCK : c > TD_DEM_CHUNK ? TD_DEM_CHUNK : c;
     return (c + TD_DEM_BLOCK - 1) / TD_DEM_BLOCK * TD_DEM_BLOCK;
 }
 
@@ -567,7 +579,7 @@ void particles_rebuild(td_particles *ps)
     for (int i = 0; i < n; ++i) particles_pairs_of(ps, i, ps->pair_j + ps->pair_start[i]);
 
     /* 6. chunks, and the transpose of the pairs between chunks (their slots, for the gather) */
-    int chunk = particles_chunk(ps), nchunks = (n + chunk - 1) / chunk;
+    int chunk = ps->chunk_size = particles_chunk_for(ps, n), nchunks = (n + chunk - 1) / chunk;
     if (nchunks > ps->chunk_capacity) {
         ps->chunk_claim = td_realloc(ps->chunk_claim, (size_t)nchunks * sizeof(int32_t));
         ps->chunk_done = td_realloc(ps->chunk_done, (size_t)nchunks * sizeof(int32_t));

@@ -53,7 +53,7 @@ enum {
                                   the fused force loop): sums are fixed-order per block, then over
                                   blocks, whatever the thread count (STYLE 5); small enough that
                                   blocks split evenly over 2 threads */
-    TD_DEM_CHUNK = 8192,       /* particles per chunk (default of td_particles_spec.chunk) */
+    TD_DEM_CHUNK = 8192,       /* largest automatic chunk (td_particles_spec.chunk 0: about n / 12) */
 };
 
 /* Creation data of a particle system. */
@@ -66,8 +66,8 @@ typedef struct td_particles_spec {
     bool periodic_y;       /* periodic in y */
     double skin;           /* m      Verlet skin (LIGGGHTS `neighbor 0.001 bin`: 1 mm) */
     int threads;           /* OpenMP threads for stepping, 0 = OpenMP default */
-    int chunk;             /* particles per chunk, the unit of work of the step (0 = TD_DEM_CHUNK;
-                              rounded up to whole blocks). A pair within a chunk adds its force to
+    int chunk;             /* particles per chunk, the unit of work of the step (0: about n / 12,
+                              1024 .. TD_DEM_CHUNK; rounded up to whole blocks). A pair within a chunk adds its force to
                               both particles at once; a pair between chunks goes through a slot.
                               The result depends on the chunk, never on the thread count */
 } td_particles_spec;
@@ -218,6 +218,7 @@ typedef struct td_particles {
     int32_t *chunk_deferred;   /* count: per chunk, the particles the fused step moves late */
     int32_t *chunk_deferred_count;  /* chunks */
     int chunk_capacity;
+    int chunk_size;            /* particles per chunk at the last rebuild */
     int64_t cross_count;       /* pairs between chunks (they have slots) */
     int64_t slot_capacity;
     uint8_t *pair_touch;       /* 1 per pair: in contact at the last step (or slot not yet written) */
@@ -289,7 +290,8 @@ int particles_wall_contact_count(const td_particles *ps);
    carries the history over by tag pair. Called by dem_step; exposed for tests and benchmarks. */
 void particles_update_neighbours(td_particles *ps);
 /* Forces a rebuild now (tests: history must survive it). */
-/* Particles per chunk (spec.chunk rounded up to whole blocks, TD_DEM_CHUNK by default). */
+/* Particles per chunk, as fixed by the last rebuild (spec.chunk rounded up to whole blocks, or
+   about n / 12 within 1024 .. TD_DEM_CHUNK). */
 int particles_chunk(const td_particles *ps);
 void particles_rebuild(td_particles *ps);
 
