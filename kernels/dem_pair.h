@@ -280,9 +280,9 @@ static inline void dem_pair_deliver(const td_dem_pair_arrays *a, int j, int64_t 
 /* Per-particle fixed-order gather of the j-side slots (pairs between chunks): F_j += F,
    T_j -= r_j (n x F), in ascending pair order. OpenMP inside; each particle writes only its own
    entries. The slots are in the transpose order (slot k of particle j for k in rev_start[j] ..
-   rev_start[j+1], the pair rev_pair[k]), so the gather reads them as one stream. */
+   rev_start[j+1]), so the gather reads them as one stream. */
 typedef struct td_dem_gather_arrays {
-    const int32_t *rev_start, *rev_pair;
+    const int32_t *rev_start;
     const double *force;            /* 6 per slot, transpose order */
     const double *radius;           /* m */
     const double *couple;           /* N*m 3 per slot: rolling couple on j (NULL: none) */

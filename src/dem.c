@@ -184,7 +184,7 @@ static td_dem_pair_arrays dem_pair_arrays(td_particles *ps)
 static td_dem_gather_arrays dem_gather_arrays(td_particles *ps)
 {
     td_dem_gather_arrays ga = {
-        .rev_start = ps->rev_start, .rev_pair = ps->rev_pair,
+        .rev_start = ps->rev_start,
         .force = ps->pair_force, .radius = ps->radius, .couple = ps->rolling ? ps->slot_couple : NULL, .fx = ps->fx, .fy = ps->fy, .fz = ps->fz,
         .tx = ps->tx, .ty = ps->ty, .tz = ps->tz, .count = ps->count,
     };

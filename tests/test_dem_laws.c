@@ -86,7 +86,7 @@ static void test_pair_rolling_couple_elastic_then_plastic(void **state)
     coef.mu_r = mu_r;
     double x[2] = {0, 0}, y[2] = {0, 0}, z[2] = {0, 2 * r - d}, zero[2] = {0, 0}, wy[2] = {0, w};
     double rad[2] = {r, r}, im[2] = {1.0, 1.0};
-    int32_t mat[2] = {0, 0}, start[3] = {0, 1, 1}, pj[1] = {1}, rstart[3] = {0, 0, 0}, rpair[1] = {0};  /* no slots: j gets its side directly */
+    int32_t mat[2] = {0, 0}, start[3] = {0, 1, 1}, pj[1] = {1}, rstart[3] = {0, 0, 0};  /* no slots: j gets its side directly */
     double hist[3] = {0}, roll[3] = {0}, force[6] = {0};
     uint8_t touch[1] = {0};
     double fx[2], fy[2], fz[2], tx[2], ty[2], tz[2];
@@ -95,7 +95,7 @@ static void test_pair_rolling_couple_elastic_then_plastic(void **state)
                              .pair_j = pj, .history = hist, .roll = roll, .force = force, .touch = touch,
                              .fx = fx, .fy = fy, .fz = fz, .tx = tx, .ty = ty, .tz = tz, .coef = &coef,
                              .law_stride = 1, .count = 2, .dt = dt};
-    td_dem_gather_arrays ga = {.rev_start = rstart, .rev_pair = rpair, .force = force, .radius = rad, .couple = NULL,
+    td_dem_gather_arrays ga = {.rev_start = rstart, .force = force, .radius = rad, .couple = NULL,
                                .fx = fx, .fy = fy, .fz = fz, .tx = tx, .ty = ty, .tz = tz, .count = 2};
     double rs = r / 2, srd = sqrt(rs * d);
     double kr = 8 * hp.G_eff * srd * rs * rs, m_max = mu_r * rs * (4.0 / 3.0) * hp.Y_eff * srd * d;
@@ -144,7 +144,7 @@ static void test_pair_rolling_dashpot(void **state)
             double x[2] = {0, 0}, y[2] = {0, 0}, z[2] = {0, 2 * r - d}, zero[2] = {0, 0}, wy[2] = {0, w};
             double rad[2] = {r, r}, im[2] = {1.0 / m, 1.0 / m}, hist[3] = {0}, roll[3] = {0}, force[6] = {0}, couple[3] = {0};
             int32_t mat[2] = {0, 0}, start[3] = {0, 1, 1}, pj[1] = {1}, slot[1] = {0};
-            int32_t rstart[3] = {0, 0, via}, rpair[1] = {0};
+            int32_t rstart[3] = {0, 0, via};
             uint8_t touch[1] = {0};
             double fx[2] = {0}, fy[2] = {0}, fz[2] = {0}, tx[2] = {0}, ty[2] = {0}, tz[2] = {0};
             td_dem_pair_arrays pa = {.x = x, .y = y, .z = z, .vx = zero, .vy = zero, .vz = zero, .wx = zero, .wy = wy,
@@ -152,7 +152,7 @@ static void test_pair_rolling_dashpot(void **state)
                                      .pair_j = pj, .history = hist, .roll = roll, .couple = couple, .force = force,
                                      .slot = via ? slot : NULL, .touch = touch, .fx = fx, .fy = fy, .fz = fz, .tx = tx,
                                      .ty = ty, .tz = tz, .coef = &coef, .law_stride = 1, .count = 2, .chunk = 1, .dt = dt};
-            td_dem_gather_arrays ga = {.rev_start = rstart, .rev_pair = rpair, .force = force, .radius = rad,
+            td_dem_gather_arrays ga = {.rev_start = rstart, .force = force, .radius = rad,
                                        .couple = couple, .fx = fx, .fy = fy, .fz = fz, .tx = tx, .ty = ty, .tz = tz,
                                        .count = 2};
             assert_int_equal(dem_pair_forces(&pa), 1);
