@@ -68,6 +68,19 @@ static const char *bench_build_flags(void)
         ;
 }
 
+/* FNV-1a over the bytes of the final positions and velocities (particle order): two runs, or two
+   builds, agree bit for bit exactly when these agree (up to a 2^-64 chance). */
+static uint64_t bench_state_hash(const td_particles *ps)
+{
+    const double *arrays[9] = {ps->x, ps->y, ps->z, ps->vx, ps->vy, ps->vz, ps->wx, ps->wy, ps->wz};
+    uint64_t h = 1469598103934665603ull;
+    for (int a = 0; a < 9; ++a) {
+        const unsigned char *b = (const unsigned char *)arrays[a];
+        for (size_t k = 0; k < (size_t)ps->count * sizeof(double); ++k) h = (h ^ b[k]) * 1099511628211ull;
+    }
+    return h;
+}
+
 static int bench_dem_settle(int n, int steps, int threads, int warm, const char *csv, bool profile)
 {
     int k = 1;
@@ -108,12 +121,13 @@ static int bench_dem_settle(int n, int steps, int threads, int warm, const char 
            "\"particle_steps_per_s\":%.4g,\"wall_s\":%.4g,\"cpu_s\":%.4g,\"particle_steps_per_cpu_s\":%.4g,\"contacts_per_particle\":%.4f,"
            "\"contact_pairs_per_particle\":%.4f,\"wall_contacts\":%d,\"pairs_per_particle\":%.4f,\"cross_chunk_pair_fraction\":%.4f,"
            "\"rebuilds\":%lld,\"memory_bytes_per_particle\":%.0f,\"kinetic_energy_J\":%.4g,"
-           "\"fused\":%s,\"profile_s\":{\"neighbour\":%.4g,\"pairs\":%.4g,\"walls\":%.4g,\"gather\":%.4g,\"integrate\":%.4g},"
+           "\"state_fnv1a\":\"%016llx\",\"fused\":%s,\"profile_s\":{\"neighbour\":%.4g,\"pairs\":%.4g,\"walls\":%.4g,\"gather\":%.4g,\"integrate\":%.4g},"
            "\"build\":\"%s, pair kernel %s\"}\n",
            n, steps, warm, threads, (double)n * steps / wall, wall, cpu, (double)n * steps / cpu, 2.0 * ps->contacts / n, (double)ps->contacts / n,
            ps->wall_contacts, (double)ps->pair_count / n, ps->pair_count ? (double)ps->cross_count / ps->pair_count : 0.0,
            (long long)(ps->rebuilds - r0),
-           (double)particles_memory_bytes(ps) / n, particles_kinetic_energy(ps), profile ? "false" : "true", p->neighbour, p->pairs, p->walls,
+           (double)particles_memory_bytes(ps) / n, particles_kinetic_energy(ps),
+           (unsigned long long)bench_state_hash(ps), profile ? "false" : "true", p->neighbour, p->pairs, p->walls,
            p->gather, p->integrate, bench_build_flags(), dem_pair_isa());
     particles_destroy(ps);
     return TD_EXIT_OK;

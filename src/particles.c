@@ -18,7 +18,7 @@
 
 #include "dem_pair.h"
 
-enum { TD_DEM_D_ARRAYS = 21, TD_DEM_I_ARRAYS = 2 };
+enum { TD_DEM_D_ARRAYS = 21, TD_DEM_I_ARRAYS = 2, TD_DEM_STAGGER = 37 * 64 };
 
 /* Every per-particle double array, so that growth and permutation cannot forget one. The forces
    and torques are permuted too: they are reported until the next step overwrites them. */
@@ -65,7 +65,7 @@ void particles_destroy(td_particles *ps)
     int32_t **n[TD_DEM_I_ARRAYS];
     particles_double_arrays(ps, d);
     particles_int_arrays(ps, n);
-    for (int k = 0; k < TD_DEM_D_ARRAYS; ++k) td_free(*d[k]);
+    td_free(ps->d_slab);
     for (int k = 0; k < TD_DEM_I_ARRAYS; ++k) td_free(*n[k]);
     for (int w = 0; w < TD_DEM_WALL_MAX; ++w) td_free(ps->wall_history[w]), td_free(ps->wall_roll[w]);
     for (int w = 0; w < ps->plane_count; ++w)
@@ -91,7 +91,6 @@ void particles_destroy(td_particles *ps)
     td_free(ps->cell_start);
     td_free(ps->scratch_cell);
     td_free(ps->scratch_order);
-    td_free(ps->scratch_d);
     td_free(ps->scratch_i);
     td_free(ps->scratch_d3);
     td_free(ps->scratch_count);
@@ -167,7 +166,20 @@ static void particles_grow(td_particles *ps, int need)
     int32_t **n[TD_DEM_I_ARRAYS];
     particles_double_arrays(ps, d);
     particles_int_arrays(ps, n);
-    for (int k = 0; k < TD_DEM_D_ARRAYS; ++k) *d[k] = td_realloc(*d[k], (size_t)cap * sizeof(double));
+    /* the double arrays (and their permutation buffer) in one slab, each staggered by 37 cache
+       lines from the last: separately mapped arrays all start at the same offset in a page, so
+       x[i], y[i], vx[i], fx[i] ... fell into one set of the 12-way L1 (and of L2 when the arrays
+       are a power of two long) and evicted each other */
+    size_t stride = (size_t)cap * sizeof(double) + TD_DEM_STAGGER;
+    char *slab = td_alloc(stride * (TD_DEM_D_ARRAYS + 1) + 64), *base = slab + (64 - (uintptr_t)slab % 64) % 64;
+    for (int k = 0; k < TD_DEM_D_ARRAYS; ++k) {
+        double *to = (double *)(base + (size_t)k * stride);
+        if (ps->count > 0) memcpy(to, *d[k], (size_t)ps->count * sizeof(double));
+        *d[k] = to;
+    }
+    ps->scratch_d = (double *)(base + (size_t)TD_DEM_D_ARRAYS * stride);
+    td_free(ps->d_slab);
+    ps->d_slab = slab;
     for (int k = 0; k < TD_DEM_I_ARRAYS; ++k) *n[k] = td_realloc(*n[k], (size_t)cap * sizeof(int32_t));
     for (int w = 0; w < ps->plane_count; ++w)
         ps->wall_history[w] = td_realloc(ps->wall_history[w], (size_t)cap * 3 * sizeof(double)),
@@ -178,7 +190,6 @@ static void particles_grow(td_particles *ps, int need)
     ps->scratch_cell = td_realloc(ps->scratch_cell, (size_t)cap * sizeof(int32_t));
     ps->scratch_order = td_realloc(ps->scratch_order, (size_t)cap * sizeof(int32_t));
     ps->scratch_i = td_realloc(ps->scratch_i, (size_t)cap * sizeof(int32_t));
-    ps->scratch_d = td_realloc(ps->scratch_d, (size_t)cap * sizeof(double));
     ps->scratch_d3 = td_realloc(ps->scratch_d3, (size_t)cap * 3 * sizeof(double));
     ps->scratch_count = td_realloc(ps->scratch_count, ((size_t)cap + 1) * sizeof(int32_t));
     ps->pair_start = td_realloc(ps->pair_start, ((size_t)cap + 1) * sizeof(int32_t));

@@ -235,6 +235,7 @@ typedef struct td_particles {
     /* rebuild scratch (grown at rebuild only) */
     int32_t *scratch_cell, *scratch_order;
     double *scratch_d;         /* capacity: permutation buffer */
+    void *d_slab;              /* the allocation that holds every double array above and scratch_d */
     int32_t *scratch_i;        /* capacity */
     double *scratch_d3;        /* 3 * capacity */
     int scratch_capacity;
