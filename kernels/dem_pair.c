@@ -84,20 +84,27 @@ void dem_gather_one(const td_dem_gather_arrays *g, int i)
  * build contracts no multiply-add (ISO C mode: -ffp-contract=off; the intrinsics name each
  * operation), so this is the same bits as dem_pair_forces_row (tests/test_dem.c compares them byte
  * for byte), wherever batches are cut. */
-enum { TD_DEM_BATCH = 256 };
+enum {
+    TD_DEM_BATCH = 256,
+    /* array lengths: 33 lines per double array, 17 per int array, so that the arrays read and
+       written together at one index do not all fall into one or two sets of the L1 (arrays 2 KiB
+       apart share a set every other array); the slack also takes a full vector written past the end */
+    TD_DEM_BATCH_D = TD_DEM_BATCH + 8,
+    TD_DEM_BATCH_I = TD_DEM_BATCH + 16
+};
 
 typedef struct td_dem_batch {
-    int32_t i[TD_DEM_BATCH];                 /* row of each pair of the batch */
-    int32_t hit[TD_DEM_BATCH];               /* 1 = touching (portable pass A only) */
-    double dx[TD_DEM_BATCH], dy[TD_DEM_BATCH], dz[TD_DEM_BATCH], d2[TD_DEM_BATCH];  /* per pair (portable A) */
+    int32_t i[TD_DEM_BATCH_I];               /* row of each pair of the batch */
+    int32_t hit[TD_DEM_BATCH_I];             /* 1 = touching (portable pass A only) */
+    double dx[TD_DEM_BATCH_D], dy[TD_DEM_BATCH_D], dz[TD_DEM_BATCH_D], d2[TD_DEM_BATCH_D];  /* per pair (portable A) */
     /* per contact, in pair order */
-    int32_t ck[TD_DEM_BATCH], ci[TD_DEM_BATCH], cj[TD_DEM_BATCH];                   /* pair of the batch, i, j */
-    double cdx[TD_DEM_BATCH], cdy[TD_DEM_BATCH], cdz[TD_DEM_BATCH], cd2[TD_DEM_BATCH];  /* m, m^2 */
-    double ir[TD_DEM_BATCH], iim[TD_DEM_BATCH];                                     /* m, 1/kg  i side */
-    double ivx[TD_DEM_BATCH], ivy[TD_DEM_BATCH], ivz[TD_DEM_BATCH];                 /* m/s      i side */
-    double iwx[TD_DEM_BATCH], iwy[TD_DEM_BATCH], iwz[TD_DEM_BATCH];                 /* rad/s    i side */
-    double sx[TD_DEM_BATCH], sy[TD_DEM_BATCH], sz[TD_DEM_BATCH];                    /* m  spring */
-    double f[6][TD_DEM_BATCH];                                                      /* N  slot */
+    int32_t ck[TD_DEM_BATCH_I], ci[TD_DEM_BATCH_I], cj[TD_DEM_BATCH_I];                     /* pair of the batch, i, j */
+    double cdx[TD_DEM_BATCH_D], cdy[TD_DEM_BATCH_D], cdz[TD_DEM_BATCH_D], cd2[TD_DEM_BATCH_D];  /* m, m^2 */
+    double ir[TD_DEM_BATCH_D], iim[TD_DEM_BATCH_D];                                         /* m, 1/kg  i side */
+    double ivx[TD_DEM_BATCH_D], ivy[TD_DEM_BATCH_D], ivz[TD_DEM_BATCH_D];                   /* m/s      i side */
+    double iwx[TD_DEM_BATCH_D], iwy[TD_DEM_BATCH_D], iwz[TD_DEM_BATCH_D];                   /* rad/s    i side */
+    double sx[TD_DEM_BATCH_D], sy[TD_DEM_BATCH_D], sz[TD_DEM_BATCH_D];                      /* m  spring */
+    double f[6][TD_DEM_BATCH_D];                                                            /* N  slot */
 } td_dem_batch;
 
 /* The springs of the pairs TD_DEM_PREFETCH ahead (8 pairs: 3 lines). The law reads the springs of
@@ -229,13 +236,15 @@ static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict
         __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
         __mmask8 hit = _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(rsum, rsum), _CMP_LT_OQ) &
                        _mm512_cmp_pd_mask(d2, zero, _CMP_NEQ_UQ);
-        _mm256_mask_compressstoreu_epi32(b->ck + n, hit, _mm256_add_epi32(lane, _mm256_set1_epi32(k)));
-        _mm256_mask_compressstoreu_epi32(b->ci + n, hit, vi);
-        _mm256_mask_compressstoreu_epi32(b->cj + n, hit, vj);
-        _mm512_mask_compressstoreu_pd(b->cdx + n, hit, dx);
-        _mm512_mask_compressstoreu_pd(b->cdy + n, hit, dy);
-        _mm512_mask_compressstoreu_pd(b->cdz + n, hit, dz);
-        _mm512_mask_compressstoreu_pd(b->cd2 + n, hit, d2);
+        /* compressed in registers and stored whole (the arrays have a vector of slack): a
+           compress straight to memory costs about twice as much here */
+        _mm256_storeu_si256((__m256i *)(b->ck + n), _mm256_maskz_compress_epi32(hit, _mm256_add_epi32(lane, _mm256_set1_epi32(k))));
+        _mm256_storeu_si256((__m256i *)(b->ci + n), _mm256_maskz_compress_epi32(hit, vi));
+        _mm256_storeu_si256((__m256i *)(b->cj + n), _mm256_maskz_compress_epi32(hit, vj));
+        _mm512_storeu_pd(b->cdx + n, _mm512_maskz_compress_pd(hit, dx));
+        _mm512_storeu_pd(b->cdy + n, _mm512_maskz_compress_pd(hit, dy));
+        _mm512_storeu_pd(b->cdz + n, _mm512_maskz_compress_pd(hit, dz));
+        _mm512_storeu_pd(b->cd2 + n, _mm512_maskz_compress_pd(hit, d2));
         n += __builtin_popcount(hit);
         __mmask8 was = _mm_test_epi8_mask(_mm_maskz_loadu_epi8(live, a->touch + q0 + k), _mm_set1_epi8(-1));
         for (unsigned ended = was & (__mmask8)~hit; ended; ended &= ended - 1u)
