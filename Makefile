@@ -56,7 +56,7 @@ endif
 # vectorisation) changes no result either: no fast-math.
 DEM_ARCH ?= -march=native
 $(BUILD)/kernels/dem_pair.o: CFLAGS_ += -O3 -fno-math-errno -fno-trapping-math $(DEM_ARCH)
-$(BUILD)/kernels/dem_wall.o: CFLAGS_ += $(DEM_ARCH)
+$(BUILD)/kernels/dem_wall.o $(BUILD)/kernels/dem_integrate.o: CFLAGS_ += -O3 $(DEM_ARCH)
 CFLAGS_   += $(CFLAGS)
 CXXFLAGS_ += $(CXXFLAGS)
 LDFLAGS_  += -fopenmp $(LDFLAGS)

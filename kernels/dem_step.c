@@ -85,6 +85,17 @@ static void dem_step_chunk(const dem_step_ctx *s, int c, int t, int *touching, i
         int reach = ch->block_reach[b0 / block] < i1 ? ch->block_reach[b0 / block] : i1;
         for (; walled < reach; walled += block) *walls += dem_wall_forces_block(s->wa, walled / block);
         *touching += dem_pair_forces_rows(s->pa, b0, b1);
+        /* a block whose particles' first rows all lie in this chunk (all but its first plane of
+           columns) moves in one vector loop; otherwise particle by particle, some deferred */
+        int lo = b1;
+        for (int i = b0; i < b1; ++i) lo = ch->first[i] < lo ? ch->first[i] : lo;
+        if (lo >= i0) {
+            for (int i = b0; i < b1; ++i)
+                if (s->g->rev_start[i] != s->g->rev_start[i + 1]) dem_gather_one(s->g, i);
+            double d = dem_integrate_range(s->ia, b0, b1, s->x0, s->y0, s->z0);
+            *m2 = d > *m2 ? d : *m2;
+            continue;
+        }
         for (int i = b0; i < b1; ++i) {
             if (dem_step_ready(s, i, c)) {
                 double d = dem_step_move(s, i);
