@@ -19,6 +19,7 @@ double dem_integrate_range(const td_dem_integrate_arrays *a, int i0, int i1, con
     const double *restrict im = a->inv_mass, *restrict ii = a->inv_inertia;
     const double *restrict ax = x0, *restrict ay = y0, *restrict az = z0;
     const double dt = a->dt, gx = a->gravity.x, gy = a->gravity.y, gz = a->gravity.z;
+    const int fb = a->fbase;
     double m2 = 0.0;
     enum { STRIP = 64 };
     double d2[STRIP];
@@ -26,11 +27,12 @@ double dem_integrate_range(const td_dem_integrate_arrays *a, int i0, int i1, con
         int s1 = s0 + STRIP < i1 ? s0 + STRIP : i1;
 #pragma omp simd
         for (int i = s0; i < s1; ++i) {
-            double ux = vx[i] + dt * (fx[i] * im[i] + gx);
-            double uy = vy[i] + dt * (fy[i] * im[i] + gy);
-            double uz = vz[i] + dt * (fz[i] * im[i] + gz);
+            double ux = vx[i] + dt * (fx[i - fb] * im[i] + gx);
+            double uy = vy[i] + dt * (fy[i - fb] * im[i] + gy);
+            double uz = vz[i] + dt * (fz[i - fb] * im[i] + gz);
             double px = x[i] + dt * ux, py = y[i] + dt * uy, pz = z[i] + dt * uz;
-            wx[i] = wx[i] + dt * tx[i] * ii[i], wy[i] = wy[i] + dt * ty[i] * ii[i], wz[i] = wz[i] + dt * tz[i] * ii[i];
+            wx[i] = wx[i] + dt * tx[i - fb] * ii[i], wy[i] = wy[i] + dt * ty[i - fb] * ii[i];
+            wz[i] = wz[i] + dt * tz[i - fb] * ii[i];
             vx[i] = ux, vy[i] = uy, vz[i] = uz;
             x[i] = px, y[i] = py, z[i] = pz;
             double dx = px - ax[i], dy = py - ay[i], dz = pz - az[i];

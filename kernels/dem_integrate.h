@@ -12,6 +12,7 @@
 typedef struct td_dem_integrate_arrays {
     double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz;
     const double *fx, *fy, *fz, *tx, *ty, *tz;
+    int fbase;                   /* particle i's force and torque are at [i - fbase] */
     const double *inv_mass;      /* 1/kg */
     const double *inv_inertia;   /* 1/(kg m^2) */
     td_vec3 gravity;             /* m/s^2 */
@@ -33,7 +34,8 @@ static inline __attribute__((always_inline)) void dem_integrate_one(const td_dem
        compiler would reload every field after each store */
     const double dt = a->dt, gx = a->gravity.x, gy = a->gravity.y, gz = a->gravity.z;
     const double im = a->inv_mass[i], ii = a->inv_inertia[i];
-    const double fx = a->fx[i], fy = a->fy[i], fz = a->fz[i], tx = a->tx[i], ty = a->ty[i], tz = a->tz[i];
+    const int64_t q = i - a->fbase;
+    const double fx = a->fx[q], fy = a->fy[q], fz = a->fz[q], tx = a->tx[q], ty = a->ty[q], tz = a->tz[q];
     double vx = a->vx[i] + dt * (fx * im + gx);
     double vy = a->vy[i] + dt * (fy * im + gy);
     double vz = a->vz[i] + dt * (fz * im + gz);

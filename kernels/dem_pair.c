@@ -19,9 +19,10 @@ int dem_pair_forces_row(const td_dem_pair_arrays *a, int i)
         ++touching;
     }
     double r = a->radius[i];
-    a->fx[i] += fx, a->fy[i] += fy, a->fz[i] += fz;
-    a->tx[i] -= r * cx, a->ty[i] -= r * cy, a->tz[i] -= r * cz;
-    if (a->roll) a->tx[i] -= mx, a->ty[i] -= my, a->tz[i] -= mz;  /* i gets the opposite of j's couple */
+    int64_t q = i - a->fbase;
+    a->fx[q] += fx, a->fy[q] += fy, a->fz[q] += fz;
+    a->tx[q] -= r * cx, a->ty[q] -= r * cy, a->tz[q] -= r * cz;
+    if (a->roll) a->tx[q] -= mx, a->ty[q] -= my, a->tz[q] -= mz;  /* i gets the opposite of j's couple */
     return touching;
 }
 
@@ -61,9 +62,10 @@ void dem_gather_one(const td_dem_gather_arrays *g, int i)
         }
     }
     double r = g->radius[i];
-    g->fx[i] += fx, g->fy[i] += fy, g->fz[i] += fz;
-    g->tx[i] -= r * cx, g->ty[i] -= r * cy, g->tz[i] -= r * cz;
-    if (g->couple) g->tx[i] += mx, g->ty[i] += my, g->tz[i] += mz;
+    int64_t q = i - g->fbase;
+    g->fx[q] += fx, g->fy[q] += fy, g->fz[q] += fz;
+    g->tx[q] -= r * cx, g->ty[q] -= r * cy, g->tz[q] -= r * cz;
+    if (g->couple) g->tx[q] += mx, g->ty[q] += my, g->tz[q] += mz;
 }
 
 /* ---- the batched kernel (hertz_only) --------------------------------------------------------
@@ -418,6 +420,7 @@ static int dem_batch_rows(const td_dem_pair_arrays *a, td_dem_batch *b, int r0, 
     const int32_t *restrict slot = a->slot;
     uint8_t *restrict touch = a->touch + q0;
     const int32_t cross_from = dem_pair_cross_from(a, r0);  /* the batch lies in one chunk */
+    const int fb = a->fbase;
     int t = 0;
     for (int i = r0; i < r1; ++i) {
         double fx = 0.0, fy = 0.0, fz = 0.0, cx = 0.0, cy = 0.0, cz = 0.0;
@@ -433,15 +436,17 @@ static int dem_batch_rows(const td_dem_pair_arrays *a, td_dem_batch *b, int r0, 
                 f[0] = f0, f[1] = f1, f[2] = f2, f[3] = f3, f[4] = f4, f[5] = f5;
             } else {
                 double rj = rad[j];
-                fxa[j] += f0, fya[j] += f1, fza[j] += f2;
-                txa[j] -= rj * f3, tya[j] -= rj * f4, tza[j] -= rj * f5;
+                int q = j - fb;
+                fxa[q] += f0, fya[q] += f1, fza[q] += f2;
+                txa[q] -= rj * f3, tya[q] -= rj * f4, tza[q] -= rj * f5;
             }
             fx -= f0, fy -= f1, fz -= f2;
             cx += f3, cy += f4, cz += f5;
         }
         double r = rad[i];
-        fxa[i] += fx, fya[i] += fy, fza[i] += fz;
-        txa[i] -= r * cx, tya[i] -= r * cy, tza[i] -= r * cz;
+        int q = i - fb;
+        fxa[q] += fx, fya[q] += fy, fza[q] += fz;
+        txa[q] -= r * cx, tya[q] -= r * cy, tza[q] -= r * cz;
     }
     return n;
 }

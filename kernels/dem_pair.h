@@ -87,6 +87,8 @@ typedef struct td_dem_pair_arrays {
     uint8_t *touch;                 /* 1 per pair: 0 = apart at the last step and slot, history zero */
     double *fx, *fy, *fz;           /* N   i sides and direct j sides are added here */
     double *tx, *ty, *tz;           /* N*m */
+    int fbase;                      /* particle i's force and torque are at [i - fbase] (0: whole
+                                       arrays; the fused step gives a chunk its own buffer) */
     const td_dem_pair_coef *coef;   /* [a * law_stride + b] */
     int law_stride;                 /* row length of coef[] */
     int count;                      /* particles */
@@ -272,9 +274,10 @@ static inline void dem_pair_deliver(const td_dem_pair_arrays *a, int j, int64_t 
         return;
     }
     double rj = a->radius[j];
-    a->fx[j] += f[0], a->fy[j] += f[1], a->fz[j] += f[2];
-    a->tx[j] -= rj * f[3], a->ty[j] -= rj * f[4], a->tz[j] -= rj * f[5];
-    if (a->roll) a->tx[j] += f[6], a->ty[j] += f[7], a->tz[j] += f[8];
+    int64_t q = j - a->fbase;
+    a->fx[q] += f[0], a->fy[q] += f[1], a->fz[q] += f[2];
+    a->tx[q] -= rj * f[3], a->ty[q] -= rj * f[4], a->tz[q] -= rj * f[5];
+    if (a->roll) a->tx[q] += f[6], a->ty[q] += f[7], a->tz[q] += f[8];
 }
 
 /* Per-particle fixed-order gather of the j-side slots (pairs between chunks): F_j += F,
@@ -288,6 +291,7 @@ typedef struct td_dem_gather_arrays {
     const double *couple;           /* N*m 3 per slot: rolling couple on j (NULL: none) */
     double *fx, *fy, *fz;           /* N   */
     double *tx, *ty, *tz;           /* N*m */
+    int fbase;                      /* particle i's force and torque are at [i - fbase] */
     int count;
 } td_dem_gather_arrays;
 void dem_gather_forces(const td_dem_gather_arrays *g);

@@ -26,6 +26,16 @@ typedef struct dem_step_ctx {
     int n, nchunks;
 } dem_step_ctx;
 
+/* Particle i's force and torque saved at deferral (force_buf): views of the gather and the
+   integration that find them at e[0 .. 5]. */
+static inline void dem_step_saved_views(const dem_step_ctx *s, int i, double *e, td_dem_gather_arrays *g,
+                                        td_dem_integrate_arrays *ia)
+{
+    *g = *s->g, *ia = *s->ia;
+    g->fx = e, g->fy = e + 1, g->fz = e + 2, g->tx = e + 3, g->ty = e + 4, g->tz = e + 5, g->fbase = i;
+    ia->fx = e, ia->fy = e + 1, ia->fz = e + 2, ia->tx = e + 3, ia->ty = e + 4, ia->tz = e + 5, ia->fbase = i;
+}
+
 /* Gather and move particle i; returns its squared displacement from x0. */
 static inline double dem_step_move(const dem_step_ctx *s, int i)
 {
@@ -52,13 +62,25 @@ static double dem_step_retry(const dem_step_ctx *s, int t, bool all)
     for (int c = 0; c < s->nchunks; ++c) {
         if (__atomic_load_n(&ch->claim[c], __ATOMIC_RELAXED) != t + 1 || ch->deferred_count[c] == 0) continue;
         int32_t *list = ch->deferred + (int64_t)c * ch->size;
+        double *saved = ch->deferred_f + (int64_t)c * ch->size * 6;
         int keep = 0;
         for (int k = 0; k < ch->deferred_count[c]; ++k) {
             int i = list[k];
             if (all || dem_step_ready(s, i, c)) {
-                double d = dem_step_move(s, i);
+                double d;
+                if (ch->force_buf) {
+                    dem_step_ctx l = *s;
+                    td_dem_gather_arrays g;
+                    td_dem_integrate_arrays ia;
+                    dem_step_saved_views(s, i, saved + 6 * k, &g, &ia);
+                    l.g = &g, l.ia = &ia;
+                    d = dem_step_move(&l, i);
+                } else {
+                    d = dem_step_move(s, i);
+                }
                 m2 = d > m2 ? d : m2;
             } else {
+                if (keep != k) memcpy(saved + 6 * keep, saved + 6 * k, 6 * sizeof(double));
                 list[keep++] = i;
             }
         }
@@ -69,12 +91,30 @@ static double dem_step_retry(const dem_step_ctx *s, int t, bool all)
 
 /* Chunk c, block by block: the walls of the blocks its rows reach (they write f, t), the pair
    rows, and the moves of the block's particles that may move, the others deferred. */
-static void dem_step_chunk(const dem_step_ctx *s, int c, int t, int *touching, int *walls, double *m2)
+static void dem_step_chunk(const dem_step_ctx *s0, int c, int t, int *touching, int *walls, double *m2)
 {
-    const td_dem_chunks *ch = s->ch;
-    const int block = s->wa->block;
-    int i0 = c * ch->size, i1 = i0 + ch->size < s->n ? i0 + ch->size : s->n;
+    const td_dem_chunks *ch = s0->ch;
+    const int block = s0->wa->block;
+    int i0 = c * ch->size, i1 = i0 + ch->size < s0->n ? i0 + ch->size : s0->n;
     int32_t *list = ch->deferred + (int64_t)c * ch->size;
+    /* the kernels' views, with this thread's force buffer for the chunk's particles */
+    td_dem_wall_arrays wa = *s0->wa;
+    td_dem_pair_arrays pa = *s0->pa;
+    td_dem_gather_arrays g = *s0->g;
+    td_dem_integrate_arrays ia = *s0->ia;
+    double *saved = NULL;
+    if (ch->force_buf) {
+        double *b = ch->force_buf + (int64_t)t * 6 * ch->buf_stride;
+        const int64_t st = ch->buf_stride;
+        wa.fx = pa.fx = g.fx = b, wa.fy = pa.fy = g.fy = b + st, wa.fz = pa.fz = g.fz = b + 2 * st;
+        wa.tx = pa.tx = g.tx = b + 3 * st, wa.ty = pa.ty = g.ty = b + 4 * st, wa.tz = pa.tz = g.tz = b + 5 * st;
+        ia.fx = b, ia.fy = b + st, ia.fz = b + 2 * st, ia.tx = b + 3 * st, ia.ty = b + 4 * st, ia.tz = b + 5 * st;
+        wa.fbase = pa.fbase = g.fbase = ia.fbase = i0;
+        saved = ch->deferred_f + (int64_t)c * ch->size * 6;
+    }
+    dem_step_ctx l = *s0;
+    l.wa = &wa, l.pa = &pa, l.g = &g, l.ia = &ia;
+    const dem_step_ctx *s = &l;
     int nd = 0;
     int walled = i0;  /* the walls have run for the chunk's particles before this one */
     for (int b0 = i0; b0 < i1; b0 += block) {
@@ -101,13 +141,18 @@ static void dem_step_chunk(const dem_step_ctx *s, int c, int t, int *touching, i
                 double d = dem_step_move(s, i);
                 *m2 = d > *m2 ? d : *m2;
             } else {
+                if (saved) {  /* the buffer is the next chunk's: take the sums along */
+                    double *e = saved + 6 * nd;
+                    int64_t q = i - i0;
+                    e[0] = wa.fx[q], e[1] = wa.fy[q], e[2] = wa.fz[q], e[3] = wa.tx[q], e[4] = wa.ty[q], e[5] = wa.tz[q];
+                }
                 list[nd++] = i;
             }
         }
     }
     ch->deferred_count[c] = nd;
     __atomic_store_n(&ch->done[c], 1, __ATOMIC_RELEASE);
-    double d = dem_step_retry(s, t, false);
+    double d = dem_step_retry(s0, t, false);
     *m2 = d > *m2 ? d : *m2;
 }
 

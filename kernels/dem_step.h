@@ -11,6 +11,12 @@
  * are done (a release/acquire flag per chunk); until then it waits in its chunk's deferred list,
  * retried after each chunk and at the end, after the one barrier of the step.
  *
+ * Forces: a particle's force and torque live only while its chunk runs (walls, rows, move), so
+ * with a buffer (force_buf) each thread keeps them in its own chunk-sized arrays, which stay in
+ * cache, instead of the whole f and t arrays, which went to memory and back every step (96 bytes
+ * per particle-step of the ~600 the step moved). A deferred particle takes its sums along into the
+ * deferred list. Without a buffer the whole arrays are used and hold the step's forces after it.
+ *
  * Scheduling: each thread runs its own contiguous range of chunks in order, then takes chunks from
  * the back of the other threads' ranges (a claim per chunk): a thread slowed by the machine is
  * helped instead of waited for. Every particle sees exactly the operations of the separate kernels
@@ -33,7 +39,15 @@ typedef struct td_dem_chunks {
     int32_t *done;             /* chunks: 1 when its rows have run */
     int32_t *deferred_count;   /* chunks */
     int32_t *deferred;         /* count: chunk c's deferred particles from c * size on */
+    double *force_buf;         /* threads * 6 * buf_stride: each thread's chunk forces and torques
+                                  (NULL: the whole arrays of the kernels' views) */
+    int buf_stride;            /* >= size */
+    double *deferred_f;        /* 6 * count: with force_buf, a deferred particle's sums so far */
 } td_dem_chunks;
+
+/* The buffer stride for chunks of size particles: 37 lines more, so that the six arrays of one
+   thread do not share cache sets. */
+static inline int dem_step_buf_stride(int size) { return size + 37 * 8; }
 
 /* The fused step. Returns the pair contacts, writes the wall contacts and the largest squared
    displacement (m^2) from x0, y0, z0 after the move (the skin criterion of the next step: a max is

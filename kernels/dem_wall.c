@@ -57,9 +57,10 @@ static int dem_wall_plane_scan(const td_dem_wall_arrays *a, const td_dem_wall_ge
         for (unsigned m = touch; m; m &= m - 1u) dem_wall_prefetch(a, k + __builtin_ctz(m));
         nh += __builtin_popcount(touch);
         if (first) {
-            _mm512_mask_storeu_pd(a->fx + k, live, zero), _mm512_mask_storeu_pd(a->fy + k, live, zero);
-            _mm512_mask_storeu_pd(a->fz + k, live, zero), _mm512_mask_storeu_pd(a->tx + k, live, zero);
-            _mm512_mask_storeu_pd(a->ty + k, live, zero), _mm512_mask_storeu_pd(a->tz + k, live, zero);
+            int64_t q = k - a->fbase;
+            _mm512_mask_storeu_pd(a->fx + q, live, zero), _mm512_mask_storeu_pd(a->fy + q, live, zero);
+            _mm512_mask_storeu_pd(a->fz + q, live, zero), _mm512_mask_storeu_pd(a->tx + q, live, zero);
+            _mm512_mask_storeu_pd(a->ty + q, live, zero), _mm512_mask_storeu_pd(a->tz + q, live, zero);
         }
         for (unsigned m = apart & dem_wall_set8(hist + 3 * (int64_t)k, live); m; m &= m - 1u)
             dem_wall_forget(hist + 3 * (int64_t)(k + __builtin_ctz(m)));
@@ -77,7 +78,8 @@ static int dem_wall_plane_scan(const td_dem_wall_arrays *a, const td_dem_wall_ge
     int nh = 0;
     for (int i = i0; i < i1; ++i) {
         double gap = (nx * a->x[i] + ny * a->y[i] + nz * a->z[i]) - off;
-        if (first) a->fx[i] = a->fy[i] = a->fz[i] = a->tx[i] = a->ty[i] = a->tz[i] = 0.0;
+        int64_t q = i - a->fbase;
+        if (first) a->fx[q] = a->fy[q] = a->fz[q] = a->tx[q] = a->ty[q] = a->tz[q] = 0.0;
         if (!(gap >= a->radius[i])) {
             hit[nh++] = i;
             dem_wall_prefetch(a, i);
@@ -106,11 +108,12 @@ static int dem_wall_plane_block(const td_dem_wall_arrays *a, int w, int i0, int 
             double *h = a->history[w] + 3 * (int64_t)i;
             double *hr = a->roll ? a->roll[w] + 3 * (int64_t)i : NULL;
             td_vec3 f = v3_zero(), t = v3_zero();
-            if (!first) f = v3(a->fx[i], a->fy[i], a->fz[i]), t = v3(a->tx[i], a->ty[i], a->tz[i]);
+            int64_t fq = i - a->fbase;
+            if (!first) f = v3(a->fx[fq], a->fy[fq], a->fz[fq]), t = v3(a->tx[fq], a->ty[fq], a->tz[fq]);
             td_vec3 rf = v3_zero(), rt = v3_zero();
             dem_wall_contact(a, i, pl, pl->normal, a->radius[i] - gap, h, hr, &f, &t, &rf, &rt);
-            a->fx[i] = f.x, a->fy[i] = f.y, a->fz[i] = f.z;
-            a->tx[i] = t.x, a->ty[i] = t.y, a->tz[i] = t.z;
+            a->fx[fq] = f.x, a->fy[fq] = f.y, a->fz[fq] = f.z;
+            a->tx[fq] = t.x, a->ty[fq] = t.y, a->tz[fq] = t.z;
             s[0] += rf.x, s[1] += rf.y, s[2] += rf.z;
             s[3] += rt.x, s[4] += rt.y, s[5] += rt.z;
         }
@@ -130,8 +133,9 @@ int dem_wall_forces_block(const td_dem_wall_arrays *a, int b)
     bool zeroed = a->wall_count > 0 && a->walls[0].kind == TD_DEM_WALL_PLANE;
     if (!zeroed)
         for (int i = i0; i < i1; ++i) {
-            a->fx[i] = a->fy[i] = a->fz[i] = 0.0;
-            a->tx[i] = a->ty[i] = a->tz[i] = 0.0;
+            int64_t q = i - a->fbase;
+            a->fx[q] = a->fy[q] = a->fz[q] = 0.0;
+            a->tx[q] = a->ty[q] = a->tz[q] = 0.0;
         }
     for (int w = 0; w < a->wall_count; ++w) {
         if (a->walls[w].kind == TD_DEM_WALL_PLANE) {
@@ -139,12 +143,13 @@ int dem_wall_forces_block(const td_dem_wall_arrays *a, int b)
             continue;
         }
         for (int i = i0; i < i1; ++i) {
-            td_vec3 f = v3(a->fx[i], a->fy[i], a->fz[i]), t = v3(a->tx[i], a->ty[i], a->tz[i]);
+            int64_t q = i - a->fbase;
+            td_vec3 f = v3(a->fx[q], a->fy[q], a->fz[q]), t = v3(a->tx[q], a->ty[q], a->tz[q]);
             td_vec3 rf = v3_zero(), rt = v3_zero();
             int c = dem_wall_force_one(a, i, w, &f, &t, &rf, &rt);  /* a mesh may give several */
             if (!c) continue;
-            a->fx[i] = f.x, a->fy[i] = f.y, a->fz[i] = f.z;
-            a->tx[i] = t.x, a->ty[i] = t.y, a->tz[i] = t.z;
+            a->fx[q] = f.x, a->fy[q] = f.y, a->fz[q] = f.z;
+            a->tx[q] = t.x, a->ty[q] = t.y, a->tz[q] = t.z;
             double *s = bs + 6 * w;
             s[0] += rf.x, s[1] += rf.y, s[2] += rf.z;
             s[3] += rt.x, s[4] += rt.y, s[5] += rt.z;

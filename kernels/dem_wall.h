@@ -115,6 +115,7 @@ typedef struct td_dem_wall_arrays {
     const double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *radius, *inv_mass;
     const int32_t *material;
     double *fx, *fy, *fz, *tx, *ty, *tz;   /* written (not added): this is the first force stage */
+    int fbase;                             /* particle i's force and torque are at [i - fbase] */
     double *const *history;                /* per wall: 3 per particle */
     double *const *roll;                   /* N*m per wall: 3 per particle, EPSD rolling spring
                                               torque on the particle; NULL: no material pair rolls */

@@ -240,6 +240,7 @@ void dem_forces(td_particles *ps)
     ps->profile.pairs += t3 - t2;
     td_dem_gather_arrays ga = dem_gather_arrays(ps);
     dem_gather_forces(&ga);
+    ps->forces_current = true;
     ps->profile.gather += td_wall_time() - t3;
 }
 
@@ -255,7 +256,7 @@ void dem_integrate(td_particles *ps)
 /* One step by the fused pass (kernels/dem_step.h): the same bits as dem_forces + dem_integrate
    with one barrier instead of four. Its profile books the whole pass under pairs (profile_kernels
    selects the separate, per-kernel timed path). */
-static void dem_step_fused(td_particles *ps)
+static void dem_step_fused(td_particles *ps, bool keep_forces)
 {
     dem_neighbours(ps);
     double t1 = td_wall_time();
@@ -268,9 +269,25 @@ static void dem_step_fused(td_particles *ps)
                         .claim = ps->chunk_claim,
                         .done = ps->chunk_done, .deferred_count = ps->chunk_deferred_count,
                         .deferred = ps->chunk_deferred};
+    if (!keep_forces) {
+        int threads = 1;
+#ifdef _OPENMP
+        threads = omp_get_max_threads();
+#endif
+        ch.buf_stride = dem_step_buf_stride(ch.size);
+        size_t need = (size_t)threads * 6 * (size_t)ch.buf_stride;
+        if (need > ps->chunk_force_size) {
+            td_free(ps->chunk_force);
+            ps->chunk_force = td_alloc(need * sizeof(double));
+            ps->chunk_force_size = need;
+        }
+        ch.force_buf = ps->chunk_force;
+        ch.deferred_f = ps->chunk_deferred_f;
+    }
     ps->contacts = dem_step_fused_pass(&wa, &pa, &ga, &ia, ps->x0, ps->y0, ps->z0, &ch, &ps->wall_contacts, &ps->moved2);
     dem_wall_reactions(ps);
     ps->has_moved2 = true;  /* the next neighbour update needs no pass of its own */
+    ps->forces_current = keep_forces;
     ps->step++;
     ps->profile.pairs += td_wall_time() - t1;
 }
@@ -281,7 +298,7 @@ bool dem_forces_and_move(td_particles *ps)
         dem_forces(ps);
         return false;
     }
-    dem_step_fused(ps);
+    dem_step_fused(ps, !ps->forces_not_needed);
     return true;
 }
 
@@ -303,7 +320,7 @@ td_status dem_step(td_particles *ps, int steps, td_error *err)
             dem_forces(ps);
             dem_integrate(ps);
         } else {
-            dem_step_fused(ps);
+            dem_step_fused(ps, k + 1 == steps);  /* the forces of the last step stay readable */
         }
     }
     return dem_check(ps, err);

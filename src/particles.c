@@ -77,6 +77,8 @@ void particles_destroy(td_particles *ps)
     td_free(ps->chunk_claim);
     td_free(ps->chunk_done);
     td_free(ps->chunk_deferred);
+    td_free(ps->chunk_deferred_f);
+    td_free(ps->chunk_force);
     td_free(ps->chunk_deferred_count);
     td_free(ps->pair_start);
     td_free(ps->pair_j);
@@ -187,6 +189,7 @@ static void particles_grow(td_particles *ps, int need)
     ps->index_of_tag = td_realloc(ps->index_of_tag, (size_t)cap * sizeof(int32_t));
     ps->pair_first = td_realloc(ps->pair_first, (size_t)cap * sizeof(int32_t));
     ps->chunk_deferred = td_realloc(ps->chunk_deferred, (size_t)cap * sizeof(int32_t));
+    ps->chunk_deferred_f = td_realloc(ps->chunk_deferred_f, (size_t)cap * 6 * sizeof(double));
     ps->scratch_cell = td_realloc(ps->scratch_cell, (size_t)cap * sizeof(int32_t));
     ps->scratch_order = td_realloc(ps->scratch_order, (size_t)cap * sizeof(int32_t));
     ps->scratch_i = td_realloc(ps->scratch_i, (size_t)cap * sizeof(int32_t));

@@ -257,6 +257,13 @@ typedef struct td_particles {
                                   moves particles outside dem_step sets needs_rebuild instead */
     bool profile_kernels;      /* dem_step runs each kernel in its own timed loop (--profile); the
                                   default fuses them into one pass (kernels/dem_step.h; same bits) */
+    bool forces_not_needed;    /* the caller of dem_forces_and_move does not read fx .. tz after this
+                                  step: the fused step may keep them in per-thread chunk buffers
+                                  (dem_step always keeps those of its last step) */
+    bool forces_current;       /* fx .. tz hold the forces of the last step */
+    double *chunk_force;       /* per thread: the fused step's chunk force buffers (kernels/dem_step.h) */
+    size_t chunk_force_size;   /* doubles allocated in chunk_force */
+    double *chunk_deferred_f;  /* 6 * capacity: the sums a deferred particle takes along */
     td_dem_profile profile;
 } td_particles;
 

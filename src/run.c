@@ -392,6 +392,8 @@ td_status run_case(const td_run_options *opt, td_run_result *result, td_error *e
         series_write(series, w->time, cols.values);
     }
     for (int64_t k = 0; k < steps; ++k) {
+        /* particle forces are read only by the snapshots: other steps may keep them in cache */
+        if (w->particles) w->particles->forces_not_needed = !(vtk && (w->step + 1) % snap.every == 0);
         st = world_step(w, &run_err);
         if (st != TD_OK) break;
         double t0 = td_wall_time();

@@ -404,12 +404,16 @@ static void test_world_fused_step_same_bits_as_separate_kernels(void **state)
 #endif
 }
 
+/* Steps in calls of rebuild_every steps (0: one call), a rebuild forced before each: all but the
+   last step of a call keep the forces in the fused step's chunk buffers, the last in fx .. tz. */
 static void run_cloud(td_particles *ps, int steps, int rebuild_every)
 {
     td_error err = {0};
-    for (int k = 0; k < steps; ++k) {
-        if (rebuild_every > 0 && k % rebuild_every == 0) ps->needs_rebuild = true;
-        assert_int_equal(dem_step(ps, 1, &err), TD_OK);
+    for (int k = 0; k < steps;) {
+        int n = rebuild_every > 0 && rebuild_every < steps - k ? rebuild_every : steps - k;
+        if (rebuild_every > 0) ps->needs_rebuild = true;
+        assert_int_equal(dem_step(ps, n, &err), TD_OK);
+        k += n;
     }
 }
 

@@ -200,6 +200,7 @@ td_status vtk_write_dem(const char *path, const td_particles *ps, td_vtk_encodin
         .tag = ps->tag,
         .material = ps->material,
     };
+    if (!ps->forces_current) memset(&p.force, 0, sizeof p.force);  /* not kept at that step: no field */
     return vtk_write_particles(path, &p, enc, err);
 }
 
