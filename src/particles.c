@@ -695,7 +695,9 @@ size_t particles_memory_bytes(const td_particles *ps)
     size_t b = sizeof *ps;
     b += (size_t)ps->capacity * (TD_DEM_D_ARRAYS * sizeof(double) + TD_DEM_I_ARRAYS * sizeof(int32_t));
     b += (size_t)ps->capacity * (size_t)ps->plane_count * 6 * sizeof(double);
-    b += (size_t)ps->capacity * (5 * sizeof(int32_t) + 4 * sizeof(int32_t) + sizeof(double) * 4);  /* index, first row, deferred, scratch */
+    /* index, first row, deferred (and the force sums it takes along), scratch */
+    b += (size_t)ps->capacity * (5 * sizeof(int32_t) + 4 * sizeof(int32_t) + sizeof(double) * 10);
+    b += ps->chunk_force_size * sizeof(double);  /* the fused step's per-thread chunk buffers */
     b += (size_t)ps->pair_capacity * (2 * sizeof(int32_t) + (ps->pair_roll ? 6 : 3) * sizeof(double) + 1);
     b += (size_t)ps->slot_capacity * (sizeof(int32_t) + (ps->slot_couple ? 9 : 6) * sizeof(double));
     b += (size_t)ps->chunk_capacity * 3 * sizeof(int32_t);
