@@ -352,44 +352,14 @@ static inline __attribute__((always_inline)) void dem_batch_law_body(const td_de
         double depth = rsum - dist;
         double m_eff = 1.0 / (iimi[t] + im[j]);
         double r_eff = ri * rj / rsum;
-        double sRd = sqrt(r_eff * depth);
-        double gn = c_n * sqrt(sRd * m_eff);
-        double gt = t_ratio * gn;
-        double St = g8 * sRd;
         double ox = ri * iwx[t] + rj * wxa[j], oy = ri * iwy[t] + rj * wya[j], oz = ri * iwz[t] + rj * wza[j];
         double vx = vxa[j] - ivx[t] - (oy * nz - oz * ny);
         double vy = vya[j] - ivy[t] - (oz * nx - ox * nz);
         double vz = vza[j] - ivz[t] - (ox * ny - oy * nx);
-        double vn = vx * nx + vy * ny + vz * nz;
-        double fn = k43y * sRd * depth - gn * vn;
-        fn = fn < 0.0 ? 0.0 : fn;
-        double tx = vx - vn * nx, ty = vy - vn * ny, tz = vz - vn * nz;
-        /* the spring turned into the tangent plane with its length kept: a zero spring stays
-           exactly zero through the projection, and a scale of 1 is exact */
-        double sx = hist[3 * k], sy = hist[3 * k + 1], sz = hist[3 * k + 2];
-        double s2 = sx * sx + sy * sy + sz * sz;
-        double sn = sx * nx + sy * ny + sz * nz;
-        double px = sx - sn * nx, py = sy - sn * ny, pz = sz - sn * nz;
-        double s2n = px * px + py * py + pz * pz;
-        bool turn = s2 > 0.0, keep = turn & (s2n > 0.0);
-        double ks_all = sqrt(s2 / (keep ? s2n : 1.0));  /* every lane computes, keep selects */
-        double ks = keep ? ks_all : 1.0;
-        sx = turn ? px * ks : sx, sy = turn ? py * ks : sy, sz = turn ? pz * ks : sz;
-        sx += tx * dt, sy += ty * dt, sz += tz * dt;
-        double ftx = -St * sx - gt * tx, fty = -St * sy - gt * ty, ftz = -St * sz - gt * tz;
-        double ft2 = ftx * ftx + fty * fty + ftz * ftz, ftmax = mu * fn;
-        bool slip = ft2 > ftmax * ftmax;
-        double kc_all = ftmax / sqrt(slip ? ft2 : 1.0);
-        double kc = slip ? kc_all : 1.0;
-        ftx *= kc, fty *= kc, ftz *= kc;
-        /* sliding: the spring holds the capped force (tangential_cap coulomb, -k_t s = F_t) or it
-           minus the damping (lammps, -k_t s - c_t v_t = F_t); liggghts takes the per-pair path */
-        bool stiff = St > 0.0;
-        double is = -1.0 / (stiff ? St : 1.0);
-        double qx = stiff ? (lammps ? ftx + gt * tx : ftx) * is : 0.0, qy = stiff ? (lammps ? fty + gt * ty : fty) * is : 0.0;
-        double qz = stiff ? (lammps ? ftz + gt * tz : ftz) * is : 0.0;
-        osx[t] = slip ? qx : sx, osy[t] = slip ? qy : sy, osz[t] = slip ? qz : sz;
-        double Fx = ftx + fn * nx, Fy = fty + fn * ny, Fz = ftz + fn * nz;
+        double sx = hist[3 * k], sy = hist[3 * k + 1], sz = hist[3 * k + 2], Fx, Fy, Fz;
+        dem_hertz_lane(k43y, c_n, t_ratio, g8, mu, lammps, depth, r_eff, m_eff, nx, ny, nz, vx, vy, vz, dt, &sx, &sy,
+                       &sz, &Fx, &Fy, &Fz);
+        osx[t] = sx, osy[t] = sy, osz[t] = sz;
         of0[t] = Fx, of1[t] = Fy, of2[t] = Fz;
         of3[t] = ny * Fz - nz * Fy;
         of4[t] = nz * Fx - nx * Fz;

@@ -64,6 +64,53 @@ static inline td_dem_pair_coef dem_pair_coef(const td_hertz_params *p)
     return c;
 }
 
+/* dem_hertz_law for one lane of a vector loop: branch-free (every lane computes both sides, selects
+   choose), the same operations and so the same bits; tangential caps coulomb and lammps (lammps
+   true) only. *sx .. *sz: the spring, in and out; *Fx .. *Fz: the force on the second body,
+   F_t + F_n n. The batched pair kernel and the plane walls' contact loop both use it. */
+static inline __attribute__((always_inline)) void dem_hertz_lane(double k43y, double c_n, double t_ratio, double g8,
+                                                                 double mu, bool lammps, double depth, double r_eff,
+                                                                 double m_eff, double nx, double ny, double nz,
+                                                                 double vx, double vy, double vz, double dt,
+                                                                 double *sx_, double *sy_, double *sz_, double *Fx,
+                                                                 double *Fy, double *Fz)
+{
+    double sRd = sqrt(r_eff * depth);
+    double gn = c_n * sqrt(sRd * m_eff);
+    double gt = t_ratio * gn;
+    double St = g8 * sRd;
+    double vn = vx * nx + vy * ny + vz * nz;
+    double fn = k43y * sRd * depth - gn * vn;
+    fn = fn < 0.0 ? 0.0 : fn;
+    double tx = vx - vn * nx, ty = vy - vn * ny, tz = vz - vn * nz;
+    /* the spring turned into the tangent plane with its length kept: a zero spring stays exactly
+       zero through the projection, and a scale of 1 is exact */
+    double sx = *sx_, sy = *sy_, sz = *sz_;
+    double s2 = sx * sx + sy * sy + sz * sz;
+    double sn = sx * nx + sy * ny + sz * nz;
+    double px = sx - sn * nx, py = sy - sn * ny, pz = sz - sn * nz;
+    double s2n = px * px + py * py + pz * pz;
+    bool turn = s2 > 0.0, keep = turn & (s2n > 0.0);
+    double ks_all = sqrt(s2 / (keep ? s2n : 1.0));  /* every lane computes, keep selects */
+    double ks = keep ? ks_all : 1.0;
+    sx = turn ? px * ks : sx, sy = turn ? py * ks : sy, sz = turn ? pz * ks : sz;
+    sx += tx * dt, sy += ty * dt, sz += tz * dt;
+    double ftx = -St * sx - gt * tx, fty = -St * sy - gt * ty, ftz = -St * sz - gt * tz;
+    double ft2 = ftx * ftx + fty * fty + ftz * ftz, ftmax = mu * fn;
+    bool slip = ft2 > ftmax * ftmax;
+    double kc_all = ftmax / sqrt(slip ? ft2 : 1.0);
+    double kc = slip ? kc_all : 1.0;
+    ftx *= kc, fty *= kc, ftz *= kc;
+    /* sliding: the spring holds the capped force (tangential_cap coulomb, -k_t s = F_t) or it minus
+       the damping (lammps, -k_t s - c_t v_t = F_t) */
+    bool stiff = St > 0.0;
+    double is = -1.0 / (stiff ? St : 1.0);
+    double qx = stiff ? (lammps ? ftx + gt * tx : ftx) * is : 0.0, qy = stiff ? (lammps ? fty + gt * ty : fty) * is : 0.0;
+    double qz = stiff ? (lammps ? ftz + gt * tz : ftz) * is : 0.0;
+    *sx_ = slip ? qx : sx, *sy_ = slip ? qy : sy, *sz_ = slip ? qz : sz;
+    *Fx = ftx + fn * nx, *Fy = fty + fn * ny, *Fz = ftz + fn * nz;
+}
+
 /* The arrays the pair kernel reads and writes (SoA, current particle order). */
 typedef struct td_dem_pair_arrays {
     const double *x, *y, *z;        /* m      */
