@@ -102,6 +102,7 @@ typedef struct td_dem_batch {
     /* per contact, in pair order */
     int32_t ck[TD_DEM_BATCH_I], ci[TD_DEM_BATCH_I], cj[TD_DEM_BATCH_I];                     /* pair of the batch, i, j */
     double cdx[TD_DEM_BATCH_D], cdy[TD_DEM_BATCH_D], cdz[TD_DEM_BATCH_D], cd2[TD_DEM_BATCH_D];  /* m, m^2 */
+    double crj[TD_DEM_BATCH_D];                                                             /* m  j's radius */
     double ir[TD_DEM_BATCH_D], iim[TD_DEM_BATCH_D];                                         /* m, 1/kg  i side */
     double ivx[TD_DEM_BATCH_D], ivy[TD_DEM_BATCH_D], ivz[TD_DEM_BATCH_D];                   /* m/s      i side */
     double iwx[TD_DEM_BATCH_D], iwy[TD_DEM_BATCH_D], iwz[TD_DEM_BATCH_D];                   /* rad/s    i side */
@@ -234,7 +235,7 @@ static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict
         __m512d dz = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, vj, a->z, 8), zi);
         if (px > 0.0) dx = dem_min_image8(dx, px);
         if (py > 0.0) dy = dem_min_image8(dy, py);
-        __m512d rsum = _mm512_add_pd(ri, _mm512_mask_i32gather_pd(zero, live, vj, a->radius, 8));
+        __m512d rj = _mm512_mask_i32gather_pd(zero, live, vj, a->radius, 8), rsum = _mm512_add_pd(ri, rj);
         __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
         __mmask8 hit = _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(rsum, rsum), _CMP_LT_OQ) &
                        _mm512_cmp_pd_mask(d2, zero, _CMP_NEQ_UQ);
@@ -247,6 +248,7 @@ static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict
         _mm512_storeu_pd(b->cdy + n, _mm512_maskz_compress_pd(hit, dy));
         _mm512_storeu_pd(b->cdz + n, _mm512_maskz_compress_pd(hit, dz));
         _mm512_storeu_pd(b->cd2 + n, _mm512_maskz_compress_pd(hit, d2));
+        _mm512_storeu_pd(b->crj + n, _mm512_maskz_compress_pd(hit, rj));  /* the law needs it again */
         n += __builtin_popcount(hit);
         __mmask8 was = _mm_test_epi8_mask(_mm_maskz_loadu_epi8(live, a->touch + q0 + k), _mm_set1_epi8(-1));
         for (unsigned ended = was & (__mmask8)~hit; ended; ended &= ended - 1u)
@@ -289,7 +291,7 @@ static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict
     int n = 0;
     for (int k = 0; k < m; ++k) {
         b->ck[n] = k, b->ci[n] = bi[k], b->cj[n] = pj[k];
-        b->cdx[n] = bdx[k], b->cdy[n] = bdy[k], b->cdz[n] = bdz[k], b->cd2[n] = bd2[k];
+        b->cdx[n] = bdx[k], b->cdy[n] = bdy[k], b->cdz[n] = bdz[k], b->cd2[n] = bd2[k], b->crj[n] = rad[pj[k]];
         n += hit[k];
         if (!hit[k] && a->touch[q0 + k]) dem_batch_forget(a, q0 + k);
     }
@@ -318,7 +320,7 @@ static inline __attribute__((always_inline)) void dem_batch_law_body(const td_de
 {
     const double *restrict vxa = a->vx, *restrict vya = a->vy, *restrict vza = a->vz;
     const double *restrict wxa = a->wx, *restrict wya = a->wy, *restrict wza = a->wz;
-    const double *restrict rad = a->radius, *restrict im = a->inv_mass;
+    const double *restrict im = a->inv_mass;
     const double *restrict hist = a->history + 3 * q0;
     const int32_t *restrict mat = a->material;
     const td_dem_pair_coef *restrict coef = a->coef;
@@ -329,6 +331,7 @@ static inline __attribute__((always_inline)) void dem_batch_law_body(const td_de
     const double *restrict ivx = b->ivx, *restrict ivy = b->ivy, *restrict ivz = b->ivz;
     const double *restrict iwx = b->iwx, *restrict iwy = b->iwy, *restrict iwz = b->iwz;
     const double *restrict bdx = b->cdx, *restrict bdy = b->cdy, *restrict bdz = b->cdz, *restrict bd2 = b->cd2;
+    const double *restrict crj = b->crj;
     double *restrict osx = b->sx, *restrict osy = b->sy, *restrict osz = b->sz;
     double *restrict of0 = b->f[0], *restrict of1 = b->f[1], *restrict of2 = b->f[2];
     double *restrict of3 = b->f[3], *restrict of4 = b->f[4], *restrict of5 = b->f[5];
@@ -340,7 +343,7 @@ static inline __attribute__((always_inline)) void dem_batch_law_body(const td_de
         int k = bk[t];
         int i = bi[t], j = bj[t];
         double dx = bdx[t], dy = bdy[t], dz = bdz[t], d2 = bd2[t];
-        double ri = iri[t], rj = rad[j];
+        double ri = iri[t], rj = crj[t];
         double rsum = ri + rj;
         const td_dem_pair_coef *c = one ? coef : &coef[mat[i] * stride + mat[j]];
         double k43y = one ? k43y0 : c->k43y, c_n = one ? c_n0 : c->c_n, t_ratio = one ? t_ratio0 : c->t_ratio;
