@@ -103,6 +103,8 @@ typedef struct td_dem_batch {
     int32_t ck[TD_DEM_BATCH_I], ci[TD_DEM_BATCH_I], cj[TD_DEM_BATCH_I];                     /* pair of the batch, i, j */
     double cdx[TD_DEM_BATCH_D], cdy[TD_DEM_BATCH_D], cdz[TD_DEM_BATCH_D], cd2[TD_DEM_BATCH_D];  /* m, m^2 */
     double crj[TD_DEM_BATCH_D];                                                             /* m  j's radius */
+    double jvx[TD_DEM_BATCH_D], jvy[TD_DEM_BATCH_D], jvz[TD_DEM_BATCH_D];                   /* m/s    j side */
+    double jwx[TD_DEM_BATCH_D], jwy[TD_DEM_BATCH_D], jwz[TD_DEM_BATCH_D], jim[TD_DEM_BATCH_D];  /* rad/s, 1/kg */
     double ir[TD_DEM_BATCH_D], iim[TD_DEM_BATCH_D];                                         /* m, 1/kg  i side */
     double ivx[TD_DEM_BATCH_D], ivy[TD_DEM_BATCH_D], ivz[TD_DEM_BATCH_D];                   /* m/s      i side */
     double iwx[TD_DEM_BATCH_D], iwy[TD_DEM_BATCH_D], iwz[TD_DEM_BATCH_D];                   /* rad/s    i side */
@@ -188,6 +190,102 @@ static inline bool dem_window_rel(const int32_t *ri, __mmask8 live, __m256i vi, 
     return true;
 }
 
+/* Records p[0 .. 7] (8 doubles each) transposed: o[q] holds field q of the 8 records. */
+static inline void dem_transpose8(const double *const p[8], __m512d o[8])
+{
+    __m512d r0 = _mm512_loadu_pd(p[0]), r1 = _mm512_loadu_pd(p[1]), r2 = _mm512_loadu_pd(p[2]), r3 = _mm512_loadu_pd(p[3]);
+    __m512d r4 = _mm512_loadu_pd(p[4]), r5 = _mm512_loadu_pd(p[5]), r6 = _mm512_loadu_pd(p[6]), r7 = _mm512_loadu_pd(p[7]);
+    __m512d t0 = _mm512_unpacklo_pd(r0, r1), t1 = _mm512_unpackhi_pd(r0, r1);
+    __m512d t2 = _mm512_unpacklo_pd(r2, r3), t3 = _mm512_unpackhi_pd(r2, r3);
+    __m512d t4 = _mm512_unpacklo_pd(r4, r5), t5 = _mm512_unpackhi_pd(r4, r5);
+    __m512d t6 = _mm512_unpacklo_pd(r6, r7), t7 = _mm512_unpackhi_pd(r6, r7);
+    __m512d u0 = _mm512_shuffle_f64x2(t0, t2, 0x88), u1 = _mm512_shuffle_f64x2(t1, t3, 0x88);
+    __m512d u2 = _mm512_shuffle_f64x2(t0, t2, 0xdd), u3 = _mm512_shuffle_f64x2(t1, t3, 0xdd);
+    __m512d u4 = _mm512_shuffle_f64x2(t4, t6, 0x88), u5 = _mm512_shuffle_f64x2(t5, t7, 0x88);
+    __m512d u6 = _mm512_shuffle_f64x2(t4, t6, 0xdd), u7 = _mm512_shuffle_f64x2(t5, t7, 0xdd);
+    o[0] = _mm512_shuffle_f64x2(u0, u4, 0x88), o[1] = _mm512_shuffle_f64x2(u1, u5, 0x88);
+    o[2] = _mm512_shuffle_f64x2(u2, u6, 0x88), o[3] = _mm512_shuffle_f64x2(u3, u7, 0x88);
+    o[4] = _mm512_shuffle_f64x2(u0, u4, 0xdd), o[5] = _mm512_shuffle_f64x2(u1, u5, 0xdd);
+    o[6] = _mm512_shuffle_f64x2(u2, u6, 0xdd), o[7] = _mm512_shuffle_f64x2(u3, u7, 0xdd);
+}
+
+/* Records p[0 .. 7] (4 doubles each) transposed: o[q] holds field q of the 8 records. */
+static inline void dem_transpose4(const double *const p[8], __m512d o[4])
+{
+    __m512d a0 = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(p[0])), _mm256_loadu_pd(p[4]), 1);
+    __m512d a1 = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(p[1])), _mm256_loadu_pd(p[5]), 1);
+    __m512d a2 = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(p[2])), _mm256_loadu_pd(p[6]), 1);
+    __m512d a3 = _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(p[3])), _mm256_loadu_pd(p[7]), 1);
+    __m512d t0 = _mm512_unpacklo_pd(a0, a1), t1 = _mm512_unpackhi_pd(a0, a1);
+    __m512d t2 = _mm512_unpacklo_pd(a2, a3), t3 = _mm512_unpackhi_pd(a2, a3);
+    const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+    o[0] = _mm512_permutex2var_pd(t0, lo, t2), o[1] = _mm512_permutex2var_pd(t1, lo, t3);
+    o[2] = _mm512_permutex2var_pd(t0, hi, t2), o[3] = _mm512_permutex2var_pd(t1, hi, t3);
+}
+
+/* The ring records of partners j[0 .. 7] (lanes past live take j[0]), or false when one of them
+   has none (no ring, or j >= ring_hi): then the caller gathers. */
+static inline bool dem_ring_rows(const td_dem_pair_arrays *a, const double *ring, int width, const int32_t *j,
+                                 __mmask8 live, __m256i vj, const double *p[8])
+{
+    if (!ring || (_mm256_mask_cmplt_epi32_mask(live, vj, _mm256_set1_epi32(a->ring_hi)) != live)) return false;
+    for (int l = 0; l < 8; ++l) p[l] = ring + (size_t)width * (size_t)(((live >> l) & 1u ? j[l] : j[0]) & a->ring_mask);
+    return true;
+}
+
+void dem_pair_mirror(const td_dem_pair_arrays *a, double *ring4, double *ring8, int ring_mask, int j0, int j1)
+{
+    int j = j0;
+    for (; j < j1 && (j & 7); ++j) {  /* to a multiple of 8: then 8 particles are 8 consecutive entries */
+        double *r4 = ring4 + 4 * (size_t)(j & ring_mask), *r8 = ring8 + 8 * (size_t)(j & ring_mask);
+        r4[0] = a->x[j], r4[1] = a->y[j], r4[2] = a->z[j], r4[3] = a->radius[j];
+        r8[0] = a->vx[j], r8[1] = a->vy[j], r8[2] = a->vz[j], r8[3] = a->wx[j], r8[4] = a->wy[j], r8[5] = a->wz[j];
+        r8[6] = a->inv_mass[j], r8[7] = a->radius[j];
+    }
+    const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11), hi = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
+    for (; j + 8 <= j1; j += 8) {
+        double *r4 = ring4 + 4 * (size_t)(j & ring_mask), *r8 = ring8 + 8 * (size_t)(j & ring_mask);
+        const double *f[8] = {a->vx + j, a->vy + j, a->vz + j, a->wx + j, a->wy + j, a->wz + j, a->inv_mass + j, a->radius + j};
+        __m512d o[8];
+        dem_transpose8(f, o);  /* the transpose of 8 x 8 is its own inverse */
+        for (int l = 0; l < 8; ++l) _mm512_storeu_pd(r8 + 8 * l, o[l]);
+        __m512d X = _mm512_loadu_pd(a->x + j), Y = _mm512_loadu_pd(a->y + j), Z = _mm512_loadu_pd(a->z + j);
+        __m512d R = _mm512_loadu_pd(a->radius + j);
+        __m512d t0 = _mm512_unpacklo_pd(X, Y), t1 = _mm512_unpackhi_pd(X, Y);  /* x0 y0 x2 y2 .. | x1 y1 x3 y3 .. */
+        __m512d t2 = _mm512_unpacklo_pd(Z, R), t3 = _mm512_unpackhi_pd(Z, R);
+        __m512d A = _mm512_permutex2var_pd(t0, lo, t2), B = _mm512_permutex2var_pd(t1, lo, t3);  /* records 0 2 | 1 3 */
+        __m512d C = _mm512_permutex2var_pd(t0, hi, t2), D = _mm512_permutex2var_pd(t1, hi, t3);  /* records 4 6 | 5 7 */
+        _mm512_storeu_pd(r4, _mm512_shuffle_f64x2(A, B, 0x44)), _mm512_storeu_pd(r4 + 8, _mm512_shuffle_f64x2(A, B, 0xee));
+        _mm512_storeu_pd(r4 + 16, _mm512_shuffle_f64x2(C, D, 0x44)), _mm512_storeu_pd(r4 + 24, _mm512_shuffle_f64x2(C, D, 0xee));
+    }
+    for (; j < j1; ++j) {
+        double *r4 = ring4 + 4 * (size_t)(j & ring_mask), *r8 = ring8 + 8 * (size_t)(j & ring_mask);
+        r4[0] = a->x[j], r4[1] = a->y[j], r4[2] = a->z[j], r4[3] = a->radius[j];
+        r8[0] = a->vx[j], r8[1] = a->vy[j], r8[2] = a->vz[j], r8[3] = a->wx[j], r8[4] = a->wy[j], r8[5] = a->wz[j];
+        r8[6] = a->inv_mass[j], r8[7] = a->radius[j];
+    }
+}
+
+/* The j sides of contacts 0 .. n-1 into the batch: ring records, gathers if need be. */
+static void dem_batch_jside(const td_dem_pair_arrays *a, td_dem_batch *restrict b, int n)
+{
+    const double *src[7] = {a->vx, a->vy, a->vz, a->wx, a->wy, a->wz, a->inv_mass};
+    double *dst[7] = {b->jvx, b->jvy, b->jvz, b->jwx, b->jwy, b->jwz, b->jim};
+    const __m512d zero = _mm512_setzero_pd();
+    for (int t = 0; t < n; t += 8) {
+        __mmask8 live = n - t >= 8 ? (__mmask8)0xff : (__mmask8)((1u << (n - t)) - 1u);
+        __m256i vj = _mm256_maskz_loadu_epi32(live, b->cj + t);
+        const double *p[8];
+        if (dem_ring_rows(a, a->ring8, 8, b->cj + t, live, vj, p)) {
+            __m512d o[8];
+            dem_transpose8(p, o);
+            for (int q = 0; q < 7; ++q) _mm512_storeu_pd(dst[q] + t, o[q]);
+        } else {
+            for (int q = 0; q < 7; ++q) _mm512_storeu_pd(dst[q] + t, _mm512_mask_i32gather_pd(zero, live, vj, src[q], 8));
+        }
+    }
+}
+
 /* The i sides of contacts 0 .. n-1 (rows ascending) into the batch: windows, gathers if need be. */
 static void dem_batch_iside(const td_dem_pair_arrays *a, td_dem_batch *restrict b, int n)
 {
@@ -230,12 +328,18 @@ static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict
             xi = _mm512_mask_i32gather_pd(zero, live, vi, a->x, 8), yi = _mm512_mask_i32gather_pd(zero, live, vi, a->y, 8);
             zi = _mm512_mask_i32gather_pd(zero, live, vi, a->z, 8), ri = _mm512_mask_i32gather_pd(zero, live, vi, a->radius, 8);
         }
-        __m512d dx = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, vj, a->x, 8), xi);
-        __m512d dy = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, vj, a->y, 8), yi);
-        __m512d dz = _mm512_sub_pd(_mm512_mask_i32gather_pd(zero, live, vj, a->z, 8), zi);
+        __m512d jr[4];
+        const double *p[8];
+        if (dem_ring_rows(a, a->ring4, 4, a->pair_j + q0 + k, live, vj, p)) {
+            dem_transpose4(p, jr);
+        } else {
+            jr[0] = _mm512_mask_i32gather_pd(zero, live, vj, a->x, 8), jr[1] = _mm512_mask_i32gather_pd(zero, live, vj, a->y, 8);
+            jr[2] = _mm512_mask_i32gather_pd(zero, live, vj, a->z, 8), jr[3] = _mm512_mask_i32gather_pd(zero, live, vj, a->radius, 8);
+        }
+        __m512d dx = _mm512_sub_pd(jr[0], xi), dy = _mm512_sub_pd(jr[1], yi), dz = _mm512_sub_pd(jr[2], zi);
         if (px > 0.0) dx = dem_min_image8(dx, px);
         if (py > 0.0) dy = dem_min_image8(dy, py);
-        __m512d rj = _mm512_mask_i32gather_pd(zero, live, vj, a->radius, 8), rsum = _mm512_add_pd(ri, rj);
+        __m512d rj = jr[3], rsum = _mm512_add_pd(ri, rj);
         __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
         __mmask8 hit = _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(rsum, rsum), _CMP_LT_OQ) &
                        _mm512_cmp_pd_mask(d2, zero, _CMP_NEQ_UQ);
@@ -300,6 +404,26 @@ static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict
 #endif
 
 #if !(defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__))
+void dem_pair_mirror(const td_dem_pair_arrays *a, double *ring4, double *ring8, int ring_mask, int j0, int j1)
+{
+    for (int j = j0; j < j1; ++j) {
+        double *r4 = ring4 + 4 * (size_t)(j & ring_mask), *r8 = ring8 + 8 * (size_t)(j & ring_mask);
+        r4[0] = a->x[j], r4[1] = a->y[j], r4[2] = a->z[j], r4[3] = a->radius[j];
+        r8[0] = a->vx[j], r8[1] = a->vy[j], r8[2] = a->vz[j], r8[3] = a->wx[j], r8[4] = a->wy[j], r8[5] = a->wz[j];
+        r8[6] = a->inv_mass[j], r8[7] = a->radius[j];
+    }
+}
+
+/* The j sides of contacts 0 .. n-1 into the batch (this build gathers from the arrays). */
+static void dem_batch_jside(const td_dem_pair_arrays *a, td_dem_batch *restrict b, int n)
+{
+    for (int t = 0; t < n; ++t) {
+        int j = b->cj[t];
+        b->jvx[t] = a->vx[j], b->jvy[t] = a->vy[j], b->jvz[t] = a->vz[j];
+        b->jwx[t] = a->wx[j], b->jwy[t] = a->wy[j], b->jwz[t] = a->wz[j], b->jim[t] = a->inv_mass[j];
+    }
+}
+
 /* The i sides of contacts 0 .. n-1 into the batch. */
 static void dem_batch_iside(const td_dem_pair_arrays *a, td_dem_batch *restrict b, int n)
 {
@@ -318,9 +442,9 @@ static inline __attribute__((always_inline)) void dem_batch_law_body(const td_de
                                                                      td_dem_batch *restrict b, int64_t q0, int n,
                                                                      bool one)
 {
-    const double *restrict vxa = a->vx, *restrict vya = a->vy, *restrict vza = a->vz;
-    const double *restrict wxa = a->wx, *restrict wya = a->wy, *restrict wza = a->wz;
-    const double *restrict im = a->inv_mass;
+    const double *restrict vxa = b->jvx, *restrict vya = b->jvy, *restrict vza = b->jvz;
+    const double *restrict wxa = b->jwx, *restrict wya = b->jwy, *restrict wza = b->jwz;
+    const double *restrict im = b->jim;
     const double *restrict hist = a->history + 3 * q0;
     const int32_t *restrict mat = a->material;
     const td_dem_pair_coef *restrict coef = a->coef;
@@ -353,12 +477,12 @@ static inline __attribute__((always_inline)) void dem_batch_law_body(const td_de
         double inv = 1.0 / dist;
         double nx = dx * inv, ny = dy * inv, nz = dz * inv;
         double depth = rsum - dist;
-        double m_eff = 1.0 / (iimi[t] + im[j]);
+        double m_eff = 1.0 / (iimi[t] + im[t]);
         double r_eff = ri * rj / rsum;
-        double ox = ri * iwx[t] + rj * wxa[j], oy = ri * iwy[t] + rj * wya[j], oz = ri * iwz[t] + rj * wza[j];
-        double vx = vxa[j] - ivx[t] - (oy * nz - oz * ny);
-        double vy = vya[j] - ivy[t] - (oz * nx - ox * nz);
-        double vz = vza[j] - ivz[t] - (ox * ny - oy * nx);
+        double ox = ri * iwx[t] + rj * wxa[t], oy = ri * iwy[t] + rj * wya[t], oz = ri * iwz[t] + rj * wza[t];
+        double vx = vxa[t] - ivx[t] - (oy * nz - oz * ny);
+        double vy = vya[t] - ivy[t] - (oz * nx - ox * nz);
+        double vz = vza[t] - ivz[t] - (ox * ny - oy * nx);
         double sx = hist[3 * k], sy = hist[3 * k + 1], sz = hist[3 * k + 2], Fx, Fy, Fz;
         dem_hertz_lane(k43y, c_n, t_ratio, g8, mu, lammps, depth, r_eff, m_eff, nx, ny, nz, vx, vy, vz, dt, &sx, &sy,
                        &sz, &Fx, &Fy, &Fz);
@@ -383,6 +507,7 @@ static int dem_batch_rows(const td_dem_pair_arrays *a, td_dem_batch *b, int r0, 
     dem_batch_fill(a, b, r0, r1, q0);
     int n = dem_batch_overlap(a, b, q0, m);
     dem_batch_iside(a, b, n);
+    dem_batch_jside(a, b, n);
     dem_batch_law(a, b, q0, n);
     /* C: write-back and the i sides, row by row in pair order. Locals, because a store through a
        double pointer may alias the double fields of *a and the compiler would reload them all */

@@ -142,6 +142,13 @@ typedef struct td_dem_pair_arrays {
     int chunk;                      /* particles per chunk (dem_pair_forces' unit; 0: one chunk) */
     double period_x, period_y;      /* m  period on a periodic axis, 0 otherwise */
     double dt;                      /* s  */
+    /* The partners' state as records, for loads instead of gathers (the fused step writes them per
+       thread, dem_pair_mirror, just ahead of the rows): particle j at entry j & ring_mask, valid for
+       rows from the current block on and j < ring_hi. NULL: the arrays above are gathered. */
+    const double *ring4;            /*        4 per entry: x, y, z (m), r (m) */
+    const double *ring8;            /*        8 per entry: vx, vy, vz (m/s), wx, wy, wz (rad/s), 1/m, r */
+    int ring_mask;                  /*        entries - 1 (a power of two, at least 8) */
+    int ring_hi;
     bool one_material;              /* every particle of one material: coef[0] is every pair's */
     bool hertz_only;                /* no material pair rolls or coheres: dem_pair_forces_rows may
                                        run the batched kernel (false: the per-pair path throughout) */
@@ -164,6 +171,8 @@ int dem_pair_forces(const td_dem_pair_arrays *a);
    kernel below when a->hertz_only, else dem_pair_forces_row for each row. Either way the same bits
    (see dem_pair.c). A batch never spans two chunks. */
 int dem_pair_forces_rows(const td_dem_pair_arrays *a, int i0, int i1);
+/* Particles j0 .. j1-1 into the records ring4, ring8 (layout of td_dem_pair_arrays). */
+void dem_pair_mirror(const td_dem_pair_arrays *a, double *ring4, double *ring8, int ring_mask, int j0, int j1);
 /* The same for the pairs of particle i only (serial): the body of dem_pair_forces. */
 int dem_pair_forces_row(const td_dem_pair_arrays *a, int i);
 

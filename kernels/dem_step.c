@@ -112,6 +112,12 @@ static void dem_step_chunk(const dem_step_ctx *s0, int c, int t, int *touching, 
         wa.fbase = pa.fbase = g.fbase = ia.fbase = i0;
         saved = ch->deferred_f + (int64_t)c * ch->size * 6;
     }
+    double *ring4 = NULL, *ring8 = NULL;
+    int mirrored = i0;  /* the ring holds particles i0 (or the current block) .. mirrored-1 */
+    if (ch->ring) {
+        ring4 = ch->ring + (int64_t)t * 12 * ch->ring_size, ring8 = ring4 + 4 * (int64_t)ch->ring_size;
+        pa.ring4 = ring4, pa.ring8 = ring8, pa.ring_mask = ch->ring_size - 1, pa.ring_hi = i0;
+    }
     dem_step_ctx l = *s0;
     l.wa = &wa, l.pa = &pa, l.g = &g, l.ia = &ia;
     const dem_step_ctx *s = &l;
@@ -124,6 +130,12 @@ static void dem_step_chunk(const dem_step_ctx *s0, int c, int t, int *touching, 
            in cache when the rows come) */
         int reach = ch->block_reach[b0 / block] < i1 ? ch->block_reach[b0 / block] : i1;
         for (; walled < reach; walled += block) *walls += dem_wall_forces_block(s->wa, walled / block);
+        if (ring4) {  /* the partners of this block's rows, as far as the ring reaches */
+            int far = ch->block_reach[b0 / block], cap = b0 + ch->ring_size < s->n ? b0 + ch->ring_size : s->n;
+            far = far < cap ? far : cap;
+            if (far > mirrored) dem_pair_mirror(&pa, ring4, ring8, ch->ring_size - 1, mirrored, far), mirrored = far;
+            pa.ring_hi = mirrored;
+        }
         *touching += dem_pair_forces_rows(s->pa, b0, b1);
         /* a block whose particles' first rows all lie in this chunk (all but its first plane of
            columns) moves in one vector loop; otherwise particle by particle, some deferred */

@@ -17,6 +17,11 @@
  * per particle-step of the ~600 the step moved). A deferred particle takes its sums along into the
  * deferred list. Without a buffer the whole arrays are used and hold the step's forces after it.
  *
+ * Partners: the rows read each partner's state (position, radius, velocities, 1/m) by gathers
+ * from eight arrays unless the thread has written them as records into its ring (dem_pair_mirror)
+ * just ahead of the rows, up to the farthest partner of the block (at most ring_size ahead): two
+ * loads and a transpose per 8 partners instead of 12 gathers.
+ *
  * Scheduling: each thread runs its own contiguous range of chunks in order, then takes chunks from
  * the back of the other threads' ranges (a claim per chunk): a thread slowed by the machine is
  * helped instead of waited for. Every particle sees exactly the operations of the separate kernels
@@ -43,6 +48,9 @@ typedef struct td_dem_chunks {
                                   (NULL: the whole arrays of the kernels' views) */
     int buf_stride;            /* >= size */
     double *deferred_f;        /* 6 * count: with force_buf, a deferred particle's sums so far */
+    double *ring;              /* threads * 12 * ring_size: each thread's partner records (dem_pair.h,
+                                  4 then 8 doubles per entry), 64-byte aligned; NULL: none */
+    int ring_size;             /* entries per thread, a power of two */
 } td_dem_chunks;
 
 /* The buffer stride for chunks of size particles: 37 lines more, so that the six arrays of one

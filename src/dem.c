@@ -269,6 +269,22 @@ static void dem_step_fused(td_particles *ps, bool keep_forces)
                         .claim = ps->chunk_claim,
                         .done = ps->chunk_done, .deferred_count = ps->chunk_deferred_count,
                         .deferred = ps->chunk_deferred};
+    {
+        /* the partner rings: 2048 entries (192 KB) per thread cover a plane of columns ahead */
+        int threads = 1;
+#ifdef _OPENMP
+        threads = omp_get_max_threads();
+#endif
+        ch.ring_size = 8;
+        while (ch.ring_size < (ps->spec.ring > 0 ? ps->spec.ring : 2048)) ch.ring_size *= 2;
+        size_t need = (size_t)threads * 12 * (size_t)ch.ring_size + 8;
+        if (need > ps->chunk_ring_size) {
+            td_free(ps->chunk_ring);
+            ps->chunk_ring = td_alloc(need * sizeof(double));
+            ps->chunk_ring_size = need;
+        }
+        ch.ring = ps->chunk_ring + (8 - (uintptr_t)ps->chunk_ring / sizeof(double) % 8) % 8;  /* 64-byte aligned */
+    }
     if (!keep_forces) {
         int threads = 1;
 #ifdef _OPENMP

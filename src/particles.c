@@ -79,6 +79,7 @@ void particles_destroy(td_particles *ps)
     td_free(ps->chunk_deferred);
     td_free(ps->chunk_deferred_f);
     td_free(ps->chunk_force);
+    td_free(ps->chunk_ring);
     td_free(ps->chunk_deferred_count);
     td_free(ps->pair_start);
     td_free(ps->pair_j);
@@ -697,7 +698,7 @@ size_t particles_memory_bytes(const td_particles *ps)
     b += (size_t)ps->capacity * (size_t)ps->plane_count * 6 * sizeof(double);
     /* index, first row, deferred (and the force sums it takes along), scratch */
     b += (size_t)ps->capacity * (5 * sizeof(int32_t) + 4 * sizeof(int32_t) + sizeof(double) * 10);
-    b += ps->chunk_force_size * sizeof(double);  /* the fused step's per-thread chunk buffers */
+    b += (ps->chunk_force_size + ps->chunk_ring_size) * sizeof(double);  /* the fused step's per-thread buffers */
     b += (size_t)ps->pair_capacity * (2 * sizeof(int32_t) + (ps->pair_roll ? 6 : 3) * sizeof(double) + 1);
     b += (size_t)ps->slot_capacity * (sizeof(int32_t) + (ps->slot_couple ? 9 : 6) * sizeof(double));
     b += (size_t)ps->chunk_capacity * 3 * sizeof(int32_t);

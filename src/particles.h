@@ -70,6 +70,9 @@ typedef struct td_particles_spec {
                               1024 .. TD_DEM_CHUNK; rounded up to whole blocks). A pair within a chunk adds its force to
                               both particles at once; a pair between chunks goes through a slot.
                               The result depends on the chunk, never on the thread count */
+    int ring;              /* partner records per thread of the fused step (kernels/dem_step.h):
+                              0 = 2048, else rounded up to a power of two >= 8; partners farther
+                              ahead are gathered. Speed only: the result never depends on it */
 } td_particles_spec;
 td_particles_spec td_particles_spec_default(void);
 
@@ -264,6 +267,8 @@ typedef struct td_particles {
     double *chunk_force;       /* per thread: the fused step's chunk force buffers (kernels/dem_step.h) */
     size_t chunk_force_size;   /* doubles allocated in chunk_force */
     double *chunk_deferred_f;  /* 6 * capacity: the sums a deferred particle takes along */
+    double *chunk_ring;        /* per thread: the fused step's partner records (kernels/dem_step.h) */
+    size_t chunk_ring_size;    /* doubles allocated in chunk_ring */
     td_dem_profile profile;
 } td_particles;
 
