@@ -62,13 +62,13 @@ static double dem_step_retry(const dem_step_ctx *s, int t, bool all)
     for (int c = 0; c < s->nchunks; ++c) {
         if (__atomic_load_n(&ch->claim[c], __ATOMIC_RELAXED) != t + 1 || ch->deferred_count[c] == 0) continue;
         int32_t *list = ch->deferred + (int64_t)c * ch->size;
-        double *saved = ch->deferred_f + (int64_t)c * ch->size * 6;
+        double *saved = ch->force_buf ? ch->deferred_f + (int64_t)c * ch->size * 6 : NULL;  /* sums taken along */
         int keep = 0;
         for (int k = 0; k < ch->deferred_count[c]; ++k) {
             int i = list[k];
             if (all || dem_step_ready(s, i, c)) {
                 double d;
-                if (ch->force_buf) {
+                if (saved) {
                     dem_step_ctx l = *s;
                     td_dem_gather_arrays g;
                     td_dem_integrate_arrays ia;
@@ -80,7 +80,7 @@ static double dem_step_retry(const dem_step_ctx *s, int t, bool all)
                 }
                 m2 = d > m2 ? d : m2;
             } else {
-                if (keep != k) memcpy(saved + 6 * keep, saved + 6 * k, 6 * sizeof(double));
+                if (saved && keep != k) memcpy(saved + 6 * keep, saved + 6 * k, 6 * sizeof(double));
                 list[keep++] = i;
             }
         }

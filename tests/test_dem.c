@@ -498,14 +498,15 @@ static void test_batched_pair_kernel_same_bits(void **state)
 /* The fused pass moves a particle as soon as the rows that pair with it are done, and defers those
    whose first row lies in an earlier chunk that is not done yet (another thread may be running
    it): on a bed of 4 chunks, 1 and 2 threads must still give the same bytes; and so must a partner
-   ring too short for a plane of cells (64 entries: many partners are gathered instead), and the
-   separate kernels. */
+   ring too short for a plane of cells (64 entries: many partners are gathered instead), the
+   separate kernels, and steps that each keep their forces in fx .. tz (one dem_step call per step:
+   the deferred particles then have no saved sums). */
 static void test_fused_pass_halo_bit_identical(void **state)
 {
     (void)state;
     enum { K = 12, N = K * K * K };
-    td_particle_state *s[3];
-    for (int k = 0; k < 3; ++k) {
+    td_particle_state *s[4];
+    for (int k = 0; k < 4; ++k) {
         double a = 4.8e-3, L = K * a;  /* 2.5 mm spheres 0.2 mm apart: a dense, touching lattice */
         td_particles *ps = make_system(v3(0, 0, 0), v3(L, L, 0.1), true, true, 0.5, 0.5, v3(0, 0, -9.81));
         td_rng r = td_rng_seed(3);
@@ -520,7 +521,11 @@ static void test_fused_pass_halo_bit_identical(void **state)
         ps->spec.ring = k == 1 ? 64 : 0;
         ps->profile_kernels = k == 2;
         ps->spec.chunk = 512;  /* a plane of cells is 144 particles */
-        run_cloud(ps, 40, 0);
+        if (k == 3) {
+            for (int q = 0; q < 40; ++q) assert_int_equal(dem_step(ps, 1, &err), TD_OK);
+        } else {
+            run_cloud(ps, 40, 0);
+        }
         /* 4 chunks of 512: many particles must wait for the chunk before theirs (and some, the
            wrap-around partners, for chunk 0), most need not */
         int chunk = particles_chunk(ps), late = 0;
@@ -533,7 +538,8 @@ static void test_fused_pass_halo_bit_identical(void **state)
     }
     assert_memory_equal(s[0], s[1], N * sizeof *s[0]);
     assert_memory_equal(s[0], s[2], N * sizeof *s[0]);
-    for (int k = 0; k < 3; ++k) free(s[k]);
+    assert_memory_equal(s[0], s[3], N * sizeof *s[0]);
+    for (int k = 0; k < 4; ++k) free(s[k]);
 #ifdef _OPENMP
     omp_set_num_threads(1);
 #endif
