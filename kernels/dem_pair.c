@@ -6,23 +6,21 @@
 int dem_pair_forces_row(const td_dem_pair_arrays *a, int i)
 {
     int touching = 0;
-    double fx = 0.0, fy = 0.0, fz = 0.0, cx = 0.0, cy = 0.0, cz = 0.0, mx = 0.0, my = 0.0, mz = 0.0;
     int32_t cross_from = dem_pair_cross_from(a, i);
+    const double r = a->radius[i];
+    const int64_t q = i - a->fbase;
     for (int64_t p = a->pair_start[i]; p < a->pair_start[i + 1]; ++p) {
         double f[9];
         int j = a->pair_j[p];
         if (!dem_pair_force_one(a, i, j, p, f)) continue;
+        /* each contact's sides straight into j and i, in pair order (as LIGGGHTS; no row sums: their
+           variable length cost a mispredicted branch per row in the batched kernel) */
         dem_pair_deliver(a, j, p, cross_from, f);
-        fx -= f[0], fy -= f[1], fz -= f[2];
-        cx += f[3], cy += f[4], cz += f[5];
-        if (a->roll) mx += f[6], my += f[7], mz += f[8];
+        a->fx[q] -= f[0], a->fy[q] -= f[1], a->fz[q] -= f[2];
+        a->tx[q] -= r * f[3], a->ty[q] -= r * f[4], a->tz[q] -= r * f[5];
+        if (a->roll) a->tx[q] -= f[6], a->ty[q] -= f[7], a->tz[q] -= f[8];  /* i gets the opposite of j's couple */
         ++touching;
     }
-    double r = a->radius[i];
-    int64_t q = i - a->fbase;
-    a->fx[q] += fx, a->fy[q] += fy, a->fz[q] += fz;
-    a->tx[q] -= r * cx, a->ty[q] -= r * cy, a->tz[q] -= r * cz;
-    if (a->roll) a->tx[q] -= mx, a->ty[q] -= my, a->tz[q] -= mz;  /* i gets the opposite of j's couple */
     return touching;
 }
 
@@ -80,8 +78,8 @@ void dem_gather_one(const td_dem_gather_arrays *g, int i)
  *   B. per contact, one straight-line vector loop (selects only, no branch): the law of
  *      dem_pair_force_one, operation for operation; one material pair: the coefficients are
  *      loop constants instead of gathers;
- *   C. per row in pair order: spring written back, the j side delivered (its slot, or j's force
- *      directly: dem_pair_deliver), the i side summed.
+ *   C. per contact in pair order: spring written back, the j side delivered (its slot, or j's
+ *      force directly: dem_pair_deliver), the i side added to i's force.
  * IEEE +, -, *, / and sqrt round the same in a vector lane as in a scalar register, and the C
  * build contracts no multiply-add (ISO C mode: -ffp-contract=off; the intrinsics name each
  * operation), so this is the same bits as dem_pair_forces_row (tests/test_dem.c compares them byte
@@ -509,42 +507,36 @@ static int dem_batch_rows(const td_dem_pair_arrays *a, td_dem_batch *b, int r0, 
     dem_batch_iside(a, b, n);
     dem_batch_jside(a, b, n);
     dem_batch_law(a, b, q0, n);
-    /* C: write-back and the i sides, row by row in pair order. Locals, because a store through a
+    /* C: write-back, contact by contact in pair order. Locals, because a store through a
        double pointer may alias the double fields of *a and the compiler would reload them all */
     double *restrict hist = a->history + 3 * q0, *restrict slots = a->force;
     double *restrict fxa = a->fx, *restrict fya = a->fy, *restrict fza = a->fz;
     double *restrict txa = a->tx, *restrict tya = a->ty, *restrict tza = a->tz;
-    const double *restrict rad = a->radius;
     const int32_t *restrict slot = a->slot;
     uint8_t *restrict touch = a->touch + q0;
     const int32_t cross_from = dem_pair_cross_from(a, r0);  /* the batch lies in one chunk */
     const int fb = a->fbase;
-    int t = 0;
-    for (int i = r0; i < r1; ++i) {
-        double fx = 0.0, fy = 0.0, fz = 0.0, cx = 0.0, cy = 0.0, cz = 0.0;
-        for (; t < n && b->ci[t] == i; ++t) {
-            int k = b->ck[t];
-            double *h = hist + 3 * k;
-            double f0 = b->f[0][t], f1 = b->f[1][t], f2 = b->f[2][t], f3 = b->f[3][t], f4 = b->f[4][t], f5 = b->f[5][t];
-            h[0] = b->sx[t], h[1] = b->sy[t], h[2] = b->sz[t];
-            touch[k] = 1;
-            int j = b->cj[t];
-            if (j >= cross_from) {  /* as dem_pair_deliver */
-                double *f = slots + 6 * (int64_t)slot[q0 + k];
-                f[0] = f0, f[1] = f1, f[2] = f2, f[3] = f3, f[4] = f4, f[5] = f5;
-            } else {
-                double rj = rad[j];
-                int q = j - fb;
-                fxa[q] += f0, fya[q] += f1, fza[q] += f2;
-                txa[q] -= rj * f3, tya[q] -= rj * f4, tza[q] -= rj * f5;
-            }
-            fx -= f0, fy -= f1, fz -= f2;
-            cx += f3, cy += f4, cz += f5;
+    const double *restrict iri = b->ir, *restrict crj = b->crj;
+    for (int t = 0; t < n; ++t) {
+        int k = b->ck[t];
+        double *h = hist + 3 * k;
+        double f0 = b->f[0][t], f1 = b->f[1][t], f2 = b->f[2][t], f3 = b->f[3][t], f4 = b->f[4][t], f5 = b->f[5][t];
+        h[0] = b->sx[t], h[1] = b->sy[t], h[2] = b->sz[t];
+        touch[k] = 1;
+        int j = b->cj[t];
+        if (j >= cross_from) {  /* as dem_pair_deliver */
+            double *f = slots + 6 * (int64_t)slot[q0 + k];
+            f[0] = f0, f[1] = f1, f[2] = f2, f[3] = f3, f[4] = f4, f[5] = f5;
+        } else {
+            double rj = crj[t];
+            int q = j - fb;
+            fxa[q] += f0, fya[q] += f1, fza[q] += f2;
+            txa[q] -= rj * f3, tya[q] -= rj * f4, tza[q] -= rj * f5;
         }
-        double r = rad[i];
-        int q = i - fb;
-        fxa[q] += fx, fya[q] += fy, fza[q] += fz;
-        txa[q] -= r * cx, tya[q] -= r * cy, tza[q] -= r * cz;
+        double ri = iri[t];
+        int q = b->ci[t] - fb;
+        fxa[q] -= f0, fya[q] -= f1, fza[q] -= f2;
+        txa[q] -= ri * f3, tya[q] -= ri * f4, tza[q] -= ri * f5;
     }
     return n;
 }

@@ -2,9 +2,8 @@
  *
  * One streaming pass over the pairs of each particle i (contiguous in the half list). The particles
  * are cut into chunks (a fixed number of consecutive particles, the step's unit of work, never the
- * thread count). A pair within a chunk adds its force and torque to j at once and sums i's side on
- * the fly into i's own force; the chunk's rows run in order on one thread, so every sum has one
- * fixed order. A pair between chunks (j in a later chunk: about one plane of cells per chunk, and
+ * thread count). A pair within a chunk adds its force and torque to j and to i at once; the
+ * chunk's rows run in order on one thread, so every sum has one fixed order. A pair between chunks (j in a later chunk: about one plane of cells per chunk, and
  * the wrap-around partners of a periodic axis) writes its force on j into its own slot (6 doubles:
  * the force, then n x F, which is n x F_t since n x n = 0, for the torque); dem_gather_forces adds
  * each particle's slots in ascending pair order when it is moved. The slots are laid out in that
