@@ -1,9 +1,9 @@
-/* bench/dem_steptime.c: the DEM peer case (bench/dem_settle.h) timed step by step, for comparing
+/* bench/tools/dem_steptime.c: the DEM peer case (bench/dem_settle.h) timed step by step, for comparing
  * two builds on a noisy shared machine (docs/dem-performance.md, "How to measure"): the machine's
  * speed drifts over seconds, so a whole-run mean swings by +-25 % while the 10th percentile of the
  * per-step times of runs taken back to back stays within a few per cent. Not part of the library;
  * build and run from the repository root (after make):
- *   cc -std=c11 -O2 -fopenmp -D_DEFAULT_SOURCE -Isrc -Ikernels -Ibench bench/dem_steptime.c build/libtrackdem.a \
+ *   cc -std=c11 -O2 -fopenmp -D_DEFAULT_SOURCE -Isrc -Ikernels -Ibench bench/tools/dem_steptime.c build/libtrackdem.a \
  *      -lfcl -loctomap -loctomath -lccd -lcjson -lgsl -lgslcblas -lm -lstdc++ $(mpicc --showme:link 2>/dev/null) -o /tmp/steptime
  *   /tmp/steptime THREADS STEPS        (N = 102 400, 100 untimed steps first) */
 #include <omp.h>
