@@ -48,7 +48,8 @@ ifeq ($(SAN),1)
   CXXFLAGS_+= $(SANFLAGS)
   LDFLAGS_ += $(SANFLAGS)
 endif
-# The batched DEM pair kernel (kernels/dem_pair.c, see there) is written for the vectoriser: sqrt
+# The DEM kernels (kernels/dem_pair.c, see there; the plane-wall scan and the block move of
+# dem_wall.c and dem_integrate.c) are written for the vectoriser: sqrt
 # without errno and divisions that may be computed in every lane (no FP traps): neither changes a
 # result, only errno and exception flags. Plus the build machine's vector ISA
 # (AVX-512 on this project's machines; CI builds on the machine it runs on). `make DEM_ARCH=` builds
