@@ -51,9 +51,12 @@ const td_validate_test td_validate_tests[] = {
      "(docs/dem-tangential-cap.md)",
      validate_chung_ooi_6},
     {"repose", "angle of repose: a column of polydisperse grains released into a box (quasi-2-D, periodic y), "
-     "mu = 0.1 and 0.5",
-     "no closed form: the angle is printed for both frictions and the trend is checked (mu = 0.5 at least 2 deg "
-     "steeper than mu = 0.1); spheres without rolling resistance stay below 45 deg",
+     "mu = 0.1 and 0.5 without rolling resistance, mu = 0.5 with EPSD rolling resistance mu_r = 0.1 (and 0.05, "
+     "0.2 in the full run)",
+     "no closed form: the angles are printed and the trends checked: mu = 0.5 at least 2 deg steeper than "
+     "mu = 0.1; spheres without rolling resistance below 45 deg; rolling resistance is what builds a heap of "
+     "spheres (Zhou et al. 2001, Phys. Rev. E 64 021301), so mu_r = 0.1 at least 3 deg steeper than mu_r = 0 and "
+     "the angle non-decreasing in mu_r",
      validate_repose},
     {"compression", "confined 1-D (oedometric) compression of a rained bed under a moving lid, periodic x and y",
      "quasi-static balance: floor stress = lid stress + weight / area (5%: contact noise; inertia << 1%); "

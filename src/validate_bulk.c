@@ -61,9 +61,9 @@ static double heap_angle(const td_particles *ps, double x_end, double r_max)
 }
 
 /* A column rained against a retaining wall, then released into a box three times as long. */
-static double repose_run(const td_deposit_spec *s, double mu, double collapse_time, td_error *err)
+static double repose_run(const td_deposit_spec *s, double mu, double mu_r, double collapse_time, td_error *err)
 {
-    td_dem_pair_spec pair = {.restitution = 0.5, .friction = mu};
+    td_dem_pair_spec pair = {.restitution = 0.5, .friction = mu, .rolling_friction = mu_r, .rolling_damping = mu_r > 0.0 ? 0.3 : 0.0};
     td_particles *ps = deposit_create(s, &soil, &pair, err);
     if (!ps) return NAN;
     td_deposit_result res;
@@ -93,13 +93,28 @@ void validate_repose(const td_validate_options *opt, td_validate_report *r)
     double angle[2];
     for (int k = 0; k < 2; ++k) {
         td_error err = {0};
-        angle[k] = repose_run(&s, mus[k], t, &err);
+        angle[k] = repose_run(&s, mus[k], 0.0, t, &err);
         validate_check(r, TD_CHECK_INFO, angle[k], 0.0, 0.0, "mu = %.1f: angle of repose [deg]", mus[k]);
         validate_check(r, TD_CHECK_GE, angle[k], 0.0, 0.0, "mu = %.1f: the heap has a slope > 0 [deg]", mus[k]);
         validate_check(r, TD_CHECK_LE, angle[k], 45.0, 0.0,
                        "mu = %.1f: below 45 deg (no rolling resistance) [deg]", mus[k]);
     }
     validate_check(r, TD_CHECK_GE, angle[1] - angle[0], 2.0, 0.0, "steeper with more friction: angle(0.5) - angle(0.1) [deg]");
+    /* without rolling resistance spheres roll off the heap: measured 6 deg at mu = 0.5, and 9, 15,
+       17 deg with mu_r = 0.05, 0.1, 0.2 (full run, 14 Dec) */
+    const double full_mr[3] = {0.05, 0.1, 0.2}, quick_mr[1] = {0.1};
+    const double *mr = opt->quick ? quick_mr : full_mr;
+    int nr = opt->quick ? 1 : 3;
+    double last = angle[1];
+    for (int q = 0; q < nr; ++q) {
+        td_error err = {0};
+        double a = repose_run(&s, 0.5, mr[q], t, &err);
+        validate_check(r, TD_CHECK_INFO, a, 0.0, 0.0, "mu = 0.5, mu_r = %.2f: angle of repose [deg]", mr[q]);
+        if (mr[q] == 0.1)
+            validate_check(r, TD_CHECK_GE, a - angle[1], 3.0, 0.0, "rolling resistance builds the heap: angle(mu_r 0.1) - angle(mu_r 0) [deg]");
+        validate_check(r, TD_CHECK_GE, a - last, 0.0, 0.0, "non-decreasing in mu_r: angle(mu_r %.2f) - the previous [deg]", mr[q]);
+        last = a;
+    }
 }
 
 /* ---- confined 1-D compression ------------------------------------------------------------------- */
