@@ -48,8 +48,8 @@ ifeq ($(SAN),1)
   CXXFLAGS_+= $(SANFLAGS)
   LDFLAGS_ += $(SANFLAGS)
 endif
-# The DEM kernels (kernels/dem_pair.c, see there; the plane-wall scan and the block move of
-# dem_wall.c and dem_integrate.c) are written for the vectoriser: sqrt
+# The DEM kernels (kernels/dem_pair.c, see there; the plane-wall scan, the block move and the step's
+# per-block loops of dem_wall.c, dem_integrate.c and dem_step.c) are written for the vectoriser: sqrt
 # without errno and divisions that may be computed in every lane (no FP traps): neither changes a
 # result, only errno and exception flags. Plus the build machine's vector ISA
 # (AVX-512 on this project's machines; CI builds on the machine it runs on). `make DEM_ARCH=` builds
@@ -57,7 +57,7 @@ endif
 # vectorisation) changes no result either: no fast-math.
 DEM_ARCH ?= -march=native
 $(BUILD)/kernels/dem_pair.o: CFLAGS_ += -O3 -fno-math-errno -fno-trapping-math $(DEM_ARCH)
-$(BUILD)/kernels/dem_wall.o $(BUILD)/kernels/dem_integrate.o: CFLAGS_ += -O3 $(DEM_ARCH)
+$(BUILD)/kernels/dem_wall.o $(BUILD)/kernels/dem_integrate.o $(BUILD)/kernels/dem_step.o: CFLAGS_ += -O3 $(DEM_ARCH)
 CFLAGS_   += $(CFLAGS)
 CXXFLAGS_ += $(CXXFLAGS)
 LDFLAGS_  += -fopenmp $(LDFLAGS)
