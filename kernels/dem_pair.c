@@ -231,10 +231,12 @@ static inline bool dem_ring_rows(const td_dem_pair_arrays *a, const double *ring
     return true;
 }
 
-void dem_pair_mirror(const td_dem_pair_arrays *a, double *ring4, double *ring8, int ring_mask, int j0, int j1)
+void dem_pair_mirror(const td_dem_pair_arrays *a, double *ring4, double *ring8, int ring_mask, int j0, int j1,
+                     const int32_t *first, int limit)
 {
     int j = j0;
     for (; j < j1 && (j & 7); ++j) {  /* to a multiple of 8: then 8 particles are 8 consecutive entries */
+        if (j >= limit && first[j] >= limit) continue;
         double *r4 = ring4 + 4 * (size_t)(j & ring_mask), *r8 = ring8 + 8 * (size_t)(j & ring_mask);
         r4[0] = a->x[j], r4[1] = a->y[j], r4[2] = a->z[j], r4[3] = a->radius[j];
         r8[0] = a->vx[j], r8[1] = a->vy[j], r8[2] = a->vz[j], r8[3] = a->wx[j], r8[4] = a->wy[j], r8[5] = a->wz[j];
@@ -242,13 +244,23 @@ void dem_pair_mirror(const td_dem_pair_arrays *a, double *ring4, double *ring8, 
     }
     const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11), hi = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
     for (; j + 8 <= j1; j += 8) {
+        /* lanes from limit on only for particles that wait for the caller's rows (masked loads do not
+           touch the others, which another thread may be moving) */
+        __mmask8 m = j + 8 <= limit ? (__mmask8)0xff
+                                    : (__mmask8)(_mm256_cmplt_epi32_mask(_mm256_add_epi32(_mm256_set1_epi32(j), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)),
+                                                                         _mm256_set1_epi32(limit)) |
+                                                 _mm256_cmplt_epi32_mask(_mm256_loadu_si256((const __m256i *)(first + j)),
+                                                                         _mm256_set1_epi32(limit)));
         double *r4 = ring4 + 4 * (size_t)(j & ring_mask), *r8 = ring8 + 8 * (size_t)(j & ring_mask);
         const double *f[8] = {a->vx + j, a->vy + j, a->vz + j, a->wx + j, a->wy + j, a->wz + j, a->inv_mass + j, a->radius + j};
+        double tile[64];
+        if (m != 0xff)  /* through a tile: only the lanes of m are read */
+            for (int q = 0; q < 8; ++q) _mm512_storeu_pd(tile + 8 * q, _mm512_maskz_loadu_pd(m, f[q])), f[q] = tile + 8 * q;
         __m512d o[8];
         dem_transpose8(f, o);  /* the transpose of 8 x 8 is its own inverse */
         for (int l = 0; l < 8; ++l) _mm512_storeu_pd(r8 + 8 * l, o[l]);
-        __m512d X = _mm512_loadu_pd(a->x + j), Y = _mm512_loadu_pd(a->y + j), Z = _mm512_loadu_pd(a->z + j);
-        __m512d R = _mm512_loadu_pd(a->radius + j);
+        __m512d X = _mm512_maskz_loadu_pd(m, a->x + j), Y = _mm512_maskz_loadu_pd(m, a->y + j);
+        __m512d Z = _mm512_maskz_loadu_pd(m, a->z + j), R = _mm512_maskz_loadu_pd(m, a->radius + j);
         __m512d t0 = _mm512_unpacklo_pd(X, Y), t1 = _mm512_unpackhi_pd(X, Y);  /* x0 y0 x2 y2 .. | x1 y1 x3 y3 .. */
         __m512d t2 = _mm512_unpacklo_pd(Z, R), t3 = _mm512_unpackhi_pd(Z, R);
         __m512d A = _mm512_permutex2var_pd(t0, lo, t2), B = _mm512_permutex2var_pd(t1, lo, t3);  /* records 0 2 | 1 3 */
@@ -257,6 +269,7 @@ void dem_pair_mirror(const td_dem_pair_arrays *a, double *ring4, double *ring8, 
         _mm512_storeu_pd(r4 + 16, _mm512_shuffle_f64x2(C, D, 0x44)), _mm512_storeu_pd(r4 + 24, _mm512_shuffle_f64x2(C, D, 0xee));
     }
     for (; j < j1; ++j) {
+        if (j >= limit && first[j] >= limit) continue;
         double *r4 = ring4 + 4 * (size_t)(j & ring_mask), *r8 = ring8 + 8 * (size_t)(j & ring_mask);
         r4[0] = a->x[j], r4[1] = a->y[j], r4[2] = a->z[j], r4[3] = a->radius[j];
         r8[0] = a->vx[j], r8[1] = a->vy[j], r8[2] = a->vz[j], r8[3] = a->wx[j], r8[4] = a->wy[j], r8[5] = a->wz[j];
@@ -402,9 +415,11 @@ static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict
 #endif
 
 #if !(defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__))
-void dem_pair_mirror(const td_dem_pair_arrays *a, double *ring4, double *ring8, int ring_mask, int j0, int j1)
+void dem_pair_mirror(const td_dem_pair_arrays *a, double *ring4, double *ring8, int ring_mask, int j0, int j1,
+                     const int32_t *first, int limit)
 {
     for (int j = j0; j < j1; ++j) {
+        if (j >= limit && first[j] >= limit) continue;  /* not waiting for the caller: may be moving */
         double *r4 = ring4 + 4 * (size_t)(j & ring_mask), *r8 = ring8 + 8 * (size_t)(j & ring_mask);
         r4[0] = a->x[j], r4[1] = a->y[j], r4[2] = a->z[j], r4[3] = a->radius[j];
         r8[0] = a->vx[j], r8[1] = a->vy[j], r8[2] = a->vz[j], r8[3] = a->wx[j], r8[4] = a->wy[j], r8[5] = a->wz[j];

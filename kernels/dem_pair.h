@@ -170,8 +170,11 @@ int dem_pair_forces(const td_dem_pair_arrays *a);
    kernel below when a->hertz_only, else dem_pair_forces_row for each row. Either way the same bits
    (see dem_pair.c). A batch never spans two chunks. */
 int dem_pair_forces_rows(const td_dem_pair_arrays *a, int i0, int i1);
-/* Particles j0 .. j1-1 into the records ring4, ring8 (layout of td_dem_pair_arrays). */
-void dem_pair_mirror(const td_dem_pair_arrays *a, double *ring4, double *ring8, int ring_mask, int j0, int j1);
+/* Particles j0 .. j1-1 into the records ring4, ring8 (layout of td_dem_pair_arrays); from limit on
+   only those whose first partner row first[j] lies before limit (they wait for the caller's rows;
+   the others are not read: another thread may be moving them, and no row before limit reads them). */
+void dem_pair_mirror(const td_dem_pair_arrays *a, double *ring4, double *ring8, int ring_mask, int j0, int j1,
+                     const int32_t *first, int limit);
 /* The same for the pairs of particle i only (serial): the body of dem_pair_forces. */
 int dem_pair_forces_row(const td_dem_pair_arrays *a, int i);
 

@@ -133,7 +133,8 @@ static void dem_step_chunk(const dem_step_ctx *s0, int c, int t, int *touching, 
         if (ring4) {  /* the partners of this block's rows, as far as the ring reaches */
             int far = ch->block_reach[b0 / block], cap = b0 + ch->ring_size < s->n ? b0 + ch->ring_size : s->n;
             far = far < cap ? far : cap;
-            if (far > mirrored) dem_pair_mirror(&pa, ring4, ring8, ch->ring_size - 1, mirrored, far), mirrored = far;
+            if (far > mirrored)
+                dem_pair_mirror(&pa, ring4, ring8, ch->ring_size - 1, mirrored, far, ch->first, i1), mirrored = far;
             pa.ring_hi = mirrored;
         }
         *touching += dem_pair_forces_rows(s->pa, b0, b1);
