@@ -135,6 +135,18 @@ static inline void dem_batch_forget(const td_dem_pair_arrays *a, int64_t p)
     a->touch[p] = 0;
 }
 
+/* Particle j's records (dem_pair_mirror), unless j lies from limit on and does not wait for the
+   caller's rows (first[j] >= limit: it may be moving on another thread, and no row reads it). */
+static inline void dem_mirror_one(const td_dem_pair_arrays *a, double *ring4, double *ring8, int ring_mask, int j,
+                                  const int32_t *first, int limit)
+{
+    if (j >= limit && first[j] >= limit) return;
+    double *r4 = ring4 + 4 * (size_t)(j & ring_mask), *r8 = ring8 + 8 * (size_t)(j & ring_mask);
+    r4[0] = a->x[j], r4[1] = a->y[j], r4[2] = a->z[j], r4[3] = a->radius[j];
+    r8[0] = a->vx[j], r8[1] = a->vy[j], r8[2] = a->vz[j], r8[3] = a->wx[j], r8[4] = a->wy[j], r8[5] = a->wz[j];
+    r8[6] = a->inv_mass[j], r8[7] = a->radius[j];
+}
+
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
 #include <immintrin.h>
 
@@ -235,13 +247,8 @@ void dem_pair_mirror(const td_dem_pair_arrays *a, double *ring4, double *ring8, 
                      const int32_t *first, int limit)
 {
     int j = j0;
-    for (; j < j1 && (j & 7); ++j) {  /* to a multiple of 8: then 8 particles are 8 consecutive entries */
-        if (j >= limit && first[j] >= limit) continue;
-        double *r4 = ring4 + 4 * (size_t)(j & ring_mask), *r8 = ring8 + 8 * (size_t)(j & ring_mask);
-        r4[0] = a->x[j], r4[1] = a->y[j], r4[2] = a->z[j], r4[3] = a->radius[j];
-        r8[0] = a->vx[j], r8[1] = a->vy[j], r8[2] = a->vz[j], r8[3] = a->wx[j], r8[4] = a->wy[j], r8[5] = a->wz[j];
-        r8[6] = a->inv_mass[j], r8[7] = a->radius[j];
-    }
+    for (; j < j1 && (j & 7); ++j)  /* to a multiple of 8: then 8 particles are 8 consecutive entries */
+        dem_mirror_one(a, ring4, ring8, ring_mask, j, first, limit);
     const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11), hi = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
     for (; j + 8 <= j1; j += 8) {
         /* lanes from limit on only for particles that wait for the caller's rows (masked loads do not
@@ -268,13 +275,7 @@ void dem_pair_mirror(const td_dem_pair_arrays *a, double *ring4, double *ring8, 
         _mm512_storeu_pd(r4, _mm512_shuffle_f64x2(A, B, 0x44)), _mm512_storeu_pd(r4 + 8, _mm512_shuffle_f64x2(A, B, 0xee));
         _mm512_storeu_pd(r4 + 16, _mm512_shuffle_f64x2(C, D, 0x44)), _mm512_storeu_pd(r4 + 24, _mm512_shuffle_f64x2(C, D, 0xee));
     }
-    for (; j < j1; ++j) {
-        if (j >= limit && first[j] >= limit) continue;
-        double *r4 = ring4 + 4 * (size_t)(j & ring_mask), *r8 = ring8 + 8 * (size_t)(j & ring_mask);
-        r4[0] = a->x[j], r4[1] = a->y[j], r4[2] = a->z[j], r4[3] = a->radius[j];
-        r8[0] = a->vx[j], r8[1] = a->vy[j], r8[2] = a->vz[j], r8[3] = a->wx[j], r8[4] = a->wy[j], r8[5] = a->wz[j];
-        r8[6] = a->inv_mass[j], r8[7] = a->radius[j];
-    }
+    for (; j < j1; ++j) dem_mirror_one(a, ring4, ring8, ring_mask, j, first, limit);
 }
 
 /* The j sides of contacts 0 .. n-1 into the batch: ring records, gathers if need be. */
@@ -418,13 +419,7 @@ static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict
 void dem_pair_mirror(const td_dem_pair_arrays *a, double *ring4, double *ring8, int ring_mask, int j0, int j1,
                      const int32_t *first, int limit)
 {
-    for (int j = j0; j < j1; ++j) {
-        if (j >= limit && first[j] >= limit) continue;  /* not waiting for the caller: may be moving */
-        double *r4 = ring4 + 4 * (size_t)(j & ring_mask), *r8 = ring8 + 8 * (size_t)(j & ring_mask);
-        r4[0] = a->x[j], r4[1] = a->y[j], r4[2] = a->z[j], r4[3] = a->radius[j];
-        r8[0] = a->vx[j], r8[1] = a->vy[j], r8[2] = a->vz[j], r8[3] = a->wx[j], r8[4] = a->wy[j], r8[5] = a->wz[j];
-        r8[6] = a->inv_mass[j], r8[7] = a->radius[j];
-    }
+    for (int j = j0; j < j1; ++j) dem_mirror_one(a, ring4, ring8, ring_mask, j, first, limit);
 }
 
 /* The j sides of contacts 0 .. n-1 into the batch (this build gathers from the arrays). */

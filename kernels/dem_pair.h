@@ -3,8 +3,9 @@
  * One streaming pass over the pairs of each particle i (contiguous in the half list). The particles
  * are cut into chunks (a fixed number of consecutive particles, the step's unit of work, never the
  * thread count). A pair within a chunk adds its force and torque to j and to i at once; the
- * chunk's rows run in order on one thread, so every sum has one fixed order. A pair between chunks (j in a later chunk: about one plane of cells per chunk, and
- * the wrap-around partners of a periodic axis) writes its force on j into its own slot (6 doubles:
+ * chunk's rows run in order on one thread, so every sum has one fixed order. A pair between
+ * chunks (j in a later chunk: about one plane of cells per chunk, and the wrap-around partners of
+ * a periodic axis) writes its force on j into its own slot (6 doubles:
  * the force, then n x F, which is n x F_t since n x n = 0, for the torque); dem_gather_forces adds
  * each particle's slots in ascending pair order when it is moved. The slots are laid out in that
  * order (the transpose of the cross pairs), so the gather reads one stream. No write conflict, one
@@ -66,7 +67,7 @@ static inline td_dem_pair_coef dem_pair_coef(const td_hertz_params *p)
 /* dem_hertz_law for one lane of a vector loop: branch-free (every lane computes both sides, selects
    choose), the same operations and so the same bits; tangential caps coulomb and lammps (lammps
    true) only. *sx .. *sz: the spring, in and out; *Fx .. *Fz: the force on the second body,
-   F_t + F_n n. The batched pair kernel and the plane walls' contact loop both use it. */
+   F_t + F_n n. The batched pair kernel's law (dem_pair.c). */
 static inline __attribute__((always_inline)) void dem_hertz_lane(double k43y, double c_n, double t_ratio, double g8,
                                                                  double mu, bool lammps, double depth, double r_eff,
                                                                  double m_eff, double nx, double ny, double nz,

@@ -18,9 +18,9 @@
  * deferred list. Without a buffer the whole arrays are used and hold the step's forces after it.
  *
  * Partners: the rows read each partner's state (position, radius, velocities, 1/m) by gathers
- * from eight arrays unless the thread has written them as records into its ring (dem_pair_mirror)
- * just ahead of the rows, up to the farthest partner of the block (at most ring_size ahead): two
- * loads and a transpose per 8 partners instead of 12 gathers.
+ * from eleven arrays unless the thread has written them as records into its ring (dem_pair_mirror)
+ * just ahead of the rows, up to the farthest partner of the block (at most ring_size ahead): one
+ * load per partner and a transpose per 8 instead of 11 gathers per 8.
  *
  * Scheduling: each thread runs its own contiguous range of chunks in order, then takes chunks from
  * the back of the other threads' ranges (a claim per chunk): a thread slowed by the machine is

@@ -5,11 +5,8 @@
 
 enum { TD_DEM_WALL_BLOCK_MAX = 256 };  /* particles per gap scan (a block is cut into such runs) */
 
-/* The gap scan of a plane over particles i0 .. i1-1 (at most TD_DEM_BLOCK): the particles that
-   touch go into hit[] (ascending), their velocity lines prefetched (a wall contact is the first
-   touch of a particle's velocities in the step: without it, its loads waited on memory); the
-   springs of those apart are forgotten (tested before the store: a store to every particle would
-   stream the whole history array through the cache), and with first their f and t zeroed. */
+/* The velocity lines of a particle that touches a wall: its contact is the first touch of them in
+   the step. */
 static inline void dem_wall_prefetch(const td_dem_wall_arrays *a, int i)
 {
     __builtin_prefetch(a->vx + i), __builtin_prefetch(a->vy + i), __builtin_prefetch(a->vz + i);
@@ -39,6 +36,11 @@ static inline unsigned dem_wall_set8(const double *h, __mmask8 live)
     return (unsigned)_pext_u32(m | m >> 1 | m >> 2, 0x249249u);  /* bit 3q of any of 3q .. 3q+2 */
 }
 
+/* The gap scan of a plane over particles i0 .. i1-1 (at most TD_DEM_WALL_BLOCK_MAX): the particles
+   that touch go into hit[] (ascending), their velocity lines prefetched (a wall contact is the
+   first touch of a particle's velocities in the step: without it, its loads waited on memory); the
+   springs of those apart are forgotten (tested before the store: a store to every particle would
+   stream the whole history array through the cache), and with first their f and t zeroed. */
 static int dem_wall_plane_scan(const td_dem_wall_arrays *a, const td_dem_wall_geom *pl, double *hist, double *roll,
                                int i0, int i1, bool first, int32_t *hit)
 {

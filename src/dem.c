@@ -253,6 +253,19 @@ void dem_integrate(td_particles *ps)
     ps->profile.integrate += td_wall_time() - t0;
 }
 
+/* At least need doubles at a 64-byte boundary in *buf (*size doubles allocated), grown only when
+   too small: the fused step's per-thread buffers, reused from step to step. */
+static double *dem_thread_buffer(double **buf, size_t *size, size_t need)
+{
+    need += 8;  /* room for the alignment */
+    if (need > *size) {
+        td_free(*buf);
+        *buf = td_alloc(need * sizeof(double));
+        *size = need;
+    }
+    return *buf + (8 - (uintptr_t)*buf / sizeof(double) % 8) % 8;
+}
+
 /* One step by the fused pass (kernels/dem_step.h): the same bits as dem_forces + dem_integrate
    with one barrier instead of four. Its profile books the whole pass under pairs (profile_kernels
    selects the separate, per-kernel timed path). */
@@ -269,35 +282,17 @@ static void dem_step_fused(td_particles *ps, bool keep_forces)
                         .claim = ps->chunk_claim,
                         .done = ps->chunk_done, .deferred_count = ps->chunk_deferred_count,
                         .deferred = ps->chunk_deferred};
-    {
-        /* the partner rings: 2048 entries (192 KB) per thread cover a plane of columns ahead */
-        int threads = 1;
+    int threads = 1;
 #ifdef _OPENMP
-        threads = omp_get_max_threads();
+    threads = omp_get_max_threads();
 #endif
-        ch.ring_size = 8;
-        while (ch.ring_size < (ps->spec.ring > 0 ? ps->spec.ring : 2048)) ch.ring_size *= 2;
-        size_t need = (size_t)threads * 12 * (size_t)ch.ring_size + 8;
-        if (need > ps->chunk_ring_size) {
-            td_free(ps->chunk_ring);
-            ps->chunk_ring = td_alloc(need * sizeof(double));
-            ps->chunk_ring_size = need;
-        }
-        ch.ring = ps->chunk_ring + (8 - (uintptr_t)ps->chunk_ring / sizeof(double) % 8) % 8;  /* 64-byte aligned */
-    }
+    /* the partner rings: 2048 entries (192 KB) per thread cover a plane of columns ahead */
+    ch.ring_size = 8;
+    while (ch.ring_size < (ps->spec.ring > 0 ? ps->spec.ring : 2048)) ch.ring_size *= 2;
+    ch.ring = dem_thread_buffer(&ps->chunk_ring, &ps->chunk_ring_size, (size_t)threads * 12 * (size_t)ch.ring_size);
     if (!keep_forces) {
-        int threads = 1;
-#ifdef _OPENMP
-        threads = omp_get_max_threads();
-#endif
         ch.buf_stride = dem_step_buf_stride(ch.size);
-        size_t need = (size_t)threads * 6 * (size_t)ch.buf_stride;
-        if (need > ps->chunk_force_size) {
-            td_free(ps->chunk_force);
-            ps->chunk_force = td_alloc(need * sizeof(double));
-            ps->chunk_force_size = need;
-        }
-        ch.force_buf = ps->chunk_force;
+        ch.force_buf = dem_thread_buffer(&ps->chunk_force, &ps->chunk_force_size, (size_t)threads * 6 * (size_t)ch.buf_stride);
         ch.deferred_f = ps->chunk_deferred_f;
     }
     ps->contacts = dem_step_fused_pass(&wa, &pa, &ga, &ia, ps->x0, ps->y0, ps->z0, &ch, &ps->wall_contacts, &ps->moved2);

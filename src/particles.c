@@ -61,11 +61,9 @@ td_particles *particles_create(const td_particles_spec *spec)
 void particles_destroy(td_particles *ps)
 {
     if (!ps) return;
-    double **d[TD_DEM_D_ARRAYS];
     int32_t **n[TD_DEM_I_ARRAYS];
-    particles_double_arrays(ps, d);
     particles_int_arrays(ps, n);
-    td_free(ps->d_slab);
+    td_free(ps->d_slab);  /* every double array */
     for (int k = 0; k < TD_DEM_I_ARRAYS; ++k) td_free(*n[k]);
     for (int w = 0; w < TD_DEM_WALL_MAX; ++w) td_free(ps->wall_history[w]), td_free(ps->wall_roll[w]);
     for (int w = 0; w < ps->plane_count; ++w)

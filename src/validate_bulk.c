@@ -104,13 +104,13 @@ void validate_repose(const td_validate_options *opt, td_validate_report *r)
        17 deg with mu_r = 0.05, 0.1, 0.2 (full run, 14 Dec) */
     const double full_mr[3] = {0.05, 0.1, 0.2}, quick_mr[1] = {0.1};
     const double *mr = opt->quick ? quick_mr : full_mr;
-    int nr = opt->quick ? 1 : 3;
+    const int nr = opt->quick ? 1 : 3, ref = opt->quick ? 0 : 1;  /* ref: mu_r = 0.1 */
     double last = angle[1];
     for (int q = 0; q < nr; ++q) {
         td_error err = {0};
         double a = repose_run(&s, 0.5, mr[q], t, &err);
         validate_check(r, TD_CHECK_INFO, a, 0.0, 0.0, "mu = 0.5, mu_r = %.2f: angle of repose [deg]", mr[q]);
-        if (mr[q] == 0.1)
+        if (q == ref)
             validate_check(r, TD_CHECK_GE, a - angle[1], 3.0, 0.0, "rolling resistance builds the heap: angle(mu_r 0.1) - angle(mu_r 0) [deg]");
         validate_check(r, TD_CHECK_GE, a - last, 0.0, 0.0, "non-decreasing in mu_r: angle(mu_r %.2f) - the previous [deg]", mr[q]);
         last = a;
