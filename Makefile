@@ -31,8 +31,11 @@ PKGS     := fcl ccd libcjson cmocka gsl
 WARN     := -Wall -Wextra -Werror
 CFLAGS_  := -std=c11 $(OPT) -g $(WARN) -fopenmp -D_DEFAULT_SOURCE -Isrc -Ikernels -MMD -MP
 CXXFLAGS_:= -std=c++17 $(OPT) -g $(WARN) -fopenmp -Isrc -Ikernels -MMD -MP
-LDLIBS_   = $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lfcl -lccd -lcjson -lcmocka -lgsl -lgslcblas) -lstdc++ -lm
-PKGCFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null | sed 's/-std=c++11//')
+# SuiteSparse KLU (the implicit integrator's sparse LU, src/linsolve.c): Debian's 5.12 ships no
+# pkg-config file, so its include directory and libraries are named here.
+KLU_LIBS := -lklu -lamd -lcolamd -lbtf -lsuitesparseconfig
+LDLIBS_   = $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lfcl -lccd -lcjson -lcmocka -lgsl -lgslcblas) $(KLU_LIBS) -lstdc++ -lm
+PKGCFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null | sed 's/-std=c++11//') -I/usr/include/suitesparse
 
 # MPI (sweeps): used when mpicc is there; a binary built without it runs sweeps serially.
 MPI_CFLAGS := $(shell mpicc --showme:compile 2>/dev/null)

@@ -27,7 +27,7 @@
 
 #include <math.h>
 
-#include "vec3.h"
+#include "mat3.h"
 
 typedef struct td_bushing_params {
     double k_radial;    /* N/m        translational stiffness across the pin axis */
@@ -149,6 +149,95 @@ static inline double bushing_critical_time(const td_bushing_params *p, double m_
                     element_critical_time(m_eff, p->k_axial, p->c_axial));
     t = fmin(t, element_critical_time(i_eff, p->k_rot, p->c_rot));
     return fmin(t, element_critical_time(i_eff, p->k_bend, p->c_bend));
+}
+
+/* Derivatives of bushing_force's outputs (force F on b and couple C on b) with respect to its
+   kinematic inputs, at the same input: d = p_b - p_a and v = v_b - v_a (the anchors' offset and
+   its rate), the axes u_a, u_b, the references ref_a, ref_b and w_rel = w_b - w_a. The element
+   (src/element.c) chains them to the bodies' coordinates for the implicit integrator. Exact,
+   including the turning of the shared axis n = (u_a + u_b)/|u_a + u_b| and the atan2 of the pin
+   angle (tests/test_jacobians.c checks every block against central differences). */
+typedef struct td_bushing_jacobian {
+    td_mat3 dF_dd, dF_dv, dF_dua, dF_dub;                 /* N/m, N*s/m, N, N */
+    td_mat3 dC_dua, dC_dub, dC_dra, dC_drb, dC_dw;        /* N*m, N*m, N*m, N*m, N*m*s/rad */
+} td_bushing_jacobian;
+
+static inline void bushing_jacobian(const td_bushing_params *p, const td_bushing_input *in, td_bushing_jacobian *j)
+{
+    td_vec3 s = v3_add(in->u_a, in->u_b);
+    double s_len = v3_len(s);
+    td_vec3 n = s_len > 0.0 ? v3_scale(s, 1.0 / s_len) : in->u_a;
+    td_mat3 P = m3_plane(n);
+    td_mat3 N = s_len > 0.0 ? m3_scale(P, 1.0 / s_len) : m3_zero();  /* dn/du_a = dn/du_b */
+    td_mat3 nn = m3_outer(n, n), I = m3_identity();
+
+    /* force: F = -(k_r P + k_ax nn) d - (c_r P + c_ax nn) v */
+    td_vec3 d = v3_sub(in->p_b, in->p_a), v = v3_sub(in->v_b, in->v_a);
+    j->dF_dd = m3_scale(m3_add(m3_scale(P, p->k_radial), m3_scale(nn, p->k_axial)), -1.0);
+    j->dF_dv = m3_scale(m3_add(m3_scale(P, p->c_radial), m3_scale(nn, p->c_axial)), -1.0);
+    td_mat3 dF_dn = m3_add(m3_scale(m3_add(m3_outer(n, d), m3_scale(I, v3_dot(n, d))), -(p->k_axial - p->k_radial)),
+                           m3_scale(m3_add(m3_outer(n, v), m3_scale(I, v3_dot(n, v))), -(p->c_axial - p->c_radial)));
+    j->dF_dua = m3_mul(dF_dn, N);
+    j->dF_dub = j->dF_dua;
+
+    /* pin angle theta = atan2(y, x), y = n.(ra x rb), x = ra.rb, ra = P ref_a, rb = P ref_b */
+    td_vec3 ra = v3_reject(in->ref_a, n), rb = v3_reject(in->ref_b, n);
+    double y = v3_dot(n, v3_cross(ra, rb)), x = v3_dot(ra, rb), r2 = x * x + y * y;
+    td_vec3 dth_dra = v3_zero(), dth_drb = v3_zero(), dth_dn = v3_zero();
+    if (r2 > 0.0) {
+        dth_dra = v3_scale(v3_sub(v3_scale(v3_cross(rb, n), x), v3_scale(rb, y)), 1.0 / r2);
+        dth_drb = v3_scale(v3_sub(v3_scale(v3_cross(n, ra), x), v3_scale(ra, y)), 1.0 / r2);
+        dth_dn = v3_scale(v3_cross(ra, rb), x / r2);
+        /* ra = ref_a - n (n.ref_a): dra/dn = -(n ref_a^T + (n.ref_a) I) */
+        td_mat3 dra_dn = m3_scale(m3_add(m3_outer(n, in->ref_a), m3_scale(I, v3_dot(n, in->ref_a))), -1.0);
+        td_mat3 drb_dn = m3_scale(m3_add(m3_outer(n, in->ref_b), m3_scale(I, v3_dot(n, in->ref_b))), -1.0);
+        dth_dn = v3_add(dth_dn, v3_add(v3_mul_m3(dth_dra, dra_dn), v3_mul_m3(dth_drb, drb_dn)));
+    }
+    td_vec3 dth_dref_a = v3_mul_m3(dth_dra, P), dth_dref_b = v3_mul_m3(dth_drb, P);
+    td_vec3 dth_du = v3_mul_m3(dth_dn, N);  /* the same for u_a and u_b */
+
+    /* pin torque T = -k_rot band(theta) - c_rot w_rel.n outside the free band; couple T n */
+    td_vec3 w_rel = v3_sub(in->w_b, in->w_a);
+    double theta = in->theta_prev + bushing_wrap(atan2(y, x) - in->theta_prev);
+    int active = theta > p->free_angle || theta < -p->free_angle;
+    double T = active ? -p->k_rot * bushing_dead_band(theta, p->free_angle) - p->c_rot * v3_dot(w_rel, n) : 0.0;
+    double dT_dth = active ? -p->k_rot : 0.0;
+    td_vec3 dT_dw = active ? v3_scale(n, -p->c_rot) : v3_zero();
+    td_vec3 dT_dn = active ? v3_scale(w_rel, -p->c_rot) : v3_zero();
+    td_vec3 dT_du = v3_add(v3_scale(dth_du, dT_dth), v3_mul_m3(dT_dn, N));
+    /* d(T n)/du = n dT/du + T dn/du */
+    td_mat3 dCpin_du = m3_add(m3_outer(n, dT_du), m3_scale(N, T));
+    j->dC_dra = m3_outer(n, v3_scale(dth_dref_a, dT_dth));
+    j->dC_drb = m3_outer(n, v3_scale(dth_dref_b, dT_dth));
+    j->dC_dw = m3_outer(n, dT_dw);
+
+    /* bending: -k_bend g e with e = u_a x u_b, g = phi / |e|, phi = atan2(|e|, u_a.u_b);
+       damping -c_bend P w_rel */
+    td_vec3 e = v3_cross(in->u_a, in->u_b);
+    double se = v3_len(e), c = v3_dot(in->u_a, in->u_b);
+    double g, dg_ds, dg_dc = -1.0 / (se * se + c * c);
+    if (se > 1e-4) {
+        double phi = atan2(se, c);
+        g = phi / se;
+        dg_ds = (c / (se * se + c * c) * se - phi) / (se * se);
+    } else {
+        /* the series of atan(s/c)/s: 1/c - s^2/(3 c^3); the quotient above loses all digits */
+        g = se > 0.0 ? atan2(se, c) / se : 1.0 / c;
+        dg_ds = -2.0 * se / (3.0 * c * c * c);
+    }
+    td_vec3 e_hat = se > 0.0 ? v3_scale(e, 1.0 / se) : v3_zero();
+    td_mat3 de_dua = m3_scale(m3_skew(in->u_b), -1.0), de_dub = m3_skew(in->u_a);
+    /* d(g e)/du = g de/du + e (dg/ds e_hat^T de/du + dg/dc dc/du) */
+    td_mat3 dge_dua = m3_add(m3_scale(de_dua, g),
+                             m3_outer(e, v3_add(v3_scale(v3_mul_m3(e_hat, de_dua), dg_ds), v3_scale(in->u_b, dg_dc))));
+    td_mat3 dge_dub = m3_add(m3_scale(de_dub, g),
+                             m3_outer(e, v3_add(v3_scale(v3_mul_m3(e_hat, de_dub), dg_ds), v3_scale(in->u_a, dg_dc))));
+    /* d(-c_bend P w)/dn = c_bend (n w^T + (n.w) I) */
+    td_mat3 dBd_dn = m3_scale(m3_add(m3_outer(n, w_rel), m3_scale(I, v3_dot(n, w_rel))), p->c_bend);
+    td_mat3 dBd_du = m3_mul(dBd_dn, N);
+    j->dC_dua = m3_add(m3_add(m3_scale(dge_dua, -p->k_bend), dBd_du), dCpin_du);
+    j->dC_dub = m3_add(m3_add(m3_scale(dge_dub, -p->k_bend), dBd_du), dCpin_du);
+    j->dC_dw = m3_add(j->dC_dw, m3_scale(P, -p->c_bend));
 }
 
 #endif

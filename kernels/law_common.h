@@ -23,7 +23,7 @@
 #ifndef TD_LAW_COMMON_H
 #define TD_LAW_COMMON_H
 
-#include "vec3.h"
+#include "mat3.h"
 
 typedef struct td_material {
     double density;         /* kg/m^3 */
@@ -60,5 +60,15 @@ typedef struct td_contact_output {
                                normal dashpot, 2 the friction, 3 both, 0 none (the engine zeroes
                                it before the law runs: laws without a limit skip it) */
 } td_contact_output;
+
+/* The derivatives of a law's force on b at one point, for the implicit integrator (SPEC 2.1): the
+   law's inputs depth, depth_rate and v_rel are taken as independent (the engine chains them to the
+   bodies' coordinates, with depth_rate = -n.v_rel there), history at its value before the call.
+   Every base law supplies it; tests/test_jacobians.c checks each against central differences. */
+typedef struct td_contact_jacobian {
+    td_vec3 dF_ddepth;  /* N/m    dF/d(depth) */
+    td_vec3 dF_drate;   /* N*s/m  dF/d(depth_rate) */
+    td_mat3 dF_dv;      /* N*s/m  dF/d(v_rel) at fixed depth and depth_rate */
+} td_contact_jacobian;
 
 #endif

@@ -68,3 +68,10 @@ double hertz_damping_beta(double e, int mapping)
     }
     return -0.5 * (lo + hi) / sqrt(5.0);
 }
+
+void hertz_jacobian_batch(const void *params, int count, const td_contact_input *in, const double *history,
+                          td_contact_jacobian *jac, int history_stride)
+{
+    const td_hertz_params *p = params;
+    for (int i = 0; i < count; ++i) hertz_mindlin_jacobian(p, &in[i], history + (size_t)i * history_stride, &jac[i]);
+}

@@ -131,4 +131,33 @@ static inline double hertz_critical_time(const td_hertz_params *p, double m_eff,
     return kn > 0.0 ? sqrt(m_eff / kn) : INFINITY;
 }
 
+/* The derivatives of hertz_mindlin_force (law_common.h); history before the call. k_n d, S_t and
+   the dampings all depend on depth: d(k_n d)/dd = S_n, dS_t/dd = S_t/(2d), dgamma/dd = gamma/(4d). */
+static inline void hertz_mindlin_jacobian(const td_hertz_params *p, const td_contact_input *in, const double *history,
+                                          td_contact_jacobian *j)
+{
+    const double sqrt56 = 0.91287092917527685576;  /* sqrt(5/6) */
+    double d = in->depth;
+    double sRd = sqrt(in->r_eff * d);
+    double Sn = 2.0 * p->Y_eff * sRd;
+    double St = 8.0 * p->G_eff * sRd;
+    double kn = (4.0 / 3.0) * p->Y_eff * sRd;
+    double gn = -2.0 * sqrt56 * p->beta * sqrt(Sn * in->m_eff);
+    double gt = -2.0 * sqrt56 * p->beta * sqrt(St * in->m_eff);
+    double fn = kn * d + gn * in->depth_rate;
+    double dfn_dd = d > 0.0 ? Sn + gn * in->depth_rate / (4.0 * d) : 0.0, dfn_dr = gn;
+    if (fn < 0.0) fn = 0.0, dfn_dd = 0.0, dfn_dr = 0.0;
+    td_mat3 dFt_dv;
+    td_vec3 dk, dc, dmax;
+    tangential_history_jacobian(St, gt, p->friction * fn, in->normal, in->v_rel, in->dt, history,
+                                (int)p->tangential_cap, &dFt_dv, &dk, &dc, &dmax);
+    double dSt_dd = d > 0.0 ? St / (2.0 * d) : 0.0, dgt_dd = d > 0.0 ? gt / (4.0 * d) : 0.0;
+    td_vec3 dFt_dd = v3_add(v3_add(v3_scale(dk, dSt_dd), v3_scale(dc, dgt_dd)), v3_scale(dmax, p->friction * dfn_dd));
+    j->dF_ddepth = v3_add(v3_scale(in->normal, dfn_dd), dFt_dd);
+    j->dF_drate = v3_add(v3_scale(in->normal, dfn_dr), v3_scale(dmax, p->friction * dfn_dr));
+    j->dF_dv = dFt_dv;
+}
+void hertz_jacobian_batch(const void *params, int count, const td_contact_input *in, const double *history,
+                          td_contact_jacobian *jac, int history_stride);
+
 #endif

@@ -24,3 +24,10 @@ void linear_batch(const void *params, int count, const td_contact_input *in, dou
     const td_linear_params *p = params;
     for (int i = 0; i < count; ++i) linear_force(p, &in[i], history + (size_t)i * history_stride, &out[i]);
 }
+
+void linear_jacobian_batch(const void *params, int count, const td_contact_input *in, const double *history,
+                           td_contact_jacobian *jac, int history_stride)
+{
+    const td_linear_params *p = params;
+    for (int i = 0; i < count; ++i) linear_jacobian(p, &in[i], history + (size_t)i * history_stride, &jac[i]);
+}

@@ -96,4 +96,23 @@ extern const td_param_desc linear_params_desc[TD_LINEAR_PARAM_COUNT];
 void linear_batch(const void *params, int count, const td_contact_input *in, double *history,
                   td_contact_output *out, int history_stride);
 
+/* The derivatives of linear_force (law_common.h); history before the call. */
+static inline void linear_jacobian(const td_linear_params *p, const td_contact_input *in, const double *history,
+                                   td_contact_jacobian *j)
+{
+    double c_n = p->zeta >= 0.0 ? 2.0 * p->zeta * sqrt(in->m_eff * p->k_n) : p->c_n;
+    double fn = p->k_n * in->depth + c_n * in->depth_rate;
+    double dfn_dd = p->k_n, dfn_dr = c_n;
+    if (fn < 0.0) fn = 0.0, dfn_dd = 0.0, dfn_dr = 0.0;
+    td_mat3 dFt_dv;
+    td_vec3 dk, dc, dmax;
+    tangential_history_jacobian(p->kt_ratio * p->k_n, p->c_t, p->friction * fn, in->normal, in->v_rel, in->dt,
+                                history, TD_TANGENTIAL_CAP_LAMMPS, &dFt_dv, &dk, &dc, &dmax);
+    j->dF_ddepth = v3_add(v3_scale(in->normal, dfn_dd), v3_scale(dmax, p->friction * dfn_dd));
+    j->dF_drate = v3_add(v3_scale(in->normal, dfn_dr), v3_scale(dmax, p->friction * dfn_dr));
+    j->dF_dv = dFt_dv;
+}
+void linear_jacobian_batch(const void *params, int count, const td_contact_input *in, const double *history,
+                           td_contact_jacobian *jac, int history_stride);
+
 #endif

@@ -22,9 +22,9 @@ const td_param_desc penalty_params_desc[] = {
      "slip speed from which friction is the dynamic coefficient (m/s), default 20 mm/s"},
     {"max_depth", TD_Q_LENGTH, offsetof(td_penalty_params, max_depth), TD_POSITIVE, TD_OPTIONAL, 1e-3,
      "deepest expected depth, where the dt check takes the stiffness when exponent != 1 (m)"},
-    {"rate_limit", TD_Q_CHOICE, offsetof(td_penalty_params, rate_limit), TD_ANY, TD_OPTIONAL, TD_PENALTY_LIMIT_STEP,
-     "step|none: cap damping and friction at the force that stops the point's relative motion in one step "
-     "(default), or the law as written (then dt < m/c)"},
+    {"rate_limit", TD_Q_CHOICE, offsetof(td_penalty_params, rate_limit), TD_ANY, TD_OPTIONAL, TD_PENALTY_LIMIT_NONE,
+     "step|none: the law as written (none, the default), or, with the explicit integrator only, damping and "
+     "friction capped at the force that stops the point's relative motion in one step"},
 };
 
 void penalty_batch(const void *params, int count, const td_contact_input *in, double *history,
@@ -34,4 +34,13 @@ void penalty_batch(const void *params, int count, const td_contact_input *in, do
     (void)history_stride;
     const td_penalty_params *p = params;
     for (int i = 0; i < count; ++i) penalty_force(p, &in[i], &out[i]);
+}
+
+void penalty_jacobian_batch(const void *params, int count, const td_contact_input *in, const double *history,
+                            td_contact_jacobian *jac, int history_stride)
+{
+    (void)history;
+    (void)history_stride;
+    const td_penalty_params *p = params;
+    for (int i = 0; i < count; ++i) penalty_jacobian(p, &in[i], &jac[i]);
 }

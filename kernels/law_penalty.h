@@ -110,4 +110,46 @@ extern const td_param_desc penalty_params_desc[TD_PENALTY_PARAM_COUNT];
 void penalty_batch(const void *params, int count, const td_contact_input *in, double *history,
                    td_contact_output *out, int history_stride);
 
+/* The derivatives of penalty_force (law_common.h). With the rate limit on, the capped dashpot
+   and friction are differentiated as the capped forms (m/dt constants). */
+static inline void penalty_jacobian(const td_penalty_params *p, const td_contact_input *in, td_contact_jacobian *j)
+{
+    td_vec3 n = in->normal;
+    double d = in->depth > 0.0 ? in->depth : 0.0;
+    double spring = p->e == 1.0 ? p->k * d : p->k * pow(d, p->e);
+    double dspring = in->depth > 0.0 ? (p->e == 1.0 ? p->k : p->e * p->k * pow(d, p->e - 1.0)) : 0.0;
+    double c = td_step(d, 0.0, 0.0, p->d_ramp, p->c);
+    double dc = in->depth > 0.0 ? td_step_rate(d, 0.0, 0.0, p->d_ramp, p->c) : 0.0;
+    bool is_limited = p->rate_limit == TD_PENALTY_LIMIT_STEP && in->dt > 0.0;
+    if (is_limited && in->m_normal > 0.0 && c > in->m_normal / in->dt) c = in->m_normal / in->dt, dc = 0.0;
+    double fn = spring + c * in->depth_rate;
+    double dfn_dd = dspring + dc * in->depth_rate, dfn_dr = c;
+    if (fn < 0.0) fn = 0.0, dfn_dd = 0.0, dfn_dr = 0.0;
+    td_vec3 vt = v3_reject(in->v_rel, n);
+    double v = v3_len(vt);
+    td_vec3 t = v > 0.0 ? v3_scale(vt, 1.0 / v) : v3_zero();
+    double mu = v > 0.0 ? penalty_friction(p, v) : 0.0;
+    /* mu'(v) of the two STEP pieces */
+    double mu_s = p->mu_s > 0.0 ? p->mu_s : p->mu_d, dmu = 0.0;
+    if (v < p->v_s) dmu = td_step_rate(v, 0.0, 0.0, p->v_s, mu_s);
+    else if (v < p->v_d) dmu = td_step_rate(v, p->v_s, mu_s, p->v_d, p->mu_d);
+    td_mat3 P = m3_plane(n);
+    td_mat3 dFt_dv = m3_zero();
+    td_vec3 dFt_dfn = v3_scale(t, -mu);
+    if (v > 0.0) {
+        /* F_t = -mu(v) fn t, t = vt/v: dF_t/dv_rel = -fn (mu' t t^T + mu/v (P - t t^T)) */
+        td_mat3 tt = m3_outer(t, t);
+        dFt_dv = m3_scale(m3_add(m3_scale(tt, dmu), m3_scale(m3_sub(P, tt), mu / v)), -fn);
+        if (is_limited && in->m_tangent > 0.0 && mu * fn > in->m_tangent * v / in->dt) {
+            dFt_dv = m3_scale(P, -in->m_tangent / in->dt);
+            dFt_dfn = v3_zero();
+        }
+    }
+    j->dF_ddepth = v3_add(v3_scale(n, dfn_dd), v3_scale(dFt_dfn, dfn_dd));
+    j->dF_drate = v3_add(v3_scale(n, dfn_dr), v3_scale(dFt_dfn, dfn_dr));
+    j->dF_dv = dFt_dv;
+}
+void penalty_jacobian_batch(const void *params, int count, const td_contact_input *in, const double *history,
+                            td_contact_jacobian *jac, int history_stride);
+
 #endif

@@ -86,4 +86,16 @@ static inline td_mat3 m3_skew(td_vec3 a)
     return r;
 }
 
+/* a b^T */
+static inline td_mat3 m3_outer(td_vec3 a, td_vec3 b)
+{
+    td_mat3 r = {{{a.x * b.x, a.x * b.y, a.x * b.z}, {a.y * b.x, a.y * b.y, a.y * b.z}, {a.z * b.x, a.z * b.y, a.z * b.z}}};
+    return r;
+}
+static inline td_mat3 m3_sub(td_mat3 a, td_mat3 b) { return m3_add(a, m3_scale(b, -1.0)); }
+/* I - n n^T: the projection onto the plane across the unit vector n */
+static inline td_mat3 m3_plane(td_vec3 n) { return m3_sub(m3_identity(), m3_outer(n, n)); }
+/* a^T M for a row vector a, returned as a vector */
+static inline td_vec3 v3_mul_m3(td_vec3 a, td_mat3 m) { return m3_tmul_v(m, a); }
+
 #endif

@@ -11,7 +11,7 @@
 #ifndef TD_TANGENTIAL_HISTORY_H
 #define TD_TANGENTIAL_HISTORY_H
 
-#include "vec3.h"
+#include "mat3.h"
 
 enum { TD_TANGENTIAL_HISTORY = 3 };  /* doubles: the spring s (m), world axes */
 
@@ -98,6 +98,37 @@ static inline td_vec3 tangential_history_force_cap(double k_t, double c_t, doubl
     history[2] = s.z;
     *ft_len = len;
     return ft;
+}
+
+/* Derivatives of tangential_history_force_cap's F_t (same arguments, history before the call):
+   *dF_dv (3x3) with respect to v_rel, and the vectors dF/dk_t, dF/dc_t, dF/dft_max, so that a law
+   whose k_t, c_t or cap depend on depth can chain them. */
+static inline void tangential_history_jacobian(double k_t, double c_t, double ft_max, td_vec3 n, td_vec3 v_rel,
+                                               double dt, const double *history, int cap, td_mat3 *dF_dv,
+                                               td_vec3 *dF_dk, td_vec3 *dF_dc, td_vec3 *dF_dmax)
+{
+    td_vec3 vt;
+    td_vec3 s = tangential_spring_advance(n, v_rel, dt, history, &vt);
+    td_mat3 P = m3_plane(n);
+    /* stick: F = -k s - c vt, s = s0' + vt dt */
+    td_vec3 g = v3_scale(s, -k_t);
+    double c_g = cap == TD_TANGENTIAL_CAP_LIGGGHTS ? 0.0 : c_t;  /* damping inside the capped part */
+    g = v3_madd(g, vt, -c_g);
+    double len = v3_len(g);
+    if (len > ft_max && len > 0.0) {
+        /* sliding: F = ft_max g/|g|, dF = ft_max/|g| (I - gg^T/|g|^2) dg + g/|g| dft_max */
+        td_vec3 gh = v3_scale(g, 1.0 / len);
+        td_mat3 Q = m3_scale(m3_plane(gh), ft_max / len);
+        *dF_dv = m3_mul(Q, m3_scale(P, -(k_t * dt + c_g)));
+        *dF_dk = m3_mul_v(Q, v3_neg(s));
+        *dF_dc = m3_mul_v(Q, v3_scale(vt, -(c_g > 0.0 ? 1.0 : 0.0)));
+        *dF_dmax = gh;
+        return;
+    }
+    *dF_dv = m3_scale(P, -(k_t * dt + c_t));
+    *dF_dk = v3_neg(s);
+    *dF_dc = v3_neg(vt);
+    *dF_dmax = v3_zero();
 }
 
 #endif

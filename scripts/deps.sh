@@ -3,7 +3,7 @@
 # Idempotent: it checks with dpkg first and only calls apt-get when something is missing.
 # As root it installs; otherwise it prints the exact command to run.
 set -e
-PKGS="build-essential pkg-config libfcl-dev libccd-dev libcmocka-dev libcjson-dev libgsl-dev gnuplot-nox openmpi-bin libopenmpi-dev"
+PKGS="build-essential pkg-config libfcl-dev libccd-dev libcmocka-dev libcjson-dev libgsl-dev libsuitesparse-dev gnuplot-nox openmpi-bin libopenmpi-dev"
 missing=""
 for p in $PKGS; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

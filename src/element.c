@@ -21,6 +21,7 @@
 #include "bushing.h"
 #include "element_motor.h"
 #include "element_spring.h"
+#include "jacobian.h"
 #include "quat.h"
 
 /* ---- shared kinematics -------------------------------------------------------------------- */
@@ -107,6 +108,94 @@ static void pin_force(td_element *e, const td_bushing_params *p, const td_kin *a
     e->report[1] = out.pin_torque;
     e->report[2] = out.theta;
     e->report[3] = v3_len(v3_sub(in.p_b, in.p_a));
+}
+
+/* The wrenches of a force F (its derivative dF) acting on b at point m (dm) and -F on a at m, plus
+   a couple C (dC) on b and -C on a: written into jac's rows. */
+static void element_store_wrench(const td_kin *a, const td_kin *b, td_vec3 m, const td_dvec *dm, td_vec3 F,
+                                 const td_dvec *dF, td_vec3 C, const td_dvec *dC, td_element_jacobian *jac)
+{
+    td_dvec xa = dvec_centre(0), xb = dvec_centre(1);
+    td_dvec ra = dvec_madd(dm, &xa, -1.0), rb = dvec_madd(dm, &xb, -1.0);
+    td_dvec tb = dvec_cross(v3_sub(m, b->x), &rb, F, dF);
+    td_dvec ta = dvec_cross(v3_sub(m, a->x), &ra, F, dF);
+    if (dC) tb = dvec_madd(&tb, dC, 1.0), ta = dvec_madd(&ta, dC, 1.0);
+    (void)C;
+    dvec_store(dF, 0, -1.0, jac->K, jac->D);
+    dvec_store(&ta, 1, -1.0, jac->K, jac->D);
+    dvec_store(dF, 2, 1.0, jac->K, jac->D);
+    dvec_store(&tb, 3, 1.0, jac->K, jac->D);
+}
+
+/* pin_force's derivatives: the kernel's (bushing_jacobian) chained through the anchors, axes and
+   references of the two bodies; F and the couple act at the anchors' midpoint. */
+static void pin_jacobian(const td_element *e, const td_bushing_params *p, const td_kin *a, const td_kin *b,
+                         td_element_jacobian *jac)
+{
+    td_bushing_input in;
+    td_vec3 arm_a = quat_rotate(a->q, e->anchor_a), arm_b = quat_rotate(b->q, e->anchor_b);
+    in.p_a = v3_add(a->x, arm_a);
+    in.p_b = v3_add(b->x, arm_b);
+    in.v_a = kin_point_velocity(a, in.p_a);
+    in.v_b = kin_point_velocity(b, in.p_b);
+    in.w_a = a->w;
+    in.w_b = b->w;
+    in.u_a = quat_rotate(a->q, e->axis_a);
+    in.u_b = quat_rotate(b->q, e->axis_b);
+    in.ref_a = quat_rotate(a->q, v3(e->state[0], e->state[1], e->state[2]));
+    in.ref_b = quat_rotate(b->q, v3(e->state[3], e->state[4], e->state[5]));
+    in.theta_prev = e->state[6];
+    td_bushing_output out;
+    bushing_force(p, &in, &out);
+    td_bushing_jacobian bj;
+    bushing_jacobian(p, &in, &bj);
+
+    td_dvec dpa = dvec_point(0, arm_a), dpb = dvec_point(1, arm_b);
+    td_dvec dd = dvec_madd(&dpb, &dpa, -1.0);
+    td_dvec dva = dvec_point_velocity(0, arm_a, a->w), dvb = dvec_point_velocity(1, arm_b, b->w);
+    td_dvec dv = dvec_madd(&dvb, &dva, -1.0);
+    td_dvec dua = dvec_body_vector(0, in.u_a), dub = dvec_body_vector(1, in.u_b);
+    td_dvec dra = dvec_body_vector(0, in.ref_a), drb = dvec_body_vector(1, in.ref_b);
+    td_dvec dwa = dvec_angular_velocity(0), dwb = dvec_angular_velocity(1);
+    td_dvec dw = dvec_madd(&dwb, &dwa, -1.0);
+
+    td_dvec dF = dvec_mul(bj.dF_dd, &dd);
+    dF = dvec_add_mul(&dF, bj.dF_dv, &dv);
+    dF = dvec_add_mul(&dF, bj.dF_dua, &dua);
+    dF = dvec_add_mul(&dF, bj.dF_dub, &dub);
+    td_dvec dC = dvec_mul(bj.dC_dua, &dua);
+    dC = dvec_add_mul(&dC, bj.dC_dub, &dub);
+    dC = dvec_add_mul(&dC, bj.dC_dra, &dra);
+    dC = dvec_add_mul(&dC, bj.dC_drb, &drb);
+    dC = dvec_add_mul(&dC, bj.dC_dw, &dw);
+    td_dvec dm = dvec_madd(&dpa, &dpb, 1.0);
+    for (int i = 0; i < 4; ++i) dm.K[i] = m3_scale(dm.K[i], 0.5), dm.D[i] = m3_scale(dm.D[i], 0.5);
+    memset(jac, 0, sizeof *jac);
+    element_store_wrench(a, b, out.point, &dm, out.force, &dF, out.torque, &dC, jac);
+}
+
+static void bushing_elem_jacobian(const td_element *e, const td_kin *a, const td_kin *b, double t, double dt,
+                                  td_element_jacobian *jac)
+{
+    (void)t;
+    (void)dt;
+    pin_jacobian(e, e->params, a, b, jac);
+}
+static void revolute_jacobian(const td_element *e, const td_kin *a, const td_kin *b, double t, double dt,
+                              td_element_jacobian *jac)
+{
+    (void)t;
+    (void)dt;
+    td_bushing_params p = bushing_from_revolute(e->params);
+    pin_jacobian(e, &p, a, b, jac);
+}
+static void prismatic_jacobian(const td_element *e, const td_kin *a, const td_kin *b, double t, double dt,
+                               td_element_jacobian *jac)
+{
+    (void)t;
+    (void)dt;
+    td_bushing_params p = bushing_from_prismatic(e->params);
+    pin_jacobian(e, &p, a, b, jac);
 }
 
 static void bushing_elem_force(td_element *e, const td_kin *a, const td_kin *b, double t, double dt,
@@ -222,6 +311,36 @@ static void spring_elem_force(td_element *e, const td_kin *a, const td_kin *b, d
     e->report[1] = s - e->state[0];
 }
 
+/* F = u f(s, s_rate) at the anchors' midpoint, s = d.u, s_rate = v.u, u fixed in a */
+static void spring_elem_jacobian(const td_element *e, const td_kin *a, const td_kin *b, double t, double dt,
+                                 td_element_jacobian *jac)
+{
+    (void)t;
+    (void)dt;
+    const td_spring_params *p = e->params;
+    td_vec3 u = quat_rotate(a->q, e->axis_a);
+    td_vec3 arm_a = quat_rotate(a->q, e->anchor_a), arm_b = quat_rotate(b->q, e->anchor_b);
+    td_vec3 p_a = v3_add(a->x, arm_a), p_b = v3_add(b->x, arm_b);
+    td_vec3 d = v3_sub(p_b, p_a), v = v3_sub(kin_point_velocity(b, p_b), kin_point_velocity(a, p_a));
+    double f = spring_force(p, v3_dot(d, u), v3_dot(v, u), e->state[0]);
+    td_dvec dpa = dvec_point(0, arm_a), dpb = dvec_point(1, arm_b);
+    td_dvec dd = dvec_madd(&dpb, &dpa, -1.0);
+    td_dvec dva = dvec_point_velocity(0, arm_a, a->w), dvb = dvec_point_velocity(1, arm_b, b->w);
+    td_dvec dv = dvec_madd(&dvb, &dva, -1.0);
+    td_dvec du = dvec_body_vector(0, u);
+    /* dF = u df + f du, df = -k (u^T dd + d^T du) - c (u^T dv + v^T du) */
+    td_mat3 uu = m3_outer(u, u);
+    td_dvec dF = dvec_mul(m3_scale(uu, -p->k), &dd);
+    dF = dvec_add_mul(&dF, m3_scale(m3_outer(u, d), -p->k), &du);
+    dF = dvec_add_mul(&dF, m3_scale(uu, -p->c), &dv);
+    dF = dvec_add_mul(&dF, m3_scale(m3_outer(u, v), -p->c), &du);
+    dF = dvec_madd(&dF, &du, f);
+    td_dvec dm = dvec_madd(&dpa, &dpb, 1.0);
+    for (int i = 0; i < 4; ++i) dm.K[i] = m3_scale(dm.K[i], 0.5), dm.D[i] = m3_scale(dm.D[i], 0.5);
+    memset(jac, 0, sizeof *jac);
+    element_store_wrench(a, b, v3_scale(v3_add(p_a, p_b), 0.5), &dm, v3_scale(u, f), &dF, v3_zero(), NULL, jac);
+}
+
 static double spring_elem_critical(const td_element *e, double m_eff, double i_eff)
 {
     (void)i_eff;
@@ -260,6 +379,31 @@ static void motor_elem_force(td_element *e, const td_kin *a, const td_kin *b, do
     e->report[2] = motor_target_speed(p, t);
 }
 
+/* torque u M on b, -u M on a; M = k_p (lag + e_w dt) + k_d e_w, e_w = w_ref - (w_b - w_a).u, u fixed
+   in a (the lag advanced over this step: dM/dw = -(k_p dt + k_d)); a saturated motor's M is
+   constant. M itself is the report that force wrote at this state. */
+static void motor_elem_jacobian(const td_element *e, const td_kin *a, const td_kin *b, double t, double dt,
+                                td_element_jacobian *jac)
+{
+    const td_motor_params *p = e->params;
+    td_vec3 u = quat_rotate(a->q, e->axis_a);
+    (void)t;
+    td_vec3 w_rel = v3_sub(b->w, a->w);
+    double m = e->report[0];  /* the torque force computed at this state */
+    bool saturated = p->max_torque > 0.0 && fabs(m) >= p->max_torque;
+    double dm_dw = saturated ? 0.0 : -(p->k_p * dt + p->k_d);
+    td_dvec du = dvec_body_vector(0, u);
+    td_dvec dwa = dvec_angular_velocity(0), dwb = dvec_angular_velocity(1);
+    td_dvec dw = dvec_madd(&dwb, &dwa, -1.0);
+    /* d(u M) = M du + u dM, dM = dm_dw (u^T dw + w_rel^T du) */
+    td_dvec dT = dvec_mul(m3_scale(m3_outer(u, u), dm_dw), &dw);
+    dT = dvec_add_mul(&dT, m3_scale(m3_outer(u, w_rel), dm_dw), &du);
+    dT = dvec_madd(&dT, &du, m);
+    memset(jac, 0, sizeof *jac);
+    dvec_store(&dT, 1, -1.0, jac->K, jac->D);
+    dvec_store(&dT, 3, 1.0, jac->K, jac->D);
+}
+
 static double motor_elem_critical(const td_element *e, double m_eff, double i_eff)
 {
     (void)m_eff;
@@ -286,16 +430,19 @@ static const td_param_desc motor_desc[] = {
 
 const td_element_info td_elements[] = {
     {"bushing", sizeof(td_bushing_params), TD_TABLE(bushing_desc), pin_init, bushing_elem_force,
-     bushing_elem_critical, PIN_REPORT,
+     bushing_elem_jacobian, bushing_elem_critical, PIN_REPORT,
      "RecurDyn track bushing: radial/axial springs, pin rotation with a free angle, stiff bending"},
-    {"revolute", sizeof(td_joint_params), TD_TABLE(revolute_desc), pin_init, revolute_force, revolute_critical,
+    {"revolute", sizeof(td_joint_params), TD_TABLE(revolute_desc), pin_init, revolute_force, revolute_jacobian,
+     revolute_critical,
      PIN_REPORT, "revolute joint as a stiff bushing with the pin rotation free"},
-    {"prismatic", sizeof(td_joint_params), TD_TABLE(prismatic_desc), pin_init, prismatic_force, prismatic_critical,
+    {"prismatic", sizeof(td_joint_params), TD_TABLE(prismatic_desc), pin_init, prismatic_force, prismatic_jacobian,
+     prismatic_critical,
      PIN_REPORT, "prismatic joint as a stiff bushing with the translation along the axis free"},
     {"spring", sizeof(td_spring_params), TD_TABLE(spring_desc), spring_elem_init, spring_elem_force,
-     spring_elem_critical, {"force", "extension"}, {"N", "m"},
+     spring_elem_jacobian, spring_elem_critical, {"force", "extension"}, {"N", "m"},
      "preloaded linear spring-damper along axis_a (the tensioner: F = F_t - k ds - c ds/dt)"},
-    {"motor", sizeof(td_motor_params), TD_TABLE(motor_desc), motor_elem_init, motor_elem_force, motor_elem_critical,
+    {"motor", sizeof(td_motor_params), TD_TABLE(motor_desc), motor_elem_init, motor_elem_force,
+     motor_elem_jacobian, motor_elem_critical,
      {"torque", "speed", "target_speed"}, {"N*m", "rad/s", "rad/s"},
      "PD motor driving b's angular velocity relative to a about axis_a along a STEP profile; torque M_D"},
 };

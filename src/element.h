@@ -9,6 +9,7 @@
 #ifndef TD_ELEMENT_H
 #define TD_ELEMENT_H
 
+#include "jacobian.h"
 #include "params.h"
 #include "types.h"
 
@@ -38,6 +39,10 @@ typedef struct td_element {
     double report[TD_ELEMENT_REPORT_MAX];  /* kind-defined outputs, see td_element_info.report */
 } td_element;
 
+/* An element's Jacobian is a td_pair_jacobian (kernels/jacobian.h): rows the wrenches on a and b,
+   columns the two bodies' positions (K) and velocities (D). */
+typedef td_pair_jacobian td_element_jacobian;
+
 typedef struct td_element_info {
     const char *name;               /* JSON "type" value */
     size_t params_size;
@@ -48,6 +53,9 @@ typedef struct td_element_info {
     /* the wrenches at time t (s); also fills e->report */
     void (*force)(td_element *e, const td_kin *a, const td_kin *b, double t, double dt,
                   td_wrench *on_a, td_wrench *on_b);
+    /* the derivatives of force's wrenches at the same state, t and dt (e->state as force left it) */
+    void (*jacobian)(const td_element *e, const td_kin *a, const td_kin *b, double t, double dt,
+                     td_element_jacobian *jac);
     /* sqrt(m/k) over its translational and rotational stiffnesses */
     double (*critical_time)(const td_element *e, double m_eff, double inertia_eff);
     const char *report[TD_ELEMENT_REPORT_MAX];  /* names of report[] entries, e.g. "axial_force" */

@@ -84,18 +84,21 @@ const td_law_info td_laws[] = {
     /* name  params size  descriptors  history  resolve  batch  dt limit  doc  adds_to_previous */
     {"hertz_mindlin", sizeof(td_hertz_params), TD_TABLE(hertz_params_desc), TD_HERTZ_HISTORY, hertz_resolve_any,
      hertz_batch, hertz_critical,
-     "Hertz-Mindlin with tangential history (LIGGGHTS hertz tangential history); E, nu from the materials", 0},
+     "Hertz-Mindlin with tangential history (LIGGGHTS hertz tangential history); E, nu from the materials", 0,
+     hertz_jacobian_batch},
     {"linear", sizeof(td_linear_params), TD_TABLE(linear_params_desc), TD_LINEAR_HISTORY, linear_resolve_any,
      linear_batch, linear_critical,
-     "linear spring-dashpot with Coulomb friction and tangential history; damping or restitution", 0},
+     "linear spring-dashpot with Coulomb friction and tangential history; damping or restitution", 0,
+     linear_jacobian_batch},
     {"penalty", sizeof(td_penalty_params), TD_TABLE(penalty_params_desc), 0, no_resolve, penalty_batch,
      penalty_critical,
-     "RecurDyn-style penalty contact k d^e + STEP-ramped damping, regularised stick-slip friction", 0},
+     "RecurDyn-style penalty contact k d^e + STEP-ramped damping, regularised stick-slip friction", 0,
+     penalty_jacobian_batch},
     {"rolling_epsd", sizeof(td_rolling_params), TD_TABLE(rolling_params_desc), TD_ROLLING_HISTORY, no_resolve,
      rolling_batch, no_critical,
-     "EPSD rolling resistance (Ai et al. 2011, LIGGGHTS epsd2), added after a base law", 1},
+     "EPSD rolling resistance (Ai et al. 2011, LIGGGHTS epsd2), added after a base law", 1, NULL},
     {"cohesion_sjkr", sizeof(td_cohesion_params), TD_TABLE(cohesion_params_desc), 0, no_resolve, cohesion_batch,
-     no_critical, "simplified JKR cohesion, pull = energy density * contact area (LIGGGHTS sjkr), added", 1},
+     no_critical, "simplified JKR cohesion, pull = energy density * contact area (LIGGGHTS sjkr), added", 1, NULL},
 };
 const int td_law_count = (int)(sizeof td_laws / sizeof td_laws[0]);
 

@@ -32,6 +32,11 @@ typedef struct td_law_info {
     /* 0: a base law, writes the output; 1: added after a base law, adds to its output
        (cohesion_sjkr, rolling_epsd; see kernels/law_common.h) */
     int adds_to_previous;
+    /* the derivatives of batch's forces at the same inputs, history before the call (the implicit
+       integrator's Jacobian); every base law has one, the added laws (which body contacts refuse)
+       may leave it NULL */
+    void (*jacobian_batch)(const void *params, int count, const td_contact_input *in, const double *history,
+                           td_contact_jacobian *jac, int history_stride);
 } td_law_info;
 
 extern const td_law_info td_laws[];

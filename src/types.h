@@ -32,8 +32,30 @@ typedef enum td_planar {
     TD_PLANAR_XZ,        /* motion in the x-z plane: no y translation, rotation about y only */
 } td_planar;
 
+/* How bodies are integrated (SPEC 2.1; docs/integrator.md). */
+typedef enum td_integrator {
+    TD_INTEGRATOR_IMPLICIT = 0,  /* BDF2 with Newton iterations and event-controlled substeps (default) */
+    TD_INTEGRATOR_EXPLICIT,      /* symplectic Euler at dt (DEM grains always use it) */
+} td_integrator;
+
+typedef struct td_implicit_spec {
+    double tolerance;    /* m/s    Newton converges when the last correction of every body's
+                                   velocity is below this (angular: this over the body's radius of
+                                   gyration) */
+    int max_iterations;  /* 1      Newton iterations before the substep is halved */
+    double event_depth;  /* m      a point that appears during a substep deeper than this (and
+                                   deeper than its pair's points were) makes the substep be redone
+                                   at half the size: contacts begin within a small step */
+    int max_halvings;    /* 1      smallest substep dt / 2^max_halvings; below it a failed Newton
+                                   solve stops the run */
+} td_implicit_spec;
+td_implicit_spec td_implicit_spec_default(void);
+
 typedef struct td_world_spec {
-    double dt;           /* s      step size, one for the whole world */
+    double dt;           /* s      step size, one for the whole world: the implicit integrator's
+                                   macro step (sensors, output), the explicit one's step */
+    td_integrator integrator;
+    td_implicit_spec implicit;
     td_vec3 gravity;     /* m/s^2  */
     td_planar planar;    /* planar lock for comparison with 2-D models (SPEC 2.1) */
     int threads;         /* OpenMP threads, 0 = OpenMP default */

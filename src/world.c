@@ -19,11 +19,15 @@
 #include "body.h"
 #include "contact.h"
 #include "dem.h"
+#include "implicit.h"
+#include "element_motor.h"
+#include "law_penalty.h"
 #include "shape.h"
 #include "world_internal.h"
 
 const char *const td_stage_names[TD_STAGE_COUNT] = {
-    "collide", "contacts", "elements", "particles", "terrain", "integrate", "sensors", "output",
+    "collide", "contacts", "elements", "particles", "terrain", "integrate", "jacobian", "factor", "solve",
+    "sensors", "output",
 };
 
 td_world_spec td_world_spec_default(void)
@@ -34,6 +38,18 @@ td_world_spec td_world_spec_default(void)
     s.gravity = v3(0.0, 0.0, -9.81);
     s.planar = TD_PLANAR_NONE;
     s.threads = 0;
+    s.integrator = TD_INTEGRATOR_IMPLICIT;
+    s.implicit = td_implicit_spec_default();
+    return s;
+}
+
+td_implicit_spec td_implicit_spec_default(void)
+{
+    td_implicit_spec s;
+    s.tolerance = 1e-6;
+    s.max_iterations = 25;
+    s.event_depth = 2e-6;
+    s.max_halvings = 14;
     return s;
 }
 
@@ -62,6 +78,7 @@ void world_destroy(td_world *w)
     for (int i = 0; i < w->pair_law_count; ++i) td_free(w->pair_laws[i].params);
     for (int i = 0; i < w->element_count; ++i) td_free(w->elements[i].params);
     if (w->collide) collide_destroy(w->collide);
+    implicit_destroy(w->implicit);
     particles_destroy(w->particles);
     td_free(w->materials);
     td_free(w->bodies);
@@ -79,6 +96,8 @@ void world_destroy(td_world *w)
     td_free(w->scratch_out);
     td_free(w->scratch_history);
     td_free(w->scratch_index);
+    td_free(w->scratch_jac);
+    td_free(w->trial_active);
     td_free(w->body_points);
     td_free(w->element_wrench);
     td_free(w);
@@ -292,6 +311,39 @@ static double body_axis_inertia(const td_world *w, int i, td_vec3 axis_world)
 
 static const char *body_label(const td_world *w, int i) { return i < 0 ? "ground" : w->bodies[i].name; }
 
+/* The implicit step is stable at any dt; what it must resolve is the drive: a motor's STEP ramp
+   or a prescribed body's over fewer than TD_RAMP_STEPS steps would be a jerk, not a ramp. Contact
+   events are resolved by the substeps (implicit.h); the shortest contact period is reported
+   (world_accuracy) so that a user sees how many steps carry it. */
+enum { TD_RAMP_STEPS = 10 };
+static td_status finalize_accuracy_check(td_world *w, td_error *err)
+{
+    int motor = element_find("motor");
+    for (int i = 0; i < w->element_count; ++i) {
+        const td_element *e = &w->elements[i];
+        if (e->kind != motor) continue;
+        const td_motor_params *p = e->params;
+        double ramp = p->t1 - p->t0;
+        if (ramp > 0.0 && w->spec.dt > ramp / TD_RAMP_STEPS)
+            return td_error_set(err, TD_ERR_INPUT,
+                                "dt: %.4g s does not resolve the drive: motor '%s' ramps its speed over %.4g s, so use "
+                                "dt <= %.3g s (%d steps over the ramp)",
+                                w->spec.dt, e->name, ramp, ramp / TD_RAMP_STEPS, TD_RAMP_STEPS);
+    }
+    for (int i = 0; i < w->body_count; ++i) {
+        const td_motion_spec *m = &w->bodies[i].motion;
+        if (w->bodies[i].kind != TD_BODY_PRESCRIBED) continue;
+        double ramps[2] = {m->has_angular ? m->w_t1 - m->w_t0 : 0.0, m->has_linear ? m->v_t1 - m->v_t0 : 0.0};
+        for (int k = 0; k < 2; ++k)
+            if (ramps[k] > 0.0 && w->spec.dt > ramps[k] / TD_RAMP_STEPS)
+                return td_error_set(err, TD_ERR_INPUT,
+                                    "dt: %.4g s does not resolve the motion of body '%s', which ramps over %.4g s: use "
+                                    "dt <= %.3g s (%d steps over the ramp)",
+                                    w->spec.dt, w->bodies[i].name, ramps[k], ramps[k] / TD_RAMP_STEPS, TD_RAMP_STEPS);
+    }
+    return TD_OK;
+}
+
 static td_status finalize_dt_check(td_world *w, td_error *err)
 {
     double t_min = INFINITY;
@@ -337,6 +389,7 @@ static td_status finalize_dt_check(td_world *w, td_error *err)
     }
     w->critical_dt = t_min;
     snprintf(w->critical_what, sizeof w->critical_what, "%s", what);
+    if (w->spec.integrator == TD_INTEGRATOR_IMPLICIT) return finalize_accuracy_check(w, err);
     if (isfinite(t_min) && w->spec.dt > TD_DT_SAFETY * t_min)
         return td_error_set(err, TD_ERR_INPUT,
                             "dt: %.4g s is above the safe step for %s: its critical time is %.3g s, "
@@ -381,6 +434,13 @@ td_status world_finalize(td_world *w, td_error *err)
         if (w->pair_law_of[p->material_a * nm + p->material_b] >= 0)
             return td_error_set(err, TD_ERR_INPUT, "contacts: materials '%s' and '%s' have more than one contact law",
                                 w->materials[p->material_a].name, w->materials[p->material_b].name);
+        if (p->law == law_find("penalty") && w->spec.integrator == TD_INTEGRATOR_IMPLICIT &&
+            ((const td_penalty_params *)p->params)->rate_limit == TD_PENALTY_LIMIT_STEP)
+            return td_error_set(err, TD_ERR_INPUT,
+                                "contacts: the penalty law between '%s' and '%s' has rate_limit \"step\", which only the "
+                                "explicit integrator uses (the implicit one carries the law as written): drop it, or set "
+                                "\"integrator\": \"explicit\"",
+                                w->materials[p->material_a].name, w->materials[p->material_b].name);
         if (law->resolve) law->resolve(p->params, &w->materials[p->material_a].m, &w->materials[p->material_b].m);
         w->pair_law_of[p->material_a * nm + p->material_b] = i;
         w->pair_law_of[p->material_b * nm + p->material_a] = i;
@@ -394,6 +454,7 @@ td_status world_finalize(td_world *w, td_error *err)
     /* 4. collision objects, 5. the step-size check */
     w->collide = collide_create(w);
     if (finalize_dt_check(w, err) != TD_OK) return err->status;
+    if (w->spec.integrator == TD_INTEGRATOR_IMPLICIT && w->body_count > 0) w->implicit = implicit_create(w);
     w->is_finalized = true;
     return TD_OK;
 }
@@ -408,7 +469,7 @@ td_status world_finalize(td_world *w, td_error *err)
    the weeder under load 5), so they stay serial */
 enum { TD_ELEMENTS_PARALLEL_MIN = 512 };
 
-static void elements_apply(td_world *w)
+void world_elements_apply(td_world *w, double t, double dt)
 {
     int n = w->element_count;
     if (n == 0) return;
@@ -420,7 +481,7 @@ static void elements_apply(td_world *w)
         td_kin ka = world_kin(w, e->a), kb = world_kin(w, e->b);
         wr[2 * i] = (td_wrench){v3_zero(), v3_zero()};
         wr[2 * i + 1] = (td_wrench){v3_zero(), v3_zero()};
-        td_elements[e->kind].force(e, &ka, &kb, w->time, w->spec.dt, &wr[2 * i], &wr[2 * i + 1]);
+        td_elements[e->kind].force(e, &ka, &kb, t, dt, &wr[2 * i], &wr[2 * i + 1]);
     }
     for (int i = 0; i < n; ++i) {
         const td_element *e = &w->elements[i];
@@ -447,12 +508,18 @@ td_status world_step(td_world *w, td_error *err)
 {
     TD_ASSERT(w->is_finalized);
     td_status st = TD_OK;
+    if (w->implicit) {
+        if ((st = implicit_step(w, w->implicit, err)) != TD_OK) return st;
+        w->time = (double)(w->step + 1) * w->spec.dt;
+        w->step += 1;
+        return TD_OK;
+    }
     body_apply_motion(w, w->time);
     body_clear_loads(w);
     int found = 0;
     TD_TIMED(w, TD_STAGE_BROADPHASE, found = collide_find(w->collide, w, &w->found, &w->found_capacity));
     TD_TIMED(w, TD_STAGE_CONTACTS, contact_update(w, found); contact_apply(w));
-    TD_TIMED(w, TD_STAGE_ELEMENTS, elements_apply(w));
+    TD_TIMED(w, TD_STAGE_ELEMENTS, world_elements_apply(w, w->time, w->spec.dt));
     if (w->particles) TD_TIMED(w, TD_STAGE_PARTICLES, st = dem_world_forces(w, err));  /* DEM hook */
     if (st == TD_OK) TD_TIMED(w, TD_STAGE_INTEGRATE, st = body_integrate(w, err));
     if (w->particles && st == TD_OK) TD_TIMED(w, TD_STAGE_INTEGRATE, dem_world_integrate(w));  /* DEM hook */

@@ -57,6 +57,9 @@ typedef struct td_pair_law {
    is carried from step to step by that key (contact.c). */
 typedef struct td_contact {
     td_contact_point geo;
+    td_vec3 point_a, point_b;  /* m  where the force acts on a and on b this evaluation (both the
+                                      contact point, or the points riding on the bodies within an
+                                      implicit step: contact.h) */
     int32_t pair_law;        /* index into pair_laws */
     td_contact_input in;
     td_contact_output out;
@@ -69,7 +72,10 @@ typedef enum td_stage {
     TD_STAGE_ELEMENTS,       /* bushings, joints, springs, motors */
     TD_STAGE_PARTICLES,      /* DEM: neighbour lists, pair and wall forces */
     TD_STAGE_TERRAIN,        /* continuum soil */
-    TD_STAGE_INTEGRATE,      /* symplectic Euler */
+    TD_STAGE_INTEGRATE,      /* symplectic Euler (explicit); DEM grains */
+    TD_STAGE_JACOBIAN,       /* implicit: assembling the Jacobian from elements and contacts */
+    TD_STAGE_FACTOR,         /* implicit: sparse LU factorisation (KLU) */
+    TD_STAGE_SOLVE,          /* implicit: sparse triangular solves */
     TD_STAGE_SENSORS,        /* sampling, filters, statistics */
     TD_STAGE_OUTPUT,         /* series.csv, vtk */
     TD_STAGE_COUNT
@@ -120,7 +126,10 @@ struct td_world {
     td_contact_output *scratch_out;
     double *scratch_history;
     int32_t *scratch_index;
+    td_contact_jacobian *scratch_jac;
     int scratch_capacity;
+    bool *trial_active;              /* per contact: depth > 0 at the implicit trial state */
+    int trial_active_capacity;
     int32_t *body_points;           /* per body: contact points acting on it this step (rate limit) */
     int body_points_capacity;
     struct td_wrench *element_wrench; /* per element: on a, on b (2 each), computed on threads */
@@ -131,6 +140,8 @@ struct td_world {
 
     double critical_dt;              /* s  smallest critical time found at finalize */
     char critical_what[512];         /* which law or element gives it */
+
+    struct td_implicit *implicit;    /* the implicit integrator's state (implicit.h), or NULL */
 
     struct td_particles *particles;  /* DEM soil, or NULL */
     bool particles_moved;            /* the DEM stage moved them already (dem_forces_and_move) */
@@ -150,6 +161,9 @@ static inline bool world_shapes_can_touch(const td_world *world, int a, int b)
         return false;
     return (sa->geom.category & sb->geom.mask) != 0 && (sb->geom.category & sa->geom.mask) != 0;
 }
+
+/* Every element's wrenches at time t over a step dt, summed onto the bodies in element order. */
+void world_elements_apply(td_world *world, double t, double dt);
 
 /* Effective mass of bodies a and b (kg; the dynamic one's mass against a non-dynamic one, inf when
    neither is dynamic) and effective radius of curvature of shapes a and b (m; inf for flat pairs). */

@@ -48,6 +48,39 @@ static bool read_dt(case_reader *r, const cJSON *v, const char *path)
     return case_number(r, path, v, TD_Q_TIME, 0.0, TD_POSITIVE, &r->c->world.dt);
 }
 
+/* "integrator": "implicit" | "explicit", or {"type": ..., "tolerance", "max_iterations", "event_depth",
+   "max_halvings"} (docs/integrator.md). */
+static bool read_integrator(case_reader *r, const cJSON *v, const char *path)
+{
+    static const char *const kinds[] = {"implicit", "explicit"};
+    td_world_spec *w = &r->c->world;
+    if (!v) return true;
+    if (cJSON_IsString(v)) {
+        for (int i = 0; i < (int)TD_COUNT(kinds); ++i)
+            if (strcmp(v->valuestring, kinds[i]) == 0) {
+                w->integrator = (td_integrator)i;
+                return true;
+            }
+        char got[64];
+        case_describe(v, got, sizeof got);
+        return case_fail(r, path, "expected \"implicit\" or \"explicit\", got %s", got);
+    }
+    static const char *const keys[] = {"type", "tolerance", "max_iterations", "event_depth", "max_halvings"};
+    if (!case_expect_object(r, path, v) || !case_check_keys(r, path, v, keys, TD_COUNT(keys))) return false;
+    int kind = (int)w->integrator;
+    double iters = w->implicit.max_iterations, halvings = w->implicit.max_halvings;
+    if (!case_choice(r, path, v, "type", kinds, TD_COUNT(kinds), &kind) ||
+        !case_opt_number(r, path, v, "tolerance", TD_Q_SPEED, TD_POSITIVE, &w->implicit.tolerance) ||
+        !case_opt_int(r, path, v, "max_iterations", 1, 1000, &iters) ||
+        !case_opt_number(r, path, v, "event_depth", TD_Q_LENGTH, TD_POSITIVE, &w->implicit.event_depth) ||
+        !case_opt_int(r, path, v, "max_halvings", 0, 20, &halvings))
+        return false;
+    w->integrator = (td_integrator)kind;
+    w->implicit.max_iterations = (int)iters;
+    w->implicit.max_halvings = (int)halvings;
+    return true;
+}
+
 static bool read_duration(case_reader *r, const cJSON *v, const char *path)
 {
     if (!v) return case_fail(r, "", "missing key 'duration' (a positive simulated time, e.g. \"1 s\")");
@@ -107,6 +140,7 @@ typedef struct case_section {
 static const case_section case_sections[] = {
     {"name", read_name},
     {"dt", read_dt},
+    {"integrator", read_integrator},
     {"duration", read_duration},
     {"gravity", read_gravity},
     {"planar", read_planar},
@@ -249,6 +283,8 @@ static void case_defaults(td_case *c)
     c->world.gravity = v3(0.0, 0.0, -9.81);  /* m/s^2, z up */
     c->world.planar = TD_PLANAR_NONE;
     c->world.threads = 0;
+    c->world.integrator = TD_INTEGRATOR_IMPLICIT;
+    c->world.implicit = td_implicit_spec_default();
 }
 
 td_status case_load(const char *path, const char *const *overrides, int override_count, td_case *c, td_error *err)
