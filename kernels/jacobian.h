@@ -21,14 +21,17 @@
 #include "mat3.h"
 
 typedef struct td_dvec {
-    td_mat3 K[4];  /* d/d(x_a), d/d(theta_a), d/d(x_b), d/d(theta_b) */
-    td_mat3 D[4];  /* d/d(v_a), d/d(w_a), d/d(v_b), d/d(w_b) */
+    td_mat3 B[8];  /* B[0..3]: d/d(x_a), d/d(theta_a), d/d(x_b), d/d(theta_b); B[4..7]: d/d(v_a), d/d(w_a),
+                      d/d(v_b), d/d(w_b) */
+    unsigned nz;   /* bit i set: B[i] holds a value; a clear bit is a zero block (never read) */
 } td_dvec;
 
+/* Most blocks of a point's or an axis' derivative are zero (a point of a depends on nothing of
+   b): the mask skips them, which is most of the arithmetic of an element's Jacobian. */
 static inline td_dvec dvec_zero(void)
 {
     td_dvec r;
-    for (int i = 0; i < 4; ++i) r.K[i] = m3_zero(), r.D[i] = m3_zero();
+    r.nz = 0u;
     return r;
 }
 
@@ -36,7 +39,19 @@ static inline td_dvec dvec_zero(void)
 static inline td_dvec dvec_mul(td_mat3 M, const td_dvec *d)
 {
     td_dvec r;
-    for (int i = 0; i < 4; ++i) r.K[i] = m3_mul(M, d->K[i]), r.D[i] = m3_mul(M, d->D[i]);
+    r.nz = d->nz;
+    for (int i = 0; i < 8; ++i)
+        if (d->nz & (1u << i)) r.B[i] = m3_mul(M, d->B[i]);
+    return r;
+}
+
+/* s d */
+static inline td_dvec dvec_scale(const td_dvec *d, double s)
+{
+    td_dvec r;
+    r.nz = d->nz;
+    for (int i = 0; i < 8; ++i)
+        if (d->nz & (1u << i)) r.B[i] = m3_scale(d->B[i], s);
     return r;
 }
 
@@ -44,7 +59,13 @@ static inline td_dvec dvec_mul(td_mat3 M, const td_dvec *d)
 static inline td_dvec dvec_madd(const td_dvec *a, const td_dvec *b, double s)
 {
     td_dvec r;
-    for (int i = 0; i < 4; ++i) r.K[i] = m3_add(a->K[i], m3_scale(b->K[i], s)), r.D[i] = m3_add(a->D[i], m3_scale(b->D[i], s));
+    r.nz = a->nz | b->nz;
+    for (int i = 0; i < 8; ++i) {
+        unsigned bit = 1u << i;
+        if ((a->nz & bit) && (b->nz & bit)) r.B[i] = m3_add(a->B[i], m3_scale(b->B[i], s));
+        else if (a->nz & bit) r.B[i] = a->B[i];
+        else if (b->nz & bit) r.B[i] = m3_scale(b->B[i], s);
+    }
     return r;
 }
 
@@ -52,50 +73,61 @@ static inline td_dvec dvec_madd(const td_dvec *a, const td_dvec *b, double s)
 static inline td_dvec dvec_add_mul(const td_dvec *a, td_mat3 M, const td_dvec *b)
 {
     td_dvec r;
-    for (int i = 0; i < 4; ++i) r.K[i] = m3_add(a->K[i], m3_mul(M, b->K[i])), r.D[i] = m3_add(a->D[i], m3_mul(M, b->D[i]));
+    r.nz = a->nz | b->nz;
+    for (int i = 0; i < 8; ++i) {
+        unsigned bit = 1u << i;
+        if ((a->nz & bit) && (b->nz & bit)) r.B[i] = m3_add(a->B[i], m3_mul(M, b->B[i]));
+        else if (a->nz & bit) r.B[i] = a->B[i];
+        else if (b->nz & bit) r.B[i] = m3_mul(M, b->B[i]);
+    }
     return r;
 }
 
 /* The material point at arm r of body side (0 = a, 1 = b): dp. */
 static inline td_dvec dvec_point(int side, td_vec3 r)
 {
-    td_dvec d = dvec_zero();
-    d.K[2 * side] = m3_identity();
-    d.K[2 * side + 1] = m3_scale(m3_skew(r), -1.0);
+    td_dvec d;
+    d.nz = 3u << (2 * side);
+    d.B[2 * side] = m3_identity();
+    d.B[2 * side + 1] = m3_scale(m3_skew(r), -1.0);
     return d;
 }
 
 /* The velocity of that point, body angular velocity w: dv_p. */
 static inline td_dvec dvec_point_velocity(int side, td_vec3 r, td_vec3 w)
 {
-    td_dvec d = dvec_zero();
-    d.K[2 * side + 1] = m3_scale(m3_mul(m3_skew(w), m3_skew(r)), -1.0);
-    d.D[2 * side] = m3_identity();
-    d.D[2 * side + 1] = m3_scale(m3_skew(r), -1.0);
+    td_dvec d;
+    d.nz = (1u << (2 * side + 1)) | (3u << (4 + 2 * side));
+    d.B[2 * side + 1] = m3_scale(m3_mul(m3_skew(w), m3_skew(r)), -1.0);
+    d.B[4 + 2 * side] = m3_identity();
+    d.B[4 + 2 * side + 1] = m3_scale(m3_skew(r), -1.0);
     return d;
 }
 
 /* A unit vector u fixed in body side: du. */
 static inline td_dvec dvec_body_vector(int side, td_vec3 u)
 {
-    td_dvec d = dvec_zero();
-    d.K[2 * side + 1] = m3_scale(m3_skew(u), -1.0);
+    td_dvec d;
+    d.nz = 1u << (2 * side + 1);
+    d.B[2 * side + 1] = m3_scale(m3_skew(u), -1.0);
     return d;
 }
 
 /* The body's angular velocity: dw. */
 static inline td_dvec dvec_angular_velocity(int side)
 {
-    td_dvec d = dvec_zero();
-    d.D[2 * side + 1] = m3_identity();
+    td_dvec d;
+    d.nz = 1u << (4 + 2 * side + 1);
+    d.B[4 + 2 * side + 1] = m3_identity();
     return d;
 }
 
 /* The body's centre: dx. */
 static inline td_dvec dvec_centre(int side)
 {
-    td_dvec d = dvec_zero();
-    d.K[2 * side] = m3_identity();
+    td_dvec d;
+    d.nz = 1u << (2 * side);
+    d.B[2 * side] = m3_identity();
     return d;
 }
 
@@ -119,12 +151,13 @@ typedef struct td_pair_jacobian {
    scaled by s and added. */
 static inline void dvec_store(const td_dvec *d, int row, double s, double K[12][12], double D[12][12])
 {
-    for (int c = 0; c < 4; ++c)
+    for (int c = 0; c < 8; ++c) {
+        if (!(d->nz & (1u << c))) continue;
+        double(*M)[12] = c < 4 ? K : D;
+        int col = 3 * (c & 3);
         for (int i = 0; i < 3; ++i)
-            for (int k = 0; k < 3; ++k) {
-                K[3 * row + i][3 * c + k] += s * d->K[c].m[i][k];
-                D[3 * row + i][3 * c + k] += s * d->D[c].m[i][k];
-            }
+            for (int k = 0; k < 3; ++k) M[3 * row + i][col + k] += s * d->B[c].m[i][k];
+    }
 }
 
 #endif

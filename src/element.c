@@ -169,7 +169,7 @@ static void pin_jacobian(const td_element *e, const td_bushing_params *p, const 
     dC = dvec_add_mul(&dC, bj.dC_drb, &drb);
     dC = dvec_add_mul(&dC, bj.dC_dw, &dw);
     td_dvec dm = dvec_madd(&dpa, &dpb, 1.0);
-    for (int i = 0; i < 4; ++i) dm.K[i] = m3_scale(dm.K[i], 0.5), dm.D[i] = m3_scale(dm.D[i], 0.5);
+    dm = dvec_scale(&dm, 0.5);
     memset(jac, 0, sizeof *jac);
     element_store_wrench(a, b, out.point, &dm, out.force, &dF, out.torque, &dC, jac);
 }
@@ -336,7 +336,7 @@ static void spring_elem_jacobian(const td_element *e, const td_kin *a, const td_
     dF = dvec_add_mul(&dF, m3_scale(m3_outer(u, v), -p->c), &du);
     dF = dvec_madd(&dF, &du, f);
     td_dvec dm = dvec_madd(&dpa, &dpb, 1.0);
-    for (int i = 0; i < 4; ++i) dm.K[i] = m3_scale(dm.K[i], 0.5), dm.D[i] = m3_scale(dm.D[i], 0.5);
+    dm = dvec_scale(&dm, 0.5);
     memset(jac, 0, sizeof *jac);
     element_store_wrench(a, b, v3_scale(v3_add(p_a, p_b), 0.5), &dm, v3_scale(u, f), &dF, v3_zero(), NULL, jac);
 }

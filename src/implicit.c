@@ -440,12 +440,15 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
         double *V = im->V + 6 * k;
         V[0] = s->v.x, V[1] = s->v.y, V[2] = s->v.z, V[3] = s->w.x, V[4] = s->w.y, V[5] = s->w.z;
     }
-    /* prescribed bodies: their speed at t + h, moved by it */
+    /* prescribed bodies: their speed at t + h, moved by the mean of the speeds at t and t + h
+       (the trapezoid: second order, as BDF2 is) */
     body_apply_motion(w, t + h);
     for (int i = 0; i < w->body_count; ++i)
         if (w->bodies[i].kind == TD_BODY_PRESCRIBED) {
-            w->state[i].x = v3_madd(im->start[i].x, w->state[i].v, h);
-            w->state[i].q = quat_integrate(im->start[i].q, w->state[i].w, h);
+            td_vec3 v = v3_scale(v3_add(im->start[i].v, w->state[i].v), 0.5);
+            td_vec3 om = v3_scale(v3_add(im->start[i].w, w->state[i].w), 0.5);
+            w->state[i].x = v3_madd(im->start[i].x, v, h);
+            w->state[i].q = quat_integrate(im->start[i].q, om, h);
         }
     /* the pattern this substep needs */
     im->need_count = 0;
@@ -499,6 +502,7 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
                 if (a > norm) norm = a;
             }
         }
+        if (getenv("TD_TRACE_NEWTON")) fprintf(stderr, "t %.6f h %.3g it %d jac %d norm %.3g\n", t, h, it, (int)want_jac, norm);
         if (!isfinite(norm)) break;
         if (norm <= sp->tolerance) {
             if (norm > im->stats.max_correction) im->stats.max_correction = norm;
@@ -585,6 +589,9 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
         im->h_prev = 0.0;
         im->has_history = true;
     }
+    /* a state made non-finite from outside (or by the last step) is named before Newton sees it */
+    td_status bad = body_check(w, im, err);
+    if (bad != TD_OK) return bad;
     /* DEM grains: their forces on the bodies at the step's start, held over the step */
     for (int i = 0; i < w->body_count; ++i) im->ext_force[i] = v3_zero(), im->ext_torque[i] = v3_zero();
     if (w->particles) {
@@ -642,9 +649,10 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
             level++;
             continue;
         }
-        /* accepted */
+        /* accepted. With grains the bodies stay on backward Euler (no history): the impulse the
+           grains give a body over a step, h F, is then exactly the one it gives them back */
         memcpy(im->prev, im->start, (size_t)w->body_count * sizeof *im->prev);
-        im->h_prev = h;
+        im->h_prev = w->particles ? 0.0 : h;
         contact_update(w, found);
         im->stats.substeps++;
         if (level > im->stats.smallest_level) im->stats.smallest_level = level;

@@ -1,6 +1,8 @@
 /* src/linsolve.c: KLU behind linsolve.h. Only this file sees klu.h. */
 #include "linsolve.h"
 
+#include <stdbool.h>
+
 #include <klu.h>
 
 struct td_linsolve {
@@ -9,12 +11,14 @@ struct td_linsolve {
     klu_numeric *numeric;
     int n;
     const int *Ap, *Ai;
+    int since_check;  /* refactorisations since the last pivot-growth check */
     td_linsolve_stats stats;
 };
 
 /* Below this reciprocal pivot growth a refactorisation with the old pivots has lost too many
    digits, and the matrix is factored again with partial pivoting. */
 static const double LINSOLVE_MIN_RGROWTH = 1e-8;
+enum { LINSOLVE_GROWTH_EVERY = 16 };
 
 td_linsolve *linsolve_create(void)
 {
@@ -56,11 +60,17 @@ td_status linsolve_factor(td_linsolve *ls, const double *Ax, td_error *err)
     double *x = (double *)Ax;
     if (ls->numeric) {
         int ok = klu_refactor((int *)ls->Ap, (int *)ls->Ai, x, ls->symbolic, ls->numeric, &ls->common);
-        if (ok && klu_rgrowth((int *)ls->Ap, (int *)ls->Ai, x, ls->symbolic, ls->numeric, &ls->common) &&
-            ls->common.rgrowth > LINSOLVE_MIN_RGROWTH && ls->common.status == KLU_OK) {
+        /* the pivot growth is checked every LINSOLVE_GROWTH_EVERY refactorisations only: it costs
+           half a refactorisation, and the Jacobians of consecutive steps differ little */
+        bool check = ++ls->since_check >= LINSOLVE_GROWTH_EVERY;
+        if (ok && ls->common.status == KLU_OK &&
+            (!check || (klu_rgrowth((int *)ls->Ap, (int *)ls->Ai, x, ls->symbolic, ls->numeric, &ls->common) &&
+                        ls->common.rgrowth > LINSOLVE_MIN_RGROWTH))) {
+            if (check) ls->since_check = 0;
             ls->stats.refactorizations++;
             return TD_OK;
         }
+        ls->since_check = 0;
         klu_free_numeric(&ls->numeric, &ls->common);
     }
     ls->numeric = klu_factor((int *)ls->Ap, (int *)ls->Ai, x, ls->symbolic, &ls->common);

@@ -180,6 +180,7 @@ static td_status write_summary(const char *dir, const td_case *c, const td_run_r
     s.rtf = r->rtf;
     s.threads = r->threads;
     s.status = status;
+    s.integrator = world_integrator_report(w).name;
     s.sensors = ss;
     s.sensor_count = r->sensor_count;
     s.values = values;
@@ -269,7 +270,7 @@ static void snapshots_close(td_snapshots *sn, const td_world *w)
 /* A soil-bin case: make (or load) the bed, give it to the world, and turn every mesh shape of a
    moving body into a DEM mesh wall carried by that body (the blade). The bed's statistics go to
    summary.json's "results". Deposition runs before the timed run, as its own DEM system. */
-enum { TD_RUN_VALUES_MAX = 8 };
+enum { TD_RUN_VALUES_MAX = 24 };
 static td_status run_attach_soil(td_case *c, td_world *w, const char *out_dir, bool write_outputs,
                                  td_summary_value *values, int *value_count, td_error *err)
 {
@@ -446,6 +447,17 @@ td_status run_case(const td_run_options *opt, td_run_result *result, td_error *e
                                                        (double)w->contact_limited_steps[0] / n};
             values[value_count++] = (td_summary_value){"contact_friction_limited_fraction", "1",
                                                        (double)w->contact_limited_steps[1] / n};
+        }
+        td_integrator_report ir = world_integrator_report(w);
+        if (w->implicit && value_count + 8 <= TD_RUN_VALUES_MAX) {
+            values[value_count++] = (td_summary_value){"integrator_substeps", "1", (double)ir.substeps};
+            values[value_count++] = (td_summary_value){"integrator_rejected_events", "1", (double)ir.rejected_events};
+            values[value_count++] = (td_summary_value){"integrator_rejected_newton", "1", (double)ir.rejected_newton};
+            values[value_count++] = (td_summary_value){"integrator_iterations", "1", (double)ir.iterations};
+            values[value_count++] = (td_summary_value){"integrator_jacobians", "1", (double)ir.jacobians};
+            values[value_count++] = (td_summary_value){"integrator_smallest_substep", "s", ir.smallest_substep};
+            values[value_count++] = (td_summary_value){"integrator_max_correction", "m/s", ir.max_correction};
+            values[value_count++] = (td_summary_value){"integrator_tolerance", "m/s", ir.tolerance};
         }
         if (write_summary(result->out_dir, &c, result, w, status, values, value_count, &werr) != TD_OK && st == TD_OK) {
             st = werr.status;

@@ -248,8 +248,7 @@ static void contact_window_sample(td_contact_window *cw, const td_world *w)
         int a = w->contacts[k].geo.shape_a, b = w->contacts[k].geo.shape_b;
         touching = (cw->side[0][a] && cw->side[1][b]) || (cw->side[0][b] && cw->side[1][a]);
     }
-    /* world_step finds its contacts at the poses it starts from, one step before w->time */
-    double t = w->step > 0 ? w->time - w->spec.dt : w->time;
+    double t = world_contacts_time(w);
     if (touching && isnan(cw->first)) cw->first = t;
     if (!touching && cw->touching) cw->separation = t;
     cw->touching = touching;

@@ -529,9 +529,53 @@ td_status world_step(td_world *w, td_error *err)
     return TD_OK;
 }
 
+void world_evaluate_loads(td_world *w)
+{
+    TD_ASSERT(w->is_finalized);
+    double *saved = td_alloc((size_t)(w->element_count > 0 ? w->element_count : 1) * sizeof w->elements[0].state);
+    for (int i = 0; i < w->element_count; ++i) memcpy(saved + (size_t)i * TD_ELEMENT_STATE_MAX, w->elements[i].state, sizeof w->elements[i].state);
+    body_clear_loads(w);
+    int found = collide_find(w->collide, w, &w->found, &w->found_capacity);
+    contact_update(w, found);
+    double *hist = td_alloc((size_t)(w->contact_count > 0 ? w->contact_count : 1) * sizeof w->contacts[0].history);
+    for (int i = 0; i < w->contact_count; ++i) memcpy(hist + (size_t)i * TD_HISTORY_MAX, w->contacts[i].history, sizeof w->contacts[i].history);
+    contact_apply(w);
+    world_elements_apply(w, w->time, w->spec.dt);
+    for (int i = 0; i < w->contact_count; ++i) memcpy(w->contacts[i].history, hist + (size_t)i * TD_HISTORY_MAX, sizeof w->contacts[i].history);
+    td_free(hist);
+    for (int i = 0; i < w->element_count; ++i) memcpy(w->elements[i].state, saved + (size_t)i * TD_ELEMENT_STATE_MAX, sizeof w->elements[i].state);
+    td_free(saved);
+}
+
+td_integrator_report world_integrator_report(const td_world *w)
+{
+    td_integrator_report r;
+    memset(&r, 0, sizeof r);
+    r.name = w->spec.integrator == TD_INTEGRATOR_IMPLICIT ? "implicit" : "explicit";
+    r.explicit_limit = TD_DT_SAFETY * w->critical_dt;
+    r.tolerance = w->spec.implicit.tolerance;
+    if (w->implicit) {
+        td_implicit_stats s = implicit_stats(w->implicit);
+        r.substeps = s.substeps;
+        r.rejected_events = s.rejected_events;
+        r.rejected_newton = s.rejected_newton;
+        r.iterations = s.iterations;
+        r.jacobians = s.jacobians;
+        r.analyses = s.analyses;
+        r.smallest_substep = w->spec.dt / (double)((int64_t)1 << s.smallest_level);
+        r.max_correction = s.max_correction;
+    }
+    return r;
+}
+
 /* ---- queries -------------------------------------------------------------------------------- */
 
 double world_time(const td_world *w) { return w->time; }
+double world_contacts_time(const td_world *w)
+{
+    if (w->implicit) return w->time;
+    return w->step > 0 ? w->time - w->spec.dt : w->time;
+}
 double world_dt(const td_world *w) { return w->spec.dt; }
 int64_t world_step_count(const td_world *w) { return w->step; }
 int world_body_count(const td_world *w) { return w->body_count; }

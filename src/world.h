@@ -39,6 +39,32 @@ td_status world_finalize(td_world *world, td_error *err);
    element and the simulated time. */
 td_status world_step(td_world *world, td_error *err);
 
+/* Loads, contact forces and element reports at the current state, without moving anything (the
+   state after world_finalize is the assembled one: this shows what it carries). Element states
+   (a motor's lag) are left as they were. */
+void world_evaluate_loads(td_world *world);
+
+/* What the integrator did over the run so far (summary.json, compare.csv, --profile). */
+typedef struct td_integrator_report {
+    const char *name;            /* "implicit" (BDF2, Newton, KLU) or "explicit" (symplectic Euler) */
+    int64_t substeps;            /* implicit: accepted substeps (= steps when none was split) */
+    int64_t rejected_events;     /* implicit: substeps redone because a contact began too deep */
+    int64_t rejected_newton;     /* implicit: substeps redone because Newton did not converge */
+    int64_t iterations;          /* implicit: Newton iterations */
+    int64_t jacobians;           /* implicit: Jacobian assemblies and factorisations */
+    int64_t analyses;            /* implicit: symbolic analyses (the block pattern grew) */
+    double smallest_substep;     /* s  implicit: the smallest substep taken */
+    double max_correction;       /* m/s implicit: the largest final Newton correction accepted */
+    double tolerance;            /* m/s implicit: Newton's tolerance */
+    double explicit_limit;       /* s  the step an explicit run would need (20 % of the critical time) */
+} td_integrator_report;
+td_integrator_report world_integrator_report(const td_world *world);
+
+/* The time of the poses at which the current contact points were found (s): the explicit step
+   finds them at the poses it starts from, one step before world_time; the implicit one at the
+   poses it ends at. */
+double world_contacts_time(const td_world *world);
+
 double world_time(const td_world *world);
 double world_dt(const td_world *world);
 int64_t world_step_count(const td_world *world);

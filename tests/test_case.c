@@ -482,9 +482,9 @@ static void test_case_build_roller_drop(void **state)
     td_case c;
     td_error err = {0};
     td_world *w = NULL;
-    /* REJECTS twin of the build below: the same case with a step above its dt limit */
-    const char *too_long[] = {"dt=1 ms"};
-    assert_int_equal(case_load("cases/roller_drop.json", too_long, 1, &c, &err), TD_OK);
+    /* REJECTS twin of the build below: the same case, explicit, with a step above its dt limit */
+    const char *too_long[] = {"dt=1 ms", "integrator=explicit"};
+    assert_int_equal(case_load("cases/roller_drop.json", too_long, 2, &c, &err), TD_OK);
     assert_int_equal(case_build(&c, &w, &err), TD_ERR_INPUT);
     assert_null(w);
     assert_non_null(strstr(err.msg, "cases/roller_drop.json: dt: 0.001 s is above the safe step"));

@@ -109,8 +109,10 @@ static void test_bad_case_exits_2_and_writes_nothing(void **state)
     snprintf(args, sizeof args, "run cases/roller_drop.json --out '%s/o' --set no_such_key=1", scratch);
     assert_int_equal(trackdem(args), 2);
     assert_false(exists("o"));
-    /* a step above the critical one is bad input too, refused before anything runs */
-    snprintf(args, sizeof args, "run cases/roller_drop.json --out '%s/o' --set dt=\"1 ms\"", scratch);
+    /* a step above the explicit integrator's critical one is bad input too, refused before
+       anything runs */
+    snprintf(args, sizeof args, "run cases/roller_drop.json --out '%s/o' --set dt=\"1 ms\" --set integrator=explicit",
+             scratch);
     assert_int_equal(trackdem(args), 2);
     assert_stderr_has("use dt <=");
     assert_false(exists("o"));

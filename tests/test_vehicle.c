@@ -162,11 +162,10 @@ static void test_build_starts_stretched_to_pretension(void **state)
     st = world_finalize(w, &err);
     if (st != TD_OK) print_error("%s\n", err.msg);
     assert_int_equal(st, TD_OK);
-    assert_int_equal(world_step(w, &err), TD_OK);
+    world_evaluate_loads(w);  /* the reports at the built pose, nothing moved */
     double delta = s.pretension / s.bushing.stiffness;
     for (int k = 0; k < ids.shoe_count; ++k) {
         const td_element *e = &w->elements[ids.bushing[k].index];
-        /* one step of 10 us moves a marker by < 0.1 um against a 200 um stretch */
         assert_close(e->report[3], delta, 2e-3, 0);
     }
     assert_close(w->elements[ids.spring.index].report[0], ids.layout.preload, 1e-3, 0);

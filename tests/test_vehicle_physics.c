@@ -238,7 +238,7 @@ static void test_weeder_track_at_rest_balances_tensioner_and_wheels(void **state
     finalize(w);
     double Ft = s.pretension, k = s.bushing.stiffness, P0 = ids.layout.preload;
     /* at the build: every bushing at F_t exactly (the gaps are chords of F_t / k) */
-    assert_int_equal(world_step(w, &err), TD_OK);
+    world_evaluate_loads(w);
     for (int b = 0; b < ids.shoe_count; ++b) assert_close(bushing_tension(w, &ids, b, k), Ft, 1e-4, 0);
     run_until(w, 0.3);
     double mean_early = mean_tension(w, &ids, k);
@@ -488,7 +488,7 @@ static void test_roller_over_exciter_reproduces_penalty_law(void **state)
     int checked = 0;
     for (int i = 0; i < 400; ++i) {
         td_body_state *b = &w->state[roller.index];
-        double z = z_touch + 1e-5 - v * world_time(w);
+        double z = z_touch + 1e-5 - v * 1e-5 * i;
         b->x = v3(x0, 0, z);
         b->v = v3(0, 0, -v);
         b->w = v3_zero();
@@ -496,8 +496,7 @@ static void test_roller_over_exciter_reproduces_penalty_law(void **state)
         td_vec3 cl = v3(x0, 0, z - R_tube);
         double dist = v3_len(cl), d = R_tube + r_roll - dist;
         td_vec3 n = v3_scale(cl, 1.0 / dist);
-        td_error err = {0};
-        assert_int_equal(world_step(w, &err), TD_OK);
+        world_evaluate_loads(w);  /* the pipeline's forces at this state: nothing moves */
         td_vec3 f = w->load[roller.index].contact_force;
         /* closing rate: the roller's speed along the centre line towards the tube; slip across */
         double v_n = v * n.z, v_t = v * fabs(n.x);

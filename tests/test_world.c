@@ -16,7 +16,7 @@ static void test_free_fall_matches_discrete_formula(void **state)
 {
     (void)state;
     double dt = 1e-3, g = 9.81;
-    td_world *w = world_new(dt, v3(0, 0, -g));
+    td_world *w = world_new_with(dt, v3(0, 0, -g), TD_INTEGRATOR_EXPLICIT);
     td_body_id b = add_body(w, "ball", TD_BODY_DYNAMIC, 2.0, v3(1, 1, 1), v3(0, 0, 10));
     w->state[b.index].v = v3(1.0, 0.0, 3.0);
     td_error err;
@@ -32,6 +32,29 @@ static void test_free_fall_matches_discrete_formula(void **state)
     world_destroy(w);
 }
 
+/* The implicit integrator under constant gravity: BDF2 is exact for the velocity (linear in t) and,
+   after its backward-Euler first step (z_1 off by -g dt^2 / 2), carries that error as
+   e_{n+1} = 4/3 e_n - 1/3 e_{n-1}, so z_n = z0 + v0 t - g t^2/2 - 3/4 g dt^2 (1 - 3^-n). */
+static void test_implicit_free_fall_matches_bdf2_formula(void **state)
+{
+    (void)state;
+    double dt = 1e-3, g = 9.81;
+    td_world *w = world_new(dt, v3(0, 0, -g));
+    td_body_id b = add_body(w, "ball", TD_BODY_DYNAMIC, 2.0, v3(1, 1, 1), v3(0, 0, 10));
+    w->state[b.index].v = v3(1.0, 0.0, 3.0);
+    td_error err;
+    td_error_clear(&err);
+    assert_int_equal(world_finalize(w, &err), TD_OK);
+    int n = 1000;
+    for (int i = 0; i < n; ++i) assert_int_equal(world_step(w, &err), TD_OK);
+    td_pose p = world_body_pose(w, b);
+    double t = n * dt;
+    assert_close(world_body_velocity(w, b).z, 3.0 - g * t, 1e-12, 1e-12);
+    assert_close(p.p.z, 10.0 + 3.0 * t - 0.5 * g * t * t - 0.75 * g * dt * dt * (1.0 - pow(3.0, -n)), 1e-12, 1e-12);
+    assert_close(p.p.x, 1.0 * t, 1e-12, 0);
+    world_destroy(w);
+}
+
 /* A torque-free rigid body spinning close to its intermediate axis tumbles (Dzhanibekov), yet its
    world angular momentum is a constant vector. The implicit gyroscopic step is first order and
    slightly dissipative: over 10 s with w*dt = 5e-4 the drift stays below 0.2 % (bound from the
@@ -40,7 +63,7 @@ static void test_torque_free_body_conserves_angular_momentum(void **state)
 {
     (void)state;
     double dt = 1e-4;
-    td_world *w = world_new(dt, v3_zero());
+    td_world *w = world_new_with(dt, v3_zero(), TD_INTEGRATOR_EXPLICIT);
     td_vec3 I = v3(1.0, 2.0, 3.0);
     td_body_id b = add_body(w, "tumbler", TD_BODY_DYNAMIC, 1.0, I, v3_zero());
     w->state[b.index].w = v3(0.05, 5.0, 0.05);
@@ -109,12 +132,57 @@ static void test_compute_mass_of_a_compound(void **state)
     world_destroy(w);
 }
 
+/* The implicit integrator takes the momentum form of the angular equation, L = I_w w, so a free
+   body keeps L up to Newton's tolerance and BDF2's O(dt^2) error in the orientation that turns
+   I_w; the energy is not monotone (BDF2 is not symplectic) but stays within that error. Measured
+   at 10 s: |L - L0|/|L0| = 1.0e-5, 1.6e-6, 1.0e-7 at dt = 1e-3, 4e-4, 1e-4 (second order); the
+   bounds are 10x those at 1e-4, and quartering 4e-4 -> 1e-4 must gain at least 8x. */
+static double tumble_worst_drift(double dt, double *energy_drift)
+{
+    td_world *w = world_new(dt, v3_zero());
+    td_vec3 I = v3(1.0, 2.0, 3.0);
+    td_body_id b = add_body(w, "tumbler", TD_BODY_DYNAMIC, 1.0, I, v3_zero());
+    w->state[b.index].w = v3(0.05, 5.0, 0.05);
+    td_error err;
+    td_error_clear(&err);
+    assert_int_equal(world_finalize(w, &err), TD_OK);
+    td_mat3 Ib = m3_diag(I);
+    td_vec3 L0 = m3_mul_v(Ib, w->state[b.index].w);
+    double E0 = 0.5 * v3_dot(w->state[b.index].w, L0), worst = 0.0, worst_e = 0.0;
+    bool flipped = false;
+    for (int i = 0; i < (int)(10.0 / dt + 0.5); ++i) {
+        assert_int_equal(world_step(w, &err), TD_OK);
+        td_quat q = w->state[b.index].q;
+        td_vec3 wb = quat_rotate_inv(q, w->state[b.index].w);
+        if (wb.y < 0.0) flipped = true;
+        td_vec3 L = quat_rotate(q, m3_mul_v(Ib, wb));
+        worst = fmax(worst, v3_len(v3_sub(L, L0)) / v3_len(L0));
+        worst_e = fmax(worst_e, fabs(0.5 * v3_dot(wb, m3_mul_v(Ib, wb)) / E0 - 1.0));
+    }
+    assert_true(flipped);
+    world_destroy(w);
+    *energy_drift = worst_e;
+    return worst;
+}
+
+static void test_implicit_torque_free_body_keeps_momentum_to_second_order(void **state)
+{
+    (void)state;
+    double e_fine, e_coarse;
+    double fine = tumble_worst_drift(1e-4, &e_fine), coarse = tumble_worst_drift(4e-4, &e_coarse);
+    print_message("implicit tumbling body: |L - L0|/|L0| %.3g (dt 4e-4), %.3g (dt 1e-4); energy %.3g, %.3g\n", coarse,
+                  fine, e_coarse, e_fine);
+    assert_true(fine < 1e-6);
+    assert_true(e_fine < 1e-6);
+    assert_true(coarse / fine > 8.0);
+}
+
 /* The loader's dt check refuses a step above the safe fraction of the critical time and says
    which contact limits it and what dt would be safe. */
 static void test_dt_above_critical_is_refused_with_a_safe_value(void **state)
 {
     (void)state;
-    td_world *w = world_new(1e-4, v3(0, 0, -9.81));
+    td_world *w = world_new_with(1e-4, v3(0, 0, -9.81), TD_INTEGRATOR_EXPLICIT);
     td_material_spec mat = {"glass", {2500.0, 5e6, 0.3}};
     int mi = world_add_material(w, &mat);
     td_hertz_params hp = {.restitution = 0.5, .friction = 0.5};
@@ -143,12 +211,13 @@ static void test_dt_above_critical_is_refused_with_a_safe_value(void **state)
     world_destroy(w);
 }
 
-/* A prescribed body follows its STEP profile exactly and is not moved by forces. */
-static void test_prescribed_body_follows_step_profile(void **state)
+/* A prescribed body follows its STEP profile exactly and is not moved by forces: the explicit
+   step moves it by its speed at the step's start, the implicit one ends at the speed at the
+   step's end and moves it by the mean of the two (the trapezoid). */
+static void prescribed_case(td_integrator integrator)
 {
-    (void)state;
     double dt = 1e-3;
-    td_world *w = world_new(dt, v3(0, 0, -9.81));
+    td_world *w = world_new_with(dt, v3(0, 0, -9.81), integrator);
     td_body_spec b = td_body_spec_default();
     snprintf(b.name, sizeof b.name, "sprocket");
     b.kind = TD_BODY_PRESCRIBED;
@@ -163,19 +232,27 @@ static void test_prescribed_body_follows_step_profile(void **state)
     td_error_clear(&err);
     assert_int_equal(world_finalize(w, &err), TD_OK);
     double angle = 0.0;
+    bool is_implicit = integrator == TD_INTEGRATOR_IMPLICIT;
     for (int i = 0; i < 1000; ++i) {
         double t = world_time(w);
         assert_int_equal(world_step(w, &err), TD_OK);
-        assert_close(world_body_angular_velocity(w, id).y, td_step(t, 0.1, 0.0, 0.5, 2.0 * TD_PI), 1e-14, 1e-14);
-        angle += dt * td_step(t, 0.1, 0.0, 0.5, 2.0 * TD_PI);
+        double w0 = td_step(t, 0.1, 0.0, 0.5, 2.0 * TD_PI), w1 = td_step(t + dt, 0.1, 0.0, 0.5, 2.0 * TD_PI);
+        assert_close(world_body_angular_velocity(w, id).y, is_implicit ? w1 : w0, 1e-14, 1e-14);
+        angle += dt * (is_implicit ? 0.5 * (w0 + w1) : w0);
     }
-    /* the angle integrates the profile: 2 pi (1 - 0.5) - ... check against the sum of steps */
     td_pose p = world_body_pose(w, id);
     double a = quat_twist_angle(p.q, v3(0, 1, 0));
     double wrapped = fmod(angle + TD_PI, 2.0 * TD_PI) - TD_PI;
     assert_close(a, wrapped, 0, 1e-9);
     assert_close(p.p.z, 0.0, 0, 0); /* gravity does not move it */
     world_destroy(w);
+}
+
+static void test_prescribed_body_follows_step_profile(void **state)
+{
+    (void)state;
+    prescribed_case(TD_INTEGRATOR_EXPLICIT);
+    prescribed_case(TD_INTEGRATOR_IMPLICIT);
 }
 
 /* The planar lock keeps a body in the x-z plane even when pushed out of it. */
@@ -222,7 +299,9 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_free_fall_matches_discrete_formula),
+        cmocka_unit_test(test_implicit_free_fall_matches_bdf2_formula),
         cmocka_unit_test(test_torque_free_body_conserves_angular_momentum),
+        cmocka_unit_test(test_implicit_torque_free_body_keeps_momentum_to_second_order),
         cmocka_unit_test(test_compute_mass_of_a_compound),
         cmocka_unit_test(test_dt_above_critical_is_refused_with_a_safe_value),
         cmocka_unit_test(test_prescribed_body_follows_step_profile),

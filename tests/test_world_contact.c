@@ -201,15 +201,24 @@ static void test_block_rests_on_box_plane_manifold_without_drift(void **state)
    bouncing higher than it fell and comes to rest on its 4 corners at depth m g / (4 k). The damping
    ramp is 10 nm here, not the default 0.1 mm: a lone shoe rests only 0.26 um deep, where the
    default ramp would leave 2e-5 of the dashpot and the test would not exercise it. */
-static td_world *shoe_drop_make(int rate_limit, td_status expect)
+typedef struct shoe_drop {
+    td_integrator integrator;
+    double dt;       /* s */
+    double drop;     /* m   lowest corner's height over the floor, before the tilt */
+    double ramp;     /* m   the damping ramp */
+    int shoes;       /* identical shoes side by side, 1 m apart */
+} shoe_drop;
+
+static td_world *shoe_drop_make_with(int rate_limit, td_status expect, shoe_drop d)
 {
     td_world_spec ws = td_world_spec_default();
-    ws.dt = 35e-6;
+    ws.dt = d.dt;
+    ws.integrator = d.integrator;
     ws.gravity = v3(0, 0, -9.81);
     td_world *w = world_create(&ws);
     td_material_spec rubber = {"rubber", {3100.0, 6e6, 0.45}};
     int m = world_add_material(w, &rubber);
-    td_penalty_params pp = {.k = 8e6, .e = 1, .c = 1e4, .d_ramp = 1e-8, .mu_d = 0.2, .v_s = 0.01, .v_d = 0.02,
+    td_penalty_params pp = {.k = 8e6, .e = 1, .c = 1e4, .d_ramp = d.ramp, .mu_d = 0.2, .v_s = 0.01, .v_d = 0.02,
                             .max_depth = 1e-3, .rate_limit = rate_limit};
     td_contact_spec cs = {m, m, law_find("penalty"), &pp};
     assert_true(cs.law >= 0);
@@ -229,14 +238,17 @@ static td_world *shoe_drop_make(int rate_limit, td_status expect)
     bb.mass = mass;
     bb.inertia = m3_diag(v3(mass / 3 * (half.y * half.y + half.z * half.z), mass / 3 * (half.x * half.x + half.z * half.z),
                             mass / 3 * (half.x * half.x + half.y * half.y)));
-    bb.position = v3(0, 0, half.z + 0.005);
     /* a small tilt so the corners land one after another, the case that rocks an explicit dashpot */
     bb.orientation = quat_from_axis_angle(v3_normalize(v3(1, 2, 0)), 0.02);
-    world_add_body(w, &bb);
-    td_shape_spec bs = td_shape_spec_default(TD_SHAPE_BOX);
-    bs.material = m;
-    bs.u.box.half = half;
-    world_add_shape(w, (td_body_id){1}, &bs);
+    for (int k = 0; k < d.shoes; ++k) {
+        snprintf(bb.name, sizeof bb.name, "shoe%d", k);
+        bb.position = v3(1.0 * k, 0, half.z + d.drop);
+        td_body_id id = world_add_body(w, &bb);
+        td_shape_spec bs = td_shape_spec_default(TD_SHAPE_BOX);
+        bs.material = m;
+        bs.u.box.half = half;
+        world_add_shape(w, id, &bs);
+    }
     td_error err;
     td_error_clear(&err);
     assert_int_equal(world_finalize(w, &err), expect);
@@ -248,6 +260,13 @@ static td_world *shoe_drop_make(int rate_limit, td_status expect)
         return NULL;
     }
     return w;
+}
+
+/* The explicit integrator at the weeder's old explicit step, 5 mm drop, 10 nm ramp. */
+static td_world *shoe_drop_make(int rate_limit, td_status expect)
+{
+    shoe_drop d = {TD_INTEGRATOR_EXPLICIT, 35e-6, 0.005, 1e-8, 1};
+    return shoe_drop_make_with(rate_limit, expect, d);
 }
 
 static void test_shoe_drop_with_paper_damping_is_stable_under_rate_limit(void **state)
@@ -287,6 +306,80 @@ static void test_shoe_drop_with_paper_damping_is_stable_under_rate_limit(void **
     world_destroy(w);
 }
 
+/* The shoe's first rebound: the highest its centre rises after the first contact ends, over the
+   height at which it lies flat (m); z_out (optional) records shoe 0's centre height every step. */
+static double shoe_rebound(shoe_drop d, double *z_out, int z_count)
+{
+    td_world *w = shoe_drop_make_with(TD_PENALTY_LIMIT_NONE, TD_OK, d);
+    td_error err = {0};
+    bool touched = false, left = false;
+    double apex = -1.0;
+    int n = (int)(0.15 / d.dt + 0.5);
+    for (int i = 0; i < n; ++i) {
+        assert_int_equal(world_step(w, &err), TD_OK);
+        double z = w->state[1].x.z;
+        if (z_out && i < z_count) z_out[i] = z;
+        int mine = 0;  /* shoe 0's points */
+        for (int k = 0; k < w->contact_count; ++k)
+            mine += w->shapes[w->contacts[k].geo.shape_b].body == 1 || w->shapes[w->contacts[k].geo.shape_a].body == 1;
+        if (!touched && mine > 0) touched = true;
+        if (touched && !left && mine == 0) left = true;
+        if (left) apex = fmax(apex, z);
+        if (left && mine > 0 && !z_out) break;
+    }
+    world_destroy(w);
+    assert_true(left);
+    return apex - 0.00925;
+}
+
+/* The weeder shoe (0.864 kg) dropped 12.25 mm onto the floor with the paper's contact as written
+   (8000 N/mm, 10 N*s/mm over the default 0.1 mm ramp, friction 0.2). Reference: the explicit
+   integrator at 1 us, converged (1.1281 / 1.1278 / 1.1277 mm at 2 / 1 / 0.5 us). The implicit
+   integrator at the vehicles' production step (200 us: docs/integrator.md) must give the rebound
+   within 15 %, and within 3 % at a quarter of it; the impact lasts about half a millisecond, and
+   the substeps where the corners touch down carry it. Measured: -3.5 % at 200 us, -2.1 % at 50 us. */
+static void test_implicit_shoe_drop_rebound_converges_to_the_explicit_reference(void **state)
+{
+    (void)state;
+    double ref = shoe_rebound((shoe_drop){TD_INTEGRATOR_EXPLICIT, 1e-6, 0.01225, 1e-4, 1}, NULL, 0);
+    double prod = shoe_rebound((shoe_drop){TD_INTEGRATOR_IMPLICIT, 200e-6, 0.01225, 1e-4, 1}, NULL, 0);
+    double quarter = shoe_rebound((shoe_drop){TD_INTEGRATOR_IMPLICIT, 50e-6, 0.01225, 1e-4, 1}, NULL, 0);
+    print_message("shoe drop rebound: explicit 1 us %.4f mm, implicit 200 us %.4f mm (%+.1f %%), 50 us %.4f mm (%+.1f %%)\n",
+                  ref * 1e3, prod * 1e3, 100 * (prod / ref - 1), quarter * 1e3, 100 * (quarter / ref - 1));
+    assert_close(ref, 1.128e-3, 0.01, 0);  /* the converged figure for this drop is 1.11 mm */
+    assert_close(prod, ref, 0.15, 0);
+    assert_close(quarter, ref, 0.03, 0);
+}
+
+/* A body's motion does not depend on bodies it never touches: the same drop with nine more shoes
+   1 m apart on the same floor gives shoe 0 the same trajectory (the rate limit of the explicit
+   integrator once shared its cap among every point on the floor: 3.06 -> 9.00 mm rebound). */
+static void test_unrelated_bodies_do_not_change_a_trajectory(void **state)
+{
+    (void)state;
+    enum { N = 750 };  /* 0.15 s at 200 us */
+    static double alone[N], crowd[N];
+    shoe_rebound((shoe_drop){TD_INTEGRATOR_IMPLICIT, 200e-6, 0.01225, 1e-4, 1}, alone, N);
+    shoe_rebound((shoe_drop){TD_INTEGRATOR_IMPLICIT, 200e-6, 0.01225, 1e-4, 10}, crowd, N);
+    double worst = 0.0;
+    for (int i = 0; i < N; ++i) worst = fmax(worst, fabs(alone[i] - crowd[i]));
+    print_message("shoe 0 alone vs with nine more shoes: largest height difference %.3g m\n", worst);
+    assert_true(worst <= 1e-12);
+    /* and the explicit integrator's rate limit, now counted over dynamic bodies only */
+    shoe_drop e1 = {TD_INTEGRATOR_EXPLICIT, 35e-6, 0.01225, 1e-4, 1}, e10 = e1;
+    e10.shoes = 10;
+    td_world *w1 = shoe_drop_make_with(TD_PENALTY_LIMIT_STEP, TD_OK, e1);
+    td_world *w10 = shoe_drop_make_with(TD_PENALTY_LIMIT_STEP, TD_OK, e10);
+    td_error err = {0};
+    for (int i = 0; i < 4000; ++i) {
+        assert_int_equal(world_step(w1, &err), TD_OK);
+        assert_int_equal(world_step(w10, &err), TD_OK);
+        assert_close(w10->state[1].x.z, w1->state[1].x.z, 0, 1e-12);
+    }
+    world_destroy(w1);
+    world_destroy(w10);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -295,6 +388,8 @@ int main(void)
         cmocka_unit_test(test_box_on_incline_slides_with_coulomb_acceleration),
         cmocka_unit_test(test_block_rests_on_box_plane_manifold_without_drift),
         cmocka_unit_test(test_shoe_drop_with_paper_damping_is_stable_under_rate_limit),
+        cmocka_unit_test(test_implicit_shoe_drop_rebound_converges_to_the_explicit_reference),
+        cmocka_unit_test(test_unrelated_bodies_do_not_change_a_trajectory),
     };
     return cmocka_run_group_tests_name("world_contact", tests, NULL, NULL);
 }

@@ -15,6 +15,16 @@ static inline td_world *world_new(double dt, td_vec3 g)
     return world_create(&ws);
 }
 
+/* The same with a chosen integrator (tests of one integrator's own discrete behaviour). */
+static inline td_world *world_new_with(double dt, td_vec3 g, td_integrator integrator)
+{
+    td_world_spec ws = td_world_spec_default();
+    ws.dt = dt;
+    ws.gravity = g;
+    ws.integrator = integrator;
+    return world_create(&ws);
+}
+
 static inline td_body_id add_body(td_world *w, const char *name, td_body_kind kind, double m, td_vec3 I, td_vec3 x)
 {
     td_body_spec b = td_body_spec_default();

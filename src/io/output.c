@@ -133,6 +133,7 @@ static cJSON *summary_tree(const td_summary *s)
     if (!params) params = s->params_json ? cJSON_CreateString(s->params_json) : cJSON_CreateObject();
     cJSON_AddItemToObject(root, "params", params);
     add_number(root, "dt", s->dt);
+    if (s->integrator) cJSON_AddStringToObject(root, "integrator", s->integrator);
     cJSON_AddNumberToObject(root, "steps", (double)s->steps);
     add_number(root, "sim_time_s", s->sim_time_s);
     add_number(root, "wall_s", s->wall_s);

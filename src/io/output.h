@@ -41,6 +41,7 @@ typedef struct td_summary {
     const char *case_path;
     const char *case_name;
     const char *params_json;   /* the case as run, a JSON text */
+    const char *integrator;    /* "implicit" or "explicit", or NULL */
     double dt;                 /* s */
     int64_t steps;
     double sim_time_s;
