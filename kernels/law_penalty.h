@@ -22,18 +22,14 @@
  *    e = 1 makes that a stiffness in N/m; RecurDyn's 1.5 (Hertz-like) is a choice for solid
  *    contacts and needs its stiffness in N/m^1.5 (TD_Q_STIFFNESS_POW: the loader checks the
  *    unit against the exponent of the same object).
- *  - Rate limit (rate_limit "step", the default): a dashpot or a friction force stronger than the
- *    step can resolve is capped at the force that stops the relative motion at the point within
- *    one step, F <= m_point v / dt, with m_point the effective mass of both bodies at the point
- *    (rotation included) shared among the points that act on the busier body. Why: the papers'
- *    10 N*s/mm on a 0.86 kg shoe acts at its corners on an effective mass of ~0.13 kg, so
- *    m/c = 13 us; an explicit dashpot there needs dt < ~10 us (it blew the weeder up at 35 us),
- *    while the implicit integrators of RecurDyn/Adams take it in their stride and simply kill the
- *    approach velocity within a step. The cap does the same: where c d' < m v / dt nothing
- *    changes; where it would bite, the motion is overdamped on a time scale below dt, which no
- *    step of this size resolves anyway. Friction is capped by the same rule (Coulomb friction can
- *    stop a slip, never reverse it). "none" gives the law as written, and the dt check then adds
- *    m_eff / c to its bound.
+ *  - Rate limit (rate_limit "step"; off by default, explicit integrator only): a dashpot or a
+ *    friction force stronger than an explicit step can resolve is capped at the force that stops
+ *    the relative motion at the point within one step, F <= m_point v / dt, m_point the effective
+ *    mass at the point (rotation included) shared among the points on the busier dynamic body.
+ *    It was session 1's way to run the papers' 10 N*s/mm at an explicit 35 us; measured, it made
+ *    contacts bouncier and dt-dependent (a 12.25 mm shoe drop rebounds 1.13 mm converged, 3.06 mm
+ *    capped at 35 us), so the implicit integrator (docs/integrator.md) carries the law as written
+ *    and refuses the option. Its Jacobian differentiates the capped forms.
  * The papers' values are written directly: "stiffness": "8000 N/mm", "damping": "10 N*s/mm",
  * "friction": 0.2.
  */

@@ -75,6 +75,8 @@ struct td_implicit {
     int nnz;
     bool is_analysed;
     td_linsolve *ls;
+    bool has_factor;            /* the last factorisation may serve the next substep (modified Newton) */
+    double factor_hb;           /* s  the hb it was assembled with */
 
     td_implicit_stats stats;
 };
@@ -219,6 +221,7 @@ static void pattern_update(td_implicit *im)
     /* scalar CSC: column 6c + j lists the 6 rows of each block of block column c */
     int n = 6 * im->nd;
     im->nnz = 36 * u;
+    im->has_factor = false;
     im->Ap = td_realloc(im->Ap, (size_t)(n + 1) * sizeof *im->Ap);
     im->Ai = td_realloc(im->Ai, (size_t)im->nnz * sizeof *im->Ai);
     im->Ax = td_realloc(im->Ax, (size_t)im->nnz * sizeof *im->Ax);
@@ -426,7 +429,7 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
     const td_implicit_spec *sp = &w->spec.implicit;
     double omega = im->h_prev > 0.0 ? h / im->h_prev : 0.0;
     double rho = omega * omega / (1.0 + 2.0 * omega), hb = h * (1.0 + omega) / (1.0 + 2.0 * omega);
-    /* predictors and the first iterate V = (v_n, w_n) */
+    /* predictors */
     for (int k = 0; k < im->nd; ++k) {
         int i = im->body_of[k];
         const td_body *b = &w->bodies[i];
@@ -437,8 +440,11 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
         im->vhat[k] = hist ? v3_madd(s->v, v3_sub(s->v, p->v), rho) : s->v;
         td_vec3 Ln = m3_mul_v(world_inertia(b, s->q), s->w);
         im->Lhat[k] = hist ? v3_madd(Ln, v3_sub(Ln, m3_mul_v(world_inertia(b, p->q), p->w)), rho) : Ln;
+        /* the first iterate: the velocities extrapolated linearly from the last two substeps */
+        td_vec3 v0 = hist ? v3_madd(s->v, v3_sub(s->v, p->v), omega) : s->v;
+        td_vec3 w0 = hist ? v3_madd(s->w, v3_sub(s->w, p->w), omega) : s->w;
         double *V = im->V + 6 * k;
-        V[0] = s->v.x, V[1] = s->v.y, V[2] = s->v.z, V[3] = s->w.x, V[4] = s->w.y, V[5] = s->w.z;
+        V[0] = v0.x, V[1] = v0.y, V[2] = v0.z, V[3] = w0.x, V[4] = w0.y, V[5] = w0.z;
     }
     /* prescribed bodies: their speed at t + h, moved by the mean of the speeds at t and t + h
        (the trapezoid: second order, as BDF2 is) */
@@ -468,8 +474,11 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
         im->is_analysed = true;
     }
 
+    /* modified Newton across substeps: the last factorisation serves while it was made for this hb
+       and on this pattern, and while the corrections shrink fast enough */
     double prev_norm = INFINITY;
-    bool want_jac = true;
+    bool want_jac = !(im->has_factor && im->factor_hb == hb);
+    int since_jac = 0;
     for (int it = 0; it < sp->max_iterations; ++it) {
         set_trial_state(w, im, hb, planar);
         evaluate(w, im, t + h, h, hb, want_jac && im->nd > 0);
@@ -482,7 +491,13 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
             im->stats.seconds_factor += dtf;
             w->profile.seconds[TD_STAGE_FACTOR] += dtf;
             w->profile.calls[TD_STAGE_FACTOR]++;
-            if (st != TD_OK) return st;
+            if (st != TD_OK) {
+                im->has_factor = false;
+                return st;
+            }
+            im->has_factor = true;
+            im->factor_hb = hb;
+            since_jac = 0;
         }
         residual(w, im, hb, planar);
         double ts = td_wall_time();
@@ -502,16 +517,20 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
                 if (a > norm) norm = a;
             }
         }
-        if (getenv("TD_TRACE_NEWTON")) fprintf(stderr, "t %.6f h %.3g it %d jac %d norm %.3g\n", t, h, it, (int)want_jac, norm);
         if (!isfinite(norm)) break;
         if (norm <= sp->tolerance) {
             if (norm > im->stats.max_correction) im->stats.max_correction = norm;
             return TD_OK;  /* the world holds the state this correction was computed at */
         }
         for (int j = 0; j < 6 * im->nd; ++j) im->V[j] += im->dV[j];
-        want_jac = norm > 0.5 * prev_norm;  /* slow contraction: refresh the Jacobian */
+        /* slow contraction (an old Jacobian, a contact that switched): refresh it. An assembly and
+           factorisation cost about as much as ten residuals and solves (weeder g5: 0.8 ms against
+           60 us), so an old Jacobian is kept while it still more than halves the correction */
+        ++since_jac;
+        want_jac = norm > 0.5 * prev_norm || since_jac >= 8;
         prev_norm = norm;
     }
+    im->has_factor = false;  /* a failed substep is retried with a fresh Jacobian */
     return td_error_set(err, TD_ERR_RUNTIME, "Newton did not converge in %d iterations (last correction %.3g m/s, "
                         "tolerance %.3g m/s)", sp->max_iterations, prev_norm, sp->tolerance);
 }

@@ -161,6 +161,35 @@ static void test_run_writes_summary_and_series(void **state)
     free(csv);
 }
 
+/* A step the implicit integrator cannot converge at is a runtime failure: exit 1, a message with the
+   time and the bodies, and summary.json (status failed) and series.csv valid up to the failure.
+   Forced here by allowing one Newton iteration and no halving on the roller drop: the first step
+   converges (nothing touches yet), the touch-down cannot in one iteration. */
+static void test_implicit_non_convergence_exits_1_with_outputs_intact(void **state)
+{
+    (void)state;
+    char args[700];
+    snprintf(args, sizeof args,
+             "run cases/roller_drop.json --out '%s/o' --quiet --set 'integrator={\"max_iterations\": 1, \"max_halvings\": 0}'",
+             scratch);
+    assert_int_equal(trackdem(args), 1);
+    assert_stderr_has("the implicit step failed at t = ");
+    assert_stderr_has("largest corrections on 'roller'");
+    char *js = slurp("o/summary.json");
+    assert_non_null(js);
+    cJSON *root = cJSON_Parse(js);
+    assert_non_null(root);
+    const cJSON *status = cJSON_GetObjectItemCaseSensitive(root, "status");
+    assert_true(cJSON_IsString(status) && strncmp(status->valuestring, "failed: ", 8) == 0);
+    assert_string_equal(cJSON_GetObjectItemCaseSensitive(root, "integrator")->valuestring, "implicit");
+    cJSON_Delete(root);
+    free(js);
+    char *csv = slurp("o/series.csv");
+    assert_non_null(csv);
+    assert_true(strncmp(csv, "t [s],", 6) == 0 && csv[strlen(csv) - 1] == '\n');
+    free(csv);
+}
+
 /* Sensors may name a vehicle's bodies and elements, which exist only once the vehicle is built:
    a good name runs, a wrong one is bad input naming the sensor, and nothing is written. */
 static void test_sensors_on_vehicle_parts(void **state)
@@ -251,6 +280,7 @@ int main(void)
         cmocka_unit_test(test_bad_usage_exits_2),
         cmocka_unit_test(test_bad_case_exits_2_and_writes_nothing),
         cmocka_unit_test(test_run_writes_summary_and_series),
+        cmocka_unit_test(test_implicit_non_convergence_exits_1_with_outputs_intact),
         cmocka_unit_test(test_run_writes_vtk_snapshots),
         cmocka_unit_test(test_sensors_on_vehicle_parts),
         cmocka_unit_test(test_soilbin_blade_runs_through_the_world),

@@ -1,0 +1,45 @@
+#!/bin/sh
+# bench/converge.sh CASE.json [DT] [THREADS]: runs CASE at the step DT (default: the case's) and at
+# DT / 4 with the same integrator, and prints every sensor's statistics from both runs side by
+# side with their relative difference (issue 11: a production step is one whose results do not
+# move by more than 5 % when the step is quartered). Also the integrator's counters and the wall
+# time of each run. A benchmark, not a test: it asserts nothing. Needs python3 for the JSON.
+set -eu
+case_file=${1:?usage: bench/converge.sh CASE.json [DT_seconds] [THREADS]}
+threads=${3:-2}
+trackdem=${TRACKDEM:-./trackdem}
+out=${TMPDIR:-/tmp}/trackdem-converge.$$
+mkdir -p "$out"
+dt=${2:-$(python3 -c "import json,sys,subprocess; print('')" )}
+if [ -z "$dt" ]; then
+    "$trackdem" run "$case_file" --out "$out/probe" --set duration=1e-3 --quiet >/dev/null 2>&1 || true
+    dt=$(python3 -c "import json; print(json.load(open('$out/probe/summary.json'))['dt'])")
+fi
+quarter=$(python3 -c "print($dt / 4)")
+echo "converge: $case_file at dt = $dt s and dt/4 = $quarter s on $threads thread(s)" >&2
+"$trackdem" run "$case_file" --out "$out/a" --set dt="$dt" --threads "$threads" --quiet
+"$trackdem" run "$case_file" --out "$out/b" --set dt="$quarter" --threads "$threads" --quiet
+python3 - "$out/a/summary.json" "$out/b/summary.json" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+print(f"{'metric':44s} {'dt':>14s} {'dt/4':>14s} {'rel. diff':>10s}")
+def row(name, x, y):
+    if x is None or y is None:
+        return
+    d = (x - y) / abs(y) if y else float('nan')
+    print(f"{name:44s} {x:14.6g} {y:14.6g} {100 * d:9.2f}%")
+for name, s in a['sensors'].items():
+    t = b['sensors'][name]
+    for key in ('mean', 'max', 'min', 'rms', 'min_filtered', 'max_filtered', 'amplitude'):
+        if key in s:
+            row(f"{name}.{key} [{s['unit']}]", s[key], t.get(key))
+    if 'min_filtered' in s and s['min_filtered'] is not None and t.get('min_filtered') is not None:
+        row(f"{name}.filtered_interval [{s['unit']}]", s['max_filtered'] - s['min_filtered'],
+            t['max_filtered'] - t['min_filtered'])
+for r in (a, b):
+    res = r.get('results', {})
+    keys = [k for k in res if k.startswith('integrator_')]
+    print(f"dt {r['dt']:.3g} s: wall {r['wall_s']:.1f} s, rtf {r['rtf']:.3g}, " +
+          ", ".join(f"{k[11:]} {res[k]['value']:.4g}" for k in keys))
+PY
+rm -rf "$out"
