@@ -270,6 +270,14 @@ static int case_run(td_compare_case *c, const char *dir, const td_compare_option
         fprintf(stderr, "trackdem: error: %s\n", err.msg);
         rc = TD_EXIT_INPUT;
     }
+    /* how the resolved side was integrated: the step, and for the implicit integrator its
+       convergence residual and the share of substeps it redid (docs/integrator.md) */
+    char how[64];
+    snprintf(how, sizeof how, "integrator %s", sum.integrator[0] ? sum.integrator : "?");
+    compare_table_add(t, c->name, "resolved_step", NAN, sum.dt, "s", how);
+    if (!isnan(sum.max_correction))
+        compare_table_add(t, c->name, "newton_max_correction", NAN, sum.max_correction, "m/s", how);
+    if (!isnan(sum.redone)) compare_table_add(t, c->name, "substeps_redone", NAN, sum.redone, "1", how);
     compare_summary_free(&sum);
     return rc;
 }

@@ -47,7 +47,7 @@ td_implicit_spec td_implicit_spec_default(void)
 {
     td_implicit_spec s;
     s.tolerance = 1e-5;
-    s.max_iterations = 25;
+    s.max_iterations = 12;
     s.event_depth = 2e-6;
     s.max_halvings = 14;
     return s;

@@ -163,8 +163,8 @@ static void test_run_writes_summary_and_series(void **state)
 
 /* A step the implicit integrator cannot converge at is a runtime failure: exit 1, a message with the
    time and the bodies, and summary.json (status failed) and series.csv valid up to the failure.
-   Forced here by allowing one Newton iteration and no halving on the roller drop: the first step
-   converges (nothing touches yet), the touch-down cannot in one iteration. */
+   Forced here by allowing one Newton iteration and no halving on the roller drop: no step can
+   converge in one iteration, so the run stops at its first one. */
 static void test_implicit_non_convergence_exits_1_with_outputs_intact(void **state)
 {
     (void)state;

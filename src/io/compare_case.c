@@ -83,6 +83,21 @@ td_status compare_summary_load(const char *path, td_compare_summary *s, td_error
     if (!root) return err->status;
     const cJSON *st = cJSON_GetObjectItemCaseSensitive(root, "status");
     snprintf(s->status, sizeof s->status, "%s", cJSON_IsString(st) ? st->valuestring : "ok");
+    const cJSON *integ = cJSON_GetObjectItemCaseSensitive(root, "integrator");
+    snprintf(s->integrator, sizeof s->integrator, "%s", cJSON_IsString(integ) ? integ->valuestring : "");
+    const cJSON *dt = cJSON_GetObjectItemCaseSensitive(root, "dt");
+    s->dt = cJSON_IsNumber(dt) ? dt->valuedouble : NAN;
+    const cJSON *res = cJSON_GetObjectItemCaseSensitive(root, "results");
+    double found[4] = {NAN, NAN, NAN, NAN};
+    static const char *const keys[4] = {"integrator_max_correction", "integrator_substeps", "integrator_rejected_events",
+                                        "integrator_rejected_newton"};
+    for (int k = 0; k < 4; ++k) {
+        const cJSON *o = cJSON_GetObjectItemCaseSensitive(res, keys[k]);
+        const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, "value");
+        if (cJSON_IsNumber(v)) found[k] = v->valuedouble;
+    }
+    s->max_correction = found[0];
+    s->redone = found[1] > 0 ? (found[2] + found[3]) / found[1] : NAN;
     const cJSON *sensors = cJSON_GetObjectItemCaseSensitive(root, "sensors");
     int cap = 0;
     for (const cJSON *o = cJSON_IsObject(sensors) ? sensors->child : NULL; o; o = o->next) {

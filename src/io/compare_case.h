@@ -39,6 +39,10 @@ typedef struct td_compare_window {
 
 typedef struct td_compare_summary {
     char status[512];    /* "ok" or "failed: ..." as the run wrote it */
+    char integrator[16]; /* "implicit" or "explicit" ("" when the summary does not say) */
+    double dt;           /* s    the run's step */
+    double max_correction;   /* m/s  implicit: the largest final Newton correction accepted (NaN: none) */
+    double redone;           /* 1    implicit: substeps redone per accepted substep (NaN: none) */
     td_compare_stat *stats;
     int stat_count;
     td_compare_window *windows;
