@@ -204,7 +204,14 @@ static void test_free_fall_against_tcpca(void **state)
     assert_true(strncmp(text, "metric,analytic,resolved,relative_difference,unit,", 50) == 0);
     csv_row rows[32];
     int n = csv_rows(text, rows, 32);
-    assert_int_equal(n, 8);   /* 2 readings of a_c x {min, max} x {raw, filtered} */
+    /* 2 readings of a_c x {min, max} x {raw, filtered}, then how the resolved side was integrated:
+       its step, Newton's largest final correction and the share of substeps redone */
+    assert_int_equal(n, 8 + 3);
+    const csv_row *step = row_of(rows, n, "fall", "resolved_step");
+    assert_non_null(step);
+    assert_string_equal(step->status, "integrator implicit");
+    assert_true(number(step->resolved) > 0.0);
+    assert_non_null(row_of(rows, n, "fall", "newton_max_correction"));
 
     td_tcpca_group g = {0.30, 0.020};
     td_tcpca_params p = tcpca_params_default();
@@ -342,7 +349,7 @@ static void test_several_cases(void **state)
     assert_non_null(text);
     csv_row rows[32];
     int n = csv_rows(text, rows, 32);
-    assert_int_equal(n, 16);
+    assert_int_equal(n, 2 * (8 + 3));
     assert_close(number(row_of(rows, n, "fall_a", "a_y_min_eq2_raw")->resolved), -9.81, 1e-9, 0.0);
     assert_close(number(row_of(rows, n, "fall_b", "a_y_min_eq2_raw")->resolved), -4.905, 1e-9, 0.0);
     td_tcpca_params p = tcpca_params_default();
@@ -388,7 +395,7 @@ static void test_harvester_amplitudes(void **state)
     assert_non_null(text);
     csv_row rows[32];
     int n = csv_rows(text, rows, 32);
-    assert_int_equal(n, 12);   /* 3 accelerations x {without, with} the horizontal force, 2 cases */
+    assert_int_equal(n, 2 * (6 + 3));   /* 3 accelerations x {without, with} the horizontal force, + 3 integrator rows, 2 cases */
     td_harvester_params p = harvester_params_default();
     td_harvester_run run = harvester_run_default();
     td_harvester_amplitudes a1;
@@ -430,7 +437,7 @@ static void test_sweep_file(void **state)
     assert_non_null(text);
     csv_row rows[32];
     int n = csv_rows(text, rows, 32);
-    assert_int_equal(n, 16);
+    assert_int_equal(n, 2 * (8 + 3));
     assert_close(number(row_of(rows, n, "g_run_001", "a_y_max_eq2_raw")->resolved), -9.81, 1e-9, 0.0);
     assert_close(number(row_of(rows, n, "g_run_002", "a_y_max_eq2_raw")->resolved), -4.905, 1e-9, 0.0);
     assert_true(exists("out/runs/run_001/summary.json"));
