@@ -449,7 +449,7 @@ td_status run_case(const td_run_options *opt, td_run_result *result, td_error *e
                                                        (double)w->contact_limited_steps[1] / n};
         }
         td_integrator_report ir = world_integrator_report(w);
-        if (w->implicit && value_count + 8 <= TD_RUN_VALUES_MAX) {
+        if (w->implicit && value_count + 9 <= TD_RUN_VALUES_MAX) {
             values[value_count++] = (td_summary_value){"integrator_substeps", "1", (double)ir.substeps};
             values[value_count++] = (td_summary_value){"integrator_rejected_events", "1", (double)ir.rejected_events};
             values[value_count++] = (td_summary_value){"integrator_rejected_newton", "1", (double)ir.rejected_newton};
@@ -458,6 +458,8 @@ td_status run_case(const td_run_options *opt, td_run_result *result, td_error *e
             values[value_count++] = (td_summary_value){"integrator_smallest_substep", "s", ir.smallest_substep};
             values[value_count++] = (td_summary_value){"integrator_max_correction", "m/s", ir.max_correction};
             values[value_count++] = (td_summary_value){"integrator_tolerance", "m/s", ir.tolerance};
+            if (isfinite(ir.explicit_limit))
+                values[value_count++] = (td_summary_value){"explicit_step_limit", "s", ir.explicit_limit};
         }
         if (write_summary(result->out_dir, &c, result, w, status, values, value_count, &werr) != TD_OK && st == TD_OK) {
             st = werr.status;
