@@ -11,8 +11,8 @@
  *     R_lin = m (v - vhat) - hb F(x(V), V),   R_ang = I_w w - Lhat - hb T(x(V), V)
  * and its Jacobian  A = M' - hb dF/dV - hb^2 dF/dx  (M' adds hb (I_w [w]x - [I_w w]x), the turning
  * of I_w) are assembled from every element's and contact point's 12x12 pair Jacobian; Newton
- * stops when its last correction is below the tolerance, and keeps the state at which that
- * correction was computed, so loads, element reports and contact histories are those of the
+ * stops when its last correction is below the tolerance, takes that correction and evaluates the
+ * loads once more there, so loads, element reports and contact histories are those of the
  * accepted state. The Jacobian is refreshed when a correction shrinks by less than half
  * (modified Newton).
  *
@@ -520,7 +520,15 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
         if (!isfinite(norm)) break;
         if (norm <= sp->tolerance) {
             if (norm > im->stats.max_correction) im->stats.max_correction = norm;
-            return TD_OK;  /* the world holds the state this correction was computed at */
+            /* take the last correction too and evaluate there, so that loads, reports and histories
+               are those of the accepted state: with a Jacobian kept from an earlier step Newton
+               converges linearly, and stopping at the iterate the correction was computed at left
+               an error of the tolerance's order in every step, which added up over a run (a free
+               body's momentum drifted by 3e-3 in 1e5 steps instead of 1e-7) */
+            for (int j = 0; j < 6 * im->nd; ++j) im->V[j] += im->dV[j];
+            set_trial_state(w, im, hb, planar);
+            evaluate(w, im, t + h, h, hb, false);
+            return TD_OK;
         }
         for (int j = 0; j < 6 * im->nd; ++j) im->V[j] += im->dV[j];
         /* slow contraction (an old Jacobian, a contact that switched): refresh it. An assembly and

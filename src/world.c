@@ -46,7 +46,7 @@ td_world_spec td_world_spec_default(void)
 td_implicit_spec td_implicit_spec_default(void)
 {
     td_implicit_spec s;
-    s.tolerance = 1e-5;
+    s.tolerance = 1e-7;
     s.max_iterations = 12;
     s.event_depth = 2e-6;
     s.max_halvings = 14;

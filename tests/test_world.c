@@ -133,13 +133,18 @@ static void test_compute_mass_of_a_compound(void **state)
 }
 
 /* The implicit integrator takes the momentum form of the angular equation, L = I_w w, so a free
-   body keeps L up to Newton's tolerance and BDF2's O(dt^2) error in the orientation that turns
-   I_w; the energy is not monotone (BDF2 is not symplectic) but stays within that error. Measured
-   at 10 s: |L - L0|/|L0| = 1.0e-5, 1.6e-6, 1.0e-7 at dt = 1e-3, 4e-4, 1e-4 (second order); the
-   bounds are 10x those at 1e-4, and quartering 4e-4 -> 1e-4 must gain at least 8x. */
-static double tumble_worst_drift(double dt, double *energy_drift)
+   body keeps L exactly but for Newton's tolerance, whatever the step; BDF2's O(dt^2) error shows
+   in the orientation that turns I_w, so in the energy (not monotone: BDF2 is not symplectic).
+   1. The method: with Newton converged far below the truncation error (tolerance 1e-10 m/s),
+      |L - L0|/|L0| over 10 s is 1.3e-9 and 3.9e-9 at dt = 4e-4 and 1e-4 (bound 1e-8), and the
+      energy error 1.0e-6 and 6.5e-8 (second order: quartering the step must gain at least 8x).
+   2. The default tolerance: each step may leave a velocity error of the tolerance (angular: over
+      the radius of gyration r = 1.41 m here), so L may drift by up to n 3 tol / r over n steps;
+      with 1e5 steps that is the bound (measured well below it). */
+static double tumble_worst_drift(double dt, double tolerance, double *energy_drift)
 {
     td_world *w = world_new(dt, v3_zero());
+    if (tolerance > 0.0) w->spec.implicit.tolerance = tolerance;
     td_vec3 I = v3(1.0, 2.0, 3.0);
     td_body_id b = add_body(w, "tumbler", TD_BODY_DYNAMIC, 1.0, I, v3_zero());
     w->state[b.index].w = v3(0.05, 5.0, 0.05);
@@ -168,13 +173,17 @@ static double tumble_worst_drift(double dt, double *energy_drift)
 static void test_implicit_torque_free_body_keeps_momentum_to_second_order(void **state)
 {
     (void)state;
-    double e_fine, e_coarse;
-    double fine = tumble_worst_drift(1e-4, &e_fine), coarse = tumble_worst_drift(4e-4, &e_coarse);
-    print_message("implicit tumbling body: |L - L0|/|L0| %.3g (dt 4e-4), %.3g (dt 1e-4); energy %.3g, %.3g\n", coarse,
-                  fine, e_coarse, e_fine);
-    assert_true(fine < 1e-6);
+    double e_fine, e_coarse, e_default;
+    double fine = tumble_worst_drift(1e-4, 1e-10, &e_fine), coarse = tumble_worst_drift(4e-4, 1e-10, &e_coarse);
+    double with_default = tumble_worst_drift(1e-4, 0.0, &e_default);
+    print_message("implicit tumbling body: |L - L0|/|L0| %.3g (dt 4e-4), %.3g (dt 1e-4); energy %.3g, %.3g; "
+                  "at the default tolerance %.3g (energy %.3g)\n",
+                  coarse, fine, e_coarse, e_fine, with_default, e_default);
+    assert_true(fine < 1e-8 && coarse < 1e-8);
     assert_true(e_fine < 1e-6);
-    assert_true(coarse / fine > 8.0);
+    assert_true(e_coarse / e_fine > 8.0);
+    double tol = td_implicit_spec_default().tolerance, r = sqrt(2.0), L0 = sqrt(0.05 * 0.05 + 100.0 + 0.15 * 0.15);
+    assert_true(with_default < 1e5 * 3.0 * tol / r / L0);
 }
 
 /* The loader's dt check refuses a step above the safe fraction of the critical time and says
