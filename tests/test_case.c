@@ -3,7 +3,9 @@
  * REJECTS/ACCEPTS (as Box2D's test_invalid_input.c): every file of the bad-input corpus
  * tests/bad/<name>.json must give TD_ERR_INPUT and the message its top-level "why" names after
  * "expect: "; the valid base case below is accepted, and each guard is also shown on that base
- * through one --set, so a guard cannot pass by rejecting everything. cJSON stays under src/io, so
+ * through one --set, so a guard cannot pass by rejecting everything. A corpus file may include
+ * parts (tests/bad/parts/) or a reference case (a guard shown on a variant of cases/x.json, its
+ * valid twin); its message then names it or the part that holds the fault. cJSON stays under src/io, so
  * the "why" is read here as text (it must be the first key of the file, on its first line).
  */
 #include "test_util.h"
@@ -312,7 +314,11 @@ static void test_case_bad_corpus(void **state)
             if (w) world_destroy(w);
             case_free(&c);
         }
-        if (st != TD_ERR_INPUT || !strstr(err.msg, expect) || strncmp(err.msg, path, strlen(path)) != 0) {
+        /* the message names the file: this one, or the part of it that holds the fault */
+        char included[600];
+        snprintf(included, sizeof included, "included by %s", path);
+        bool names_file = strncmp(err.msg, path, strlen(path)) == 0 || strstr(err.msg, included);
+        if (st != TD_ERR_INPUT || !strstr(err.msg, expect) || !names_file) {
             print_error("%s\n  got:    %s\n  wanted: %s\n", path, st == TD_OK ? "(accepted)" : err.msg, expect);
             fail();
         }

@@ -2,12 +2,14 @@
  *
  * 1. The file is read whole and parsed by cJSON; a syntax error is reported with its line and
  *    column.
- * 2. --set overrides ("bodies[1].mass=30") are applied to the tree: the value is parsed as JSON
+ * 2. A case may be made of parts: "include" names part files whose trees are merged under it
+ *    (src/io/case_parts.c has the rules); what follows sees the merged tree only.
+ * 3. --set overrides ("bodies[1].mass=30") are applied to the tree: the value is parsed as JSON
  *    when it is valid JSON, else taken as a string, so `--set dt=2e-5` and `--set dt="2e-5 s"`
  *    both work. Every step of the path must exist except the last key of an object, which may
  *    be new (it is then checked like any key, so a typo still fails with a suggestion).
- * 3. The tree as run is kept as text (c->params_json) for summary.json.
- * 4. Top-level sections are read by the table case_sections below, in table order (materials
+ * 4. The tree as run is kept as text (c->params_json) for summary.json.
+ * 5. Top-level sections are read by the table case_sections below, in table order (materials
  *    and meshes before the bodies that name them, bodies before elements). Keys not in the table
  *    are errors, like everywhere else; "why" and "comment" are accepted and ignored in any object.
  *
@@ -126,11 +128,12 @@ static const case_section case_sections[] = {
 
 /* ---- file, syntax errors, overrides ------------------------------------------------------- */
 
-static char *read_file(const char *path, td_error *err)
+char *case_file_text(const char *path, case_text_fault *fault)
 {
+    *fault = CASE_TEXT_OK;
     FILE *f = fopen(path, "rb");
     if (!f) {
-        td_error_set(err, TD_ERR_INPUT, "%s: cannot open the case file: %s", path, strerror(errno));
+        *fault = CASE_TEXT_CANNOT_OPEN;
         return NULL;
     }
     size_t cap = 1 << 16, len = 0;
@@ -144,21 +147,31 @@ static char *read_file(const char *path, td_error *err)
     }
     bool bad = ferror(f) != 0;
     fclose(f);
-    if (bad) {
-        td_free(buf);
-        td_error_set(err, TD_ERR_INPUT, "%s: cannot read the case file", path);
-        return NULL;
-    }
     buf[len] = 0;
-    if (strlen(buf) != len) {
+    if (bad || strlen(buf) != len) {
         td_free(buf);
-        td_error_set(err, TD_ERR_INPUT, "%s: not a text file (contains a NUL byte)", path);
+        *fault = bad ? CASE_TEXT_READ_ERROR : CASE_TEXT_NUL;
         return NULL;
     }
     return buf;
 }
 
-static void line_column(const char *text, const char *at, int *line, int *col)
+static char *read_file(const char *path, td_error *err)
+{
+    case_text_fault fault;
+    errno = 0;
+    char *text = case_file_text(path, &fault);
+    int saved = errno;
+    if (fault == CASE_TEXT_CANNOT_OPEN)
+        td_error_set(err, TD_ERR_INPUT, "%s: cannot open the case file: %s", path, strerror(saved));
+    else if (fault == CASE_TEXT_READ_ERROR)
+        td_error_set(err, TD_ERR_INPUT, "%s: cannot read the case file", path);
+    else if (fault == CASE_TEXT_NUL)
+        td_error_set(err, TD_ERR_INPUT, "%s: not a text file (contains a NUL byte)", path);
+    return text;
+}
+
+void case_line_column(const char *text, const char *at, int *line, int *col)
 {
     *line = 1;
     *col = 1;
@@ -273,7 +286,7 @@ td_status case_load(const char *path, const char *const *overrides, int override
     cJSON *root = cJSON_ParseWithOpts(text, &where, 1);
     if (!root) {
         int line, col;
-        line_column(text, where ? where : text, &line, &col);
+        case_line_column(text, where ? where : text, &line, &col);
         const char *near = where && *where ? where : "end of file";
         int near_len = (int)strcspn(near, "\r\n");
         td_error_set(err, TD_ERR_INPUT, "%s:%d:%d: malformed JSON near '%.*s'", path, line, col,
@@ -283,7 +296,8 @@ td_status case_load(const char *path, const char *const *overrides, int override
     }
     td_free(text);
 
-    bool ok = case_expect_object(&r, "(top level)", root);
+    bool ok = case_expect_object(&r, "(top level)", root) && case_parts_expand(&r, &root);
+    r.root = root;
     for (int i = 0; ok && i < override_count; ++i) ok = apply_override(&r, root, overrides[i]);
     if (ok) {
         char *run = cJSON_PrintUnformatted(root);
@@ -297,6 +311,7 @@ td_status case_load(const char *path, const char *const *overrides, int override
         ok = case_sections[i].read(&r, cJSON_GetObjectItemCaseSensitive(root, case_sections[i].key),
                                    case_sections[i].key);
     cJSON_Delete(root);
+    case_parts_free(&r);
     td_free(r.mesh_names);
     if (!ok) {
         case_free(c);

@@ -16,18 +16,24 @@
 
 enum { CASE_PATH_MAX = 256 };
 
+typedef struct case_parts case_parts;
+
 typedef struct case_reader {
     const char *file;        /* the case path as given, for messages */
     char dir[512];           /* its folder, for relative mesh paths */
     td_case *c;
     td_error *err;
     char (*mesh_names)[TD_NAME_MAX];  /* names of c->meshes, for shapes of type mesh */
+    const cJSON *root;       /* the case as read (merged from its parts, after --set) */
+    case_parts *parts;       /* which file each node came from; NULL for a case without parts */
+    const cJSON *blame;      /* the node the next case_fail is about, when not the one at its path */
 } case_reader;
 
 /* A section reader: fills r->c from the value of its top-level key (NULL when absent). */
 typedef bool (*case_section_fn)(case_reader *r, const cJSON *value, const char *path);
 
-/* "file: path: message" as TD_ERR_INPUT; always returns false. */
+/* "file: path: message" as TD_ERR_INPUT; always returns false. In a case made of parts the file is
+   the part that holds the value at path (r->blame, when set, instead). */
 bool case_fail(case_reader *r, const char *path, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
 /* Child paths: "bodies" + 2 -> "bodies[2]"; "bodies[2]" + "mass" -> "bodies[2].mass". */
@@ -78,6 +84,22 @@ bool case_params(case_reader *r, const char *path, const cJSON *obj, const td_pa
 /* Index of name in the case's materials / bodies, or -1 with an error naming what exists. */
 int case_material_index(case_reader *r, const char *path, const char *name);
 int case_body_index(case_reader *r, const char *path, const char *name);
+
+/* A file's whole text (NUL-terminated), or NULL with the fault (errno tells why it cannot open). */
+typedef enum case_text_fault { CASE_TEXT_OK, CASE_TEXT_CANNOT_OPEN, CASE_TEXT_READ_ERROR, CASE_TEXT_NUL } case_text_fault;
+char *case_file_text(const char *path, case_text_fault *fault);
+/* Line and column (from 1) of at in text, for "file:line:col: malformed JSON". */
+void case_line_column(const char *text, const char *at, int *line, int *col);
+
+/* Cases from parts (src/io/case_parts.c): merges the parts named by *root's "include" with *root
+   (which it replaces), noting where each node came from; no-op without "include". */
+bool case_parts_expand(case_reader *r, cJSON **root);
+void case_parts_free(case_reader *r);
+/* The label of the part that the node at path (or r->blame) came from, "file (included by case)";
+   false when it is the case file itself. Clears r->blame. */
+bool case_blame(case_reader *r, const char *path, char *label, size_t size);
+/* The folder of the file that wrote node (for paths in it, as mesh files). */
+void case_dir_of(case_reader *r, const cJSON *node, char *out, size_t size);
 
 /* The section readers (one file each). */
 bool case_read_materials(case_reader *r, const cJSON *v, const char *path);

@@ -1,5 +1,6 @@
-/* src/io/case_meshes.c: "meshes" {name: {file, scale}}. A file is looked up relative to the case
- * file's folder first (a case and its meshes travel together), then relative to the cwd. */
+/* src/io/case_meshes.c: "meshes" {name: {file, scale}}. A file is looked up relative to the folder
+ * of the case file (or of the part, src/io/case_parts.c) that names it first (a case and its meshes
+ * travel together), then relative to the cwd. */
 #include "case_internal.h"
 
 #include <stdio.h>
@@ -30,14 +31,15 @@ bool case_read_meshes(case_reader *r, const cJSON *v, const char *path)
         if (!cJSON_IsString(file) || !file->valuestring[0]) return case_fail(r, pf, "expected a file name");
         double scale = 1.0;
         if (!case_opt_number(r, p, it, "scale", TD_Q_NUMBER, TD_POSITIVE, &scale)) return false;
-        char full[1024];
+        char full[1024], dir[512];
         const char *name = file->valuestring;
-        if (name[0] != '/' && r->dir[0]) snprintf(full, sizeof full, "%s/%s", r->dir, name);
+        case_dir_of(r, file, dir, sizeof dir);
+        if (name[0] != '/' && dir[0]) snprintf(full, sizeof full, "%s/%s", dir, name);
         else snprintf(full, sizeof full, "%s", name);
         if (access(full, R_OK) != 0) {
             if (name[0] == '/' || access(name, R_OK) != 0)
                 return case_fail(r, pf, "mesh file '%s' not found (looked in '%s' and the current folder)", name,
-                                 r->dir[0] ? r->dir : ".");
+                                 dir[0] ? dir : ".");
             snprintf(full, sizeof full, "%s", name);
         }
         td_error merr = {0};

@@ -22,8 +22,10 @@ bool case_fail(case_reader *r, const char *path, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    if (path && path[0]) td_error_set(r->err, TD_ERR_INPUT, "%s: %s: %s", r->file, path, msg);
-    else td_error_set(r->err, TD_ERR_INPUT, "%s: %s", r->file, msg);
+    char part[1024];
+    const char *file = case_blame(r, path ? path : "", part, sizeof part) ? part : r->file;
+    if (path && path[0]) td_error_set(r->err, TD_ERR_INPUT, "%s: %s: %s", file, path, msg);
+    else td_error_set(r->err, TD_ERR_INPUT, "%s: %s", file, msg);
     return false;
 }
 
@@ -101,7 +103,10 @@ bool case_check_keys(case_reader *r, const char *path, const cJSON *obj, const c
     if (!case_expect_object(r, path, obj)) return false;
     for (const cJSON *it = obj->child; it; it = it->next) {
         for (const cJSON *jt = obj->child; jt != it; jt = jt->next)
-            if (strcmp(jt->string, it->string) == 0) return case_fail(r, path, "key '%s' given twice", it->string);
+            if (strcmp(jt->string, it->string) == 0) {
+                r->blame = it;
+                return case_fail(r, path, "key '%s' given twice", it->string);
+            }
         if (is_comment_key(it->string)) continue;
         bool known = false;
         for (int i = 0; i < count && !known; ++i) known = strcmp(allowed[i], it->string) == 0;
@@ -112,6 +117,7 @@ bool case_check_keys(case_reader *r, const char *path, const cJSON *obj, const c
             if (d < best_d) { best_d = d; best = i; }
         }
         int len = (int)strlen(it->string);
+        r->blame = it;  /* the file that wrote the key, not the one that made the object */
         if (best >= 0 && best_d <= (len > 6 ? len / 3 : 2))
             return case_fail(r, path, "unknown key '%s' (did you mean '%s'?)", it->string, allowed[best]);
         char list[512] = "";
