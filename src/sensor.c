@@ -1,10 +1,10 @@
 /* src/sensor.c: the sensor table, the shared recording, statistics and low-pass filter.
  *
- * A new sensor kind is one sample function and one row in td_sensor_kinds. Statistics and the
- * filter are written once here, never per sensor (STYLE 4).
- *
- * Accelerations are kinematic: the centre's acceleration is the velocity change of the last step
- * over dt (exactly what the integrator applied), and a body point adds alpha x r + w x (w x r).
+ * A new sensor kind is one file src/sensor_<kind>.c (its parameters as a td_param_desc table, which
+ * the case loader reads with the generic reader, its state, its sample function, and a resolve
+ * function when it looks something up in the built world; declared in src/sensor_kinds.h) and one
+ * row in td_sensor_kinds below. Statistics, windows and the filter are written once here, never
+ * per sensor (STYLE 4).
  */
 #include "sensor.h"
 
@@ -12,116 +12,29 @@
 #include <string.h>
 
 #include "block_average.h"
+#include "sensor_kinds.h"
 #include "world_internal.h"
 
-/* ---- sampling ------------------------------------------------------------------------------- */
+/* ---- the kinds ------------------------------------------------------------------------------- */
 
-static double pick(td_vec3 v, const td_sensor_spec *s, td_quat q)
-{
-    if (s->body_axes) v = quat_rotate_inv(q, v);
-    switch (s->axis) {
-    case TD_AXIS_X: return v.x;
-    case TD_AXIS_Y: return v.y;
-    case TD_AXIS_Z: return v.z;
-    default: return v3_len(v);
-    }
-}
-
-static td_vec3 body_point_world(const td_world *w, const td_sensor_spec *s)
-{
-    const td_body_state *b = &w->state[s->body];
-    return v3_add(b->x, quat_rotate(b->q, s->point));
-}
-
-static double sample_position(const td_world *w, const td_sensor_spec *s)
-{
-    return pick(body_point_world(w, s), s, w->state[s->body].q);
-}
-
-static double sample_velocity(const td_world *w, const td_sensor_spec *s)
-{
-    return pick(world_point_velocity(w, s->body, body_point_world(w, s)), s, w->state[s->body].q);
-}
-
-static double sample_acceleration(const td_world *w, const td_sensor_spec *s)
-{
-    const td_body_state *b = &w->state[s->body];
-    const td_body_load *l = &w->load[s->body];
-    td_vec3 r = quat_rotate(b->q, s->point);
-    td_vec3 a = v3_add(l->accel, v3_add(v3_cross(l->alpha, r), v3_cross(b->w, v3_cross(b->w, r))));
-    return pick(a, s, b->q);
-}
-
-static double sample_angular_velocity(const td_world *w, const td_sensor_spec *s)
-{
-    return pick(w->state[s->body].w, s, w->state[s->body].q);
-}
-
-static double sample_angular_acceleration(const td_world *w, const td_sensor_spec *s)
-{
-    return pick(w->load[s->body].alpha, s, w->state[s->body].q);
-}
-
-/* Rotation of the body about a world axis (its twist part), e.g. the chassis pitch about y. */
-static double sample_angle(const td_world *w, const td_sensor_spec *s)
-{
-    td_vec3 n = s->axis == TD_AXIS_X ? v3(1, 0, 0) : s->axis == TD_AXIS_Y ? v3(0, 1, 0) : v3(0, 0, 1);
-    return quat_twist_angle(w->state[s->body].q, n);
-}
-
-static double sample_contact_force(const td_world *w, const td_sensor_spec *s)
-{
-    return pick(w->load[s->body].contact_force, s, w->state[s->body].q);
-}
-
-/* Total load on the body: for a fixed or prescribed body, the reaction it takes (a dragged blade). */
-static double sample_load(const td_world *w, const td_sensor_spec *s)
-{
-    return pick(w->load[s->body].force, s, w->state[s->body].q);
-}
-
-static double sample_element(const td_world *w, const td_sensor_spec *s)
-{
-    return w->elements[s->element].report[s->report];
-}
-
-/* Tension at a station fixed in the vehicle frame (SPEC 2.7): the bushing whose pin is nearest the
-   station point now. Shoes pass the station one after another, so the signal steps from one
-   bushing's tension to the next's; the nearest pin is chosen by distance, with the lower index on a
-   tie, so the choice is deterministic. */
-static double sample_track_tension(const td_world *w, const td_sensor_spec *s)
-{
-    const td_body_state *wheel = &w->state[s->station_wheel];
-    td_quat q = s->station_frame >= 0 ? w->state[s->station_frame].q : quat_identity();
-    td_vec3 p = v3_add(wheel->x, v3_scale(quat_rotate(q, s->station_dir), s->station_radius));
-    int best = -1;
-    double best_d2 = INFINITY;
-    for (int k = 0; k < s->bushing_count; ++k) {
-        const td_element *e = &w->elements[s->bushing_first + k];
-        const td_body_state *a = &w->state[e->a];
-        td_vec3 pin = v3_add(a->x, quat_rotate(a->q, e->anchor_a));
-        double d2 = v3_len2(v3_sub(pin, p));
-        if (d2 < best_d2) {
-            best_d2 = d2;
-            best = k;
-        }
-    }
-    return best >= 0 ? w->elements[s->bushing_first + best].report[0] : NAN;
-}
+#define BODY_KIND(name, unit, sample, doc) \
+    {name, unit, TD_SENSOR_ON_BODY, sizeof(td_body_sensor_params), TD_TABLE(body_sensor_desc), 0, NULL, sample, doc}
 
 const td_sensor_kind td_sensor_kinds[] = {
-    /* name                      unit       body   element track  sample */
-    {"body_position", "m", true, false, false, sample_position, "position of a body point"},
-    {"body_velocity", "m/s", true, false, false, sample_velocity, "velocity of a body point"},
-    {"body_acceleration", "m/s^2", true, false, false, sample_acceleration, "kinematic acceleration of a body point"},
-    {"body_angular_velocity", "rad/s", true, false, false, sample_angular_velocity, "angular velocity"},
-    {"body_angular_acceleration", "rad/s^2", true, false, false, sample_angular_acceleration, "angular acceleration"},
-    {"body_angle", "rad", true, false, false, sample_angle, "rotation about a world axis (x, y or z), e.g. pitch about y"},
-    {"contact_force", "N", true, false, false, sample_contact_force,
-     "sum of contact forces on the body (on a wheel: that wheel's contact force)"},
-    {"body_load", "N", true, false, false, sample_load, "total force on the body (reaction of a fixed/prescribed body)"},
-    {"element", "", false, true, false, sample_element, "a reported quantity of a force element (unit from the element)"},
-    {"track_tension", "N", false, false, true, sample_track_tension,
+    BODY_KIND("body_position", "m", body_position_sample, "position of a body point"),
+    BODY_KIND("body_velocity", "m/s", body_velocity_sample, "velocity of a body point"),
+    BODY_KIND("body_acceleration", "m/s^2", body_acceleration_sample, "kinematic acceleration of a body point"),
+    BODY_KIND("body_angular_velocity", "rad/s", body_angular_velocity_sample, "angular velocity"),
+    BODY_KIND("body_angular_acceleration", "rad/s^2", body_angular_acceleration_sample, "angular acceleration"),
+    BODY_KIND("body_angle", "rad", body_angle_sample, "rotation about a world axis (x, y or z), e.g. pitch about y"),
+    BODY_KIND("contact_force", "N", contact_force_sample,
+              "sum of contact forces on the body (on a wheel: that wheel's contact force)"),
+    BODY_KIND("body_load", "N", body_load_sample, "total force on the body (reaction of a fixed/prescribed body)"),
+    /* name      unit  target                params size  descriptors  state size  resolve  sample */
+    {"element", "", TD_SENSOR_ON_ELEMENT, 0, NULL, 0, 0, NULL, element_sample,
+     "a reported quantity of a force element (unit from the element)"},
+    {"track_tension", "N", TD_SENSOR_ON_TRACK, sizeof(td_track_tension_params), TD_TABLE(track_tension_desc),
+     sizeof(td_track_tension_state), track_tension_resolve, track_tension_sample,
      "axial force of the track's bushing nearest a station fixed in the vehicle frame (at a wheel)"},
 };
 const int td_sensor_kind_count = (int)(sizeof td_sensor_kinds / sizeof td_sensor_kinds[0]);
@@ -131,6 +44,19 @@ int sensor_kind_find(const char *name)
     for (int i = 0; i < td_sensor_kind_count; ++i)
         if (strcmp(td_sensor_kinds[i].name, name) == 0) return i;
     return -1;
+}
+
+const char *const *sensor_target_keys(td_sensor_target target)
+{
+    static const char *const keys[TD_SENSOR_TARGET_COUNT][3] = {
+        {"body", "point", NULL}, {"element", "report", NULL}, {"track", "station", NULL}};
+    return keys[target];
+}
+
+const char *sensor_target_word(td_sensor_target target)
+{
+    static const char *const words[TD_SENSOR_TARGET_COUNT] = {"body", "element", "track_tension"};
+    return words[target];
 }
 
 /* ---- filter --------------------------------------------------------------------------------- */
@@ -176,6 +102,7 @@ typedef struct td_contact_window {
 
 typedef struct td_sensor_rec {
     td_sensor_spec spec;
+    void *state;                 /* this set's copy of the kind's state */
     td_butterworth filter;
     double *raw, *filtered;
     double last_raw, last_filtered;
@@ -265,8 +192,10 @@ td_sensor_set *sensor_set_create(const td_world *w, const td_sensor_spec *specs,
     for (int i = 0; i < count; ++i) {
         s->rec[i].spec = specs[i];
         const td_sensor_kind *k = &td_sensor_kinds[specs[i].kind];
+        s->rec[i].state = td_calloc(1, k->state_size ? k->state_size : 1);
+        if (k->state_size && specs[i].state) memcpy(s->rec[i].state, specs[i].state, k->state_size);
         s->rec[i].unit = k->unit;
-        if (k->needs_element) {
+        if (k->target == TD_SENSOR_ON_ELEMENT) {
             const char *u = td_elements[w->elements[specs[i].element].kind].report_unit[specs[i].report];
             s->rec[i].unit = u ? u : "";
         }
@@ -281,6 +210,7 @@ void sensor_set_destroy(td_sensor_set *s)
 {
     if (!s) return;
     for (int i = 0; i < s->count; ++i) {
+        td_free(s->rec[i].state);
         td_free(s->rec[i].raw);
         td_free(s->rec[i].filtered);
         contact_window_free(s->rec[i].window);
@@ -304,7 +234,8 @@ void sensor_set_sample(td_sensor_set *s, const td_world *w)
     s->t[s->n] = w->time;
     for (int i = 0; i < s->count; ++i) {
         td_sensor_rec *r = &s->rec[i];
-        double x = td_sensor_kinds[r->spec.kind].sample(w, &r->spec);
+        double x;
+        td_sensor_kinds[r->spec.kind].sample(w, &r->spec, r->state, &x);
         double y = r->spec.cutoff > 0.0 ? butterworth_filter(&r->filter, x) : x;
         r->raw[s->n] = x;
         r->filtered[s->n] = y;

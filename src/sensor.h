@@ -1,19 +1,18 @@
-/* src/sensor.h: sensors named in the case (SPEC 2.7). One row per kind in src/sensor.c's table;
- * sampling is per kind, statistics (min/max/mean/rms over a window) and the optional 2nd-order
- * Butterworth low-pass are shared code, never written per sensor.
+/* src/sensor.h: sensors named in the case (SPEC 2.7). A kind is one file src/sensor_<kind>.c (its
+ * parameter descriptors, its state, its sample function; src/sensor_kinds.h) and one row in
+ * src/sensor.c's table. What every sensor has is shared code, never written per kind: the target it
+ * is on (a body, an element, a track station: named in the case, looked up in the world), the
+ * statistics window (fixed or detected from contacts), the statistics (min/max/mean/rms), the
+ * optional 2nd-order Butterworth low-pass and the amplitude.
  */
 #ifndef TD_SENSOR_H
 #define TD_SENSOR_H
 
+#include "core.h"
+#include "params.h"
 #include "types.h"
 
 struct td_world;
-
-typedef enum td_axis {
-    TD_AXIS_X = 0, TD_AXIS_Y, TD_AXIS_Z,
-    TD_AXIS_NORM,    /* magnitude */
-    TD_AXIS_COUNT
-} td_axis;
 
 /* A window edge: a fixed time, or an instant detected from contacts during the run. */
 typedef enum td_window_edge {
@@ -34,50 +33,55 @@ typedef struct td_shape_select {
     int shape;                    /* a single shape index, -1 = use the prefixes */
 } td_shape_select;
 
+/* What a sensor is on: the keys its kind takes besides its own parameters, named in the case and
+   looked up in the world by the shared code (src/io/case_sensors.c), as a contact's "materials". */
+typedef enum td_sensor_target {
+    TD_SENSOR_ON_BODY = 0,   /* "body", "point": a body and a point of it */
+    TD_SENSOR_ON_ELEMENT,    /* "element", "report": one output of a force element */
+    TD_SENSOR_ON_TRACK,      /* "track", "station": a place on a vehicle's track */
+    TD_SENSOR_TARGET_COUNT
+} td_sensor_target;
+
 typedef struct td_sensor_spec {
     char name[TD_NAME_MAX];
     int kind;             /* index into td_sensor_kinds */
-    int body;             /* body index, for body sensors */
-    td_vec3 point;        /* m  body frame point, for body sensors */
-    td_axis axis;         /* component reported */
-    bool body_axes;       /* component in body axes instead of world axes */
-    int element;          /* element index, for element sensors */
+    int index;            /* position in the case's "sensors", for messages */
+
+    /* The target (td_sensor_kind.target). Bodies and elements that a vehicle builds exist only
+       once the world is built, so a sensor may name them ("left.roller_rear", "left.bushing_07"):
+       the loader keeps the name with the index at -1 and case_resolve_sensors looks it up. */
+    int body;             /* body index */
+    td_vec3 point;        /* m  body frame point */
+    int element;          /* element index */
     int report;           /* which entry of the element's report[] */
-    double window_t0;     /* s  statistics window start (default 0) */
-    double window_t1;     /* s  statistics window end (default: end of run) */
-    double cutoff;        /* Hz low-pass cutoff, 0 = none */
-    /* Bodies and elements that a vehicle builds exist only once the world is built, so a sensor
-       may name them ("left.roller_rear", "left.bushing_07"): the loader keeps the name with the
-       index at -1 and case_resolve_sensors looks it up in the built world. */
     char body_name[TD_NAME_MAX];
     char element_name[TD_NAME_MAX];
     char report_name[TD_NAME_MAX];   /* "" = the element kind's first report */
-    int index;            /* position in the case's "sensors", for messages */
+    char track_name[TD_NAME_MAX];
+    char station_name[TD_NAME_MAX];  /* a wheel of that track */
 
-    /* Contact-detected windows: {"from": "first_contact", "to": "last_separation", "between": [A, B]}.
-       With a TD_WINDOW_TIME edge the time above is used. */
+    /* The kind's own: its parameters (read through its td_param_desc table, params_size bytes) and
+       its state (state_size bytes: what resolve looks up in the built world, and what sample
+       carries from one sample to the next). Both are owned by the case; each sensor set samples a
+       copy of the state. */
+    const void *params;
+    void *state;
+
+    /* Shared statistics. Window: [window_t0, window_t1], or edges detected from contacts:
+       {"from": "first_contact", "to": "last_separation", "between": [A, B]}; with a TD_WINDOW_TIME
+       edge the time is used. */
+    double window_t0;     /* s  statistics window start (default 0) */
+    double window_t1;     /* s  statistics window end (default: end of run) */
     td_window_edge window_from, window_to;
     char between[2][TD_NAME_MAX];         /* names as given: vehicle, track, body prefix, exciter */
     td_shape_select select[2];            /* resolved in the built world */
+    double cutoff;        /* Hz low-pass cutoff, 0 = none */
 
     /* Amplitude (SPEC 2.7, the harvester paper's section 3): the mean over the complete periods of
        length amplitude_period inside the window of the largest |value| in each period (the filtered
        value when the sensor has a cutoff), as src/analytic/harvester.c measures its model. */
     bool has_amplitude;
     double amplitude_period;  /* s */
-
-    /* track_tension: the axial force of whichever bushing of a track is nearest a station fixed in
-       the vehicle frame, at station_radius from a wheel's centre along station_dir (chassis axes). */
-    char track_name[TD_NAME_MAX];
-    char station_name[TD_NAME_MAX];       /* a wheel of that track */
-    bool station_angle_given;
-    double station_angle;     /* rad  direction from the wheel centre, from +x towards +z (vehicle frame) */
-    int station_wheel;        /* body index of the wheel */
-    int station_frame;        /* body index of the chassis (-1: the world, a track on the ground) */
-    td_vec3 station_dir;      /* 1  chassis body axes */
-    double station_radius;    /* m  wheel radius + pin depth: where the pins pass */
-    int bushing_first;        /* element index of <track>.bushing_00; the track's bushings follow */
-    int bushing_count;
 } td_sensor_spec;
 
 typedef struct td_sensor_stats {
@@ -88,19 +92,33 @@ typedef struct td_sensor_stats {
                                             window (correlated samples; NaN below 40 samples) */
 } td_sensor_stats;
 
+struct td_vehicle_spec;
+
+/* One sensor kind: one row of td_sensor_kinds (src/sensor.c), its code in src/sensor_<kind>.c. */
 typedef struct td_sensor_kind {
     const char *name;     /* JSON "type" value */
-    const char *unit;     /* unit of the sampled value */
-    bool needs_body;
-    bool needs_element;
-    bool needs_track;     /* names a track (and a station on it) */
-    double (*sample)(const struct td_world *world, const td_sensor_spec *spec);
+    const char *unit;     /* unit of the sampled value ("" for an element: the element's report unit) */
+    td_sensor_target target;
+    size_t params_size;   /* the kind's parameters, read by the generic reader through desc */
+    const td_param_desc *desc;
+    int desc_count;
+    size_t state_size;
+    /* Fills the state from the built world and the vehicle (may be NULL) once they exist; NULL when
+       the kind has nothing to look up. Messages start with "sensors[i]"; TD_ERR_INPUT for a name
+       that is not there, TD_ERR_RUNTIME for what the loader has checked already. */
+    td_status (*resolve)(const struct td_world *world, const struct td_vehicle_spec *vehicle, const td_sensor_spec *s,
+                         void *state, td_error *err);
+    /* The value now. Pure in world and spec; may update state. */
+    void (*sample)(const struct td_world *world, const td_sensor_spec *s, void *state, double *out);
     const char *doc;
 } td_sensor_kind;
 
 extern const td_sensor_kind td_sensor_kinds[];
 extern const int td_sensor_kind_count;
 int sensor_kind_find(const char *name);
+/* The keys a target takes ("body", "point"), NULL-terminated, and the word for messages ("body"). */
+const char *const *sensor_target_keys(td_sensor_target target);
+const char *sensor_target_word(td_sensor_target target);
 
 /* Shapes of the world that a window side selects (the shape, or every shape of a body the prefixes
    name), and the shape of body whose local pose is at (x, y) within 1e-9 m of a cylinder: -1 if none. */

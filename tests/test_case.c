@@ -21,6 +21,7 @@
 #include "collide.h"
 #include "law.h"
 #include "sensor.h"
+#include "sensor_kinds.h"
 #include "world.h"
 
 static const char base_case[] =
@@ -169,18 +170,21 @@ static void test_case_base_accepted_and_converted(void **state)
     assert_int_equal(c.sensor_count, 3);
     assert_int_equal(c.sensors[0].kind, sensor_kind_find("body_position"));
     assert_int_equal(c.sensors[0].body, 1);
-    assert_int_equal(c.sensors[0].axis, TD_AXIS_Z);  /* default */
-    assert_false(c.sensors[0].body_axes);
+    /* a body sensor's own params (src/sensor_body.c), read through its descriptor table */
+    const td_body_sensor_params *bp[3];
+    for (int i = 0; i < 3; ++i) bp[i] = c.sensors[i].params;
+    assert_close(bp[0]->axis, TD_AXIS_Z, 0, 0);  /* default */
+    assert_close(bp[0]->frame, 0, 0, 0);         /* world */
     assert_close(c.sensors[0].point.z, 0.01, 1e-15, 0);
     assert_close(c.sensors[0].window_t0, 0.0, 0, 0);
     assert_close(c.sensors[0].window_t1, 0.5, 0, 0);  /* default: the whole run */
     assert_close(c.sensors[0].cutoff, 0.0, 0, 0);
-    assert_int_equal(c.sensors[1].axis, TD_AXIS_Y);
-    assert_true(c.sensors[1].body_axes);
+    assert_close(bp[1]->axis, TD_AXIS_Y, 0, 0);
+    assert_close(bp[1]->frame, 1, 0, 0);         /* body */
     assert_close(c.sensors[1].window_t0, 0.1, 0, 0);
     assert_close(c.sensors[1].window_t1, 0.4, 1e-15, 0);
     assert_close(c.sensors[1].cutoff, 50.0, 0, 0);
-    assert_int_equal(c.sensors[2].axis, TD_AXIS_NORM);
+    assert_close(bp[2]->axis, TD_AXIS_NORM, 0, 0);
     case_free(&c);
 
     /* a TD_Q_CHOICE param is stored as the index of its name; absent, its default */
@@ -364,7 +368,7 @@ static void test_case_rejects_on_base(void **state)
         {"sensors[2].name=\"z\"", "sensors[2]: sensor name 'z' already used by sensors[0]"},
         {"sensors[0].axis=\"w\"", "sensors[0].axis: expected \"x\", \"y\", \"z\" or \"norm\", got \"w\""},
         {"sensors[0].frame=\"local\"", "sensors[0].frame: expected \"world\" or \"body\""},
-        {"contacts[0].damping_mapping=\"lammps\"", "contacts[0].damping_mapping: expected one of exact, liggghts, got \"lammps\""},
+        {"contacts[0].damping_mapping=\"lammps\"", "contacts[0].damping_mapping: expected \"exact\" or \"liggghts\", got \"lammps\""},
         {"bodies.x=3", "--set bodies.x=3: 'bodies' is not an object"},
     };
     for (int i = 0; i < TD_COUNT(rows); ++i) {
@@ -473,7 +477,7 @@ static void test_case_roller_drop_loads(void **state)
     }
     assert_int_equal(c.sensor_count, 4);
     assert_int_equal(c.sensors[2].kind, sensor_kind_find("body_angular_velocity"));
-    assert_int_equal(c.sensors[2].axis, TD_AXIS_Y);
+    assert_close(((const td_body_sensor_params *)c.sensors[2].params)->axis, TD_AXIS_Y, 0, 0);
     assert_close(c.sensors[3].window_t0, 0.5, 0, 0);
     case_free(&c);
 }

@@ -20,6 +20,7 @@
 #include "io/case.h"
 #include "run.h"
 #include "sensor.h"
+#include "sensor_kinds.h"
 #include "world.h"
 #include "world_builders.h"
 #include "world_internal.h"
@@ -258,12 +259,14 @@ static void test_station_tension(void **state)
     snprintf(s.name, sizeof s.name, "tension");
     s.kind = sensor_kind_find("track_tension");
     assert_true(s.kind >= 0);
-    s.station_wheel = wheel.index;
-    s.station_frame = chassis.index;
-    s.station_dir = v3(0, 0, -1);  /* chassis axes: under the wheel */
-    s.station_radius = R;
-    s.bushing_first = world_find_element(w, "chain.bushing_00");
-    s.bushing_count = CHAIN_N - 1;
+    td_track_tension_state ts = {0};
+    ts.wheel = wheel.index;
+    ts.frame = chassis.index;
+    ts.dir = v3(0, 0, -1);  /* chassis axes: under the wheel */
+    ts.radius = R;
+    ts.bushing_first = world_find_element(w, "chain.bushing_00");
+    ts.bushing_count = CHAIN_N - 1;
+    s.state = &ts;
     /* the wheel moves along the chain; the station lags it by R sin theta = one link */
     for (double X = 0.02; X < chain_pin_x(CHAIN_N - 1); X += 0.013) {
         w->state[wheel.index].x = v3(X, 0, R);
@@ -274,7 +277,8 @@ static void test_station_tension(void **state)
             double d = hypot(chain_pin_x(j) - sx, sz);
             if (d < best) best = d, nearest = j;
         }
-        double got = td_sensor_kinds[s.kind].sample(w, &s);
+        double got;
+        td_sensor_kinds[s.kind].sample(w, &s, &ts, &got);
         assert_close(got, CHAIN_K * chain_gap(nearest), 1e-9, 0);
     }
     world_destroy(w);
@@ -377,6 +381,13 @@ static void test_bad_specs(void **state)
                       "weeder_exciter_g5.json: sensors[5].station: expected a wheel of track 'left'");
     expect_load_error("cases/weeder_exciter_g5.json", "sensors[5].track=\"middle\"",
                       "sensors[5].track: expected a track of vehicle 'weeder' ('left', 'right'), got 'middle'");
+    /* a kind's own keys belong to it: another kind's is refused, naming whose it is */
+    expect_load_error(path, "sensors[0].angle=0.5",
+                      "sensors[0]: 'angle' is for track_tension sensors; a \"body_position\" sensor does not use it");
+    expect_load_error("cases/weeder_exciter_g5.json", "sensors[1].axis=\"x\"",
+                      "sensors[1]: 'axis' is for body sensors; a \"element\" sensor does not use it");
+    expect_load_error("cases/weeder_exciter_g5.json", "sensors[5].angle=\"30 kg\"",
+                      "sensors[5].angle: 'kg' is a mass (kg), expected an angle (rad)");
 
     /* through the command line: exit 2 and the same message */
     const char *bin = getenv("TRACKDEM");
@@ -396,12 +407,33 @@ static void test_bad_specs(void **state)
     assert_int_not_equal(access(cmd, F_OK), 0);  /* nothing written */
 }
 
+/* A kind's parameters are read through its descriptor table by the generic reader: units, the
+   default, the choice names (src/sensor_track_tension.c, src/sensor_body.c). */
+static void test_kind_params_through_table(void **state)
+{
+    (void)state;
+    td_case c;
+    td_error err;
+    td_error_clear(&err);
+    const char *over[] = {"sensors[5].angle=\"30 deg\""};
+    assert_int_equal(case_load("cases/weeder_exciter_g5.json", over, 1, &c, &err), TD_OK);
+    int tension = sensor_kind_find("track_tension"), angle = sensor_kind_find("body_angle");
+    assert_int_equal(c.sensors[5].kind, tension);
+    assert_close(((const td_track_tension_params *)c.sensors[5].params)->angle, M_PI / 6.0, 1e-15, 0);
+    assert_true(isnan(((const td_track_tension_params *)c.sensors[4].params)->angle));  /* default: by role */
+    assert_int_equal(c.sensors[2].kind, angle);                                           /* chassis_pitch */
+    assert_close(((const td_body_sensor_params *)c.sensors[2].params)->axis, TD_AXIS_Y, 0, 0);
+    assert_close(((const td_body_sensor_params *)c.sensors[2].params)->frame, 0, 0, 0);
+    case_free(&c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_window_from_contacts),   cmocka_unit_test(test_window_never_detected),
         cmocka_unit_test(test_station_tension),        cmocka_unit_test(test_amplitude_sum_of_sines),
         cmocka_unit_test(test_amplitude_period_maxima), cmocka_unit_test(test_bad_specs),
+        cmocka_unit_test(test_kind_params_through_table),
     };
     return cmocka_run_group_tests_name("sensor", tests, setup, teardown);
 }

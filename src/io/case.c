@@ -338,6 +338,10 @@ void case_free(td_case *c)
     td_free(c->contacts);
     for (int i = 0; i < c->element_count; ++i) td_free((void *)c->elements[i].params);
     td_free(c->elements);
+    for (int i = 0; i < c->sensor_count; ++i) {
+        td_free((void *)c->sensors[i].params);
+        td_free(c->sensors[i].state);
+    }
     td_free(c->sensors);
     td_free(c->params_json);
     td_free(c->soil);

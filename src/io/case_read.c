@@ -353,22 +353,29 @@ bool case_name(case_reader *r, const char *path, const cJSON *obj, const char *k
     return true;
 }
 
+/* "\"a\", \"b\" or \"c\"" for a message. */
+static void choice_list(const char *const *choices, int count, char *list, size_t size)
+{
+    size_t used = 0;
+    list[0] = 0;
+    for (int i = 0; i < count; ++i) {
+        int w = snprintf(list + used, size - used, "%s\"%s\"", i ? i == count - 1 ? " or " : ", " : "", choices[i]);
+        if (w < 0 || (size_t)w >= size - used) break;
+        used += (size_t)w;
+    }
+}
+
 bool case_choice(case_reader *r, const char *path, const cJSON *obj, const char *key, const char *const *choices,
                  int count, int *out)
 {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
     if (!v) return true;
-    char p[CASE_PATH_MAX], got[64], list[256] = "";
+    char p[CASE_PATH_MAX], got[64], list[256];
     case_path_key(p, path, key);
     if (cJSON_IsString(v))
         for (int i = 0; i < count; ++i)
             if (strcmp(choices[i], v->valuestring) == 0) { *out = i; return true; }
-    size_t used = 0;
-    for (int i = 0; i < count; ++i) {
-        int w = snprintf(list + used, sizeof list - used, "%s\"%s\"", i ? i == count - 1 ? " or " : ", " : "", choices[i]);
-        if (w < 0 || (size_t)w >= sizeof list - used) break;
-        used += (size_t)w;
-    }
+    choice_list(choices, count, list, sizeof list);
     case_describe(v, got, sizeof got);
     return case_fail(r, p, "expected %s, got %s", list, got);
 }
@@ -403,15 +410,20 @@ static bool read_choice(case_reader *r, const char *path, const cJSON *v, const 
         *slot = (double)k;
         return true;
     }
-    char names[256], got[64];
-    size_t n = d->doc ? strcspn(d->doc, ":") : 0, used = 0;
-    for (size_t i = 0; i < n && used + 3 < sizeof names; ++i) {
-        if (d->doc[i] == '|') { names[used++] = ','; names[used++] = ' '; }
-        else names[used++] = d->doc[i];
+    /* the names before the doc's ':', '|'-separated, in the words case_choice uses */
+    char names[256], list[320], got[64];
+    const char *choice[16];
+    int count = 0;
+    size_t n = d->doc ? strcspn(d->doc, ":") : 0;
+    snprintf(names, sizeof names, "%.*s", (int)n, d->doc ? d->doc : "");
+    for (char *c = names; *c && count < 16;) {
+        choice[count++] = c;
+        c += strcspn(c, "|");
+        if (*c) *c++ = 0;
     }
-    names[used] = 0;
+    choice_list(choice, count, list, sizeof list);
     case_describe(v, got, sizeof got);
-    return case_fail(r, path, "expected one of %s, got %s", names, got);
+    return case_fail(r, path, "expected %s, got %s", list, got);
 }
 
 static const td_param_desc *find_desc(const td_param_desc *desc, int n, const char *name)

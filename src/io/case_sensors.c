@@ -1,7 +1,11 @@
-/* src/io/case_sensors.c: "sensors" [{name, type, body, point, axis, frame, element, report,
- * track, station, angle, window, cutoff, amplitude}] through the sensor-kind registry
- * (src/sensor.h). A key that the kind would ignore (a point on an element sensor, a report on a
- * body sensor) is an error, for the same reason unknown keys are.
+/* src/io/case_sensors.c: "sensors" [{name, type, ...target, ...the kind's params, window, cutoff,
+ * amplitude}] through the sensor-kind registry (src/sensor.h). What every sensor has is read here:
+ * its name and type, its target (body and point | element and report | track and station: names
+ * checked against the case, looked up in the built world by case_resolve_sensors), its window,
+ * cutoff and amplitude. The kind's own parameters are read through its descriptor table by the
+ * generic reader (case_params), as a contact law's are, so a new kind needs no code here. A key
+ * that the kind would ignore (a point on an element sensor, an angle on a body sensor) is an error,
+ * for the same reason unknown keys are.
  *
  * "window" is [t0, t1], or {"from", "to", "between"}: from "first_contact" or a time, to
  * "last_separation" or a time, between [A, B] two names, each an exciter of the terrain, the
@@ -170,7 +174,7 @@ static bool read_amplitude(case_reader *r, const char *path, const cJSON *it, td
     return true;
 }
 
-/* track_tension: "track" a track of the vehicle, "station" one of its wheels, "angle" optional. */
+/* TD_SENSOR_ON_TRACK: "track" a track of the vehicle, "station" one of its wheels. */
 static bool read_station(case_reader *r, const char *path, const cJSON *it, td_sensor_spec *s)
 {
     char pt[CASE_PATH_MAX], ps[CASE_PATH_MAX];
@@ -198,95 +202,126 @@ static bool read_station(case_reader *r, const char *path, const cJSON *it, td_s
         if (w > 0 && (size_t)w < sizeof list - used) used += (size_t)w;
     }
     if (!found) return case_fail(r, ps, "expected a wheel of track '%s' (%s), got '%s'", t->name, list, s->station_name);
-    if (cJSON_GetObjectItemCaseSensitive(it, "angle")) {
-        char pa[CASE_PATH_MAX];
-        case_path_key(pa, path, "angle");
-        if (!case_number(r, pa, cJSON_GetObjectItemCaseSensitive(it, "angle"), TD_Q_ANGLE, 0.0, TD_ANY, &s->station_angle))
-            return false;
-        s->station_angle_given = true;
+    return true;
+}
+
+/* Keys every sensor takes: read here, for the shared statistics. */
+static const char *const shared_keys[] = {"name", "type", "window", "cutoff", "amplitude"};
+
+/* Every key any kind takes, for the unknown-key check and its suggestion: the shared ones, each
+   target's, each kind's parameters. */
+static int all_keys(const char **keys, int cap)
+{
+    int n = 0;
+    for (int i = 0; i < TD_COUNT(shared_keys) && n < cap; ++i) keys[n++] = shared_keys[i];
+    for (int t = 0; t < TD_SENSOR_TARGET_COUNT; ++t)
+        for (const char *const *k = sensor_target_keys((td_sensor_target)t); *k && n < cap; ++k) keys[n++] = *k;
+    for (int i = 0; i < td_sensor_kind_count; ++i)
+        for (int d = 0; d < td_sensor_kinds[i].desc_count; ++d) {
+            bool seen = false;
+            for (int j = 0; j < n && !seen; ++j) seen = strcmp(keys[j], td_sensor_kinds[i].desc[d].name) == 0;
+            if (!seen && n < cap) keys[n++] = td_sensor_kinds[i].desc[d].name;
+        }
+    return n;
+}
+
+static bool kind_takes(const td_sensor_kind *k, const char *key)
+{
+    for (const char *const *t = sensor_target_keys(k->target); *t; ++t)
+        if (strcmp(*t, key) == 0) return true;
+    for (int d = 0; d < k->desc_count; ++d)
+        if (strcmp(k->desc[d].name, key) == 0) return true;
+    return false;
+}
+
+/* A key of another kind would be ignored by this one: an error, naming whose key it is. */
+static bool check_kind_keys(case_reader *r, const char *path, const cJSON *it, const td_sensor_kind *k)
+{
+    for (const cJSON *e = it->child; e; e = e->next) {
+        bool shared = strcmp(e->string, "why") == 0 || strcmp(e->string, "comment") == 0;
+        for (int i = 0; i < TD_COUNT(shared_keys) && !shared; ++i) shared = strcmp(shared_keys[i], e->string) == 0;
+        if (shared || kind_takes(k, e->string)) continue;
+        for (int i = 0; i < td_sensor_kind_count; ++i)
+            if (kind_takes(&td_sensor_kinds[i], e->string)) {
+                r->blame = e;
+                return case_fail(r, path, "'%s' is for %s sensors; a \"%s\" sensor does not use it", e->string,
+                                 sensor_target_word(td_sensor_kinds[i].target), k->name);
+            }
     }
+    return true;
+}
+
+/* TD_SENSOR_ON_BODY: "body" (a body of the case, or of its vehicle once built) and "point". */
+static bool read_body_target(case_reader *r, const char *path, const cJSON *it, td_sensor_spec *s)
+{
+    char name[TD_NAME_MAX], pb[CASE_PATH_MAX];
+    case_path_key(pb, path, "body");
+    if (!case_name(r, path, it, "body", true, name)) return false;
+    snprintf(s->body_name, sizeof s->body_name, "%s", name);
+    if (r->c->vehicle) {
+        /* a vehicle's bodies are looked up once it is built (case_resolve_sensors) */
+        for (int i = 0; i < r->c->body_count; ++i)
+            if (strcmp(r->c->bodies[i].body.name, name) == 0) s->body = i;
+    } else {
+        s->body = case_body_index(r, pb, name);
+        if (s->body < 0) return false;
+    }
+    return case_opt_vec3(r, path, it, "point", TD_Q_LENGTH, &s->point);
+}
+
+/* TD_SENSOR_ON_ELEMENT: "element" (of the case, or of its vehicle once built) and its "report". */
+static bool read_element_target(case_reader *r, const char *path, const cJSON *it, td_sensor_spec *s)
+{
+    char name[TD_NAME_MAX], pe[CASE_PATH_MAX];
+    case_path_key(pe, path, "element");
+    if (!case_name(r, path, it, "element", true, name)) return false;
+    snprintf(s->element_name, sizeof s->element_name, "%s", name);
+    for (int i = 0; i < r->c->element_count; ++i)
+        if (strcmp(r->c->elements[i].name, name) == 0) s->element = i;
+    if (s->element >= 0) return read_report(r, path, it, s);
+    if (!r->c->vehicle) return case_fail(r, pe, "unknown element '%s'", name);
+    /* a vehicle's element: its kind, and so its reports, are known once it is built */
+    const cJSON *rep = cJSON_GetObjectItemCaseSensitive(it, "report");
+    if (rep && !cJSON_IsString(rep)) {
+        char pr[CASE_PATH_MAX], got[64];
+        case_path_key(pr, path, "report");
+        case_describe(rep, got, sizeof got);
+        return case_fail(r, pr, "expected the name of an element report, got %s", got);
+    }
+    if (rep) snprintf(s->report_name, sizeof s->report_name, "%s", rep->valuestring);
     return true;
 }
 
 static bool read_sensor(case_reader *r, const char *path, const cJSON *it, td_sensor_spec *s)
 {
-    static const char *const keys[] = {"name",   "type",    "body",  "point",  "axis",   "frame",    "element",
-                                       "report", "track",   "station", "angle", "window", "cutoff", "amplitude"};
-    if (!case_check_keys(r, path, it, keys, TD_COUNT(keys))) return false;
+    const char *keys[64];
+    int nkeys = all_keys(keys, 64);
+    if (!case_check_keys(r, path, it, keys, nkeys)) return false;
     memset(s, 0, sizeof *s);
     s->body = s->element = -1;
-    s->station_wheel = s->station_frame = s->bushing_first = -1;
     s->select[0].shape = s->select[1].shape = -1;
-    s->axis = TD_AXIS_Z;
     s->window_t1 = r->c->duration;
     if (!case_name(r, path, it, "name", true, s->name)) return false;
     int kind = -1;
     if (!case_registry(r, path, it, "type", "a sensor type", td_sensor_kind_count, sensor_name, &kind)) return false;
     s->kind = kind;
     const td_sensor_kind *k = &td_sensor_kinds[kind];
+    if (!check_kind_keys(r, path, it, k)) return false;
 
-    static const char *const body_only[] = {"body", "point", "frame"};
-    static const char *const element_only[] = {"element", "report"};
-    for (int i = 0; i < TD_COUNT(body_only); ++i)
-        if (!k->needs_body && cJSON_GetObjectItemCaseSensitive(it, body_only[i]))
-            return case_fail(r, path, "'%s' is for body sensors; a \"%s\" sensor does not use it", body_only[i], k->name);
-    for (int i = 0; i < TD_COUNT(element_only); ++i)
-        if (!k->needs_element && cJSON_GetObjectItemCaseSensitive(it, element_only[i]))
-            return case_fail(r, path, "'%s' is for element sensors; a \"%s\" sensor does not use it", element_only[i], k->name);
-    static const char *const track_only[] = {"track", "station", "angle"};
-    for (int i = 0; i < TD_COUNT(track_only); ++i)
-        if (!k->needs_track && cJSON_GetObjectItemCaseSensitive(it, track_only[i]))
-            return case_fail(r, path, "'%s' is for track_tension sensors; a \"%s\" sensor does not use it", track_only[i],
-                             k->name);
-    if (k->needs_track && !read_station(r, path, it, s)) return false;
+    /* the target, then the kind's own parameters through its table; the state is filled later */
+    bool ok = k->target == TD_SENSOR_ON_BODY      ? read_body_target(r, path, it, s)
+              : k->target == TD_SENSOR_ON_ELEMENT ? read_element_target(r, path, it, s)
+                                                  : read_station(r, path, it, s);
+    if (!ok) return false;
+    void *params = td_calloc(1, k->params_size ? k->params_size : 1);
+    s->params = params;
+    s->state = td_calloc(1, k->state_size ? k->state_size : 1);
+    const char *extra[16];
+    int nextra = 0;
+    for (int i = 0; i < TD_COUNT(shared_keys); ++i) extra[nextra++] = shared_keys[i];
+    for (const char *const *t = sensor_target_keys(k->target); *t; ++t) extra[nextra++] = *t;
+    if (!case_params(r, path, it, k->desc, k->desc_count, params, extra, nextra)) return false;
 
-    if (k->needs_body) {
-        char name[TD_NAME_MAX], pb[CASE_PATH_MAX];
-        case_path_key(pb, path, "body");
-        if (!case_name(r, path, it, "body", true, name)) return false;
-        snprintf(s->body_name, sizeof s->body_name, "%s", name);
-        if (r->c->vehicle) {
-            /* a vehicle's bodies are looked up once it is built (case_resolve_sensors) */
-            for (int i = 0; i < r->c->body_count; ++i)
-                if (strcmp(r->c->bodies[i].body.name, name) == 0) s->body = i;
-        } else {
-            s->body = case_body_index(r, pb, name);
-            if (s->body < 0) return false;
-        }
-        static const char *const frames[] = {"world", "body"};
-        int frame = 0;
-        if (!case_opt_vec3(r, path, it, "point", TD_Q_LENGTH, &s->point) ||
-            !case_choice(r, path, it, "frame", frames, TD_COUNT(frames), &frame))
-            return false;
-        s->body_axes = frame == 1;
-    }
-    if (k->needs_element) {
-        char name[TD_NAME_MAX], pe[CASE_PATH_MAX];
-        case_path_key(pe, path, "element");
-        if (!case_name(r, path, it, "element", true, name)) return false;
-        snprintf(s->element_name, sizeof s->element_name, "%s", name);
-        for (int i = 0; i < r->c->element_count; ++i)
-            if (strcmp(r->c->elements[i].name, name) == 0) s->element = i;
-        if (s->element >= 0) {
-            if (!read_report(r, path, it, s)) return false;
-        } else if (r->c->vehicle) {
-            /* a vehicle's element: its kind, and so its reports, are known once it is built */
-            const cJSON *rep = cJSON_GetObjectItemCaseSensitive(it, "report");
-            if (rep && !cJSON_IsString(rep)) {
-                char pr[CASE_PATH_MAX], got[64];
-                case_path_key(pr, path, "report");
-                case_describe(rep, got, sizeof got);
-                return case_fail(r, pr, "expected the name of an element report, got %s", got);
-            }
-            if (rep) snprintf(s->report_name, sizeof s->report_name, "%s", rep->valuestring);
-        } else {
-            return case_fail(r, pe, "unknown element '%s'", name);
-        }
-    }
-    static const char *const axes[] = {"x", "y", "z", "norm"};
-    int axis = (int)s->axis;
-    if (!case_choice(r, path, it, "axis", axes, TD_COUNT(axes), &axis)) return false;
-    s->axis = (td_axis)axis;
     if (!read_window(r, path, it, s) || !case_opt_number(r, path, it, "cutoff", TD_Q_FREQUENCY, TD_NONNEG, &s->cutoff) ||
         !read_amplitude(r, path, it, s))
         return false;
@@ -308,12 +343,13 @@ bool case_read_sensors(case_reader *r, const cJSON *v, const char *path)
         char p[CASE_PATH_MAX];
         case_path_index(p, path, i);
         const cJSON *it = cJSON_GetArrayItem(v, i);
-        if (!read_sensor(r, p, it, &c->sensors[i])) return false;
+        bool ok = read_sensor(r, p, it, &c->sensors[i]);
+        c->sensor_count++;  /* case_free releases its params and state, read or not */
+        if (!ok) return false;
         c->sensors[i].index = i;
         for (int j = 0; j < i; ++j)
             if (strcmp(c->sensors[j].name, c->sensors[i].name) == 0)
                 return case_fail(r, p, "sensor name '%s' already used by sensors[%d]", c->sensors[i].name, j);
-        c->sensor_count++;
     }
     return true;
 }
@@ -349,69 +385,6 @@ static td_status resolve_side(const td_case *c, const td_world *w, td_sensor_spe
     return TD_OK;
 }
 
-/* A station: the wheel's body, the chassis, the direction and radius where pins pass, the bushings. */
-static td_status resolve_station(const td_case *c, const td_world *w, td_sensor_spec *s, td_error *err)
-{
-    const td_vehicle_spec *v = c->vehicle;
-    const td_track_spec *t = NULL;
-    for (int i = 0; v && i < v->track_count; ++i)
-        if (strcmp(v->tracks[i].name, s->track_name) == 0) t = &v->tracks[i];
-    const td_wheel_spec *wh = NULL;
-    for (int i = 0; t && i < t->wheel_count; ++i)
-        if (strcmp(t->wheels[i].name, s->station_name) == 0) wh = &t->wheels[i];
-    if (!wh) /* read_station checked both */
-        return td_error_set(err, TD_ERR_RUNTIME, "%s: sensors[%d]: no wheel '%s' on track '%s'", c->path, s->index,
-                            s->station_name, s->track_name);
-    char name[3 * TD_NAME_MAX];
-    snprintf(name, sizeof name, "%s.%s", t->name, wh->name);
-    td_body_id wb = world_find_body(w, name);
-    snprintf(name, sizeof name, "%s.chassis", v->name);
-    td_body_id cb = world_find_body(w, name);
-    if (td_body_is_null(wb) || td_body_is_null(cb))
-        return td_error_set(err, TD_ERR_RUNTIME, "%s: sensors[%d]: wheel '%s.%s' or chassis '%s' was not built", c->path,
-                            s->index, t->name, wh->name, name);
-    s->station_wheel = wb.index;
-    s->station_frame = cb.index;
-    s->station_radius = wh->radius + t->shoe.pin_depth;
-    double ax, az;
-    if (s->station_angle_given) {
-        ax = cos(s->station_angle);
-        az = sin(s->station_angle);
-    } else if (wh->role == TD_WHEEL_ROAD) {
-        ax = 0.0, az = -1.0;  /* under a road wheel: the bottom run it presses on the ground */
-    } else if (wh->role == TD_WHEEL_UPPER) {
-        ax = 0.0, az = 1.0;   /* over an upper roller: the top run */
-    } else {
-        /* sprocket, idler: away from the middle of the wheels, about the middle of the arc the track
-           wraps around a corner wheel */
-        double mx = 0.0, mz = 0.0;
-        for (int i = 0; i < t->wheel_count; ++i) {
-            mx += t->wheels[i].x / t->wheel_count;
-            mz += t->wheels[i].z / t->wheel_count;
-        }
-        double dx = wh->x - mx, dz = wh->z - mz, l = sqrt(dx * dx + dz * dz);
-        ax = l > 0.0 ? dx / l : 0.0;
-        az = l > 0.0 ? dz / l : -1.0;
-    }
-    s->station_dir = v3(ax, 0.0, az);
-    s->bushing_first = -1;
-    s->bushing_count = 0;
-    for (int k = 0;; ++k) {
-        snprintf(name, sizeof name, "%s.bushing_%02d", t->name, k);
-        int e = world_find_element(w, name);
-        if (e < 0) break;
-        if (k == 0) s->bushing_first = e;
-        if (e != s->bushing_first + k)  /* track_build adds a track's bushings one after another */
-            return td_error_set(err, TD_ERR_RUNTIME, "%s: sensors[%d]: the bushings of track '%s' are not consecutive",
-                                c->path, s->index, t->name);
-        s->bushing_count = k + 1;
-    }
-    if (s->bushing_count == 0)
-        return td_error_set(err, TD_ERR_RUNTIME, "%s: sensors[%d]: track '%s' has no bushings", c->path, s->index,
-                            t->name);
-    return TD_OK;
-}
-
 td_status case_resolve_sensors(td_case *c, const td_world *w, td_error *err)
 {
     for (int i = 0; i < c->sensor_count; ++i) {
@@ -420,8 +393,12 @@ td_status case_resolve_sensors(td_case *c, const td_world *w, td_error *err)
         if (s->window_from != TD_WINDOW_TIME || s->window_to != TD_WINDOW_TIME)
             for (int side = 0; side < 2; ++side)
                 if (resolve_side(c, w, s, side, err) != TD_OK) return err->status;
-        if (k->needs_track && resolve_station(c, w, s, err) != TD_OK) return err->status;
-        if (k->needs_body && s->body < 0) {
+        if (k->resolve) {
+            td_error e = {0};
+            td_status st = k->resolve(w, c->vehicle, s, s->state, &e);
+            if (st != TD_OK) return td_error_set(err, st, "%s: %s", c->path, e.msg);
+        }
+        if (k->target == TD_SENSOR_ON_BODY && s->body < 0) {
             td_body_id id = world_find_body(w, s->body_name);
             if (td_body_is_null(id))
                 return td_error_set(err, TD_ERR_INPUT,
@@ -430,7 +407,7 @@ td_status case_resolve_sensors(td_case *c, const td_world *w, td_error *err)
                                     c->path, s->index, s->body_name);
             s->body = id.index;
         }
-        if (k->needs_element && s->element < 0) {
+        if (k->target == TD_SENSOR_ON_ELEMENT && s->element < 0) {
             int e = world_find_element(w, s->element_name);
             if (e < 0)
                 return td_error_set(err, TD_ERR_INPUT, "%s: sensors[%d].element: no element '%s' in the case or its vehicle",
