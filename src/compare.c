@@ -14,16 +14,15 @@
  */
 #include "compare.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "cli.h"
 #include "io/case.h"
 #include "io/compare_case.h"
+#include "io/output.h"
 #include "io/sweep_file.h"
 #include "run.h"
 #include "world.h"
@@ -147,18 +146,9 @@ static td_status input_add(td_compare_job *j, const char *path, const td_compare
 
 static td_status make_dir(const char *path, td_error *err)
 {
-    char buf[1024];
-    snprintf(buf, sizeof buf, "%s", path);
-    for (char *p = buf + 1; *p; ++p) {
-        if (*p != '/') continue;
-        *p = 0;
-        if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-            return td_error_set(err, TD_ERR_INPUT, "--out %s: cannot create folder '%s': %s", path, buf, strerror(errno));
-        *p = '/';
-    }
-    if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-        return td_error_set(err, TD_ERR_INPUT, "--out %s: cannot create folder: %s", path, strerror(errno));
-    return TD_OK;
+    char what[1100];
+    snprintf(what, sizeof what, "--out %s", path);
+    return output_make_dirs(path, what, TD_ERR_INPUT, err);
 }
 
 /* The rows of one case from its summary (or the reason there is no resolved number). Returns

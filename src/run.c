@@ -9,13 +9,11 @@
 
 #include "io/case_analytic.h"
 
-#include <errno.h>
 #include <math.h>
 #include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "cli.h"
 #include "dem.h"
@@ -38,24 +36,12 @@ td_run_options td_run_options_default(void)
     return o;
 }
 
-/* mkdir -p */
+/* the run's --out folder, and the folders above it */
 static td_status make_dirs(const char *path, td_error *err)
 {
-    char buf[1024];
-    snprintf(buf, sizeof buf, "%s", path);
-    for (char *p = buf + 1; *p; ++p) {
-        if (*p != '/') continue;
-        *p = 0;
-        if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-            return td_error_set(err, TD_ERR_INPUT, "--out %s: cannot create folder '%s': %s", path, buf, strerror(errno));
-        *p = '/';
-    }
-    if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-        return td_error_set(err, TD_ERR_INPUT, "--out %s: cannot create folder: %s", path, strerror(errno));
-    struct stat st;
-    if (stat(buf, &st) != 0 || !S_ISDIR(st.st_mode))
-        return td_error_set(err, TD_ERR_INPUT, "--out %s: exists and is not a folder", path);
-    return TD_OK;
+    char what[1100];
+    snprintf(what, sizeof what, "--out %s", path);
+    return output_make_dirs(path, what, TD_ERR_INPUT, err);
 }
 
 static void print_profile(const td_world *w, double wall)
@@ -213,8 +199,7 @@ static td_status snapshots_open(td_snapshots *sn, const td_world *w, const char 
     sn->every = (int64_t)llround(interval / w->spec.dt);
     if (sn->every < 1) sn->every = 1;
     snprintf(sn->dir, sizeof sn->dir, "%s/vtk", out_dir);
-    if (mkdir(sn->dir, 0777) != 0 && errno != EEXIST)
-        return td_error_set(err, TD_ERR_RUNTIME, "%s: cannot create folder: %s", sn->dir, strerror(errno));
+    if (output_make_dirs(sn->dir, sn->dir, TD_ERR_RUNTIME, err) != TD_OK) return err->status;
     char path[1100];
     snprintf(path, sizeof path, "%s/run.pvd", sn->dir);
     if (!(sn->pvd = vtk_pvd_open(path, err))) return err->status;

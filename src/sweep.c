@@ -16,7 +16,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #ifdef TD_HAVE_MPI
 #include <mpi.h>
@@ -26,6 +25,7 @@
 #include "anova.h"
 #include "cli.h"
 #include "io/case_analytic.h"
+#include "io/output.h"
 #include "run.h"
 
 enum { TD_SWEEP_MSG = 256 };
@@ -38,22 +38,10 @@ typedef struct td_sweep_results {
     char *message;     /* [run_count x TD_SWEEP_MSG] why a run failed */
 } td_sweep_results;
 
-/* mkdir -p */
+/* a run's folder or the sweep's --out (a failure to make it is a fault of the run, exit 1) */
 static td_status sweep_mkdir_p(const char *dir, td_error *err)
 {
-    char path[1024];
-    snprintf(path, sizeof path, "%s", dir);
-    for (char *p = path + 1;; ++p) {
-        if (*p == '/' || *p == 0) {
-            char c = *p;
-            *p = 0;
-            if (mkdir(path, 0777) != 0 && errno != EEXIST)
-                return td_error_set(err, TD_ERR_RUNTIME, "%s: cannot create the directory: %s", path, strerror(errno));
-            *p = c;
-            if (c == 0) break;
-        }
-    }
-    return TD_OK;
+    return output_make_dirs(dir, dir, TD_ERR_RUNTIME, err);
 }
 
 /* ---- evaluators picked from the file ------------------------------------------------------- */

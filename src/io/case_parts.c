@@ -33,7 +33,7 @@
  *    (two parts that both include a third) is merged once, where it is first reached, so that it
  *    cannot undo what came between (as a header with an include guard).
  * 6. Origins. Every node of the merged tree remembers the file it came from, so case_fail names the
- *    file that holds the faulty value ("cases/parts/weeder_track.json (included by
+ *    file that holds the faulty value ("cases/parts/weeder_vehicle.json (included by
  *    cases/weeder_exciter_g5.json): vehicle.tracks[0].shoes.pitch: expected ..."); an unknown key is
  *    blamed on the file that wrote that key, a missing key on the file that made the object. A mesh
  *    file is looked up relative to the folder of the file that names it. Values set by --set, and

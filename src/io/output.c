@@ -22,6 +22,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 enum { SERIES_BUFFER = 1 << 16 };
 
@@ -196,5 +197,24 @@ td_status summary_write(const char *path, const td_summary *s, td_error *err)
         remove(tmp);
         return td_error_set(err, TD_ERR_RUNTIME, "%s: cannot write the summary: %s", path, strerror(e));
     }
+    return TD_OK;
+}
+
+td_status output_make_dirs(const char *dir, const char *what, td_status status, td_error *err)
+{
+    char buf[1024];
+    snprintf(buf, sizeof buf, "%s", dir);
+    for (char *p = buf + 1;; ++p) {
+        if (*p != '/' && *p != 0) continue;
+        char c = *p;
+        *p = 0;
+        if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+            return td_error_set(err, status, "%s: cannot create folder '%s': %s", what, buf, strerror(errno));
+        *p = c;
+        if (c == 0) break;
+    }
+    struct stat st;
+    if (stat(buf, &st) != 0 || !S_ISDIR(st.st_mode))
+        return td_error_set(err, status, "%s: '%s' exists and is not a folder", what, dir);
     return TD_OK;
 }

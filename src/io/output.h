@@ -59,4 +59,9 @@ typedef struct td_summary {
 
 td_status summary_write(const char *path, const td_summary *s, td_error *err);
 
+/* mkdir -p: dir and every missing folder above it. On failure, status and "what: cannot create
+   folder 'f': reason" (what names the option or file that asked for it, e.g. "--out out/x"), or
+   "what: 'dir' exists and is not a folder". The one folder maker of run, compare and sweep. */
+td_status output_make_dirs(const char *dir, const char *what, td_status status, td_error *err);
+
 #endif
