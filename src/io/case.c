@@ -171,14 +171,18 @@ static char *read_file(const char *path, td_error *err)
     return text;
 }
 
-void case_line_column(const char *text, const char *at, int *line, int *col)
+void case_malformed(td_error *err, const char *file, const char *after, const char *text, const char *where)
 {
-    *line = 1;
-    *col = 1;
+    const char *at = where ? where : text;
+    int line = 1, col = 1;
     for (const char *p = text; p < at && *p; ++p) {
-        if (*p == '\n') { ++*line; *col = 1; }
-        else ++*col;
+        if (*p == '\n') { ++line; col = 1; }
+        else ++col;
     }
+    const char *near = where && *where ? where : "end of file";
+    int near_len = (int)strcspn(near, "\r\n");
+    td_error_set(err, TD_ERR_INPUT, "%s:%d:%d%s: malformed JSON near '%.*s'", file, line, col, after,
+                 near_len < 24 ? near_len : 24, near);
 }
 
 /* Follows "a.b[2].c" in root. On success *parent is the object or array holding the last step,
@@ -285,12 +289,7 @@ td_status case_load(const char *path, const char *const *overrides, int override
     const char *where = NULL;
     cJSON *root = cJSON_ParseWithOpts(text, &where, 1);
     if (!root) {
-        int line, col;
-        case_line_column(text, where ? where : text, &line, &col);
-        const char *near = where && *where ? where : "end of file";
-        int near_len = (int)strcspn(near, "\r\n");
-        td_error_set(err, TD_ERR_INPUT, "%s:%d:%d: malformed JSON near '%.*s'", path, line, col,
-                     near_len < 24 ? near_len : 24, near);
+        case_malformed(err, path, "", text, where);
         td_free(text);
         return TD_ERR_INPUT;
     }

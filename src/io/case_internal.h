@@ -88,8 +88,8 @@ int case_body_index(case_reader *r, const char *path, const char *name);
 /* A file's whole text (NUL-terminated), or NULL with the fault (errno tells why it cannot open). */
 typedef enum case_text_fault { CASE_TEXT_OK, CASE_TEXT_CANNOT_OPEN, CASE_TEXT_READ_ERROR, CASE_TEXT_NUL } case_text_fault;
 char *case_file_text(const char *path, case_text_fault *fault);
-/* Line and column (from 1) of at in text, for "file:line:col: malformed JSON". */
-void case_line_column(const char *text, const char *at, int *line, int *col);
+/* "file:line:col<after>: malformed JSON near '...'" for cJSON's error position where in text. */
+void case_malformed(td_error *err, const char *file, const char *after, const char *text, const char *where);
 
 /* Cases from parts (src/io/case_parts.c): merges the parts named by *root's "include" with *root
    (which it replaces), noting where each node came from; no-op without "include". */

@@ -332,16 +332,11 @@ static bool include_part(case_reader *r, int f, const char *inc_path, const char
     const char *where = NULL;
     cJSON *root = cJSON_ParseWithOpts(text, &where, 1);
     if (!root) {
-        int line, col;
-        case_line_column(text, where ? where : text, &line, &col);
-        const char *near = where && *where ? where : "end of file";
-        int near_len = (int)strcspn(near, "\r\n");
         char label[1024];
         file_label(P, g, label, sizeof label);
         /* "file:line:col" as for the case itself, the chain of includers after it */
         const char *paren = strstr(label, " (");
-        td_error_set(r->err, TD_ERR_INPUT, "%s:%d:%d%s: malformed JSON near '%.*s'", P->file[g], line, col,
-                     paren ? paren : "", near_len < 24 ? near_len : 24, near);
+        case_malformed(r->err, P->file[g], paren ? paren : "", text, where);
         td_free(text);
         return false;
     }
