@@ -141,10 +141,10 @@ static const cJSON *node_at(const cJSON *root, const char *path)
 bool case_blame(case_reader *r, const char *path, char *label, size_t size)
 {
     case_parts *P = r->parts;
-    const cJSON *node = r->blame ? r->blame : node_at(r->root, path);
+    const cJSON *blame = r->blame;
     r->blame = NULL;
     if (!P) return false;
-    int f = origin_of(P, node);
+    int f = origin_of(P, blame ? blame : node_at(r->root, path));
     if (f == 0) return false;
     file_label(P, f, label, size);
     return true;
