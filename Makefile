@@ -29,7 +29,14 @@ OPT      ?= -O2
 PKGS     := fcl ccd libcjson cmocka gsl
 
 WARN     := -Wall -Wextra -Werror
-CFLAGS_  := -std=c11 $(OPT) -g $(WARN) -fopenmp -D_DEFAULT_SOURCE -Isrc -Ikernels -MMD -MP
+CFLAGS_  := -std=c11 $(OPT) -g $(WARN) -fopenmp -D_DEFAULT_SOURCE -MMD -MP
+# The kernel boundary (docs/DEVELOPING.md, STYLE 1): kernels/ sees only kernels/ and the C library
+# (-Ikernels, no package or MPI flags) and holds no threading: its rule refuses `omp parallel`,
+# omp_* calls and __atomic builtins (the threads and the work stealing are src/dem_parallel.c's).
+# Everything else sees src/ and kernels/.
+SRC_INC  := -Isrc -Ikernels
+KERN_INC := -Ikernels
+KERN_THREADING := pragma omp (parallel|for|barrier|critical|atomic|single|master|task)|omp_[a-z_]+\(|__atomic_|<omp\.h>
 CXXFLAGS_:= -std=c++17 $(OPT) -g $(WARN) -fopenmp -Isrc -Ikernels -MMD -MP
 LDLIBS_   = $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lfcl -lccd -lcjson -lcmocka -lgsl -lgslcblas) -lstdc++ -lm
 PKGCFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null | sed 's/-std=c++11//')
@@ -38,7 +45,7 @@ PKGCFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null | sed 's/-std=c++11/
 MPI_CFLAGS := $(shell mpicc --showme:compile 2>/dev/null)
 MPI_LIBS   := $(shell mpicc --showme:link 2>/dev/null)
 ifneq ($(strip $(MPI_CFLAGS)),)
-  CFLAGS_ += -DTD_HAVE_MPI $(MPI_CFLAGS)
+  SRC_INC += -DTD_HAVE_MPI $(MPI_CFLAGS)
   LDLIBS_ += $(MPI_LIBS)
 endif
 
@@ -48,8 +55,9 @@ ifeq ($(SAN),1)
   CXXFLAGS_+= $(SANFLAGS)
   LDFLAGS_ += $(SANFLAGS)
 endif
-# The DEM kernels (kernels/dem_pair.c, see there; the plane-wall scan, the block move and the step's
-# per-block loops of dem_wall.c, dem_integrate.c and dem_step.c) are written for the vectoriser: sqrt
+# The DEM kernels (kernels/dem_pair.c, see there; the plane-wall scan and the block move of dem_wall.c
+# and dem_integrate.c; and the fused step's chunk loop in src/dem_parallel.c, which inlines the
+# kernels' per-particle moves) are written for the vectoriser: sqrt
 # without errno and divisions that may be computed in every lane (no FP traps): neither changes a
 # result, only errno and exception flags. Plus the build machine's vector ISA
 # (AVX-512 on this project's machines; CI builds on the machine it runs on). `make DEM_ARCH=` builds
@@ -57,7 +65,7 @@ endif
 # vectorisation) changes no result either: no fast-math.
 DEM_ARCH ?= -march=native
 $(BUILD)/kernels/dem_pair.o: CFLAGS_ += -O3 -fno-math-errno -fno-trapping-math $(DEM_ARCH)
-$(BUILD)/kernels/dem_wall.o $(BUILD)/kernels/dem_integrate.o $(BUILD)/kernels/dem_step.o: CFLAGS_ += -O3 $(DEM_ARCH)
+$(BUILD)/kernels/dem_wall.o $(BUILD)/kernels/dem_integrate.o $(BUILD)/src/dem_parallel.o: CFLAGS_ += -O3 $(DEM_ARCH)
 CFLAGS_   += $(CFLAGS)
 CXXFLAGS_ += $(CXXFLAGS)
 LDFLAGS_  += -fopenmp $(LDFLAGS)
@@ -77,9 +85,14 @@ endif
 .PHONY: all test asan demo bench
 all: $(TRACKDEM)
 
+$(BUILD)/kernels/%.o: kernels/%.c
+	@mkdir -p $(dir $@)
+	@! grep -nE '$(KERN_THREADING)' $< $(wildcard kernels/*.h) || \
+	  { echo "kernels/: threading found above; it belongs in src/ (src/dem_parallel.c)"; exit 1; }
+	$(CC) $(CFLAGS_) $(KERN_INC) -c $< -o $@
 $(BUILD)/%.o: %.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_) $(PKGCFLAGS) -c $< -o $@
+	$(CC) $(CFLAGS_) $(SRC_INC) $(PKGCFLAGS) -c $< -o $@
 $(BUILD)/%.o: %.cpp
 	@mkdir -p $(dir $@)
 	$(CXX) $(CXXFLAGS_) $(PKGCFLAGS) -c $< -o $@

@@ -20,14 +20,13 @@ typedef struct td_dem_integrate_arrays {
     int count;
 } td_dem_integrate_arrays;
 
-void dem_integrate_euler(const td_dem_integrate_arrays *a);
 /* Particles i0 .. i1-1 (serial), as dem_integrate_one each, in one vector loop; returns the largest
    squared displacement from x0, y0, z0 after the move (NaN displacements ignored, as a scalar
    `d > m ? d : m` does). */
 double dem_integrate_range(const td_dem_integrate_arrays *a, int i0, int i1, const double *x0, const double *y0,
                            const double *z0);
 
-/* Particle i only (the body of dem_integrate_euler and of the fused step). */
+/* Particle i only (the body of dem_parallel_integrate and of the fused step). */
 static inline __attribute__((always_inline)) void dem_integrate_one(const td_dem_integrate_arrays *a, int i)
 {
     /* locals first: a store through a double pointer may alias a->dt and a->gravity, so the

@@ -6,7 +6,7 @@
  * chunk's rows run in order on one thread, so every sum has one fixed order. A pair between
  * chunks (j in a later chunk: about one plane of cells per chunk, and the wrap-around partners of
  * a periodic axis) writes its force on j into its own slot (6 doubles:
- * the force, then n x F, which is n x F_t since n x n = 0, for the torque); dem_gather_forces adds
+ * the force, then n x F, which is n x F_t since n x n = 0, for the torque); dem_gather_one adds
  * each particle's slots in ascending pair order when it is moved. The slots are laid out in that
  * order (the transpose of the cross pairs), so the gather reads one stream. No write conflict, one
  * fixed order of every sum: bit-identical for any thread count.
@@ -139,7 +139,7 @@ typedef struct td_dem_pair_arrays {
     const td_dem_pair_coef *coef;   /* [a * law_stride + b] */
     int law_stride;                 /* row length of coef[] */
     int count;                      /* particles */
-    int chunk;                      /* particles per chunk (dem_pair_forces' unit; 0: one chunk) */
+    int chunk;                      /* particles per chunk (dem_parallel_pairs' unit; 0: one chunk) */
     double period_x, period_y;      /* m  period on a periodic axis, 0 otherwise */
     double dt;                      /* s  */
     /* The partners' state as records, for loads instead of gathers (the fused step writes them per
@@ -164,10 +164,8 @@ static inline double dem_min_image(double d, double period)
     return d;
 }
 
-/* Forces of every pair: i sides and direct j sides added to f and t, the others into their slots;
-   returns the pairs in contact. Chunks in parallel, rows in order within each. */
-int dem_pair_forces(const td_dem_pair_arrays *a);
-/* The same for rows i0 .. i1-1 (serial; after the earlier rows of their chunks): the batched
+/* The forces of rows i0 .. i1-1 (serial; after the earlier rows of their chunks): i sides and direct
+   j sides added to f and t, the others into their slots; returns the pairs in contact. The batched
    kernel below when a->hertz_only, else dem_pair_forces_row for each row. Either way the same bits
    (see dem_pair.c). A batch never spans two chunks. */
 int dem_pair_forces_rows(const td_dem_pair_arrays *a, int i0, int i1);
@@ -176,7 +174,7 @@ int dem_pair_forces_rows(const td_dem_pair_arrays *a, int i0, int i1);
    the others are not read: another thread may be moving them, and no row before limit reads them). */
 void dem_pair_mirror(const td_dem_pair_arrays *a, double *ring4, double *ring8, int ring_mask, int j0, int j1,
                      const int32_t *first, int limit);
-/* The same for the pairs of particle i only (serial): the body of dem_pair_forces. */
+/* The same for the pairs of particle i only (serial): the body of dem_pair_forces_rows without the batch. */
 int dem_pair_forces_row(const td_dem_pair_arrays *a, int i);
 
 /* The law of one contact, regrouped (see the top of this file): overlap depth (m), R* (m), m*
@@ -353,8 +351,7 @@ typedef struct td_dem_gather_arrays {
     int fbase;                      /* particle i's force and torque are at [i - fbase] */
     int count;
 } td_dem_gather_arrays;
-void dem_gather_forces(const td_dem_gather_arrays *g);
-/* The gather of particle i only (serial). */
+/* The gather of particle i (serial; src/dem_parallel.c runs it over the particles). */
 void dem_gather_one(const td_dem_gather_arrays *g, int i);
 
 #endif

@@ -160,12 +160,3 @@ int dem_wall_forces_block(const td_dem_wall_arrays *a, int b)
     }
     return touching;
 }
-
-int dem_wall_forces(const td_dem_wall_arrays *a)
-{
-    int nblocks = (a->count + a->block - 1) / a->block;
-    int touching = 0;
-#pragma omp parallel for schedule(static) reduction(+ : touching)
-    for (int b = 0; b < nblocks; ++b) touching += dem_wall_forces_block(a, b);
-    return touching;
-}

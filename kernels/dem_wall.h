@@ -130,9 +130,8 @@ typedef struct td_dem_wall_arrays {
     double dt;                             /* s */
 } td_dem_wall_arrays;
 
-/* Zeroes f, t, adds every wall contact, fills block_sum; returns the number of wall contacts. */
-int dem_wall_forces(const td_dem_wall_arrays *a);
-/* The same for block b only (serial): the body of dem_wall_forces and of the fused step. */
+/* Block b (serial): zeroes its particles' f, t, adds every wall contact, fills the block's
+   block_sum; returns the number of wall contacts. src/dem_parallel.c runs the blocks. */
 int dem_wall_forces_block(const td_dem_wall_arrays *a, int b);
 
 /* The law at one contact of particle i with wall pl: unit normal n from the wall to the particle,

@@ -9,7 +9,7 @@
 
 #include "dem_integrate.h"
 #include "dem_pair.h"
-#include "dem_step.h"
+#include "dem_parallel.h"
 
 /* The common part of adding a wall of any kind: checks, slot, history array. */
 static int dem_add_wall(td_particles *ps, const td_dem_wall_geom *g, td_error *err)
@@ -230,16 +230,16 @@ void dem_forces(td_particles *ps)
     double t1 = td_wall_time();
     td_dem_wall_geom geom[TD_DEM_WALL_MAX];
     td_dem_wall_arrays wa = dem_wall_arrays(ps, geom);
-    ps->wall_contacts = dem_wall_forces(&wa);  /* first: walls write (not add) f and t */
+    ps->wall_contacts = dem_parallel_walls(&wa);  /* first: walls write (not add) f and t */
     dem_wall_reactions(ps);
     double t2 = td_wall_time();
     ps->profile.walls += t2 - t1;
     td_dem_pair_arrays pa = dem_pair_arrays(ps);
-    ps->contacts = dem_pair_forces(&pa);
+    ps->contacts = dem_parallel_pairs(&pa);
     double t3 = td_wall_time();
     ps->profile.pairs += t3 - t2;
     td_dem_gather_arrays ga = dem_gather_arrays(ps);
-    dem_gather_forces(&ga);
+    dem_parallel_gather(&ga);
     ps->forces_current = true;
     ps->profile.gather += td_wall_time() - t3;
 }
@@ -248,7 +248,7 @@ void dem_integrate(td_particles *ps)
 {
     double t0 = td_wall_time();
     td_dem_integrate_arrays ia = dem_integrate_arrays(ps);
-    dem_integrate_euler(&ia);
+    dem_parallel_integrate(&ia);
     ps->step++;
     ps->profile.integrate += td_wall_time() - t0;
 }
@@ -266,7 +266,7 @@ static double *dem_thread_buffer(double **buf, size_t *size, size_t need)
     return *buf + (8 - (uintptr_t)*buf / sizeof(double) % 8) % 8;
 }
 
-/* One step by the fused pass (kernels/dem_step.h): the same bits as dem_forces + dem_integrate
+/* One step by the fused pass (dem_parallel.h): the same bits as dem_forces + dem_integrate
    with one barrier instead of four. Its profile books the whole pass under pairs (profile_kernels
    selects the separate, per-kernel timed path). */
 static void dem_step_fused(td_particles *ps, bool keep_forces)
@@ -291,11 +291,11 @@ static void dem_step_fused(td_particles *ps, bool keep_forces)
     while (ch.ring_size < (ps->spec.ring > 0 ? ps->spec.ring : 2048)) ch.ring_size *= 2;
     ch.ring = dem_thread_buffer(&ps->chunk_ring, &ps->chunk_ring_size, (size_t)threads * 12 * (size_t)ch.ring_size);
     if (!keep_forces) {
-        ch.buf_stride = dem_step_buf_stride(ch.size);
+        ch.buf_stride = dem_parallel_buf_stride(ch.size);
         ch.force_buf = dem_thread_buffer(&ps->chunk_force, &ps->chunk_force_size, (size_t)threads * 6 * (size_t)ch.buf_stride);
         ch.deferred_f = ps->chunk_deferred_f;
     }
-    ps->contacts = dem_step_fused_pass(&wa, &pa, &ga, &ia, ps->x0, ps->y0, ps->z0, &ch, &ps->wall_contacts, &ps->moved2);
+    ps->contacts = dem_parallel_fused(&wa, &pa, &ga, &ia, ps->x0, ps->y0, ps->z0, &ch, &ps->wall_contacts, &ps->moved2);
     dem_wall_reactions(ps);
     ps->has_moved2 = true;  /* the next neighbour update needs no pass of its own */
     ps->forces_current = keep_forces;

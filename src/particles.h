@@ -70,7 +70,7 @@ typedef struct td_particles_spec {
                               1024 .. TD_DEM_CHUNK; rounded up to whole blocks). A pair within a chunk adds its force to
                               both particles at once; a pair between chunks goes through a slot.
                               The result depends on the chunk, never on the thread count */
-    int ring;              /* partner records per thread of the fused step (kernels/dem_step.h):
+    int ring;              /* partner records per thread of the fused step (src/dem_parallel.h):
                               0 = 2048, else rounded up to a power of two >= 8; partners farther
                               ahead are gathered. Speed only: the result never depends on it */
 } td_particles_spec;
@@ -213,7 +213,7 @@ typedef struct td_particles {
     int32_t *pair_slot;        /* pair_count: the pair's slot in pair_force (its place in rev_pair),
                                   -1 for a pair within a chunk (added to both particles directly) */
     int32_t *pair_first;       /* count: the first row that pairs with particle j (j itself when none):
-                                  when j may move in the fused step (kernels/dem_step.h) */
+                                  when j may move in the fused step (src/dem_parallel.h) */
     int32_t *block_reach;      /* blocks: 1 + the farthest partner of the block's rows (at least the
                                   block's end): the fused step's walls run that far ahead */
     int32_t *chunk_claim;      /* chunks: work claims of the fused step */
@@ -259,15 +259,15 @@ typedef struct td_particles {
     bool has_moved2;           /* set by the fused step, used and cleared by the next update; code that
                                   moves particles outside dem_step sets needs_rebuild instead */
     bool profile_kernels;      /* dem_step runs each kernel in its own timed loop (--profile); the
-                                  default fuses them into one pass (kernels/dem_step.h; same bits) */
+                                  default fuses them into one pass (src/dem_parallel.h; same bits) */
     bool forces_not_needed;    /* the caller of dem_forces_and_move does not read fx .. tz after this
                                   step: the fused step may keep them in per-thread chunk buffers
                                   (dem_step always keeps those of its last step) */
     bool forces_current;       /* fx .. tz hold the forces of the last step */
-    double *chunk_force;       /* per thread: the fused step's chunk force buffers (kernels/dem_step.h) */
+    double *chunk_force;       /* per thread: the fused step's chunk force buffers (src/dem_parallel.h) */
     size_t chunk_force_size;   /* doubles allocated in chunk_force */
     double *chunk_deferred_f;  /* 6 * capacity: the sums a deferred particle takes along */
-    double *chunk_ring;        /* per thread: the fused step's partner records (kernels/dem_step.h) */
+    double *chunk_ring;        /* per thread: the fused step's partner records (src/dem_parallel.h) */
     size_t chunk_ring_size;    /* doubles allocated in chunk_ring */
     td_dem_profile profile;
 } td_particles;

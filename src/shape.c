@@ -9,6 +9,7 @@
 
 #include <math.h>
 
+#include "fcl_bridge.h"
 #include "hull.h"
 
 td_shape_spec td_shape_spec_default(td_shape_kind kind)

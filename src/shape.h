@@ -12,9 +12,12 @@
 #ifndef TD_SHAPE_H
 #define TD_SHAPE_H
 
-#include "fcl_bridge.h"
 #include "mesh.h"
 #include "types.h"
+
+/* FCL stays behind fcl_bridge.h, which only shape.c and collide.c include (SPEC 2.2): here the
+   object is an opaque handle, so world.c, track.c and the rest see no FCL function. */
+typedef struct td_fcl_object td_fcl_object;
 
 typedef struct td_shape_ops {
     const char *name;

@@ -13,6 +13,7 @@
 
 #include "dem.h"
 #include "dem_pair.h"
+#include "dem_parallel.h"
 
 static const td_material glass = {2500, 5e6, 0.3};
 
@@ -102,8 +103,8 @@ static void test_pair_rolling_couple_elastic_then_plastic(void **state)
     for (int k = 0; k < 2000; ++k) {
         memset(tx, 0, sizeof tx), memset(ty, 0, sizeof ty), memset(tz, 0, sizeof tz);
         memset(fx, 0, sizeof fx), memset(fy, 0, sizeof fy), memset(fz, 0, sizeof fz);
-        assert_int_equal(dem_pair_forces(&pa), 1);
-        dem_gather_forces(&ga);
+        assert_int_equal(dem_parallel_pairs(&pa), 1);
+        dem_parallel_gather(&ga);
         if (k == 0) {
             assert_true(kr * w * dt < m_max);  /* the first step is elastic */
             assert_close(ty[1], -kr * w * dt, 1e-12, 0);
@@ -119,8 +120,8 @@ static void test_pair_rolling_couple_elastic_then_plastic(void **state)
     /* apart: the couple and its spring are gone */
     z[1] = 2 * r + 1e-6;
     memset(ty, 0, sizeof ty);
-    assert_int_equal(dem_pair_forces(&pa), 0);
-    dem_gather_forces(&ga);
+    assert_int_equal(dem_parallel_pairs(&pa), 0);
+    dem_parallel_gather(&ga);
     assert_true(roll[0] == 0.0 && roll[1] == 0.0 && roll[2] == 0.0);
     assert_true(ty[0] == 0.0 && ty[1] == 0.0);
 }
@@ -155,8 +156,8 @@ static void test_pair_rolling_dashpot(void **state)
             td_dem_gather_arrays ga = {.rev_start = rstart, .force = force, .radius = rad,
                                        .couple = couple, .fx = fx, .fy = fy, .fz = fz, .tx = tx, .ty = ty, .tz = tz,
                                        .count = 2};
-            assert_int_equal(dem_pair_forces(&pa), 1);
-            dem_gather_forces(&ga);
+            assert_int_equal(dem_parallel_pairs(&pa), 1);
+            dem_parallel_gather(&ga);
             double spring = -kr * w * dt, expected = spring - etas[e] * 2.0 * sqrt(0.7 * m * r * r * kr) * w;
             assert_close(ty[1], expected, 1e-12, 0);
             assert_close(ty[0], -expected, 1e-12, 0);
@@ -189,7 +190,7 @@ static void test_pair_cohesion_hertz_minus_kc_area(void **state)
                                  .pair_j = pj, .history = hist, .force = force, .touch = touch, .fx = fx, .fy = fy,
                                  .fz = fz, .tx = tx, .ty = ty, .tz = tz, .coef = &coef, .law_stride = 1, .count = 2,
                                  .dt = 1e-5};
-        assert_int_equal(dem_pair_forces(&pa), 1);
+        assert_int_equal(dem_parallel_pairs(&pa), 1);
         double rs = r / 2, push = (4.0 / 3.0) * hp.Y_eff * sqrt(rs * d) * d, pull = kc * TD_PI * (r * r - D * D / 4);
         assert_close(fz[1], push - pull, 1e-9, 0);  /* on j, along n = +z */
         assert_close(fz[0], -(push - pull), 1e-9, 0);

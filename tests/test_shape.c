@@ -8,6 +8,7 @@
 
 #include <stdlib.h>
 
+#include "fcl_bridge.h"
 #include "hull.h"
 #include "shape.h"
 

@@ -1,5 +1,5 @@
-/* kernels/dem_step.c: see dem_step.h. */
-#include "dem_step.h"
+/* src/dem_parallel.c: see dem_parallel.h. */
+#include "dem_parallel.h"
 
 #include <stdbool.h>
 #include <string.h>
@@ -9,6 +9,44 @@
 #endif
 
 /* Have the rows of chunks cf .. c-1 all run? (acquire: their slots and reads are then done) */
+int dem_parallel_walls(const td_dem_wall_arrays *a)
+{
+    int nblocks = (a->count + a->block - 1) / a->block;
+    int touching = 0;
+#pragma omp parallel for schedule(static) reduction(+ : touching)
+    for (int b = 0; b < nblocks; ++b) touching += dem_wall_forces_block(a, b);
+    return touching;
+}
+
+int dem_parallel_pairs(const td_dem_pair_arrays *a)
+{
+    int touching = 0;
+    /* chunks in parallel: a chunk's rows add only to its own particles (and to slots), in order.
+       The integer count is order-free. */
+    int chunk = a->chunk > 0 ? a->chunk : (a->count > 0 ? a->count : 1);
+    int nchunks = (a->count + chunk - 1) / chunk;
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : touching)
+    for (int c = 0; c < nchunks; ++c) {
+        int i1 = (c + 1) * chunk < a->count ? (c + 1) * chunk : a->count;
+        touching += dem_pair_forces_rows(a, c * chunk, i1);
+    }
+    return touching;
+}
+
+void dem_parallel_gather(const td_dem_gather_arrays *g)
+{
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < g->count; ++i) dem_gather_one(g, i);
+}
+
+void dem_parallel_integrate(const td_dem_integrate_arrays *a)
+{
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < a->count; ++i) dem_integrate_one(a, i);
+}
+
+/* ---- the fused step ------------------------------------------------------------------------- */
+
 static bool dem_chunks_done(const int32_t *done, int cf, int c)
 {
     for (int k = cf; k < c; ++k)
@@ -175,9 +213,9 @@ static bool dem_step_claim(const td_dem_chunks *ch, int c, int t)
     return __atomic_compare_exchange_n(&ch->claim[c], &free_, t + 1, false, __ATOMIC_ACQ_REL, __ATOMIC_RELAXED);
 }
 
-int dem_step_fused_pass(const td_dem_wall_arrays *wa, const td_dem_pair_arrays *pa, const td_dem_gather_arrays *g,
-                        const td_dem_integrate_arrays *ia, const double *x0, const double *y0, const double *z0,
-                        const td_dem_chunks *ch, int *wall_contacts, double *moved2)
+int dem_parallel_fused(const td_dem_wall_arrays *wa, const td_dem_pair_arrays *pa, const td_dem_gather_arrays *g,
+                       const td_dem_integrate_arrays *ia, const double *x0, const double *y0, const double *z0,
+                       const td_dem_chunks *ch, int *wall_contacts, double *moved2)
 {
     const int n = wa->count;
     dem_step_ctx s = {.wa = wa, .pa = pa, .g = g, .ia = ia, .x0 = x0, .y0 = y0, .z0 = z0, .ch = ch, .n = n,

@@ -1,4 +1,11 @@
-/* kernels/dem_step.h: the DEM step in one pass over the particles (dem_step's path).
+/* src/dem_parallel.h: the threads of the DEM step. The kernels (kernels/dem_wall.h, dem_pair.h,
+ * dem_integrate.h) are serial functions over a block, a range of rows or one particle; this file
+ * runs them on the OpenMP team: the separate kernels' parallel loops (dem_parallel_walls, _pairs,
+ * _gather, _integrate: the --profile path) and the fused step with its chunk claims and
+ * release/acquire flags (dem_parallel_fused). Kept out of kernels/, whose files hold no threading
+ * (the Makefile refuses `omp parallel`, omp_* calls and __atomic builtins there).
+ *
+ * The fused step: the DEM step in one pass over the particles (dem_step's default path).
  *
  * In the cell-sorted half list a row i pairs i only with particles j > i. So once the rows that
  * pair with i are done (rows first[i] .. i), particle i has every force it will get this step and
@@ -28,8 +35,8 @@
  * (dem_forces + dem_integrate) in the same order, whichever thread and whenever: the same bits for
  * any thread count and any schedule.
  */
-#ifndef TD_DEM_STEP_H
-#define TD_DEM_STEP_H
+#ifndef TD_DEM_PARALLEL_H
+#define TD_DEM_PARALLEL_H
 
 #include "dem_integrate.h"
 #include "dem_pair.h"
@@ -55,13 +62,20 @@ typedef struct td_dem_chunks {
 
 /* The buffer stride for chunks of size particles: 37 lines more, so that the six arrays of one
    thread do not share cache sets. */
-static inline int dem_step_buf_stride(int size) { return size + 37 * 8; }
+static inline int dem_parallel_buf_stride(int size) { return size + 37 * 8; }
+
+/* The separate kernels over every block, chunk or particle (each returns what its kernel counts:
+   wall contacts, pair contacts). Chunks of pairs run in parallel, rows in order within each. */
+int dem_parallel_walls(const td_dem_wall_arrays *a);
+int dem_parallel_pairs(const td_dem_pair_arrays *a);
+void dem_parallel_gather(const td_dem_gather_arrays *g);
+void dem_parallel_integrate(const td_dem_integrate_arrays *a);
 
 /* The fused step. Returns the pair contacts, writes the wall contacts and the largest squared
    displacement (m^2) from x0, y0, z0 after the move (the skin criterion of the next step: a max is
    exact in any order). */
-int dem_step_fused_pass(const td_dem_wall_arrays *wa, const td_dem_pair_arrays *pa, const td_dem_gather_arrays *g,
-                        const td_dem_integrate_arrays *ia, const double *x0, const double *y0, const double *z0,
-                        const td_dem_chunks *ch, int *wall_contacts, double *moved2);
+int dem_parallel_fused(const td_dem_wall_arrays *wa, const td_dem_pair_arrays *pa, const td_dem_gather_arrays *g,
+                       const td_dem_integrate_arrays *ia, const double *x0, const double *y0, const double *z0,
+                       const td_dem_chunks *ch, int *wall_contacts, double *moved2);
 
 #endif
