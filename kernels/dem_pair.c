@@ -79,9 +79,10 @@ static inline __attribute__((always_inline)) void dem_batch_law_body(const td_de
     double *restrict osx = b->sx, *restrict osy = b->sy, *restrict osz = b->sz;
     double *restrict of0 = b->f[0], *restrict of1 = b->f[1], *restrict of2 = b->f[2];
     double *restrict of3 = b->f[3], *restrict of4 = b->f[4], *restrict of5 = b->f[5];
-    const double k43y0 = coef[0].k43y, c_n0 = coef[0].c_n, t_ratio0 = coef[0].t_ratio, g80 = coef[0].g8;
-    const double mu0 = coef[0].mu;
-    const bool lammps0 = coef[0].cap == TD_TANGENTIAL_CAP_LAMMPS;
+    const double k43y0 = coef[0].hertz.k43y, c_n0 = coef[0].hertz.c_n, t_ratio0 = coef[0].hertz.t_ratio;
+    const double g80 = coef[0].hertz.g8;
+    const double mu0 = coef[0].hertz.mu;
+    const bool lammps0 = coef[0].hertz.cap == TD_TANGENTIAL_CAP_LAMMPS;
 #pragma omp simd
     for (int t = 0; t < n; ++t) {
         int k = bk[t];
@@ -90,9 +91,10 @@ static inline __attribute__((always_inline)) void dem_batch_law_body(const td_de
         double ri = iri[t], rj = crj[t];
         double rsum = ri + rj;
         const td_dem_pair_coef *c = one ? coef : &coef[mat[i] * stride + mat[j]];
-        double k43y = one ? k43y0 : c->k43y, c_n = one ? c_n0 : c->c_n, t_ratio = one ? t_ratio0 : c->t_ratio;
-        double g8 = one ? g80 : c->g8, mu = one ? mu0 : c->mu;
-        bool lammps = one ? lammps0 : c->cap == TD_TANGENTIAL_CAP_LAMMPS;
+        double k43y = one ? k43y0 : c->hertz.k43y, c_n = one ? c_n0 : c->hertz.c_n;
+        double t_ratio = one ? t_ratio0 : c->hertz.t_ratio;
+        double g8 = one ? g80 : c->hertz.g8, mu = one ? mu0 : c->hertz.mu;
+        bool lammps = one ? lammps0 : c->hertz.cap == TD_TANGENTIAL_CAP_LAMMPS;
         double dist = sqrt(d2);
         double inv = 1.0 / dist;
         double nx = dx * inv, ny = dy * inv, nz = dz * inv;
@@ -104,8 +106,8 @@ static inline __attribute__((always_inline)) void dem_batch_law_body(const td_de
         double vy = vya[t] - ivy[t] - (oz * nx - ox * nz);
         double vz = vza[t] - ivz[t] - (ox * ny - oy * nx);
         double sx = hist[3 * k], sy = hist[3 * k + 1], sz = hist[3 * k + 2], Fx, Fy, Fz;
-        dem_hertz_lane(k43y, c_n, t_ratio, g8, mu, lammps, depth, r_eff, m_eff, nx, ny, nz, vx, vy, vz, dt, &sx, &sy,
-                       &sz, &Fx, &Fy, &Fz);
+        hertz_mindlin_lane(k43y, c_n, t_ratio, g8, mu, lammps, depth, r_eff, m_eff, nx, ny, nz, vx, vy, vz, dt, &sx, &sy,
+                           &sz, &Fx, &Fy, &Fz);
         osx[t] = sx, osy[t] = sy, osz[t] = sz;
         of0[t] = Fx, of1[t] = Fy, of2[t] = Fz;
         of3[t] = ny * Fz - nz * Fy;

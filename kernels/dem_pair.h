@@ -15,15 +15,10 @@
  * for plain Hertz-Mindlin systems the batched kernel of dem_pair.c (dem_pair_forces_rows), which
  * runs the overlap test and the law as branch-free loops vectorised over pairs and contacts.
  *
- * The contact law is hertz_mindlin_force of law_hertz.h with the tangential spring of
- * tangential_history.h, reorganised so that a contact costs 4 square roots and 3 divisions instead
- * of 7 and 5 (no second copy of the physics: the same expressions, regrouped):
- *   gamma_n = -2 sqrt(5/6) beta sqrt(2 Y* sRd m*) = c_n sqrt(sRd m*),  c_n = -2 sqrt(5/6) beta sqrt(2 Y*)
- *   gamma_t = -2 sqrt(5/6) beta sqrt(8 G* sRd m*) = gamma_n sqrt(4 G* / Y*)
- *   the spring's length-keeping scale s_len / s_len_new = sqrt(s_len^2 / s_len_new^2)
- *   the Coulomb test |F_t| > mu F_n on squares, the root taken only when sliding (where: the
- *   law's "tangential_cap", tangential_history.h).
- * tests/test_dem.c checks it against hertz_mindlin_force on random pair states to rounding.
+ * The contact law is law_hertz.h's, the one Hertz-Mindlin of the code: hertz_mindlin_law per pair
+ * (dem_pair_force_one, and the walls) and its vector-lane form hertz_mindlin_lane in the batched
+ * kernel, on the regrouped constants td_hertz_coef. tests/test_dem.c checks the pair kernel against
+ * hertz_mindlin_force (the law table's form) on random pair states, and the two paths byte for byte.
  */
 #ifndef TD_DEM_PAIR_H
 #define TD_DEM_PAIR_H
@@ -35,81 +30,21 @@
 #include "law_hertz.h"
 #include "law_rolling.h"
 
-/* Per material pair constants of the regrouped law (from td_hertz_params, dem_pair_coef). */
+/* Per material pair constants of the pair and wall kernels: the Hertz-Mindlin law's (law_hertz.h)
+   and the added laws' (0 = none, set by the owner: src/particles_material.c). */
 typedef struct td_dem_pair_coef {
-    double k43y;       /* Pa         4/3 Y*: F_n,el = k43y sRd d */
-    double c_n;        /* Pa^(1/2)   -2 sqrt(5/6) beta sqrt(2 Y*): gamma_n = c_n sqrt(sRd m*) */
-    double t_ratio;    /* 1          sqrt(4 G* / Y*): gamma_t = t_ratio gamma_n */
-    double g8;         /* Pa         8 G*: k_t = g8 sRd */
-    double mu;         /* 1          Coulomb friction */
-    double mu_r;       /* 1          EPSD rolling friction (law_rolling.h; 0 = none), set by the owner */
-    double k_c;        /* J/m^3      SJKR cohesion energy density (law_cohesion.h; 0 = none), set by the owner */
-    double cap;        /* -          TD_TANGENTIAL_CAP_* of the law (tangential_history.h) */
-    double eta_r;      /* 1          EPSD rolling damping ratio (law_rolling.h), set by the owner */
+    td_hertz_coef hertz;  /*             the base law, regrouped (hertz_coef) */
+    double mu_r;          /* 1           EPSD rolling friction (law_rolling.h; 0 = none) */
+    double k_c;           /* J/m^3       SJKR cohesion energy density (law_cohesion.h; 0 = none) */
+    double eta_r;         /* 1           EPSD rolling damping ratio (law_rolling.h) */
 } td_dem_pair_coef;
 
 static inline td_dem_pair_coef dem_pair_coef(const td_hertz_params *p)
 {
-    const double sqrt56 = 0.91287092917527685576;  /* sqrt(5/6) */
-    td_dem_pair_coef c;
-    c.k43y = (4.0 / 3.0) * p->Y_eff;
-    c.c_n = -2.0 * sqrt56 * p->beta * sqrt(2.0 * p->Y_eff);
-    c.t_ratio = sqrt(4.0 * p->G_eff / p->Y_eff);
-    c.g8 = 8.0 * p->G_eff;
-    c.mu = p->friction;
-    c.mu_r = 0.0;
-    c.k_c = 0.0;
-    c.cap = p->tangential_cap;
-    c.eta_r = 0.0;
+    td_dem_pair_coef c = {.hertz = hertz_coef(p), .mu_r = 0.0, .k_c = 0.0, .eta_r = 0.0};
     return c;
 }
 
-/* dem_hertz_law for one lane of a vector loop: branch-free (every lane computes both sides, selects
-   choose), the same operations and so the same bits; tangential caps coulomb and lammps (lammps
-   true) only. *sx .. *sz: the spring, in and out; *Fx .. *Fz: the force on the second body,
-   F_t + F_n n. The batched pair kernel's law (dem_pair.c). */
-static inline __attribute__((always_inline)) void dem_hertz_lane(double k43y, double c_n, double t_ratio, double g8,
-                                                                 double mu, bool lammps, double depth, double r_eff,
-                                                                 double m_eff, double nx, double ny, double nz,
-                                                                 double vx, double vy, double vz, double dt,
-                                                                 double *sx_, double *sy_, double *sz_, double *Fx,
-                                                                 double *Fy, double *Fz)
-{
-    double sRd = sqrt(r_eff * depth);
-    double gn = c_n * sqrt(sRd * m_eff);
-    double gt = t_ratio * gn;
-    double St = g8 * sRd;
-    double vn = vx * nx + vy * ny + vz * nz;
-    double fn = k43y * sRd * depth - gn * vn;
-    fn = fn < 0.0 ? 0.0 : fn;
-    double tx = vx - vn * nx, ty = vy - vn * ny, tz = vz - vn * nz;
-    /* the spring turned into the tangent plane with its length kept: a zero spring stays exactly
-       zero through the projection, and a scale of 1 is exact */
-    double sx = *sx_, sy = *sy_, sz = *sz_;
-    double s2 = sx * sx + sy * sy + sz * sz;
-    double sn = sx * nx + sy * ny + sz * nz;
-    double px = sx - sn * nx, py = sy - sn * ny, pz = sz - sn * nz;
-    double s2n = px * px + py * py + pz * pz;
-    bool turn = s2 > 0.0, keep = turn & (s2n > 0.0);
-    double ks_all = sqrt(s2 / (keep ? s2n : 1.0));  /* every lane computes, keep selects */
-    double ks = keep ? ks_all : 1.0;
-    sx = turn ? px * ks : sx, sy = turn ? py * ks : sy, sz = turn ? pz * ks : sz;
-    sx += tx * dt, sy += ty * dt, sz += tz * dt;
-    double ftx = -St * sx - gt * tx, fty = -St * sy - gt * ty, ftz = -St * sz - gt * tz;
-    double ft2 = ftx * ftx + fty * fty + ftz * ftz, ftmax = mu * fn;
-    bool slip = ft2 > ftmax * ftmax;
-    double kc_all = ftmax / sqrt(slip ? ft2 : 1.0);
-    double kc = slip ? kc_all : 1.0;
-    ftx *= kc, fty *= kc, ftz *= kc;
-    /* sliding: the spring holds the capped force (tangential_cap coulomb, -k_t s = F_t) or it minus
-       the damping (lammps, -k_t s - c_t v_t = F_t) */
-    bool stiff = St > 0.0;
-    double is = -1.0 / (stiff ? St : 1.0);
-    double qx = stiff ? (lammps ? ftx + gt * tx : ftx) * is : 0.0, qy = stiff ? (lammps ? fty + gt * ty : fty) * is : 0.0;
-    double qz = stiff ? (lammps ? ftz + gt * tz : ftz) * is : 0.0;
-    *sx_ = slip ? qx : sx, *sy_ = slip ? qy : sy, *sz_ = slip ? qz : sz;
-    *Fx = ftx + fn * nx, *Fy = fty + fn * ny, *Fz = ftz + fn * nz;
-}
 
 /* The arrays the pair kernel reads and writes (SoA, current particle order). */
 typedef struct td_dem_pair_arrays {
@@ -177,60 +112,6 @@ void dem_pair_mirror(const td_dem_pair_arrays *a, double *ring4, double *ring8, 
 /* The same for the pairs of particle i only (serial): the body of dem_pair_forces_rows without the batch. */
 int dem_pair_forces_row(const td_dem_pair_arrays *a, int i);
 
-/* The law of one contact, regrouped (see the top of this file): overlap depth (m), R* (m), m*
-   (kg), the unit normal n from the first body to the second and the relative velocity v of the
-   second's material point (m/s); advances the spring h (3 doubles, m) and writes the tangential
-   force on the second body into ft (N); returns the normal force (N, >= 0, before any cohesion),
-   *kt the tangential stiffness (N/m). The pair kernel and the wall contacts both use it; the
-   batched kernel of dem_pair.c is the same operations over 8 lanes. */
-static inline double dem_hertz_law(const td_dem_pair_coef *c, double depth, double r_eff, double m_eff, double nx,
-                                   double ny, double nz, double vx, double vy, double vz, double dt, double *h,
-                                   double ft[3], double *kt)
-{
-    double sRd = sqrt(r_eff * depth);
-    double gn = c->c_n * sqrt(sRd * m_eff);
-    double gt = c->t_ratio * gn;
-    double St = c->g8 * sRd;
-    double vn = vx * nx + vy * ny + vz * nz;
-    double fn = c->k43y * sRd * depth - gn * vn;  /* depth rate = -v_n */
-    if (fn < 0.0) fn = 0.0;
-    double tx = vx - vn * nx, ty = vy - vn * ny, tz = vz - vn * nz;
-
-    /* the spring turned into the tangent plane with its length kept, then advanced */
-    double sx = h[0], sy = h[1], sz = h[2];
-    double s2 = sx * sx + sy * sy + sz * sz;
-    if (s2 > 0.0) {
-        double sn = sx * nx + sy * ny + sz * nz;
-        sx -= sn * nx, sy -= sn * ny, sz -= sn * nz;
-        double s2n = sx * sx + sy * sy + sz * sz;
-        if (s2n > 0.0) {
-            double k = sqrt(s2 / s2n);
-            sx *= k, sy *= k, sz *= k;
-        }
-    }
-    sx += tx * dt, sy += ty * dt, sz += tz * dt;
-    double ftx = -St * sx, fty = -St * sy, ftz = -St * sz, ftmax = c->mu * fn;
-    if (c->cap != TD_TANGENTIAL_CAP_LIGGGHTS) ftx -= gt * tx, fty -= gt * ty, ftz -= gt * tz;
-    double ft2 = ftx * ftx + fty * fty + ftz * ftz;
-    if (ft2 > ftmax * ftmax) {
-        double k = ftmax / sqrt(ft2);
-        ftx *= k, fty *= k, ftz *= k;
-        /* the spring holds the capped force (coulomb, liggghts) or it minus the damping (lammps) */
-        if (St > 0.0) {
-            double is = -1.0 / St;
-            if (c->cap == TD_TANGENTIAL_CAP_LAMMPS) sx = (ftx + gt * tx) * is, sy = (fty + gt * ty) * is, sz = (ftz + gt * tz) * is;
-            else sx = ftx * is, sy = fty * is, sz = ftz * is;
-        } else {
-            sx = sy = sz = 0.0;
-        }
-    } else if (c->cap == TD_TANGENTIAL_CAP_LIGGGHTS) {
-        ftx -= gt * tx, fty -= gt * ty, ftz -= gt * tz;  /* damping added below the cap only */
-    }
-    h[0] = sx, h[1] = sy, h[2] = sz;
-    ft[0] = ftx, ft[1] = fty, ft[2] = ftz;
-    *kt = St;
-    return fn;
-}
 
 /* The instruction set the batched kernel was built for ("avx512": compress stores and windows;
    "avx2", "portable": the plain C passes). */
@@ -292,7 +173,7 @@ static inline int dem_pair_force_one(const td_dem_pair_arrays *a, int i, int j, 
     double vy = a->vy[j] - a->vy[i] - (oz * nx - ox * nz);
     double vz = a->vz[j] - a->vz[i] - (ox * ny - oy * nx);
     double ft[3], St;
-    double fn = dem_hertz_law(c, depth, r_eff, m_eff, nx, ny, nz, vx, vy, vz, a->dt, h, ft, &St);
+    double fn = hertz_mindlin_law(&c->hertz, depth, r_eff, m_eff, nx, ny, nz, vx, vy, vz, a->dt, h, ft, &St);
     double ftx = ft[0], fty = ft[1], ftz = ft[2];
     /* SJKR cohesion after the Coulomb cap (LIGGGHTS tangential_reduce on: the cap sees the
        base law's push only); the couple and the cap of the rolling law see the net normal force */

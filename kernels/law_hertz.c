@@ -22,8 +22,8 @@ const int hertz_params_desc_count = (int)(sizeof hertz_params_desc / sizeof hert
 void hertz_batch(const void *params, int count, const td_contact_input *in, double *history,
                  td_contact_output *out, int history_stride)
 {
-    const td_hertz_params *p = params;
-    for (int i = 0; i < count; ++i) hertz_mindlin_force(p, &in[i], history + (size_t)i * history_stride, &out[i]);
+    const td_hertz_coef c = hertz_coef(params);
+    for (int i = 0; i < count; ++i) hertz_mindlin_contact(&c, &in[i], history + (size_t)i * history_stride, &out[i]);
 }
 
 /* scaled acceleration of the clamped law: -max(0, x^(3/2) + alpha x^(1/4) x') */

@@ -44,6 +44,7 @@
 #define TD_LAW_HERTZ_H
 
 #include <math.h>
+#include <stdbool.h>
 
 #include "law_common.h"
 #include "params.h"
@@ -88,31 +89,162 @@ static inline void hertz_resolve(td_hertz_params *p, const td_material *a, const
     p->beta = hertz_damping_beta(p->restitution, (int)p->damping_mapping);
 }
 
-/* One contact point. history: TD_HERTZ_HISTORY doubles, zero at first touch. */
-static inline void hertz_mindlin_force(const td_hertz_params *p, const td_contact_input *in,
-                                       double *history, td_contact_output *out)
+/* The law's per-material-pair constants, regrouped so that a contact costs 4 square roots and 3
+   divisions instead of 7 and 5 (the same expressions as the formulas above):
+     gamma_n = -2 sqrt(5/6) beta sqrt(2 Y* sRd m*) = c_n sqrt(sRd m*),  c_n = -2 sqrt(5/6) beta sqrt(2 Y*)
+     gamma_t = -2 sqrt(5/6) beta sqrt(8 G* sRd m*) = gamma_n sqrt(4 G* / Y*)
+     the spring's length-keeping scale s_len / s_len_new = sqrt(s_len^2 / s_len_new^2)
+     the Coulomb test |F_t| > mu F_n on squares, the root taken only when sliding. */
+typedef struct td_hertz_coef {
+    double k43y;       /* Pa         4/3 Y*: F_n,el = k43y sRd d */
+    double c_n;        /* Pa^(1/2)   -2 sqrt(5/6) beta sqrt(2 Y*): gamma_n = c_n sqrt(sRd m*) */
+    double t_ratio;    /* 1          sqrt(4 G* / Y*): gamma_t = t_ratio gamma_n */
+    double g8;         /* Pa         8 G*: k_t = g8 sRd */
+    double mu;         /* 1          Coulomb friction */
+    double cap;        /* -          TD_TANGENTIAL_CAP_* of the law (tangential_history.h) */
+} td_hertz_coef;
+
+/* The constants of resolved params (hertz_resolve first). */
+static inline td_hertz_coef hertz_coef(const td_hertz_params *p)
 {
     const double sqrt56 = 0.91287092917527685576;  /* sqrt(5/6) */
-    double d = in->depth;
-    double sRd = sqrt(in->r_eff * d);
-    double Sn = 2.0 * p->Y_eff * sRd;
-    double St = 8.0 * p->G_eff * sRd;
-    double kn = (4.0 / 3.0) * p->Y_eff * sRd;
-    double gn = -2.0 * sqrt56 * p->beta * sqrt(Sn * in->m_eff);
-    double gt = -2.0 * sqrt56 * p->beta * sqrt(St * in->m_eff);
-    td_vec3 n = in->normal;
+    td_hertz_coef c;
+    c.k43y = (4.0 / 3.0) * p->Y_eff;
+    c.c_n = -2.0 * sqrt56 * p->beta * sqrt(2.0 * p->Y_eff);
+    c.t_ratio = sqrt(4.0 * p->G_eff / p->Y_eff);
+    c.g8 = 8.0 * p->G_eff;
+    c.mu = p->friction;
+    c.cap = p->tangential_cap;
+    return c;
+}
 
-    double fn = kn * d + gn * in->depth_rate;
+/* The law at one contact, the scalar form: overlap depth (m), R* (m), m* (kg), the unit normal n
+   from the first body to the second and the velocity v of the second's material point relative to
+   the first's (m/s; the depth rate is -v.n); advances the spring h (TD_HERTZ_HISTORY doubles, m)
+   and writes the tangential force on the second body into ft (N); returns the normal force (N,
+   >= 0, before any added law), *kt the tangential stiffness (N/m). Every Hertz contact runs it:
+   bodies (hertz_mindlin_force), the DEM pairs (kernels/dem_pair.h) and walls (dem_wall.h). */
+static inline double hertz_mindlin_law(const td_hertz_coef *c, double depth, double r_eff, double m_eff, double nx,
+                                   double ny, double nz, double vx, double vy, double vz, double dt, double *h,
+                                   double ft[3], double *kt)
+{
+    double sRd = sqrt(r_eff * depth);
+    double gn = c->c_n * sqrt(sRd * m_eff);
+    double gt = c->t_ratio * gn;
+    double St = c->g8 * sRd;
+    double vn = vx * nx + vy * ny + vz * nz;
+    double fn = c->k43y * sRd * depth - gn * vn;  /* depth rate = -v_n */
     if (fn < 0.0) fn = 0.0;
+    double tx = vx - vn * nx, ty = vy - vn * ny, tz = vz - vn * nz;
 
-    double ft_len;
-    td_vec3 ft = tangential_history_force_cap(St, gt, p->friction * fn, n, in->v_rel, in->dt, history, &ft_len,
-                                              (int)p->tangential_cap);
-    out->force = v3_madd(ft, n, fn);
+    /* the spring turned into the tangent plane with its length kept, then advanced */
+    double sx = h[0], sy = h[1], sz = h[2];
+    double s2 = sx * sx + sy * sy + sz * sz;
+    if (s2 > 0.0) {
+        double sn = sx * nx + sy * ny + sz * nz;
+        sx -= sn * nx, sy -= sn * ny, sz -= sn * nz;
+        double s2n = sx * sx + sy * sy + sz * sz;
+        if (s2n > 0.0) {
+            double k = sqrt(s2 / s2n);
+            sx *= k, sy *= k, sz *= k;
+        }
+    }
+    sx += tx * dt, sy += ty * dt, sz += tz * dt;
+    double ftx = -St * sx, fty = -St * sy, ftz = -St * sz, ftmax = c->mu * fn;
+    if (c->cap != TD_TANGENTIAL_CAP_LIGGGHTS) ftx -= gt * tx, fty -= gt * ty, ftz -= gt * tz;
+    double ft2 = ftx * ftx + fty * fty + ftz * ftz;
+    if (ft2 > ftmax * ftmax) {
+        double k = ftmax / sqrt(ft2);
+        ftx *= k, fty *= k, ftz *= k;
+        /* the spring holds the capped force (coulomb, liggghts) or it minus the damping (lammps) */
+        if (St > 0.0) {
+            double is = -1.0 / St;
+            if (c->cap == TD_TANGENTIAL_CAP_LAMMPS) sx = (ftx + gt * tx) * is, sy = (fty + gt * ty) * is, sz = (ftz + gt * tz) * is;
+            else sx = ftx * is, sy = fty * is, sz = ftz * is;
+        } else {
+            sx = sy = sz = 0.0;
+        }
+    } else if (c->cap == TD_TANGENTIAL_CAP_LIGGGHTS) {
+        ftx -= gt * tx, fty -= gt * ty, ftz -= gt * tz;  /* damping added below the cap only */
+    }
+    h[0] = sx, h[1] = sy, h[2] = sz;
+    ft[0] = ftx, ft[1] = fty, ft[2] = ftz;
+    *kt = St;
+    return fn;
+}
+
+/* hertz_mindlin_law for one lane of a vector loop, the vector form: branch-free (every lane
+   computes both sides, selects choose), the same operations and so the same bits; tangential caps
+   coulomb and lammps (lammps true) only; the coefficients as loose values (loop constants for one
+   material pair, gathers otherwise). *sx .. *sz: the spring, in and out; *Fx .. *Fz: the force on
+   the second body, F_t + F_n n. The batched DEM pair kernel's law (kernels/dem_pair.c). */
+static inline __attribute__((always_inline)) void hertz_mindlin_lane(double k43y, double c_n, double t_ratio, double g8,
+                                                                     double mu, bool lammps, double depth, double r_eff,
+                                                                     double m_eff, double nx, double ny, double nz,
+                                                                     double vx, double vy, double vz, double dt,
+                                                                     double *sx_, double *sy_, double *sz_, double *Fx,
+                                                                     double *Fy, double *Fz)
+{
+    double sRd = sqrt(r_eff * depth);
+    double gn = c_n * sqrt(sRd * m_eff);
+    double gt = t_ratio * gn;
+    double St = g8 * sRd;
+    double vn = vx * nx + vy * ny + vz * nz;
+    double fn = k43y * sRd * depth - gn * vn;
+    fn = fn < 0.0 ? 0.0 : fn;
+    double tx = vx - vn * nx, ty = vy - vn * ny, tz = vz - vn * nz;
+    /* the spring turned into the tangent plane with its length kept: a zero spring stays exactly
+       zero through the projection, and a scale of 1 is exact */
+    double sx = *sx_, sy = *sy_, sz = *sz_;
+    double s2 = sx * sx + sy * sy + sz * sz;
+    double sn = sx * nx + sy * ny + sz * nz;
+    double px = sx - sn * nx, py = sy - sn * ny, pz = sz - sn * nz;
+    double s2n = px * px + py * py + pz * pz;
+    bool turn = s2 > 0.0, keep = turn & (s2n > 0.0);
+    double ks_all = sqrt(s2 / (keep ? s2n : 1.0));  /* every lane computes, keep selects */
+    double ks = keep ? ks_all : 1.0;
+    sx = turn ? px * ks : sx, sy = turn ? py * ks : sy, sz = turn ? pz * ks : sz;
+    sx += tx * dt, sy += ty * dt, sz += tz * dt;
+    double ftx = -St * sx - gt * tx, fty = -St * sy - gt * ty, ftz = -St * sz - gt * tz;
+    double ft2 = ftx * ftx + fty * fty + ftz * ftz, ftmax = mu * fn;
+    bool slip = ft2 > ftmax * ftmax;
+    double kc_all = ftmax / sqrt(slip ? ft2 : 1.0);
+    double kc = slip ? kc_all : 1.0;
+    ftx *= kc, fty *= kc, ftz *= kc;
+    /* sliding: the spring holds the capped force (tangential_cap coulomb, -k_t s = F_t) or it minus
+       the damping (lammps, -k_t s - c_t v_t = F_t) */
+    bool stiff = St > 0.0;
+    double is = -1.0 / (stiff ? St : 1.0);
+    double qx = stiff ? (lammps ? ftx + gt * tx : ftx) * is : 0.0, qy = stiff ? (lammps ? fty + gt * ty : fty) * is : 0.0;
+    double qz = stiff ? (lammps ? ftz + gt * tz : ftz) * is : 0.0;
+    *sx_ = slip ? qx : sx, *sy_ = slip ? qy : sy, *sz_ = slip ? qz : sz;
+    *Fx = ftx + fn * nx, *Fy = fty + fn * ny, *Fz = ftz + fn * nz;
+}
+
+/* One contact point of the law table's interface (law_common.h): hertz_mindlin_law on the
+   contact input. The depth rate is taken as -v_rel.n, which is what the engine gives
+   (src/contact.c). history: TD_HERTZ_HISTORY doubles, zero at first touch. The batch (law.c's
+   row) resolves the constants once per batch instead. */
+static inline void hertz_mindlin_contact(const td_hertz_coef *c, const td_contact_input *in, double *history,
+                                         td_contact_output *out)
+{
+    double ft[3];
+    td_vec3 n = in->normal, v = in->v_rel;
+    double fn = hertz_mindlin_law(c, in->depth, in->r_eff, in->m_eff, n.x, n.y, n.z, v.x, v.y, v.z, in->dt, history, ft,
+                                  &out->k_t);
+    td_vec3 f = v3(ft[0], ft[1], ft[2]);
+    out->force = v3_madd(f, n, fn);
     out->normal = fn;
-    out->tangential = ft_len;
+    out->tangential = v3_len(f);
     out->torque = v3_zero();
-    out->k_t = St;
+}
+
+/* The same from the params (its constants computed here: tests and single contacts). */
+static inline void hertz_mindlin_force(const td_hertz_params *p, const td_contact_input *in, double *history,
+                                       td_contact_output *out)
+{
+    td_hertz_coef c = hertz_coef(p);
+    hertz_mindlin_contact(&c, in, history, out);
 }
 
 /* the case-facing keys (sized so that the registry row can take TD_TABLE of it) */
@@ -122,13 +254,7 @@ extern const int hertz_params_desc_count;
 void hertz_batch(const void *params, int count, const td_contact_input *in, double *history,
                  td_contact_output *out, int history_stride);
 
-/* Critical time: Hertz stiffness is depth-dependent, so the bound uses the Rayleigh time of the
-   softer material (the LIGGGHTS check/timestep/gran criterion), computed by the loader from
-   density, E and nu; see law.c. This helper gives sqrt(m/k_n) at a reference depth. */
-static inline double hertz_critical_time(const td_hertz_params *p, double m_eff, double r_eff, double depth)
-{
-    double kn = (4.0 / 3.0) * p->Y_eff * sqrt(r_eff * depth);
-    return kn > 0.0 ? sqrt(m_eff / kn) : INFINITY;
-}
+/* Critical time: Hertz stiffness is depth-dependent, so the dt check (src/law.c, the law table's
+   hertz_mindlin row, for bodies and grains alike) uses a Rayleigh time from density, E and nu. */
 
 #endif

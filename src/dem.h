@@ -80,8 +80,9 @@ bool dem_forces_and_move(td_particles *ps);
    wall's reaction to its body; dem_world_integrate advances the particles. */
 td_status dem_world_forces(struct td_world *world, td_error *err);
 void dem_world_integrate(struct td_world *world);
-/* Gives the particle system to the world (which destroys it with itself) and aligns its dt and
-   gravity with the world's: one step size for the whole world. */
+/* Gives the particle system to the world (which destroys it with itself) and aligns its gravity
+   with the world's. The system must step the world's dt (made from the same case dt: one owner,
+   td_world_spec.dt; deposit_prepare takes it), so that grains and bodies advance together. */
 void dem_world_set_particles(struct td_world *world, td_particles *ps);
 /* Attaches plane wall to world body (its current plane is stored in the body frame). */
 void dem_attach_plane(struct td_world *world, int wall, int body);

@@ -14,8 +14,8 @@
 
 void dem_world_set_particles(td_world *world, td_particles *ps)
 {
+    TD_ASSERT(ps->spec.dt == world->spec.dt);  /* made with the case's dt: the world's, one step */
     world->particles = ps;
-    ps->spec.dt = world->spec.dt;
     ps->spec.gravity = world->spec.gravity;
     if (world->spec.threads > 0) ps->spec.threads = world->spec.threads;
 }

@@ -33,7 +33,6 @@ td_deposit_spec td_deposit_spec_default(void)
     s.drop_speed = 0.5;
     s.min_time = 0.05;
     s.max_time = 2.0;
-    s.dt = 1e-5;
     s.gravity = v3(0.0, 0.0, -9.81);
     s.skin = 1e-3;
     s.seed = 1;
@@ -49,7 +48,7 @@ static double deposit_uniform(deposit_rng *r)
     return (double)((r->s * 0x2545F4914F6CDD1Dull) >> 11) * (1.0 / 9007199254740992.0);
 }
 
-static td_status deposit_check(const td_deposit_spec *s, td_error *err)
+static td_status deposit_check(const td_deposit_spec *s, double dt, td_error *err)
 {
     if (!(s->hi.x > s->lo.x && s->hi.y > s->lo.y && s->hi.z > s->lo.z))
         return td_error_set(err, TD_ERR_INPUT, "soil_bin: bin: expected hi > lo on every axis");
@@ -73,16 +72,16 @@ static td_status deposit_check(const td_deposit_spec *s, td_error *err)
         total += s->psd_fraction[k];
     }
     if (!(total > 0.0)) return td_error_set(err, TD_ERR_INPUT, "soil_bin: size_distribution: fractions sum to zero");
-    if (!(s->dt > 0.0) || !(s->max_time > 0.0))
+    if (!(dt > 0.0) || !(s->max_time > 0.0))
         return td_error_set(err, TD_ERR_INPUT, "soil_bin: dt and max_time: expected positive times");
     return TD_OK;
 }
 
-td_particles *deposit_create_bin(const td_deposit_spec *s, const td_material *material, const td_dem_pair_spec *pair,
-                                 double top, td_error *err)
+td_particles *deposit_create_bin(const td_deposit_spec *s, double dt, const td_material *material,
+                                 const td_dem_pair_spec *pair, double top, td_error *err)
 {
     td_particles_spec ps_spec = td_particles_spec_default();
-    ps_spec.dt = s->dt;
+    ps_spec.dt = dt;
     ps_spec.gravity = s->gravity;
     ps_spec.lo = s->lo;
     ps_spec.hi = v3(s->hi.x, s->hi.y, fmax(s->hi.z, top));
@@ -113,10 +112,10 @@ td_particles *deposit_create_bin(const td_deposit_spec *s, const td_material *ma
     return ps;
 }
 
-td_particles *deposit_create(const td_deposit_spec *s, const td_material *material, const td_dem_pair_spec *pair,
-                             td_error *err)
+td_particles *deposit_create(const td_deposit_spec *s, double dt, const td_material *material,
+                             const td_dem_pair_spec *pair, td_error *err)
 {
-    if (deposit_check(s, err) != TD_OK) return NULL;
+    if (deposit_check(s, dt, err) != TD_OK) return NULL;
     double r_max = 0.0, v_mean = 0.0, total = 0.0;
     for (int k = 0; k < s->psd_count; ++k) total += s->psd_fraction[k];
     for (int k = 0; k < s->psd_count; ++k) {
@@ -140,7 +139,7 @@ td_particles *deposit_create(const td_deposit_spec *s, const td_material *materi
     int layers = (count + nx * ny - 1) / (nx * ny);
     double top = s->lo.z + r_max * 1.1 + layers * a;
 
-    td_particles *ps = deposit_create_bin(s, material, pair, top + a, err);
+    td_particles *ps = deposit_create_bin(s, dt, material, pair, top + a, err);
     if (!ps) return NULL;
     int m = 0;
 
@@ -163,7 +162,7 @@ td_particles *deposit_create(const td_deposit_spec *s, const td_material *materi
         td_particle_spec sp = {.position = p, .velocity = v3(0, 0, -s->drop_speed), .radius = r, .material = m};
         particles_add(ps, &sp, err);
     }
-    if (td_error_is_set(err)) {
+    if (td_error_is_set(err) || particles_check_dt(ps, err) != TD_OK) {
         particles_destroy(ps);
         return NULL;
     }
@@ -181,10 +180,11 @@ td_status deposit_relax(td_particles *ps, const td_deposit_spec *s, td_deposit_r
         for (int i = 0; i < n; ++i) m += 1.0 / ps->inv_mass[i], r += ps->radius[i];
         threshold = 1e-5 * (m / n) * v3_len(s->gravity) * (r / n);
     }
-    int chunk = (int)ceil(1e-3 / s->dt);
+    const double dt = ps->spec.dt;
+    int chunk = (int)ceil(1e-3 / dt);
     for (;;) {
         if (dem_step(ps, chunk, err) != TD_OK) return err->status;
-        res->time += chunk * s->dt;
+        res->time += chunk * dt;
         res->ke_per_particle = particles_kinetic_energy(ps) / n;
         if (res->time >= s->min_time && res->ke_per_particle < threshold) {
             res->converged = true;
@@ -244,17 +244,18 @@ td_status deposit_load_bed(td_particles *ps, const td_bed *bed, int material, td
     return TD_OK;
 }
 
-td_particles *deposit_prepare(const td_deposit_spec *s, const td_material *material, const td_dem_pair_spec *pair,
-                              const char *load_bed, double cut_height, double resettle_time, td_bed *bed, td_error *err)
+td_particles *deposit_prepare(const td_deposit_spec *s, double dt, const td_material *material,
+                              const td_dem_pair_spec *pair, const char *load_bed, double cut_height,
+                              double resettle_time, td_bed *bed, td_error *err)
 {
     td_deposit_result res;
     memset(&res, 0, sizeof res);
     memset(bed, 0, sizeof *bed);
     td_particles *ps = NULL;
     if (load_bed && load_bed[0]) {
-        if (deposit_check(s, err) != TD_OK || bed_load(load_bed, bed, err) != TD_OK) return NULL;
+        if (deposit_check(s, dt, err) != TD_OK || bed_load(load_bed, bed, err) != TD_OK) return NULL;
     } else {
-        ps = deposit_create(s, material, pair, err);
+        ps = deposit_create(s, dt, material, pair, err);
         if (!ps || deposit_relax(ps, s, &res, err) != TD_OK) {
             if (ps) particles_destroy(ps);
             return NULL;
@@ -265,13 +266,13 @@ td_particles *deposit_prepare(const td_deposit_spec *s, const td_material *mater
     /* a loaded or cut bed goes into a fresh bin (particles cannot be removed from a system) */
     if (ps) particles_destroy(ps);
     if (cut_height > 0.0) bed_cut(bed, cut_height);
-    ps = deposit_create_bin(s, material, pair, s->hi.z, err);
-    if (!ps || deposit_load_bed(ps, bed, 0, err) != TD_OK) {
+    ps = deposit_create_bin(s, dt, material, pair, s->hi.z, err);
+    if (!ps || deposit_load_bed(ps, bed, 0, err) != TD_OK || particles_check_dt(ps, err) != TD_OK) {
         if (ps) particles_destroy(ps);
         bed_free(bed);
         return NULL;
     }
-    if (resettle_time > 0.0 && dem_step(ps, (int)ceil(resettle_time / s->dt), err) != TD_OK) {
+    if (resettle_time > 0.0 && dem_step(ps, (int)ceil(resettle_time / dt), err) != TD_OK) {
         particles_destroy(ps);
         bed_free(bed);
         return NULL;

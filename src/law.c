@@ -10,9 +10,11 @@
 #include "law_penalty.h"
 #include "law_rolling.h"
 
-/* Hertz has no constant stiffness; its dt bound is the Rayleigh time of the softer material
-   (T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766), the criterion of LIGGGHTS check/timestep/gran),
-   taken with the contact's effective radius. Rayleigh waves carry most of the energy of an
+/* Hertz has no constant stiffness; its dt bound is a Rayleigh time
+   T_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766), the criterion of LIGGGHTS check/timestep/gran,
+   taken with the contact's effective radius: the smaller of the two materials' (the stiffer one's,
+   as LIGGGHTS takes the minimum over the types). Bodies (world.c) and grains (particles_check_dt)
+   both come here. Rayleigh waves carry most of the energy of an
    impact, and a DEM step is safe at a fraction of T_R (LIGGGHTS warns above 20 %). */
 static double hertz_critical(const void *params, const td_material *a, const td_material *b,
                              double m_eff, double r_eff)
@@ -98,6 +100,16 @@ const td_law_info td_laws[] = {
      no_critical, "simplified JKR cohesion, pull = energy density * contact area (LIGGGHTS sjkr), added", 1},
 };
 const int td_law_count = (int)(sizeof td_laws / sizeof td_laws[0]);
+
+td_status law_dt_check(double dt, double t_min, const char *what, td_error *err)
+{
+    if (isfinite(t_min) && dt > TD_DT_SAFETY * t_min)
+        return td_error_set(err, TD_ERR_INPUT,
+                            "dt: %.4g s is above the safe step for %s: its critical time is %.3g s, "
+                            "so use dt <= %.3g s (%.0f %% of it)",
+                            dt, what, t_min, TD_DT_SAFETY * t_min, 100.0 * TD_DT_SAFETY);
+    return TD_OK;
+}
 
 int law_find(const char *name)
 {

@@ -9,6 +9,7 @@
 
 #include <stddef.h>
 
+#include "core.h"
 #include "law_common.h"
 #include "params.h"
 
@@ -39,5 +40,12 @@ extern const int td_law_count;
 
 /* Registry index of the law called name, or -1. */
 int law_find(const char *name);
+
+/* Safe-fraction rule of the dt check (SPEC 2.1), for bodies (world.c) and grains (particles) alike:
+   dt must be <= TD_DT_SAFETY * the smallest critical time. */
+#define TD_DT_SAFETY 0.2
+/* The check: TD_ERR_INPUT when dt (s) is above TD_DT_SAFETY * t_min (s), naming what (the limiting
+   contact or element) and the safe step; TD_OK otherwise (also for t_min = inf). */
+td_status law_dt_check(double dt, double t_min, const char *what, td_error *err);
 
 #endif

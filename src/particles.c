@@ -13,10 +13,12 @@
  */
 #include "particles.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "dem_pair.h"
+#include "law.h"
 
 enum { TD_DEM_D_ARRAYS = 21, TD_DEM_I_ARRAYS = 2, TD_DEM_STAGGER = 37 * 64 };
 
@@ -129,6 +131,7 @@ td_status particles_set_pair(td_particles *ps, int a, int b, const td_dem_pair_s
                             "particles: friction, rolling_friction, cohesion, rolling_damping: expected non-negative "
                             "values, got %g, %g, %g, %g",
                             spec->friction, spec->rolling_friction, spec->cohesion, spec->rolling_damping);
+    const int law_hertz = law_find("hertz_mindlin");  /* the grains' base law, as the bodies' (law.c) */
     for (int k = 0; k < 2; ++k) {
         int p = k == 0 ? a : b, q = k == 0 ? b : a;
         td_hertz_params *h = &ps->hertz[p * TD_DEM_MATERIAL_MAX + q];
@@ -136,7 +139,7 @@ td_status particles_set_pair(td_particles *ps, int a, int b, const td_dem_pair_s
         h->friction = spec->friction;
         h->damping_mapping = spec->damping_mapping;
         h->tangential_cap = spec->tangential_cap;
-        hertz_resolve(h, &ps->materials[p], &ps->materials[q]);
+        td_laws[law_hertz].resolve(h, &ps->materials[p], &ps->materials[q]);
         td_dem_pair_coef *c = &ps->coef[p * TD_DEM_MATERIAL_MAX + q];
         *c = dem_pair_coef(h);
         c->mu_r = spec->rolling_friction;
@@ -151,11 +154,69 @@ td_status particles_set_pair(td_particles *ps, int a, int b, const td_dem_pair_s
         if (spec->cohesion > 0.0) ps->cohesive = true;
         if (spec->tangential_cap == TD_TANGENTIAL_CAP_LIGGGHTS) ps->cap_liggghts = true;
         td_dem_pair_law *l = &ps->pair_law[p * TD_DEM_MATERIAL_MAX + q];
-        l->rolling_friction = spec->rolling_friction;
-        l->cohesion = spec->cohesion;
-        l->is_set = true;
+        l->law_count = 0;
+        l->law[l->law_count++] = law_hertz;
+        l->rolling = (td_rolling_params){.mu_r = spec->rolling_friction, .eta_r = spec->rolling_damping};
+        l->cohesion = (td_cohesion_params){.k_c = spec->cohesion};
+        if (spec->rolling_friction > 0.0) l->law[l->law_count++] = law_find("rolling_epsd");
+        if (spec->cohesion > 0.0) l->law[l->law_count++] = law_find("cohesion_sjkr");
     }
     return TD_OK;
+}
+
+/* The params of row k of pair law l (a b-major pair index). */
+static const void *particles_law_params(const td_particles *ps, int pair, int k)
+{
+    const td_dem_pair_law *l = &ps->pair_law[pair];
+    const char *name = td_laws[l->law[k]].name;
+    if (strcmp(name, "rolling_epsd") == 0) return &l->rolling;
+    if (strcmp(name, "cohesion_sjkr") == 0) return &l->cohesion;
+    return &ps->hertz[pair];
+}
+
+/* The smallest critical time of the laws of material pair (a, b) for grains of radius ra, rb (rb
+   inf: a wall of material b), into *t_min and *what when it is smaller. */
+static void particles_pair_critical(const td_particles *ps, int a, int b, double ra, double rb, double *t_min,
+                                    char *what, size_t what_size)
+{
+    int pair = b * TD_DEM_MATERIAL_MAX + a;  /* wall (or second grain) first, as the kernels read it */
+    const td_dem_pair_law *l = &ps->pair_law[pair];
+    double ma = ps->materials[a].density * 4.0 / 3.0 * TD_PI * ra * ra * ra;
+    double mb = isfinite(rb) ? ps->materials[b].density * 4.0 / 3.0 * TD_PI * rb * rb * rb : INFINITY;
+    double m_eff = isfinite(mb) ? ma * mb / (ma + mb) : ma;
+    double r_eff = isfinite(rb) ? ra * rb / (ra + rb) : ra;
+    for (int k = 0; k < l->law_count; ++k) {
+        const td_law_info *info = &td_laws[l->law[k]];
+        double t = info->critical_time(particles_law_params(ps, pair, k), &ps->materials[b], &ps->materials[a], m_eff,
+                                       r_eff);
+        if (!(t < *t_min)) continue;
+        *t_min = t;
+        if (isfinite(rb))
+            snprintf(what, what_size, "the %s contact between grains of radius %.4g m and %.4g m (m_eff = %.4g kg)",
+                     info->name, ra, rb, m_eff);
+        else
+            snprintf(what, what_size, "the %s contact between a wall and a grain of radius %.4g m (m_eff = %.4g kg)",
+                     info->name, ra, m_eff);
+    }
+}
+
+td_status particles_check_dt(const td_particles *ps, td_error *err)
+{
+    double r_min[TD_DEM_MATERIAL_MAX];
+    for (int m = 0; m < TD_DEM_MATERIAL_MAX; ++m) r_min[m] = INFINITY;
+    for (int i = 0; i < ps->count; ++i) r_min[ps->material[i]] = fmin(r_min[ps->material[i]], ps->radius[i]);
+    bool walled[TD_DEM_MATERIAL_MAX] = {false};
+    for (int w = 0; w < ps->plane_count; ++w) walled[ps->planes[w].geom.material] = true;
+    double t_min = INFINITY;
+    char what[256] = "";
+    for (int a = 0; a < ps->material_count; ++a) {
+        if (!isfinite(r_min[a])) continue;
+        for (int b = 0; b < ps->material_count; ++b) {
+            if (b >= a && isfinite(r_min[b])) particles_pair_critical(ps, a, b, r_min[a], r_min[b], &t_min, what, sizeof what);
+            if (walled[b]) particles_pair_critical(ps, a, b, r_min[a], INFINITY, &t_min, what, sizeof what);
+        }
+    }
+    return law_dt_check(ps->spec.dt, t_min, what, err);
 }
 
 static void particles_grow(td_particles *ps, int need)

@@ -43,7 +43,9 @@
 #include "law_common.h"
 #include "dem_pair.h"
 #include "dem_wall.h"
+#include "law_cohesion.h"
 #include "law_hertz.h"
+#include "law_rolling.h"
 #include "vec3.h"
 
 enum {
@@ -135,11 +137,15 @@ typedef struct td_dem_plane {
     bool mesh_brute;           /*        mesh wall: bins off, every triangle tested (the reference) */
 } td_dem_plane;
 
-/* Resolved contact parameters of a material pair (hertz params plus the extra laws). */
+/* The laws of a material pair as rows of the law table (src/law.c td_laws[], the bodies' table):
+   the base law hertz_mindlin (its params in td_particles.hertz), then rolling_epsd and
+   cohesion_sjkr when they are on. The kernels run their regrouped constants (coef); the table gives
+   the resolution and the critical time of the dt check (particles_check_dt). */
 typedef struct td_dem_pair_law {
-    double rolling_friction;   /* 1      */
-    double cohesion;           /* J/m^3  */
-    bool is_set;
+    int law[3];                    /* td_laws[] rows, in order of application */
+    int law_count;                 /* 0: the pair is not set */
+    td_rolling_params rolling;     /* rolling_epsd's params (mu_r, eta_r) */
+    td_cohesion_params cohesion;   /* cohesion_sjkr's params (k_c) */
 } td_dem_pair_law;
 
 /* Tangential history of a pair saved across a rebuild: key = tag_a << 32 | tag_b with tag_a <
@@ -280,6 +286,11 @@ int particles_add_material(td_particles *ps, const td_material *m);
 /* Sets the contact parameters between materials a and b (symmetric). Returns TD_ERR_INPUT with a
    message for an unknown material or a parameter out of range. */
 td_status particles_set_pair(td_particles *ps, int a, int b, const td_dem_pair_spec *spec, td_error *err);
+/* The dt check of the grains (SPEC 2.1), the bodies' rule (law.h law_dt_check): every law of every
+   set material pair, through its critical_time in the law table, at the smallest grains of its
+   materials (and a grain against each wall's material). TD_ERR_INPUT names the limiting contact
+   and the safe step when spec.dt is too large. Call it once the particles are in. */
+td_status particles_check_dt(const td_particles *ps, td_error *err);
 /* Adds a particle and returns its tag, or -1 with err set for a bad radius or material. */
 int32_t particles_add(td_particles *ps, const td_particle_spec *spec, td_error *err);
 

@@ -276,11 +276,14 @@ static td_status run_attach_soil(td_case *c, td_world *w, const char *out_dir, b
     const td_case_soil *soil = c->soil;
     td_bed bed;
     memset(&bed, 0, sizeof bed);
-    td_particles *ps = deposit_prepare(&soil->deposit, &soil->material, &soil->pair, soil->load_bed,
-                                       soil->cut_height, soil->resettle_time, &bed, err);
+    td_error derr = {0};
+    td_particles *ps = deposit_prepare(&soil->deposit, c->world.dt, &soil->material, &soil->pair, soil->load_bed,
+                                       soil->cut_height, soil->resettle_time, &bed, &derr);
     if (!ps) {
         bed_free(&bed);
-        return err->status ? err->status : td_error_set(err, TD_ERR_RUNTIME, "%s: the soil bed could not be made", c->path);
+        /* prefixed with the case as world_finalize's refusals are (io/case_build.c): e.g. the dt check */
+        return td_error_set(err, derr.status ? derr.status : TD_ERR_RUNTIME, "%s: %s", c->path,
+                            derr.msg[0] ? derr.msg : "the soil bed could not be made");
     }
     dem_world_set_particles(w, ps); /* the world owns it from here on, also on error */
     for (int i = 0; i < w->shape_count; ++i) {

@@ -15,13 +15,14 @@
 
 static const td_material soil = {2500.0, 5e6, 0.3};
 
+static const double bulk_dt = 2e-5; /* s  the step of every bulk check */
+
 static td_deposit_spec bulk_spec(void)
 {
     td_deposit_spec s = td_deposit_spec_default();
     s.psd_count = 3;
     s.psd_radius[0] = 2.0e-3, s.psd_radius[1] = 2.5e-3, s.psd_radius[2] = 3.0e-3;
     s.psd_fraction[0] = s.psd_fraction[1] = s.psd_fraction[2] = 1.0;
-    s.dt = 2e-5;
     s.min_time = 0.1;
     s.max_time = 1.0;
     s.porosity_target = 0.40;
@@ -64,7 +65,7 @@ static double heap_angle(const td_particles *ps, double x_end, double r_max)
 static double repose_run(const td_deposit_spec *s, double mu, double mu_r, double collapse_time, td_error *err)
 {
     td_dem_pair_spec pair = {.restitution = 0.5, .friction = mu, .rolling_friction = mu_r, .rolling_damping = mu_r > 0.0 ? 0.3 : 0.0};
-    td_particles *ps = deposit_create(s, &soil, &pair, err);
+    td_particles *ps = deposit_create(s, bulk_dt, &soil, &pair, err);
     if (!ps) return NAN;
     td_deposit_result res;
     if (deposit_relax(ps, s, &res, err) != TD_OK) {
@@ -73,7 +74,7 @@ static double repose_run(const td_deposit_spec *s, double mu, double mu_r, doubl
     }
     double L = 4.0 * (s->hi.x - s->lo.x);
     dem_move_plane(ps, 2, v3(L, 0, 0), v3(-1, 0, 0)); /* the retaining wall (deposit_create: floor, lo x, hi x) */
-    int steps = (int)(collapse_time / s->dt);
+    int steps = (int)(collapse_time / bulk_dt);
     dem_step(ps, steps, err);
     double angle = heap_angle(ps, L, s->psd_radius[2]);
     particles_destroy(ps);
@@ -129,7 +130,7 @@ void validate_compression(const td_validate_options *opt, td_validate_report *r)
     s.threads = opt->threads ? opt->threads : (opt->quick ? 1 : 0); /* small systems: one thread */
     td_dem_pair_spec pair = {.restitution = 0.5, .friction = 0.5};
     td_error err = {0};
-    td_particles *ps = deposit_create(&s, &soil, &pair, &err);
+    td_particles *ps = deposit_create(&s, bulk_dt, &soil, &pair, &err);
     td_deposit_result res;
     if (!ps || deposit_relax(ps, &s, &res, &err) != TD_OK) {
         validate_check(r, TD_CHECK_ABS, NAN, 0.0, 0.0, "deposition failed: %s", err.msg);
@@ -150,17 +151,17 @@ void validate_compression(const td_validate_options *opt, td_validate_report *r)
     int lid = dem_add_plane(ps, v3(0, 0, top), v3(0, 0, -1), 0, &err);
     const double strains[] = {0.005, 0.01, 0.02, 0.03, 0.04};
     double stress[TD_COUNT(strains)], floor_stress = 0.0, h0 = -1.0, z = top;
-    int k = 0, max_steps = (int)(0.5 * top / (v * s.dt)), hold = 0;
+    int k = 0, max_steps = (int)(0.5 * top / (v * bulk_dt)), hold = 0;
     for (int step = 0; k < TD_COUNT(strains) && step < max_steps && !td_error_is_set(&err); ++step) {
         double vz = hold > 0 ? 0.0 : v; /* seated: held still for 20 ms, so the seating impact relaxes */
         if (hold > 0) --hold;
-        z -= vz * s.dt;
+        z -= vz * bulk_dt;
         dem_move_plane(ps, lid, v3(0, 0, z), v3(0, 0, -1));
         dem_set_plane_motion(ps, lid, v3(0, 0, z), v3(0, 0, -vz), v3_zero());
         dem_step(ps, 1, &err);
         double sigma = dem_plane_force(ps, lid).z / A; /* the particles push the lid up */
         if (h0 < 0.0) {
-            if (sigma >= sigma_seat) h0 = z, hold = (int)(0.02 / s.dt);
+            if (sigma >= sigma_seat) h0 = z, hold = (int)(0.02 / bulk_dt);
             continue;
         }
         if ((h0 - z) / h0 >= strains[k]) {

@@ -50,7 +50,5 @@ td_vec3 world_body_velocity(const td_world *world, td_body_id id);
 td_vec3 world_body_angular_velocity(const td_world *world, td_body_id id);
 const char *world_body_name(const td_world *world, td_body_id id);
 
-/* Safe-fraction rule of the dt check: dt must be <= TD_DT_SAFETY * the smallest critical time. */
-#define TD_DT_SAFETY 0.2
 
 #endif

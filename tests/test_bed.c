@@ -241,6 +241,8 @@ static void test_bed_coordination_simple_cubic(void **s)
 
 /* ---- deposition (deposit.c) ----------------------------------------------------------------- */
 
+static const double small_dt = 2e-5; /* s */
+
 static td_deposit_spec small_spec(void)
 {
     td_deposit_spec s = td_deposit_spec_default();
@@ -248,7 +250,6 @@ static td_deposit_spec small_spec(void)
     s.hi = v3(0.03, 0.03, 0.2);
     s.periodic_x = s.periodic_y = true;
     s.height = 0.04;
-    s.dt = 2e-5;
     s.min_time = 0.1;
     s.max_time = 1.0;
     s.threads = 1; /* a few hundred particles: one thread is fastest */
@@ -262,7 +263,7 @@ static void test_deposit_settles_a_random_packing(void **s)
     td_material soil = {2500.0, 5e6, 0.3};
     td_dem_pair_spec pair = {.restitution = 0.5, .friction = 0.5};
     td_error err = {0};
-    td_particles *ps = deposit_create(&spec, &soil, &pair, &err);
+    td_particles *ps = deposit_create(&spec, small_dt, &soil, &pair, &err);
     assert_non_null(ps);
     /* N = (1 - n) V / v_particle, rounded */
     double v1 = 4.0 / 3.0 * TD_PI * pow(2.5e-3, 3);
@@ -298,7 +299,7 @@ static void test_deposit_is_a_function_of_its_spec(void **s)
     for (int k = 0; k < 2; ++k) {
         td_error err = {0};
         spec.threads = k + 1; /* and of nothing else, not the thread count */
-        td_particles *ps = deposit_create(&spec, &soil, &pair, &err);
+        td_particles *ps = deposit_create(&spec, small_dt, &soil, &pair, &err);
         td_deposit_result res;
         assert_int_equal(deposit_relax(ps, &spec, &res, &err), TD_OK);
         td_bed bed;
@@ -322,12 +323,12 @@ static void test_deposit_refuses_bad_spec(void **s)
     td_deposit_spec spec = small_spec();
     spec.porosity_target = 1.2;
     td_error err = {0};
-    assert_null(deposit_create(&spec, &soil, &pair, &err));
+    assert_null(deposit_create(&spec, small_dt, &soil, &pair, &err));
     assert_non_null(strstr(err.msg, "soil_bin: porosity: expected a value in (0, 1), got 1.2"));
     spec = small_spec();
     spec.psd_radius[0] = -1e-3;
     td_error_clear(&err);
-    assert_null(deposit_create(&spec, &soil, &pair, &err));
+    assert_null(deposit_create(&spec, small_dt, &soil, &pair, &err));
     assert_non_null(strstr(err.msg, "size_distribution[0].radius: expected a positive length"));
 }
 
@@ -372,7 +373,7 @@ static void test_case_soilbin_settle_loads(void **s)
     assert_int_equal(d->psd_count, 1);
     assert_close(d->psd_radius[0], 2.5e-3, 1e-15, 0);
     assert_close(d->height, 0.06, 1e-15, 0);
-    assert_close(d->dt, 1e-5, 1e-15, 0);
+    assert_close(c.world.dt, 1e-5, 1e-15, 0);  /* the step: the case's, the one owner (deposit_prepare takes it) */
     assert_close(c.soil->material.youngs_modulus, 5e6, 1e-15, 0);
     assert_close(c.soil->pair.friction, 0.5, 0, 0);
     assert_string_equal(c.soil->save_bed, "soilbin.bed");
@@ -405,6 +406,30 @@ static void test_case_soilbin_bad_input(void **s)
     }
 }
 
+/* The grains' dt check is the bodies' (law.h law_dt_check) through the law table's hertz_mindlin
+   row: the Rayleigh time of 2.5 mm grains of E = 5 MPa, nu = 0.3, rho = 2500 kg/m^3 at
+   R* = 1.25 mm is pi R* sqrt(rho / G) / (0.1631 nu + 0.8766) = 1.53e-4 s, so 20 % of it, 3.06e-5 s,
+   is the largest step: 1e-4 s is refused before anything runs, 2e-5 s is not (the tests above). */
+static void test_deposit_refuses_a_step_above_the_grains_critical_time(void **s)
+{
+    (void)s;
+    td_deposit_spec spec = small_spec();
+    spec.psd_radius[0] = 2.5e-3;
+    td_material soil = {2500.0, 5e6, 0.3};
+    td_dem_pair_spec pair = {.restitution = 0.5, .friction = 0.5};
+    td_error err = {0};
+    assert_null(deposit_create(&spec, 1e-4, &soil, &pair, &err));
+    assert_int_equal(err.status, TD_ERR_INPUT);
+    assert_non_null(strstr(err.msg, "dt: 0.0001 s is above the safe step for the hertz_mindlin contact between "
+                                    "grains of radius 0.0025 m and 0.0025 m"));
+    assert_non_null(strstr(err.msg, "its critical time is 0.000153 s, so use dt <= 3.06e-05 s (20 % of it)"));
+    td_error_clear(&err);
+    td_particles *ps = deposit_create(&spec, 3e-5, &soil, &pair, &err);
+    assert_non_null(ps);
+    assert_int_equal(particles_check_dt(ps, &err), TD_OK);
+    particles_destroy(ps);
+}
+
 static void test_deposit_prepare_cuts_and_resettles(void **s)
 {
     (void)s;
@@ -414,7 +439,7 @@ static void test_deposit_prepare_cuts_and_resettles(void **s)
     td_dem_pair_spec pair = {.restitution = 0.5, .friction = 0.5};
     td_error err = {0};
     td_bed bed;
-    td_particles *ps = deposit_prepare(&spec, &soil, &pair, NULL, 0.02, 0.02, &bed, &err);
+    td_particles *ps = deposit_prepare(&spec, small_dt, &soil, &pair, NULL, 0.02, 0.02, &bed, &err);
     assert_non_null(ps);
     /* every centre at or below the cut (plus what 20 ms of settling can lift: nothing) */
     for (int i = 0; i < bed.count; ++i) assert_true(bed.x[i].z <= 0.02 + 1e-4);
@@ -423,7 +448,7 @@ static void test_deposit_prepare_cuts_and_resettles(void **s)
     particles_destroy(ps);
     bed_free(&bed);
     /* a bed file that is not there is bad input, not a crash */
-    ps = deposit_prepare(&spec, &soil, &pair, "/nonexistent/x.bed", 0.0, 0.0, &bed, &err);
+    ps = deposit_prepare(&spec, small_dt, &soil, &pair, "/nonexistent/x.bed", 0.0, 0.0, &bed, &err);
     assert_null(ps);
     assert_non_null(strstr(err.msg, "/nonexistent/x.bed: cannot open bed file"));
     bed_free(&bed);
@@ -443,6 +468,7 @@ int main(void)
         cmocka_unit_test(test_deposit_is_a_function_of_its_spec),
         cmocka_unit_test(test_deposit_refuses_bad_spec),
         cmocka_unit_test(test_bed_cut_and_load),
+        cmocka_unit_test(test_deposit_refuses_a_step_above_the_grains_critical_time),
         cmocka_unit_test(test_deposit_prepare_cuts_and_resettles),
         cmocka_unit_test(test_case_soilbin_settle_loads),
         cmocka_unit_test(test_case_soilbin_bad_input),

@@ -114,6 +114,13 @@ static void test_bad_case_exits_2_and_writes_nothing(void **state)
     assert_int_equal(trackdem(args), 2);
     assert_stderr_has("use dt <=");
     assert_false(exists("o"));
+    /* and so is a DEM case's step above its grains' Hertz/Rayleigh limit, in the same words */
+    snprintf(args, sizeof args, "run cases/soilbin_blade.json --out '%s/o' --set dt=\"1e-4 s\"", scratch);
+    assert_int_equal(trackdem(args), 2);
+    assert_stderr_has("trackdem: error: cases/soilbin_blade.json: dt: 0.0001 s is above the safe step for the "
+                      "hertz_mindlin contact between grains of radius 0.0025 m and 0.0025 m");
+    assert_stderr_has("so use dt <= 3.06e-05 s (20 % of it)");
+    assert_false(exists("o"));
 }
 
 /* A good run writes summary.json with the keys of SPEC 2.7 and a series with units. */

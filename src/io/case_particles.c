@@ -15,8 +15,10 @@
  *     "load_bed": "beds/soilbin.bed", "save_bed": "soilbin.bed",       optional files
  *     "cut_height": "0.05 m", "resettle_time": "0.05 s"       optional cut, then re-settling
  *   }
- * Scalars are read through the descriptor table below (units, bounds, unknown keys); the others
- * by hand. The step is the case's dt.
+ * The grains' base law is the law table's hertz_mindlin (src/law.c td_laws[], as a "contacts"
+ * entry's): restitution, friction, tangential_cap and damping_mapping are read through that row's
+ * descriptors. The other scalars go through the table below (units, bounds, unknown keys), the rest
+ * by hand. The step is the case's dt (deposit_prepare takes it).
  */
 #include <stddef.h>
 #include <stdio.h>
@@ -24,23 +26,15 @@
 
 #include "case_internal.h"
 #include "case_particles.h"
+#include "law.h"
 
 static const td_param_desc soil_desc[] = {
-    {"restitution", TD_Q_NUMBER, offsetof(td_case_soil, pair.restitution), TD_UNIT_OPEN, TD_REQUIRED, 0.5,
-     "coefficient of restitution of grain contacts (1)"},
-    {"friction", TD_Q_NUMBER, offsetof(td_case_soil, pair.friction), TD_NONNEG, TD_REQUIRED, 0.5,
-     "Coulomb friction of grain contacts (1)"},
     {"rolling_friction", TD_Q_NUMBER, offsetof(td_case_soil, pair.rolling_friction), TD_NONNEG, TD_OPTIONAL, 0.0,
      "EPSD rolling friction mu_r of grain contacts, 0 = none (1)"},
     {"rolling_damping", TD_Q_NUMBER, offsetof(td_case_soil, pair.rolling_damping), TD_NONNEG, TD_OPTIONAL, 0.0,
      "EPSD rolling damping ratio eta_r (Ai et al. 2011), 0 = none as LIGGGHTS epsd2; grain-grain and grain-wall contacts (1)"},
     {"cohesion", TD_Q_ENERGY_DENSITY, offsetof(td_case_soil, pair.cohesion), TD_NONNEG, TD_OPTIONAL, 0.0,
      "SJKR cohesion energy density of grain contacts, 0 = none (J/m^3)"},
-    {"tangential_cap", TD_Q_CHOICE, offsetof(td_case_soil, tangential_cap), TD_ANY, TD_OPTIONAL,
-     TD_TANGENTIAL_CAP_COULOMB, "coulomb|liggghts|lammps: where the Coulomb cap applies (law_hertz.h, "
-     "docs/dem-tangential-cap.md)"},
-    {"damping_mapping", TD_Q_CHOICE, offsetof(td_case_soil, damping_mapping), TD_ANY, TD_OPTIONAL,
-     TD_HERTZ_MAPPING_EXACT, "exact|liggghts: e -> damping solved for the clamped law (default), or LIGGGHTS' beta(e)"},
     {"porosity", TD_Q_NUMBER, offsetof(td_case_soil, deposit.porosity_target), TD_UNIT, TD_OPTIONAL, 0.4,
      "settled porosity aimed at; sets the particle count (1)"},
     {"height", TD_Q_LENGTH, offsetof(td_case_soil, deposit.height), TD_POSITIVE, TD_REQUIRED, 0.05,
@@ -83,12 +77,22 @@ bool case_read_soil_bin(case_reader *r, const cJSON *v, const char *path)
     td_case_soil *s = td_calloc(1, sizeof *s);
     r->c->soil = s;
     s->deposit = td_deposit_spec_default();
-    s->deposit.dt = r->c->world.dt;
     s->deposit.gravity = r->c->world.gravity;
     s->deposit.threads = r->c->world.threads;
-    if (!case_params(r, path, v, soil_desc, TD_COUNT(soil_desc), s, soil_extra, TD_COUNT(soil_extra))) return false;
-    s->pair.tangential_cap = (int)s->tangential_cap;
-    s->pair.damping_mapping = (int)s->damping_mapping;
+    /* one object, two tables: each call takes the other's keys as extra */
+    const td_law_info *hertz = &td_laws[law_find("hertz_mindlin")];
+    const char *extra[64];
+    int ne = 0;
+    for (int i = 0; i < TD_COUNT(soil_extra); ++i) extra[ne++] = soil_extra[i];
+    for (int i = 0; i < TD_COUNT(soil_desc); ++i) extra[ne++] = soil_desc[i].name;
+    if (!case_params(r, path, v, hertz->desc, hertz->desc_count, &s->hertz, extra, ne)) return false;
+    ne = TD_COUNT(soil_extra);
+    for (int i = 0; i < hertz->desc_count; ++i) extra[ne++] = hertz->desc[i].name;
+    if (!case_params(r, path, v, soil_desc, TD_COUNT(soil_desc), s, extra, ne)) return false;
+    s->pair.restitution = s->hertz.restitution;
+    s->pair.friction = s->hertz.friction;
+    s->pair.tangential_cap = (int)s->hertz.tangential_cap;
+    s->pair.damping_mapping = (int)s->hertz.damping_mapping;
     if (!(s->deposit.porosity_target > 0.0 && s->deposit.porosity_target < 1.0)) {
         char p[CASE_PATH_MAX];
         case_path_key(p, path, "porosity");

@@ -6,7 +6,7 @@
 #include "deposit.h"
 
 typedef struct td_case_soil {
-    td_deposit_spec deposit;   /* bin, size distribution, porosity, rain, relaxation; dt from the case */
+    td_deposit_spec deposit;   /* bin, size distribution, porosity, rain, relaxation (the step: the case's dt) */
     td_material material;      /* the grains' material (density kg/m^3, E Pa, nu) */
     int material_index;        /* its index in the case's materials */
     td_dem_pair_spec pair;     /* grain-grain and grain-wall contact */
@@ -14,8 +14,7 @@ typedef struct td_case_soil {
     char save_bed[512];        /* bed file to write once made ("" = none); relative to --out */
     double cut_height;         /* m  remove grains with centre above, 0 = no cut */
     double resettle_time;      /* s  settling after a load or a cut */
-    double tangential_cap;     /* -  TD_Q_CHOICE index, copied into pair.tangential_cap */
-    double damping_mapping;    /* -  TD_Q_CHOICE index, copied into pair.damping_mapping */
+    td_hertz_params hertz;     /* the base law's keys as the law table reads them, copied into pair */
 } td_case_soil;
 
 #endif
