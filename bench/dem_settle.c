@@ -149,7 +149,7 @@ static void settle_bed_make(td_settle_bed *bed, int threads)
                 particles_kinetic_energy(ps));
     }
     fprintf(stderr, "\n");
-    bed->n = ps->count;
+    bed->n = particles_count(ps);
     bed->state = td_alloc((size_t)bed->n * 6 * sizeof(double));
     for (int t = 0; t < bed->n; ++t) {
         td_particle_state st;

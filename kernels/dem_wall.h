@@ -74,7 +74,6 @@ typedef struct td_dem_wall_geom {
     const td_dem_mesh_grid *mesh_grid; /* mesh: triangle bins (mesh frame = origin, rot); NULL:
                                           every triangle is tested (the reference of the bins) */
 } td_dem_wall_geom;
-typedef td_dem_wall_geom td_dem_halfspace;  /* the first name of this type (planes only) */
 
 /* Gap (m, < 0 inside) from centre x to the wall's solid and the unit normal from the solid to x. */
 static inline double dem_wall_gap(const td_dem_wall_geom *g, td_vec3 x, td_vec3 *n)

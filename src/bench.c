@@ -22,6 +22,7 @@
 #include "../bench/dem_settle.h"
 #include "cli.h"
 #include "dem.h"
+#include "dem_pair.h" /* dem_pair_isa */
 
 #define TD_DEFAULT_BED "/work/shared/bench/liggghts/bed_25600.csv"
 
@@ -72,11 +73,12 @@ static const char *bench_build_flags(void)
    builds, agree bit for bit exactly when these agree (up to a 2^-64 chance). */
 static uint64_t bench_state_hash(const td_particles *ps)
 {
-    const double *arrays[9] = {ps->x, ps->y, ps->z, ps->vx, ps->vy, ps->vz, ps->wx, ps->wy, ps->wz};
+    td_particles_view v = particles_view(ps);
+    const double *arrays[9] = {v.x, v.y, v.z, v.vx, v.vy, v.vz, v.wx, v.wy, v.wz};
     uint64_t h = 1469598103934665603ull;
     for (int a = 0; a < 9; ++a) {
         const unsigned char *b = (const unsigned char *)arrays[a];
-        for (size_t k = 0; k < (size_t)ps->count * sizeof(double); ++k) h = (h ^ b[k]) * 1099511628211ull;
+        for (size_t k = 0; k < (size_t)v.count * sizeof(double); ++k) h = (h ^ b[k]) * 1099511628211ull;
     }
     return h;
 }
@@ -99,15 +101,15 @@ static int bench_dem_settle(int n, int steps, int threads, int warm, const char 
         return TD_EXIT_INPUT;
     }
     td_particles *ps = settle_scene_create(&bed, k, threads);
-    ps->profile_kernels = profile;  /* each kernel timed in its own loop; the default fuses them */
+    dem_set_profile_kernels(ps, profile);  /* each kernel timed in its own loop; the default fuses them */
     settle_bed_free(&bed);
     if (dem_step(ps, warm, &err) != TD_OK) {
         fprintf(stderr, "trackdem: error: %s\n", err.msg);
         particles_destroy(ps);
         return TD_EXIT_RUNTIME;
     }
-    memset(&ps->profile, 0, sizeof ps->profile);
-    int64_t r0 = ps->rebuilds;
+    dem_profile_reset(ps);
+    int64_t r0 = particles_stats(ps).rebuilds;
     double t0 = td_wall_time(), c0 = bench_cpu_time();
     td_status st = dem_step(ps, steps, &err);
     double wall = td_wall_time() - t0, cpu = bench_cpu_time() - c0;
@@ -116,16 +118,17 @@ static int bench_dem_settle(int n, int steps, int threads, int warm, const char 
         particles_destroy(ps);
         return TD_EXIT_RUNTIME;
     }
-    const td_dem_profile *p = &ps->profile;
+    const td_dem_profile *p = dem_profile(ps);
+    const td_particles_stats ss = particles_stats(ps);
     printf("{\"bench\":\"dem-settle\",\"n\":%d,\"steps\":%d,\"warm\":%d,\"threads\":%d,"
            "\"particle_steps_per_s\":%.4g,\"wall_s\":%.4g,\"cpu_s\":%.4g,\"particle_steps_per_cpu_s\":%.4g,\"contacts_per_particle\":%.4f,"
            "\"contact_pairs_per_particle\":%.4f,\"wall_contacts\":%d,\"pairs_per_particle\":%.4f,\"cross_chunk_pair_fraction\":%.4f,"
            "\"rebuilds\":%lld,\"memory_bytes_per_particle\":%.0f,\"kinetic_energy_J\":%.4g,"
            "\"state_fnv1a\":\"%016llx\",\"fused\":%s,\"profile_s\":{\"neighbour\":%.4g,\"pairs\":%.4g,\"walls\":%.4g,\"gather\":%.4g,\"integrate\":%.4g},"
            "\"build\":\"%s, pair kernel %s\"}\n",
-           n, steps, warm, threads, (double)n * steps / wall, wall, cpu, (double)n * steps / cpu, 2.0 * ps->contacts / n, (double)ps->contacts / n,
-           ps->wall_contacts, (double)ps->pair_count / n, ps->pair_count ? (double)ps->cross_count / ps->pair_count : 0.0,
-           (long long)(ps->rebuilds - r0),
+           n, steps, warm, threads, (double)n * steps / wall, wall, cpu, (double)n * steps / cpu, 2.0 * ss.contacts / n, (double)ss.contacts / n,
+           ss.wall_contacts, (double)ss.pairs / n, ss.pairs ? (double)ss.cross_pairs / ss.pairs : 0.0,
+           (long long)(ss.rebuilds - r0),
            (double)particles_memory_bytes(ps) / n, particles_kinetic_energy(ps),
            (unsigned long long)bench_state_hash(ps), profile ? "false" : "true", p->neighbour, p->pairs, p->walls,
            p->gather, p->integrate, bench_build_flags(), dem_pair_isa());

@@ -1,5 +1,6 @@
 /* src/dem.c: the DEM step (see dem.h): walls, the force stages and integration. */
 #include "dem.h"
+#include "particles_internal.h"
 
 #include <string.h>
 
@@ -14,7 +15,7 @@
 /* The common part of adding a wall of any kind: checks, slot, history array. */
 static int dem_add_wall(td_particles *ps, const td_dem_wall_geom *g, td_error *err)
 {
-    if (ps->plane_count >= TD_DEM_WALL_MAX) {
+    if (ps->wall_count >= TD_DEM_WALL_MAX) {
         td_error_set(err, TD_ERR_INPUT, "dem: walls: expected at most %d walls", TD_DEM_WALL_MAX);
         return -1;
     }
@@ -22,8 +23,8 @@ static int dem_add_wall(td_particles *ps, const td_dem_wall_geom *g, td_error *e
         td_error_set(err, TD_ERR_INPUT, "dem: wall material: expected 0..%d, got %d", ps->material_count - 1, g->material);
         return -1;
     }
-    int w = ps->plane_count++;
-    td_dem_plane *pl = &ps->planes[w];
+    int w = ps->wall_count++;
+    td_dem_wall *pl = &ps->walls[w];
     memset(pl, 0, sizeof *pl);
     pl->geom = *g;
     pl->body = -1;
@@ -86,7 +87,7 @@ int dem_add_mesh(td_particles *ps, const td_mesh *mesh, td_vec3 origin, td_quat 
                           .material = material};
     int w = dem_add_wall(ps, &g, err);
     if (w < 0) return -1;
-    td_dem_plane *pl = &ps->planes[w];
+    td_dem_wall *pl = &ps->walls[w];
     size_t nv = (size_t)mesh->vertex_count, nt = (size_t)mesh->triangle_count;
     pl->mesh_local = td_alloc(nv * sizeof(td_vec3));
     pl->mesh_world = td_alloc(nv * sizeof(td_vec3));
@@ -104,8 +105,8 @@ int dem_add_mesh(td_particles *ps, const td_mesh *mesh, td_vec3 origin, td_quat 
 
 void dem_set_wall_pose(td_particles *ps, int wall, td_vec3 origin, td_quat orientation)
 {
-    TD_ASSERT(wall >= 0 && wall < ps->plane_count);
-    td_dem_wall_geom *g = &ps->planes[wall].geom;
+    TD_ASSERT(wall >= 0 && wall < ps->wall_count);
+    td_dem_wall_geom *g = &ps->walls[wall].geom;
     td_mat3 r = quat_to_mat3(quat_normalize(orientation));
     if (g->kind == TD_DEM_WALL_PLANE) {
         /* the plane's normal turns with the wall from its pose at the previous call */
@@ -114,30 +115,28 @@ void dem_set_wall_pose(td_particles *ps, int wall, td_vec3 origin, td_quat orien
     }
     g->rot = r;
     g->origin = origin;
-    if (g->kind == TD_DEM_WALL_MESH) dem_mesh_place(&ps->planes[wall]);
+    if (g->kind == TD_DEM_WALL_MESH) dem_mesh_place(&ps->walls[wall]);
 }
 
-void dem_set_plane_motion(td_particles *ps, int wall, td_vec3 origin, td_vec3 velocity, td_vec3 angular_velocity)
+void dem_set_wall_motion(td_particles *ps, int wall, td_vec3 origin, td_vec3 velocity, td_vec3 angular_velocity)
 {
-    TD_ASSERT(wall >= 0 && wall < ps->plane_count);
-    ps->planes[wall].geom.origin = origin;
-    ps->planes[wall].geom.velocity = velocity;
-    ps->planes[wall].geom.angular_velocity = angular_velocity;
+    TD_ASSERT(wall >= 0 && wall < ps->wall_count);
+    ps->walls[wall].geom.origin = origin;
+    ps->walls[wall].geom.velocity = velocity;
+    ps->walls[wall].geom.angular_velocity = angular_velocity;
 }
 
 void dem_move_plane(td_particles *ps, int wall, td_vec3 point, td_vec3 normal)
 {
-    TD_ASSERT(wall >= 0 && wall < ps->plane_count);
-    td_dem_wall_geom *g = &ps->planes[wall].geom;
+    TD_ASSERT(wall >= 0 && wall < ps->wall_count);
+    td_dem_wall_geom *g = &ps->walls[wall].geom;
     g->normal = v3_normalize(normal);
     g->offset = v3_dot(g->normal, point);
     g->origin = point;  /* a plane passes through its origin (dem_world.c relies on it) */
 }
 
-td_vec3 dem_plane_force(const td_particles *ps, int wall) { return ps->planes[wall].force; }
-td_vec3 dem_plane_torque(const td_particles *ps, int wall) { return ps->planes[wall].torque; }
-td_vec3 dem_wall_force(const td_particles *ps, int wall) { return ps->planes[wall].force; }
-td_vec3 dem_wall_torque(const td_particles *ps, int wall) { return ps->planes[wall].torque; }
+td_vec3 dem_wall_force(const td_particles *ps, int wall) { return ps->walls[wall].force; }
+td_vec3 dem_wall_torque(const td_particles *ps, int wall) { return ps->walls[wall].torque; }
 
 static void dem_set_threads(const td_particles *ps)
 {
@@ -151,13 +150,13 @@ static void dem_set_threads(const td_particles *ps)
 /* The kernels' views of the system (kernels/ see arrays, never td_particles). */
 static td_dem_wall_arrays dem_wall_arrays(td_particles *ps, td_dem_wall_geom *geom)
 {
-    for (int w = 0; w < ps->plane_count; ++w) geom[w] = ps->planes[w].geom;
+    for (int w = 0; w < ps->wall_count; ++w) geom[w] = ps->walls[w].geom;
     td_dem_wall_arrays wa = {
         .x = ps->x, .y = ps->y, .z = ps->z, .vx = ps->vx, .vy = ps->vy, .vz = ps->vz,
         .wx = ps->wx, .wy = ps->wy, .wz = ps->wz, .radius = ps->radius, .inv_mass = ps->inv_mass,
         .material = ps->material, .fx = ps->fx, .fy = ps->fy, .fz = ps->fz, .tx = ps->tx, .ty = ps->ty,
         .tz = ps->tz, .history = ps->wall_history,
-        .roll = ps->rolling ? ps->wall_roll : NULL, .coef = ps->coef, .walls = geom, .wall_count = ps->plane_count,
+        .roll = ps->rolling ? ps->wall_roll : NULL, .coef = ps->coef, .walls = geom, .wall_count = ps->wall_count,
         .law = ps->hertz, .law_stride = TD_DEM_MATERIAL_MAX, .count = ps->count, .block = TD_DEM_BLOCK,
         .block_sum = ps->block_wall, .dt = ps->spec.dt,
     };
@@ -206,12 +205,12 @@ static td_dem_integrate_arrays dem_integrate_arrays(td_particles *ps)
 static void dem_wall_reactions(td_particles *ps)
 {
     int nblocks = (ps->count + TD_DEM_BLOCK - 1) / TD_DEM_BLOCK;
-    for (int w = 0; w < ps->plane_count; ++w) {
+    for (int w = 0; w < ps->wall_count; ++w) {
         double s[6] = {0, 0, 0, 0, 0, 0};
         for (int b = 0; b < nblocks; ++b)
-            for (int k = 0; k < 6; ++k) s[k] += ps->block_wall[((int64_t)b * ps->plane_count + w) * 6 + k];
-        ps->planes[w].force = v3(s[0], s[1], s[2]);
-        ps->planes[w].torque = v3(s[3], s[4], s[5]);
+            for (int k = 0; k < 6; ++k) s[k] += ps->block_wall[((int64_t)b * ps->wall_count + w) * 6 + k];
+        ps->walls[w].force = v3(s[0], s[1], s[2]);
+        ps->walls[w].torque = v3(s[3], s[4], s[5]);
     }
 }
 
@@ -312,6 +311,11 @@ bool dem_forces_and_move(td_particles *ps)
     dem_step_fused(ps, !ps->forces_not_needed);
     return true;
 }
+
+void dem_set_profile_kernels(td_particles *ps, bool on) { ps->profile_kernels = on; }
+void dem_set_forces_needed(td_particles *ps, bool needed) { ps->forces_not_needed = !needed; }
+const td_dem_profile *dem_profile(const td_particles *ps) { return &ps->profile; }
+void dem_profile_reset(td_particles *ps) { memset(&ps->profile, 0, sizeof ps->profile); }
 
 td_status dem_check(const td_particles *ps, td_error *err)
 {

@@ -36,7 +36,7 @@ struct td_world;
    returns its index or -1 with err set (too many walls, zero normal, unknown material). */
 int dem_add_plane(td_particles *ps, td_vec3 point, td_vec3 normal, int material, td_error *err);
 /* Adds a solid box wall: centre (m), orientation (local to world), half extents (m); particles
-   stay outside it. Returns its index (shared with planes) or -1 with err set. */
+   stay outside it. Returns its wall index (one numbering for every wall kind) or -1 with err set. */
 int dem_add_box(td_particles *ps, td_vec3 centre, td_quat orientation, td_vec3 half_extents, int material, td_error *err);
 /* Adds a solid finite cylinder wall (flat caps), axis along its local z; particles stay outside. */
 int dem_add_cylinder(td_particles *ps, td_vec3 centre, td_quat orientation, double radius, double half_length,
@@ -47,19 +47,16 @@ int dem_add_cylinder(td_particles *ps, td_vec3 centre, td_quat orientation, doub
    tests only the triangles binned near it (dem_mesh.h). */
 int dem_add_mesh(td_particles *ps, const td_mesh *mesh, td_vec3 origin, td_quat orientation, int material, td_error *err);
 /* Places wall at a new pose: origin (m, the centre of a box or cylinder) and orientation. A plane
-   turns and moves rigidly from its previous pose. The velocity is set by dem_set_plane_motion. */
+   turns and moves rigidly from its previous pose. The velocity is set by dem_set_wall_motion. */
 void dem_set_wall_pose(td_particles *ps, int wall, td_vec3 origin, td_quat orientation);
 /* Force (N) and torque about the wall origin (N*m) of the particles on wall (any kind), last step. */
 td_vec3 dem_wall_force(const td_particles *ps, int wall);
 td_vec3 dem_wall_torque(const td_particles *ps, int wall);
 /* Sets the rigid motion of wall (any kind): velocity of its origin point and angular velocity. The
-   plane itself is moved by the caller (dem_move_plane) or by the world coupling. */
-void dem_set_plane_motion(td_particles *ps, int wall, td_vec3 origin, td_vec3 velocity, td_vec3 angular_velocity);
+   wall itself is moved by the caller (dem_set_wall_pose, dem_move_plane) or by the world coupling. */
+void dem_set_wall_motion(td_particles *ps, int wall, td_vec3 origin, td_vec3 velocity, td_vec3 angular_velocity);
 /* Re-places plane wall through point (also its new origin) with unit normal (e.g. a piston). */
 void dem_move_plane(td_particles *ps, int wall, td_vec3 point, td_vec3 normal);
-/* Force (N) and torque about the wall origin (N*m) of the particles on plane wall, last step. */
-td_vec3 dem_plane_force(const td_particles *ps, int wall);
-td_vec3 dem_plane_torque(const td_particles *ps, int wall);
 
 /* Advances steps steps. A runtime fault (non-finite state) returns TD_ERR_RUNTIME naming the tag
    and the step. */
@@ -85,7 +82,17 @@ void dem_world_integrate(struct td_world *world);
    td_world_spec.dt; deposit_prepare takes it), so that grains and bodies advance together. */
 void dem_world_set_particles(struct td_world *world, td_particles *ps);
 /* Attaches plane wall to world body (its current plane is stored in the body frame). */
-void dem_attach_plane(struct td_world *world, int wall, int body);
+void dem_attach_wall(struct td_world *world, int wall, int body);
+
+/* Options of the step. profile_kernels: each kernel in its own timed loop (--profile; the default
+   fuses them into one pass, the same bits). forces_needed false: the caller will not read the
+   forces of the next step (particles_view has_forces), so the fused step may keep them in
+   per-thread buffers; dem_step keeps those of its last step whatever this says. */
+void dem_set_profile_kernels(td_particles *ps, bool on);
+void dem_set_forces_needed(td_particles *ps, bool needed);
+/* Seconds per kernel since creation or the last reset (the fused step books its pass under pairs). */
+const td_dem_profile *dem_profile(const td_particles *ps);
+void dem_profile_reset(td_particles *ps);
 
 /* Checks the state for non-finite values; TD_ERR_RUNTIME naming the first tag found. */
 td_status dem_check(const td_particles *ps, td_error *err);

@@ -1,17 +1,18 @@
 /* src/dem_mesh.c: mesh wall placement and triangle bins (see dem_mesh.h). */
 #include "dem_mesh.h"
+#include "particles_internal.h"
 
 #include <math.h>
 #include <string.h>
 
-void dem_mesh_place(td_dem_plane *pl)
+void dem_mesh_place(td_dem_wall *pl)
 {
     for (int k = 0; k < pl->mesh_vertex_count; ++k)
         pl->mesh_world[k] = v3_add(pl->geom.origin, m3_mul_v(pl->geom.rot, pl->mesh_local[k]));
 }
 
 /* Local AABB of triangle k inflated by e, as cell ranges [c0, c1] (clamped to the grid). */
-static void dem_mesh_tri_cells(const td_dem_plane *pl, const td_dem_mesh_grid *g, int k, double e, int c0[3], int c1[3])
+static void dem_mesh_tri_cells(const td_dem_wall *pl, const td_dem_mesh_grid *g, int k, double e, int c0[3], int c1[3])
 {
     const int32_t *tv = pl->mesh_triangles + 3 * (int64_t)k;
     td_vec3 a = pl->mesh_local[tv[0]], b = pl->mesh_local[tv[1]], c = pl->mesh_local[tv[2]];
@@ -25,7 +26,7 @@ static void dem_mesh_tri_cells(const td_dem_plane *pl, const td_dem_mesh_grid *g
     }
 }
 
-void dem_mesh_bin(td_dem_plane *pl, double radius, double pad)
+void dem_mesh_bin(td_dem_wall *pl, double radius, double pad)
 {
     TD_ASSERT(pl->geom.kind == TD_DEM_WALL_MESH && pad > 0.0 && radius >= 0.0);
     td_dem_mesh_grid *g = &pl->mesh_grid;
@@ -94,8 +95,8 @@ void dem_mesh_bin(td_dem_plane *pl, double radius, double pad)
 
 void dem_mesh_refresh(td_particles *ps)
 {
-    for (int w = 0; w < ps->plane_count; ++w) {
-        td_dem_plane *pl = &ps->planes[w];
+    for (int w = 0; w < ps->wall_count; ++w) {
+        td_dem_wall *pl = &ps->walls[w];
         if (pl->geom.kind != TD_DEM_WALL_MESH) continue;
         if (pl->mesh_brute) {
             pl->geom.mesh_grid = NULL;
@@ -107,8 +108,8 @@ void dem_mesh_refresh(td_particles *ps)
 
 void dem_mesh_set_binning(td_particles *ps, int wall, bool on)
 {
-    TD_ASSERT(wall >= 0 && wall < ps->plane_count && ps->planes[wall].geom.kind == TD_DEM_WALL_MESH);
-    ps->planes[wall].mesh_brute = !on;
-    if (!on) ps->planes[wall].geom.mesh_grid = NULL;
+    TD_ASSERT(wall >= 0 && wall < ps->wall_count && ps->walls[wall].geom.kind == TD_DEM_WALL_MESH);
+    ps->walls[wall].mesh_brute = !on;
+    if (!on) ps->walls[wall].geom.mesh_grid = NULL;
     dem_mesh_refresh(ps);
 }

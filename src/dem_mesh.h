@@ -19,13 +19,15 @@
 
 #include "particles.h"
 
+struct td_dem_wall;  /* particles_internal.h: the DEM engine's own files place and bin mesh walls */
+
 enum { TD_DEM_MESH_CELL_MAX = 1 << 20 };  /* cells per mesh: a bound on the bins' memory */
 
 /* Recomputes a mesh wall's world vertices from its geom pose (origin, rot): once per step, serial. */
-void dem_mesh_place(td_dem_plane *pl);
+void dem_mesh_place(struct td_dem_wall *pl);
 /* (Re)builds the bins of mesh wall pl for spheres of radius up to radius (m) with extra margin
    pad (m, > 0) and points pl->geom.mesh_grid at them. */
-void dem_mesh_bin(td_dem_plane *pl, double radius, double pad);
+void dem_mesh_bin(struct td_dem_wall *pl, double radius, double pad);
 /* Before a force evaluation: rebins every mesh wall whose bins are missing or were made for a
    smaller radius than the largest particle, so that the step loop itself never allocates. */
 void dem_mesh_refresh(td_particles *ps);

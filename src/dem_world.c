@@ -9,6 +9,7 @@
  * prescribed bodies ignore it exactly as they ignore any other force.
  */
 #include "dem.h"
+#include "particles_internal.h"
 
 #include "world_internal.h"
 
@@ -20,11 +21,11 @@ void dem_world_set_particles(td_world *world, td_particles *ps)
     if (world->spec.threads > 0) ps->spec.threads = world->spec.threads;
 }
 
-void dem_attach_plane(td_world *world, int wall, int body)
+void dem_attach_wall(td_world *world, int wall, int body)
 {
     td_particles *ps = world->particles;
-    TD_ASSERT(ps && wall >= 0 && wall < ps->plane_count);
-    td_dem_plane *pl = &ps->planes[wall];
+    TD_ASSERT(ps && wall >= 0 && wall < ps->wall_count);
+    td_dem_wall *pl = &ps->walls[wall];
     td_kin k = world_kin(world, body);
     pl->body = body;
     pl->local_normal = quat_rotate_inv(k.q, pl->geom.normal);
@@ -48,8 +49,8 @@ td_status dem_world_forces(td_world *world, td_error *err)
 {
     td_particles *ps = world->particles;
     if (!ps) return TD_OK;
-    for (int w = 0; w < ps->plane_count; ++w) {
-        td_dem_plane *pl = &ps->planes[w];
+    for (int w = 0; w < ps->wall_count; ++w) {
+        td_dem_wall *pl = &ps->walls[w];
         if (pl->body < 0) continue;
         td_kin k = world_kin(world, pl->body);
         td_dem_wall_geom *g = &pl->geom;
@@ -65,8 +66,8 @@ td_status dem_world_forces(td_world *world, td_error *err)
     /* the particles move in the same pass when they can: nothing between this stage and the
        integration stage reads them (the bodies integrate from their own forces) */
     world->particles_moved = dem_forces_and_move(ps);
-    for (int w = 0; w < ps->plane_count; ++w) {
-        const td_dem_plane *pl = &ps->planes[w];
+    for (int w = 0; w < ps->wall_count; ++w) {
+        const td_dem_wall *pl = &ps->walls[w];
         if (pl->body < 0) continue;
         world_apply_force(world, pl->body, pl->force, pl->geom.origin);
         dem_apply_torque(world, pl->body, pl->torque, pl->geom.origin);

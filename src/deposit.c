@@ -177,10 +177,11 @@ td_status deposit_relax(td_particles *ps, const td_deposit_spec *s, td_deposit_r
     double threshold = s->ke_threshold;
     if (!(threshold > 0.0)) {
         double m = 0.0, r = 0.0;
-        for (int i = 0; i < n; ++i) m += 1.0 / ps->inv_mass[i], r += ps->radius[i];
+        td_particles_view v = particles_view(ps);
+        for (int i = 0; i < n; ++i) m += 1.0 / v.inv_mass[i], r += v.radius[i];
         threshold = 1e-5 * (m / n) * v3_len(s->gravity) * (r / n);
     }
-    const double dt = ps->spec.dt;
+    const double dt = particles_dt(ps);
     int chunk = (int)ceil(1e-3 / dt);
     for (;;) {
         if (dem_step(ps, chunk, err) != TD_OK) return err->status;

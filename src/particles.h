@@ -32,6 +32,8 @@
  *
  * Memory: allocation happens only in particles_add and at rebuild (growth only); stepping between
  * rebuilds allocates nothing.
+ *
+ * The layout is in particles_internal.h, for the DEM engine's own files; this header is the API.
  */
 #ifndef TD_PARTICLES_H
 #define TD_PARTICLES_H
@@ -41,11 +43,7 @@
 
 #include "core.h"
 #include "law_common.h"
-#include "dem_pair.h"
-#include "dem_wall.h"
-#include "law_cohesion.h"
 #include "law_hertz.h"
-#include "law_rolling.h"
 #include "vec3.h"
 
 enum {
@@ -116,46 +114,6 @@ typedef struct td_particle_state {
     int material;
 } td_particle_state;
 
-/* A wall: plane, box or cylinder (kernels/dem_wall.h: its current geometry and motion), and what
-   the DEM step reports on it. It may move with a world body (dem_world.c). The name says plane
-   for history: every wall kind is one of these. */
-typedef struct td_dem_plane {
-    td_dem_wall_geom geom;     /* kind, normal, offset, origin, axes, size, velocities, material */
-    int body;                  /* world body the wall moves with, -1 = none */
-    td_vec3 local_normal;      /* 1      plane normal in the body frame, when body >= 0 */
-    td_vec3 local_origin;      /* m      origin in the body frame, when body >= 0 */
-    td_mat3 local_rot;         /* 1      box/cylinder axes in the body frame, when body >= 0 */
-    td_vec3 force;             /* N      force of the particles on the wall, last step */
-    td_vec3 torque;            /* N*m    torque of the particles about geom.origin, last step */
-    td_vec3 *mesh_local;       /* m      mesh wall: vertices in the wall frame (owned) */
-    td_vec3 *mesh_world;       /* m      mesh wall: the same at the current pose (geom points here) */
-    int32_t *mesh_triangles;   /*        mesh wall: 3 vertex indices per triangle (owned) */
-    int mesh_vertex_count;
-    td_dem_mesh_grid mesh_grid;  /*       mesh wall: triangle bins (src/dem_mesh.h); geom.mesh_grid
-                                          points here once they are built */
-    int32_t *mesh_bins;        /*        mesh wall: mesh_grid's cell_start, then cell_tris (owned) */
-    bool mesh_brute;           /*        mesh wall: bins off, every triangle tested (the reference) */
-} td_dem_plane;
-
-/* The laws of a material pair as rows of the law table (src/law.c td_laws[], the bodies' table):
-   the base law hertz_mindlin (its params in td_particles.hertz), then rolling_epsd and
-   cohesion_sjkr when they are on. The kernels run their regrouped constants (coef); the table gives
-   the resolution and the critical time of the dt check (particles_check_dt). */
-typedef struct td_dem_pair_law {
-    int law[3];                    /* td_laws[] rows, in order of application */
-    int law_count;                 /* 0: the pair is not set */
-    td_rolling_params rolling;     /* rolling_epsd's params (mu_r, eta_r) */
-    td_cohesion_params cohesion;   /* cohesion_sjkr's params (k_c) */
-} td_dem_pair_law;
-
-/* Tangential history of a pair saved across a rebuild: key = tag_a << 32 | tag_b with tag_a <
-   tag_b, history in the a -> b orientation. */
-typedef struct td_dem_history_entry {
-    uint64_t key;
-    double h[3];               /* m    tangential spring */
-    double roll[3];            /* N*m  EPSD rolling spring torque on b (law_rolling.h) */
-} td_dem_history_entry;
-
 /* Per-kernel timing of dem_step for --profile (seconds, summed over calls). */
 typedef struct td_dem_profile {
     double neighbour;          /* s  displacement check, re-sort, cell and Verlet list, history */
@@ -165,120 +123,36 @@ typedef struct td_dem_profile {
     double integrate;          /* s  velocity and position update */
 } td_dem_profile;
 
-typedef struct td_particles {
-    td_particles_spec spec;
-    int count, capacity;
-
-    /* hot per-particle state, SoA, in the current (cell-sorted) order */
-    double *x, *y, *z;         /* m      */
-    double *vx, *vy, *vz;      /* m/s    */
-    double *wx, *wy, *wz;      /* rad/s  */
-    double *fx, *fy, *fz;      /* N      */
-    double *tx, *ty, *tz;      /* N*m    */
-    double *radius;            /* m      */
-    double *inv_mass;          /* 1/kg   */
-    double *inv_inertia;       /* 1/(kg*m^2)  solid sphere: 5 / (2 m r^2) */
-    int32_t *material;
-    int32_t *tag;              /* identity (see header) */
-    int32_t *index_of_tag;     /* tag -> current index */
-    double *x0, *y0, *z0;      /* m      positions at the last rebuild (skin criterion) */
-    double *wall_history[TD_DEM_WALL_MAX]; /* m  per plane: 3 per particle, tangential spring */
-    double *wall_roll[TD_DEM_WALL_MAX];    /* N*m per plane: 3 per particle, rolling spring torque */
-
-    /* materials and the per-pair law table ([a * TD_DEM_MATERIAL_MAX + b], symmetric) */
-    td_material materials[TD_DEM_MATERIAL_MAX];
-    int material_count;
-    bool rolling;              /* some material pair has rolling_friction > 0 (the kernels then run
-                                  law_rolling.h; otherwise they skip it, same bits as before) */
-    bool cohesive;             /* some material pair has cohesion > 0 (with rolling: no batched pair kernel) */
-    bool cap_liggghts;         /* some material pair has tangential_cap liggghts (no batched pair kernel:
-                                  it has the coulomb and lammps caps only) */
-    td_dem_pair_law pair_law[TD_DEM_MATERIAL_MAX * TD_DEM_MATERIAL_MAX];
-    /* resolved Hertz-Mindlin params, [a * TD_DEM_MATERIAL_MAX + b] */
-    td_hertz_params hertz[TD_DEM_MATERIAL_MAX * TD_DEM_MATERIAL_MAX];
-    td_dem_pair_coef coef[TD_DEM_MATERIAL_MAX * TD_DEM_MATERIAL_MAX];  /* the same, regrouped for the pair kernel */
-
-    td_dem_plane planes[TD_DEM_WALL_MAX];
-    int plane_count;
-
-    /* Verlet half list (CSR over i) and its transpose (over j) */
-    int32_t *pair_start;       /* count + 1 */
-    int32_t *pair_j;           /* pair_count */
-    int64_t pair_count, pair_capacity;
-    int list_count;            /* particles when the list was built (particles_add invalidates it) */
-    int32_t *rev_start;        /* count + 1: pairs between chunks where the particle is the j side */
-    int32_t *rev_pair;         /* cross_count: their pair indices, ascending */
-    double *pair_history;      /* m   3 per pair: tangential spring, in the (i -> j) orientation */
-    double *pair_roll;         /* N*m 3 per pair: EPSD rolling spring torque on j (NULL until some
-                                         material pair rolls) */
-    double *pair_force;        /* 6 per slot: force on j (N), then n x F (N) for its torque; slots of
-                                  the pairs between chunks only, in the transpose order (the gather
-                                  streams) */
-    double *slot_couple;       /* N*m 3 per slot: the rolling couple on j of a pair between chunks
-                                  (NULL until some material pair rolls) */
-    int32_t *pair_slot;        /* pair_count: the pair's slot in pair_force (its place in rev_pair),
-                                  -1 for a pair within a chunk (added to both particles directly) */
-    int32_t *pair_first;       /* count: the first row that pairs with particle j (j itself when none):
-                                  when j may move in the fused step (src/dem_parallel.h) */
-    int32_t *block_reach;      /* blocks: 1 + the farthest partner of the block's rows (at least the
-                                  block's end): the fused step's walls run that far ahead */
-    int32_t *chunk_claim;      /* chunks: work claims of the fused step */
-    int32_t *chunk_done;       /* chunks: rows done (the fused step) */
-    int32_t *chunk_deferred;   /* count: per chunk, the particles the fused step moves late */
-    int32_t *chunk_deferred_count;  /* chunks */
-    int chunk_capacity;
-    int chunk_size;            /* particles per chunk at the last rebuild */
-    int64_t cross_count;       /* pairs between chunks (they have slots) */
-    int64_t slot_capacity;
-    uint8_t *pair_touch;       /* 1 per pair: in contact at the last step (or slot not yet written) */
-
-    /* cell grid */
-    int cells[3];
-    int cell_order[3];         /* axes from the slowest to the fastest of the cell index */
-    double cell_size[3];       /* m */
-    int32_t *cell_start;       /* cells + 1 */
-    int cell_capacity;
-    double cutoff;             /* m   2 r_max + skin */
-    double r_max;              /* m   */
-
-    /* rebuild scratch (grown at rebuild only) */
-    int32_t *scratch_cell, *scratch_order;
-    double *scratch_d;         /* capacity: permutation buffer */
-    void *d_slab;              /* the allocation that holds every double array above and scratch_d */
-    int32_t *scratch_i;        /* capacity */
-    double *scratch_d3;        /* 3 * capacity */
-    int scratch_capacity;
-    td_dem_history_entry *old; /* old pairs with history, sorted by key (rebuild only) */
-    int64_t old_capacity;
-    int32_t *scratch_count;    /* count + 1 */
-
-    /* wall partial sums per block: force (3), torque (3) for each plane */
-    double *block_wall;
-    int block_capacity;
-
-    int64_t step;
-    int64_t rebuilds;
+/* Counters of the last step and since creation. */
+typedef struct td_particles_stats {
+    int64_t steps;             /* steps taken */
+    int64_t rebuilds;          /* neighbour-list rebuilds */
     int contacts;              /* particle-particle pairs in contact at the last step */
     int wall_contacts;         /* particle-wall contacts at the last step */
-    bool needs_rebuild;
-    double moved2;             /* m^2  largest squared displacement since the rebuild, when has_moved2 */
-    bool has_moved2;           /* set by the fused step, used and cleared by the next update; code that
-                                  moves particles outside dem_step sets needs_rebuild instead */
-    bool profile_kernels;      /* dem_step runs each kernel in its own timed loop (--profile); the
-                                  default fuses them into one pass (src/dem_parallel.h; same bits) */
-    bool forces_not_needed;    /* the caller of dem_forces_and_move does not read fx .. tz after this
-                                  step: the fused step may keep them in per-thread chunk buffers
-                                  (dem_step always keeps those of its last step) */
-    bool forces_current;       /* fx .. tz hold the forces of the last step */
-    double *chunk_force;       /* per thread: the fused step's chunk force buffers (src/dem_parallel.h) */
-    size_t chunk_force_size;   /* doubles allocated in chunk_force */
-    double *chunk_deferred_f;  /* 6 * capacity: the sums a deferred particle takes along */
-    double *chunk_ring;        /* per thread: the fused step's partner records (src/dem_parallel.h) */
-    size_t chunk_ring_size;    /* doubles allocated in chunk_ring */
-    td_dem_profile profile;
-} td_particles;
+    int64_t pairs;             /* pairs in the Verlet half list */
+    int64_t cross_pairs;       /* of them, pairs between chunks (they go through slots) */
+} td_particles_stats;
 
+/* Read-only views of the per-particle arrays in the current (cell-sorted) order, for writers that
+   stream every particle (VTK, state hashes). Valid until the next step or particles_add. */
+typedef struct td_particles_view {
+    int count;
+    const double *x, *y, *z;        /* m      */
+    const double *vx, *vy, *vz;     /* m/s    */
+    const double *wx, *wy, *wz;     /* rad/s  */
+    const double *fx, *fy, *fz;     /* N      contact force of the last step, when has_forces */
+    const double *radius;           /* m      */
+    const double *inv_mass;         /* 1/kg   */
+    const int32_t *tag, *material;
+    bool has_forces;                /* fx .. fz hold the last step's forces (dem_set_forces_needed) */
+} td_particles_view;
+
+/* The system: its layout is particles_internal.h's. */
+typedef struct td_particles td_particles;
+
+/* A system with no particles, materials or walls yet; spec is copied. */
 td_particles *particles_create(const td_particles_spec *spec);
+/* Frees the system and everything it holds (NULL: nothing). */
 void particles_destroy(td_particles *ps);
 
 /* Adds a material (density kg/m^3, E Pa, nu) and returns its index, or -1 when full or invalid. */
@@ -294,6 +168,7 @@ td_status particles_check_dt(const td_particles *ps, td_error *err);
 /* Adds a particle and returns its tag, or -1 with err set for a bad radius or material. */
 int32_t particles_add(td_particles *ps, const td_particle_spec *spec, td_error *err);
 
+/* Particles added so far. */
 int particles_count(const td_particles *ps);
 /* Current index of tag (-1 if unknown). Valid until the next step re-sorts. */
 int particles_index(const td_particles *ps, int32_t tag);
@@ -304,6 +179,12 @@ bool particles_set_velocity(td_particles *ps, int32_t tag, td_vec3 v, td_vec3 w)
 
 /* Translational + rotational kinetic energy (J), summed in fixed order. */
 double particles_kinetic_energy(const td_particles *ps);
+/* The step of the system (s), spec.dt. */
+double particles_dt(const td_particles *ps);
+/* The counters (see td_particles_stats). */
+td_particles_stats particles_stats(const td_particles *ps);
+/* The arrays, read only (see td_particles_view). */
+td_particles_view particles_view(const td_particles *ps);
 /* Particle-particle contacts (pairs with overlap > 0) at the last force evaluation. */
 int particles_contact_count(const td_particles *ps);
 /* Particle-wall contacts at the last force evaluation. */
@@ -313,10 +194,10 @@ int particles_wall_contact_count(const td_particles *ps);
    rebuild, or particles were added). Wraps positions, re-sorts by cell, builds the half list and
    carries the history over by tag pair. Called by dem_step; exposed for tests and benchmarks. */
 void particles_update_neighbours(td_particles *ps);
-/* Forces a rebuild now (tests: history must survive it). */
 /* Particles per chunk, as fixed by the last rebuild (spec.chunk rounded up to whole blocks, or
    about n / 12 within 1024 .. TD_DEM_CHUNK). */
 int particles_chunk(const td_particles *ps);
+/* Forces a rebuild now (tests: history must survive it). */
 void particles_rebuild(td_particles *ps);
 
 /* Bytes held by the system (arrays, lists, scratch) for the memory-per-particle figure. */

@@ -296,7 +296,7 @@ static td_status run_attach_soil(td_case *c, td_world *w, const char *out_dir, b
             bed_free(&bed);
             return err->status;
         }
-        dem_attach_plane(w, wall, sh->body);
+        dem_attach_wall(w, wall, sh->body);
     }
     int n = 0;
     values[n++] = (td_summary_value){"particles", "1", (double)particles_count(ps)};
@@ -396,7 +396,7 @@ td_status run_case(const td_run_options *opt, td_run_result *result, td_error *e
     }
     for (int64_t k = 0; k < steps; ++k) {
         /* particle forces are read only by the snapshots: other steps may keep them in cache */
-        if (w->particles) w->particles->forces_not_needed = !(vtk && (w->step + 1) % snap.every == 0);
+        if (w->particles) dem_set_forces_needed(w->particles, vtk && (w->step + 1) % snap.every == 0);
         st = world_step(w, &run_err);
         if (st != TD_OK) break;
         double t0 = td_wall_time();

@@ -42,9 +42,10 @@ static double heap_angle(const td_particles *ps, double x_end, double r_max)
     int nb = (int)(x_end / w);
     if (nb > BINS) nb = BINS;
     for (int b = 0; b < nb; ++b) h[b] = 0.0;
-    for (int i = 0; i < ps->count; ++i) {
-        int b = (int)(ps->x[i] / w);
-        if (b >= 0 && b < nb) h[b] = fmax(h[b], ps->z[i] + ps->radius[i]);
+    td_particles_view v = particles_view(ps);
+    for (int i = 0; i < v.count; ++i) {
+        int b = (int)(v.x[i] / w);
+        if (b >= 0 && b < nb) h[b] = fmax(h[b], v.z[i] + v.radius[i]);
     }
     double top = 0.0;
     for (int b = 0; b < nb; ++b) top = fmax(top, h[b]);
@@ -138,9 +139,10 @@ void validate_compression(const td_validate_options *opt, td_validate_report *r)
         return;
     }
     double top = 0.0, weight = 0.0;
-    for (int i = 0; i < ps->count; ++i) {
-        top = fmax(top, ps->z[i] + ps->radius[i]);
-        weight += v3_len(s.gravity) / ps->inv_mass[i];
+    td_particles_view pv = particles_view(ps);
+    for (int i = 0; i < pv.count; ++i) {
+        top = fmax(top, pv.z[i] + pv.radius[i]);
+        weight += v3_len(s.gravity) / pv.inv_mass[i];
     }
     double A = (s.hi.x - s.lo.x) * (s.hi.y - s.lo.y);
     /* the lid: a plane facing down, started at the highest particle top. It first seats on the
@@ -157,16 +159,16 @@ void validate_compression(const td_validate_options *opt, td_validate_report *r)
         if (hold > 0) --hold;
         z -= vz * bulk_dt;
         dem_move_plane(ps, lid, v3(0, 0, z), v3(0, 0, -1));
-        dem_set_plane_motion(ps, lid, v3(0, 0, z), v3(0, 0, -vz), v3_zero());
+        dem_set_wall_motion(ps, lid, v3(0, 0, z), v3(0, 0, -vz), v3_zero());
         dem_step(ps, 1, &err);
-        double sigma = dem_plane_force(ps, lid).z / A; /* the particles push the lid up */
+        double sigma = dem_wall_force(ps, lid).z / A; /* the particles push the lid up */
         if (h0 < 0.0) {
             if (sigma >= sigma_seat) h0 = z, hold = (int)(0.02 / bulk_dt);
             continue;
         }
         if ((h0 - z) / h0 >= strains[k]) {
             stress[k] = sigma;
-            floor_stress = -dem_plane_force(ps, 0).z / A;
+            floor_stress = -dem_wall_force(ps, 0).z / A;
             validate_check(r, TD_CHECK_INFO, stress[k], sigma_seat, 0.0, "strain %.2f%% after seating: lid stress [Pa]",
                            100.0 * strains[k]);
             ++k;

@@ -12,6 +12,7 @@
 #include "dem.h"
 #include "dem_pair.h"
 #include "world_internal.h"
+#include "particles_internal.h" /* tests read the layout (STYLE 3) */
 
 static const td_material glass = {2500, 5e6, 0.3};  /* the peer case's spheres */
 
@@ -222,9 +223,9 @@ static void test_sphere_rests_on_floor(void **state)
     double Y = 1.0 / (2 * (1 - 0.09) / 5e6);
     double depth = pow(3 * s.mass * g / (4 * Y * sqrt(r)), 2.0 / 3.0);
     assert_close(r - s.position.z, depth, 1e-6, 0);
-    assert_close(dem_plane_force(ps, w).z, -s.mass * g, 1e-6, 0);
-    assert_close(dem_plane_force(ps, w).x, 0, 0, 1e-15);
-    assert_close(v3_len(dem_plane_torque(ps, w)), 0, 0, 1e-15);
+    assert_close(dem_wall_force(ps, w).z, -s.mass * g, 1e-6, 0);
+    assert_close(dem_wall_force(ps, w).x, 0, 0, 1e-15);
+    assert_close(v3_len(dem_wall_torque(ps, w)), 0, 0, 1e-15);
     assert_int_equal(particles_wall_contact_count(ps), 1);
     particles_destroy(ps);
 }
@@ -317,7 +318,7 @@ static void test_sphere_on_moving_belt_reaches_two_sevenths(void **state)
     td_particles *ps = make_system(v3(-1, -1, -1), v3(1, 1, 1), false, false, 0.5, 0.5, v3(0, 0, -g));
     td_error err = {0};
     int w = dem_add_plane(ps, v3(0, 0, 0), v3(0, 0, 1), 0, &err);
-    dem_set_plane_motion(ps, w, v3(0, 0, 0), v3(u, 0, 0), v3_zero());  /* the plane slides in itself */
+    dem_set_wall_motion(ps, w, v3(0, 0, 0), v3(u, 0, 0), v3_zero());  /* the plane slides in itself */
     double m = 2500 * 4.0 / 3.0 * TD_PI * r * r * r, Y = 1.0 / (2 * (1 - 0.09) / 5e6);
     double depth = pow(3 * m * g / (4 * Y * sqrt(r)), 2.0 / 3.0);
     int32_t t = add(ps, v3(0, 0, r - depth), v3_zero(), v3_zero(), r);
@@ -350,7 +351,7 @@ static void test_world_wall_on_body_conserves_momentum(void **state)
     td_particles *ps = make_system(v3(-0.1, -0.1, -0.1), v3(0.1, 0.1, 0.1), false, false, 0.5, 0.5, v3_zero());
     dem_world_set_particles(w, ps);
     int wall = dem_add_plane(ps, v3(0.001, 0, 0), v3(1, 0, 0), 0, &err);
-    dem_attach_plane(w, wall, b.index);
+    dem_attach_wall(w, wall, b.index);
     int32_t t = add(ps, v3(0.001 + r + 1e-4, 0, 0), v3(v0, 0, 0), v3_zero(), r);
     for (int k = 0; k < 3000; ++k) assert_int_equal(world_step(w, &err), TD_OK);
     td_particle_state s;
@@ -359,7 +360,7 @@ static void test_world_wall_on_body_conserves_momentum(void **state)
     assert_true(s.velocity.x > 0.0 && V < 0.0);  /* bounced, and pushed the plate */
     assert_close(M * V + s.mass * s.velocity.x, s.mass * v0, 1e-9, 0);
     /* placed at the body's pose when the step's forces were computed, before the body moved */
-    assert_close(ps->planes[wall].geom.origin.x, world_body_pose(w, b).p.x - V * ws.dt + 0.001, 0, 1e-15);
+    assert_close(ps->walls[wall].geom.origin.x, world_body_pose(w, b).p.x - V * ws.dt + 0.001, 0, 1e-15);
     world_destroy(w);  /* owns the particles */
 }
 
@@ -387,7 +388,7 @@ static void test_world_fused_step_same_bits_as_separate_kernels(void **state)
         td_particles *ps = make_cloud(400, 21, true);
         ps->profile_kernels = k == 1;
         dem_world_set_particles(w, ps);
-        dem_attach_plane(w, 0, b.index);
+        dem_attach_wall(w, 0, b.index);
         for (int t = 0; t < 300; ++t) assert_int_equal(world_step(w, &err), TD_OK);
         assert_true(ps->contacts > 100 && ps->wall_contacts > 0);
         s[k] = calloc(400, sizeof *s[k]);

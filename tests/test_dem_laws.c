@@ -14,6 +14,7 @@
 #include "dem.h"
 #include "dem_pair.h"
 #include "dem_parallel.h"
+#include "particles_internal.h" /* tests read the layout (STYLE 3) */
 
 static const td_material glass = {2500, 5e6, 0.3};
 

@@ -9,6 +9,7 @@
 #include "dem_mesh.h"
 #include "particles.h"
 #include "quat.h"
+#include "particles_internal.h" /* tests read the layout (STYLE 3) */
 
 static const td_material soil = {2500.0, 5e6, 0.3};
 
@@ -84,7 +85,7 @@ static void move_field(td_particles *ps, td_quat q0, int step)
     td_vec3 v = v3(0.05, 0.02, -0.01), axis = v3(0, 0, 1);
     td_vec3 o = v3_add(v3(0.01, -0.02, 0.0), v3_scale(v, t));
     dem_set_wall_pose(ps, 0, o, quat_mul(quat_from_axis_angle(axis, w * t), q0));
-    dem_set_plane_motion(ps, 0, o, v, v3_scale(axis, w));
+    dem_set_wall_motion(ps, 0, o, v, v3_scale(axis, w));
 }
 
 static void assert_same_state(const td_particles *a, const td_particles *b)
@@ -123,10 +124,10 @@ static void test_bins_match_all_triangles(void **state)
     td_quat q0;
     td_particles *binned = make_field_case(&f, 1, true, &q0);
     td_particles *full = make_field_case(&f, 1, false, &q0);
-    assert_non_null(binned->planes[0].geom.mesh_grid);
-    assert_null(full->planes[0].geom.mesh_grid);
+    assert_non_null(binned->walls[0].geom.mesh_grid);
+    assert_null(full->walls[0].geom.mesh_grid);
     /* the bins restrict: no cell holds more than a small part of the 288 triangles */
-    const td_dem_mesh_grid *g = binned->planes[0].geom.mesh_grid;
+    const td_dem_mesh_grid *g = binned->walls[0].geom.mesh_grid;
     int most = 0, cells = g->n[0] * g->n[1] * g->n[2];
     for (int c = 0; c < cells; ++c) {
         int k = g->cell_start[c + 1] - g->cell_start[c];
@@ -194,7 +195,7 @@ static void test_sphere_on_fan_vertex_counts_once(void **state)
         td_particle_spec p = {.position = v3(at[k].x, at[k].y, r - 0.9 * depth), .radius = r, .material = 0};
         int32_t tag = particles_add(ps, &p, &err);
         assert_int_equal(dem_step(ps, 20000, &err), TD_OK);  /* 0.2 s: settled */
-        assert_non_null(ps->planes[w].geom.mesh_grid);
+        assert_non_null(ps->walls[w].geom.mesh_grid);
         td_particle_state s;
         particles_get(ps, tag, &s);
         assert_int_equal(particles_wall_contact_count(ps), 1);
@@ -219,16 +220,16 @@ static void test_bins_follow_the_largest_radius(void **state)
     td_particle_spec small = {.position = v3(-0.01, 0, 0.0019), .radius = 2e-3, .material = 0};
     particles_add(ps, &small, &err);
     assert_int_equal(dem_step(ps, 1, &err), TD_OK);
-    assert_close(ps->planes[w].mesh_grid.radius, 2e-3, 0, 0);
+    assert_close(ps->walls[w].mesh_grid.radius, 2e-3, 0, 0);
     assert_int_equal(particles_wall_contact_count(ps), 1);
     /* a big sphere overlapping the face from 9 mm above: beyond the small bins' reach */
     td_particle_spec big = {.position = v3(0.01, 0, 0.0099), .radius = 0.01, .material = 0};
     particles_add(ps, &big, &err);
     assert_int_equal(dem_step(ps, 1, &err), TD_OK);
-    assert_true(ps->planes[w].mesh_grid.radius >= 0.01);
+    assert_true(ps->walls[w].mesh_grid.radius >= 0.01);
     assert_int_equal(particles_wall_contact_count(ps), 2);
     /* grid cells: a centre far outside the inflated mesh box is outside the grid */
-    const td_dem_mesh_grid *g = ps->planes[w].geom.mesh_grid;
+    const td_dem_mesh_grid *g = ps->walls[w].geom.mesh_grid;
     assert_int_equal(dem_mesh_grid_cell(g, v3(0, 0, 0.05)), -1);
     assert_int_equal(dem_mesh_grid_cell(g, v3(NAN, 0, 0)), -1);
     assert_true(dem_mesh_grid_cell(g, v3(0, 0, 0)) >= 0);

@@ -6,6 +6,7 @@
 
 #include "dem_pair.h"
 #include "particles.h"
+#include "particles_internal.h" /* tests read the layout (STYLE 3) */
 
 /* A random polydisperse cloud in a box periodic in x and y. */
 static td_particles *make_cloud(int n, uint64_t seed, bool px, bool py)

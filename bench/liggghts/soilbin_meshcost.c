@@ -33,7 +33,7 @@ int main(int argc, char **argv)
     if (bins < 2) {
     int w = dem_add_mesh(ps, &blade, v3(0.0375, 0, 0.025), quat_identity(), m, &err);
     dem_mesh_set_binning(ps, w, bins);
-    dem_set_plane_motion(ps, w, v3(0.0375, 0, 0.025), v3(0.05, 0, 0), v3(0, 0, 0));
+    dem_set_wall_motion(ps, w, v3(0.0375, 0, 0.025), v3(0.05, 0, 0), v3(0, 0, 0));
     }
     ps->profile_kernels = true;
     dem_step(ps, 50, &err);

@@ -190,17 +190,18 @@ td_status vtk_write_particles(const char *path, const td_vtk_particles *in, td_v
 
 td_status vtk_write_dem(const char *path, const td_particles *ps, td_vtk_encoding enc, td_error *err)
 {
+    td_particles_view v = particles_view(ps);
     td_vtk_particles p = {
-        .count = ps->count,
-        .position = vtk_vec_soa(ps->x, ps->y, ps->z),
-        .radius = ps->radius,
-        .velocity = vtk_vec_soa(ps->vx, ps->vy, ps->vz),
-        .force = vtk_vec_soa(ps->fx, ps->fy, ps->fz),
-        .angular_velocity = vtk_vec_soa(ps->wx, ps->wy, ps->wz),
-        .tag = ps->tag,
-        .material = ps->material,
+        .count = v.count,
+        .position = vtk_vec_soa(v.x, v.y, v.z),
+        .radius = v.radius,
+        .velocity = vtk_vec_soa(v.vx, v.vy, v.vz),
+        .force = vtk_vec_soa(v.fx, v.fy, v.fz),
+        .angular_velocity = vtk_vec_soa(v.wx, v.wy, v.wz),
+        .tag = v.tag,
+        .material = v.material,
     };
-    if (!ps->forces_current) memset(&p.force, 0, sizeof p.force);  /* not kept at that step: no field */
+    if (!v.has_forces) memset(&p.force, 0, sizeof p.force);  /* not kept at that step: no field */
     return vtk_write_particles(path, &p, enc, err);
 }
 
