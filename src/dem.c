@@ -1,6 +1,5 @@
 /* src/dem.c: the DEM step (see dem.h): walls, the force stages and integration. */
 #include "dem.h"
-#include "particles_internal.h"
 
 #include <string.h>
 
@@ -11,6 +10,7 @@
 #include "dem_integrate.h"
 #include "dem_pair.h"
 #include "dem_parallel.h"
+#include "particles_internal.h"
 
 /* The common part of adding a wall of any kind: checks, slot, history array. */
 static int dem_add_wall(td_particles *ps, const td_dem_wall_geom *g, td_error *err)

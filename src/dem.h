@@ -81,7 +81,7 @@ void dem_world_integrate(struct td_world *world);
    with the world's. The system must step the world's dt (made from the same case dt: one owner,
    td_world_spec.dt; deposit_prepare takes it), so that grains and bodies advance together. */
 void dem_world_set_particles(struct td_world *world, td_particles *ps);
-/* Attaches plane wall to world body (its current plane is stored in the body frame). */
+/* Attaches wall (any kind) to world body: its current pose is stored in the body frame. */
 void dem_attach_wall(struct td_world *world, int wall, int body);
 
 /* Options of the step. profile_kernels: each kernel in its own timed loop (--profile; the default

@@ -1,9 +1,10 @@
 /* src/dem_mesh.c: mesh wall placement and triangle bins (see dem_mesh.h). */
 #include "dem_mesh.h"
-#include "particles_internal.h"
 
 #include <math.h>
 #include <string.h>
+
+#include "particles_internal.h"
 
 void dem_mesh_place(td_dem_wall *pl)
 {

@@ -2,13 +2,15 @@
  *
  * world_step calls dem_world_forces in TD_STAGE_PARTICLES and dem_world_integrate in
  * TD_STAGE_INTEGRATE when world->particles is set. The particles normally move already in the
- * first (the fused DEM step); with profile_kernels they move in the second. A wall attached to a body keeps its pose in the
- * body frame; each step it is placed at the body's current pose and moves with the body's velocity
+ * first (the fused DEM step); with dem_set_profile_kernels they move in the second. A wall attached
+ * to a body keeps its pose in the body frame; each step it is placed at the body's current pose and
+ * moves with the body's velocity
  * field, and the particles' reaction (force and torque about the wall origin) is applied to the
  * body. The torque is applied as a couple of two forces through world_apply_force, so fixed and
  * prescribed bodies ignore it exactly as they ignore any other force.
  */
 #include "dem.h"
+
 #include "particles_internal.h"
 
 #include "world_internal.h"
