@@ -118,11 +118,10 @@ typedef struct td_dem_wall_arrays {
     double *const *history;                /* per wall: 3 per particle */
     double *const *roll;                   /* N*m per wall: 3 per particle, EPSD rolling spring
                                               torque on the particle; NULL: no material pair rolls */
-    const td_dem_pair_coef *coef;          /* [a * law_stride + b]: mu_r of the rolling law */
+    const td_dem_pair_coef *coef;          /* [wall material * law_stride + particle material]: the laws */
     const td_dem_wall_geom *walls;
     int wall_count;
-    const td_hertz_params *law;            /* [a * law_stride + b] */
-    int law_stride;                 /* row length of law[] */
+    int law_stride;                        /* row length of coef[] */
     int count;
     int block;                             /* particles per block */
     double *block_sum;                     /* nblocks * wall_count * 6 */

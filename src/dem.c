@@ -157,7 +157,7 @@ static td_dem_wall_arrays dem_wall_arrays(td_particles *ps, td_dem_wall_geom *ge
         .material = ps->material, .fx = ps->fx, .fy = ps->fy, .fz = ps->fz, .tx = ps->tx, .ty = ps->ty,
         .tz = ps->tz, .history = ps->wall_history,
         .roll = ps->rolling ? ps->wall_roll : NULL, .coef = ps->coef, .walls = geom, .wall_count = ps->wall_count,
-        .law = ps->hertz, .law_stride = TD_DEM_MATERIAL_MAX, .count = ps->count, .block = TD_DEM_BLOCK,
+        .law_stride = TD_DEM_MATERIAL_MAX, .count = ps->count, .block = TD_DEM_BLOCK,
         .block_sum = ps->block_wall, .dt = ps->spec.dt,
     };
     return wa;

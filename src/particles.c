@@ -205,14 +205,6 @@ int particles_index(const td_particles *ps, int32_t tag)
     return tag >= 0 && tag < ps->count ? ps->index_of_tag[tag] : -1;
 }
 
-double particles_wrap(double x, double lo, double len)
-{
-    double w = x - len * floor((x - lo) / len);
-    if (w >= lo + len) w -= len;  /* rounding of the floor for x just below lo */
-    if (w < lo) w = lo;
-    return w;
-}
-
 bool particles_get(const td_particles *ps, int32_t tag, td_particle_state *out)
 {
     int i = particles_index(ps, tag);

@@ -13,6 +13,8 @@
 #ifndef TD_PARTICLES_INTERNAL_H
 #define TD_PARTICLES_INTERNAL_H
 
+#include <math.h>
+
 #include "dem_pair.h"
 #include "dem_wall.h"
 #include "particles.h"
@@ -176,8 +178,14 @@ struct td_particles {
 enum { TD_DEM_D_ARRAYS = 21, TD_DEM_I_ARRAYS = 2 };
 void particles_double_arrays(td_particles *ps, double **out[TD_DEM_D_ARRAYS]);
 void particles_int_arrays(td_particles *ps, int32_t **out[TD_DEM_I_ARRAYS]);
-/* Wrapped coordinate on a periodic axis [lo, lo + len). */
-double particles_wrap(double x, double lo, double len);
+/* Wrapped coordinate on a periodic axis [lo, lo + len) (inline: the rebuild wraps every particle). */
+static inline double particles_wrap(double x, double lo, double len)
+{
+    double w = x - len * floor((x - lo) / len);
+    if (w >= lo + len) w -= len;  /* rounding of the floor for x just below lo */
+    if (w < lo) w = lo;
+    return w;
+}
 /* Cells along an axis of length len for a cut-off: at least 1; periodic axes need 3 so that the
    27-cell stencil visits no cell twice and the minimum image is the only image in reach. */
 int particles_cells_along(double len, double cutoff);
