@@ -106,8 +106,9 @@ static inline __attribute__((always_inline)) void dem_batch_law_body(const td_de
         double vy = vya[t] - ivy[t] - (oz * nx - ox * nz);
         double vz = vza[t] - ivz[t] - (ox * ny - oy * nx);
         double sx = hist[3 * k], sy = hist[3 * k + 1], sz = hist[3 * k + 2], Fx, Fy, Fz;
-        hertz_mindlin_lane(k43y, c_n, t_ratio, g8, mu, lammps, depth, r_eff, m_eff, nx, ny, nz, vx, vy, vz, dt, &sx, &sy,
-                           &sz, &Fx, &Fy, &Fz);
+        double depth_rate = -(vx * nx + vy * ny + vz * nz);
+        hertz_mindlin_lane(k43y, c_n, t_ratio, g8, mu, lammps, depth, depth_rate, r_eff, m_eff, nx, ny, nz, vx, vy, vz, dt,
+                           &sx, &sy, &sz, &Fx, &Fy, &Fz);
         osx[t] = sx, osy[t] = sy, osz[t] = sz;
         of0[t] = Fx, of1[t] = Fy, of2[t] = Fz;
         of3[t] = ny * Fz - nz * Fy;

@@ -173,7 +173,8 @@ static inline int dem_pair_force_one(const td_dem_pair_arrays *a, int i, int j, 
     double vy = a->vy[j] - a->vy[i] - (oz * nx - ox * nz);
     double vz = a->vz[j] - a->vz[i] - (ox * ny - oy * nx);
     double ft[3], St;
-    double fn = hertz_mindlin_law(&c->hertz, depth, r_eff, m_eff, nx, ny, nz, vx, vy, vz, a->dt, h, ft, &St);
+    double depth_rate = -(vx * nx + vy * ny + vz * nz);
+    double fn = hertz_mindlin_law(&c->hertz, depth, depth_rate, r_eff, m_eff, nx, ny, nz, vx, vy, vz, a->dt, h, ft, &St);
     double ftx = ft[0], fty = ft[1], ftz = ft[2];
     /* SJKR cohesion after the Coulomb cap (LIGGGHTS tangential_reduce on: the cap sees the
        base law's push only); the couple and the cap of the rolling law see the net normal force */

@@ -150,8 +150,9 @@ static inline void dem_wall_contact(const td_dem_wall_arrays *a, int i, const td
     int law = pl->material * a->law_stride + a->material[i];
     /* the pair kernel's law (the wall first, the particle second): flat wall R* = r, m* = m */
     double ft[3];
-    out.normal = hertz_mindlin_law(&a->coef[law].hertz, depth, r, 1.0 / a->inv_mass[i], n.x, n.y, n.z, vrel.x, vrel.y,
-                                   vrel.z, a->dt, h, ft, &out.k_t);
+    double depth_rate = -(vrel.x * n.x + vrel.y * n.y + vrel.z * n.z);
+    out.normal = hertz_mindlin_law(&a->coef[law].hertz, depth, depth_rate, r, 1.0 / a->inv_mass[i], n.x, n.y, n.z,
+                                   vrel.x, vrel.y, vrel.z, a->dt, h, ft, &out.k_t);
     out.force = v3_madd(v3(ft[0], ft[1], ft[2]), n, out.normal);
     if (a->coef[law].k_c > 0.0) {
         /* SJKR pull over the sphere-flat intersection circle (law_cohesion.h, r_b = inf) */

@@ -118,22 +118,23 @@ static inline td_hertz_coef hertz_coef(const td_hertz_params *p)
     return c;
 }
 
-/* The law at one contact, the scalar form: overlap depth (m), R* (m), m* (kg), the unit normal n
-   from the first body to the second and the velocity v of the second's material point relative to
-   the first's (m/s; the depth rate is -v.n); advances the spring h (TD_HERTZ_HISTORY doubles, m)
+/* The law at one contact, the scalar form: overlap depth (m), its rate (m/s, > 0 approaching: the
+   DEM kernels pass -v.n), R* (m), m* (kg), the unit normal n from the first body to the second and
+   the velocity v of the second's material point relative to the first's (m/s; the law uses its
+   tangential part); advances the spring h (TD_HERTZ_HISTORY doubles, m)
    and writes the tangential force on the second body into ft (N); returns the normal force (N,
    >= 0, before any added law), *kt the tangential stiffness (N/m). Every Hertz contact runs it:
    bodies (hertz_mindlin_force), the DEM pairs (kernels/dem_pair.h) and walls (dem_wall.h). */
-static inline double hertz_mindlin_law(const td_hertz_coef *c, double depth, double r_eff, double m_eff, double nx,
-                                   double ny, double nz, double vx, double vy, double vz, double dt, double *h,
-                                   double ft[3], double *kt)
+static inline double hertz_mindlin_law(const td_hertz_coef *c, double depth, double depth_rate, double r_eff,
+                                       double m_eff, double nx, double ny, double nz, double vx, double vy, double vz,
+                                       double dt, double *h, double ft[3], double *kt)
 {
     double sRd = sqrt(r_eff * depth);
     double gn = c->c_n * sqrt(sRd * m_eff);
     double gt = c->t_ratio * gn;
     double St = c->g8 * sRd;
     double vn = vx * nx + vy * ny + vz * nz;
-    double fn = c->k43y * sRd * depth - gn * vn;  /* depth rate = -v_n */
+    double fn = c->k43y * sRd * depth + gn * depth_rate;
     if (fn < 0.0) fn = 0.0;
     double tx = vx - vn * nx, ty = vy - vn * ny, tz = vz - vn * nz;
 
@@ -179,18 +180,19 @@ static inline double hertz_mindlin_law(const td_hertz_coef *c, double depth, dou
    material pair, gathers otherwise). *sx .. *sz: the spring, in and out; *Fx .. *Fz: the force on
    the second body, F_t + F_n n. The batched DEM pair kernel's law (kernels/dem_pair.c). */
 static inline __attribute__((always_inline)) void hertz_mindlin_lane(double k43y, double c_n, double t_ratio, double g8,
-                                                                     double mu, bool lammps, double depth, double r_eff,
-                                                                     double m_eff, double nx, double ny, double nz,
-                                                                     double vx, double vy, double vz, double dt,
-                                                                     double *sx_, double *sy_, double *sz_, double *Fx,
-                                                                     double *Fy, double *Fz)
+                                                                     double mu, bool lammps, double depth,
+                                                                     double depth_rate, double r_eff, double m_eff,
+                                                                     double nx, double ny, double nz, double vx,
+                                                                     double vy, double vz, double dt, double *sx_,
+                                                                     double *sy_, double *sz_, double *Fx, double *Fy,
+                                                                     double *Fz)
 {
     double sRd = sqrt(r_eff * depth);
     double gn = c_n * sqrt(sRd * m_eff);
     double gt = t_ratio * gn;
     double St = g8 * sRd;
     double vn = vx * nx + vy * ny + vz * nz;
-    double fn = k43y * sRd * depth - gn * vn;
+    double fn = k43y * sRd * depth + gn * depth_rate;
     fn = fn < 0.0 ? 0.0 : fn;
     double tx = vx - vn * nx, ty = vy - vn * ny, tz = vz - vn * nz;
     /* the spring turned into the tangent plane with its length kept: a zero spring stays exactly
@@ -222,16 +224,15 @@ static inline __attribute__((always_inline)) void hertz_mindlin_lane(double k43y
 }
 
 /* One contact point of the law table's interface (law_common.h): hertz_mindlin_law on the
-   contact input. The depth rate is taken as -v_rel.n, which is what the engine gives
-   (src/contact.c). history: TD_HERTZ_HISTORY doubles, zero at first touch. The batch (law.c's
-   row) resolves the constants once per batch instead. */
+   contact input. history: TD_HERTZ_HISTORY doubles, zero at first touch. The batch (law.c's row)
+   resolves the constants once per batch. */
 static inline void hertz_mindlin_contact(const td_hertz_coef *c, const td_contact_input *in, double *history,
                                          td_contact_output *out)
 {
     double ft[3];
     td_vec3 n = in->normal, v = in->v_rel;
-    double fn = hertz_mindlin_law(c, in->depth, in->r_eff, in->m_eff, n.x, n.y, n.z, v.x, v.y, v.z, in->dt, history, ft,
-                                  &out->k_t);
+    double fn = hertz_mindlin_law(c, in->depth, in->depth_rate, in->r_eff, in->m_eff, n.x, n.y, n.z, v.x, v.y, v.z,
+                                  in->dt, history, ft, &out->k_t);
     td_vec3 f = v3(ft[0], ft[1], ft[2]);
     out->force = v3_madd(f, n, fn);
     out->normal = fn;
