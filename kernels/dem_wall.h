@@ -74,7 +74,6 @@ typedef struct td_dem_wall_geom {
     const td_dem_mesh_grid *mesh_grid; /* mesh: triangle bins (mesh frame = origin, rot); NULL:
                                           every triangle is tested (the reference of the bins) */
 } td_dem_wall_geom;
-typedef td_dem_wall_geom td_dem_halfspace;  /* the first name of this type (planes only) */
 
 /* Gap (m, < 0 inside) from centre x to the wall's solid and the unit normal from the solid to x. */
 static inline double dem_wall_gap(const td_dem_wall_geom *g, td_vec3 x, td_vec3 *n)
@@ -119,20 +118,18 @@ typedef struct td_dem_wall_arrays {
     double *const *history;                /* per wall: 3 per particle */
     double *const *roll;                   /* N*m per wall: 3 per particle, EPSD rolling spring
                                               torque on the particle; NULL: no material pair rolls */
-    const td_dem_pair_coef *coef;          /* [a * law_stride + b]: mu_r of the rolling law */
+    const td_dem_pair_coef *coef;          /* [wall material * law_stride + particle material]: the laws */
     const td_dem_wall_geom *walls;
     int wall_count;
-    const td_hertz_params *law;            /* [a * law_stride + b] */
-    int law_stride;                 /* row length of law[] */
+    int law_stride;                        /* row length of coef[] */
     int count;
     int block;                             /* particles per block */
     double *block_sum;                     /* nblocks * wall_count * 6 */
     double dt;                             /* s */
 } td_dem_wall_arrays;
 
-/* Zeroes f, t, adds every wall contact, fills block_sum; returns the number of wall contacts. */
-int dem_wall_forces(const td_dem_wall_arrays *a);
-/* The same for block b only (serial): the body of dem_wall_forces and of the fused step. */
+/* Block b (serial): zeroes its particles' f, t, adds every wall contact, fills the block's
+   block_sum; returns the number of wall contacts. src/dem_parallel.c runs the blocks. */
 int dem_wall_forces_block(const td_dem_wall_arrays *a, int b);
 
 /* The law at one contact of particle i with wall pl: unit normal n from the wall to the particle,
@@ -153,8 +150,9 @@ static inline void dem_wall_contact(const td_dem_wall_arrays *a, int i, const td
     int law = pl->material * a->law_stride + a->material[i];
     /* the pair kernel's law (the wall first, the particle second): flat wall R* = r, m* = m */
     double ft[3];
-    out.normal = dem_hertz_law(&a->coef[law], depth, r, 1.0 / a->inv_mass[i], n.x, n.y, n.z, vrel.x, vrel.y, vrel.z,
-                               a->dt, h, ft, &out.k_t);
+    double depth_rate = -(vrel.x * n.x + vrel.y * n.y + vrel.z * n.z);
+    out.normal = hertz_mindlin_law(&a->coef[law].hertz, depth, depth_rate, r, 1.0 / a->inv_mass[i], n.x, n.y, n.z,
+                                   vrel.x, vrel.y, vrel.z, a->dt, h, ft, &out.k_t);
     out.force = v3_madd(v3(ft[0], ft[1], ft[2]), n, out.normal);
     if (a->coef[law].k_c > 0.0) {
         /* SJKR pull over the sphere-flat intersection circle (law_cohesion.h, r_b = inf) */

@@ -2,29 +2,32 @@
  *
  * world_step calls dem_world_forces in TD_STAGE_PARTICLES and dem_world_integrate in
  * TD_STAGE_INTEGRATE when world->particles is set. The particles normally move already in the
- * first (the fused DEM step); with profile_kernels they move in the second. A wall attached to a body keeps its pose in the
- * body frame; each step it is placed at the body's current pose and moves with the body's velocity
+ * first (the fused DEM step); with dem_set_profile_kernels they move in the second. A wall attached
+ * to a body keeps its pose in the body frame; each step it is placed at the body's current pose and
+ * moves with the body's velocity
  * field, and the particles' reaction (force and torque about the wall origin) is applied to the
  * body. The torque is applied as a couple of two forces through world_apply_force, so fixed and
  * prescribed bodies ignore it exactly as they ignore any other force.
  */
 #include "dem.h"
 
+#include "particles_internal.h"
+
 #include "world_internal.h"
 
 void dem_world_set_particles(td_world *world, td_particles *ps)
 {
+    TD_ASSERT(ps->spec.dt == world->spec.dt);  /* made with the case's dt: the world's, one step */
     world->particles = ps;
-    ps->spec.dt = world->spec.dt;
     ps->spec.gravity = world->spec.gravity;
     if (world->spec.threads > 0) ps->spec.threads = world->spec.threads;
 }
 
-void dem_attach_plane(td_world *world, int wall, int body)
+void dem_attach_wall(td_world *world, int wall, int body)
 {
     td_particles *ps = world->particles;
-    TD_ASSERT(ps && wall >= 0 && wall < ps->plane_count);
-    td_dem_plane *pl = &ps->planes[wall];
+    TD_ASSERT(ps && wall >= 0 && wall < ps->wall_count);
+    td_dem_wall *pl = &ps->walls[wall];
     td_kin k = world_kin(world, body);
     pl->body = body;
     pl->local_normal = quat_rotate_inv(k.q, pl->geom.normal);
@@ -48,8 +51,8 @@ td_status dem_world_forces(td_world *world, td_error *err)
 {
     td_particles *ps = world->particles;
     if (!ps) return TD_OK;
-    for (int w = 0; w < ps->plane_count; ++w) {
-        td_dem_plane *pl = &ps->planes[w];
+    for (int w = 0; w < ps->wall_count; ++w) {
+        td_dem_wall *pl = &ps->walls[w];
         if (pl->body < 0) continue;
         td_kin k = world_kin(world, pl->body);
         td_dem_wall_geom *g = &pl->geom;
@@ -65,8 +68,8 @@ td_status dem_world_forces(td_world *world, td_error *err)
     /* the particles move in the same pass when they can: nothing between this stage and the
        integration stage reads them (the bodies integrate from their own forces) */
     world->particles_moved = dem_forces_and_move(ps);
-    for (int w = 0; w < ps->plane_count; ++w) {
-        const td_dem_plane *pl = &ps->planes[w];
+    for (int w = 0; w < ps->wall_count; ++w) {
+        const td_dem_wall *pl = &ps->walls[w];
         if (pl->body < 0) continue;
         world_apply_force(world, pl->body, pl->force, pl->geom.origin);
         dem_apply_torque(world, pl->body, pl->torque, pl->geom.origin);

@@ -262,11 +262,14 @@ static td_status run_attach_soil(td_case *c, td_world *w, const char *out_dir, b
     const td_case_soil *soil = c->soil;
     td_bed bed;
     memset(&bed, 0, sizeof bed);
-    td_particles *ps = deposit_prepare(&soil->deposit, &soil->material, &soil->pair, soil->load_bed,
-                                       soil->cut_height, soil->resettle_time, &bed, err);
+    td_error derr = {0};
+    td_particles *ps = deposit_prepare(&soil->deposit, c->world.dt, &soil->material, &soil->pair, soil->load_bed,
+                                       soil->cut_height, soil->resettle_time, &bed, &derr);
     if (!ps) {
         bed_free(&bed);
-        return err->status ? err->status : td_error_set(err, TD_ERR_RUNTIME, "%s: the soil bed could not be made", c->path);
+        /* prefixed with the case as world_finalize's refusals are (io/case_build.c): e.g. the dt check */
+        return td_error_set(err, derr.status ? derr.status : TD_ERR_RUNTIME, "%s: %s", c->path,
+                            derr.msg[0] ? derr.msg : "the soil bed could not be made");
     }
     dem_world_set_particles(w, ps); /* the world owns it from here on, also on error */
     for (int i = 0; i < w->shape_count; ++i) {
@@ -279,7 +282,7 @@ static td_status run_attach_soil(td_case *c, td_world *w, const char *out_dir, b
             bed_free(&bed);
             return err->status;
         }
-        dem_attach_plane(w, wall, sh->body);
+        dem_attach_wall(w, wall, sh->body);
     }
     int n = 0;
     values[n++] = (td_summary_value){"particles", "1", (double)particles_count(ps)};
@@ -379,7 +382,7 @@ td_status run_case(const td_run_options *opt, td_run_result *result, td_error *e
     }
     for (int64_t k = 0; k < steps; ++k) {
         /* particle forces are read only by the snapshots: other steps may keep them in cache */
-        if (w->particles) w->particles->forces_not_needed = !(vtk && (w->step + 1) % snap.every == 0);
+        if (w->particles) dem_set_forces_needed(w->particles, vtk && (w->step + 1) % snap.every == 0);
         st = world_step(w, &run_err);
         if (st != TD_OK) break;
         double t0 = td_wall_time();

@@ -15,13 +15,14 @@
 
 static const td_material soil = {2500.0, 5e6, 0.3};
 
+static const double bulk_dt = 2e-5; /* s  the step of every bulk check */
+
 static td_deposit_spec bulk_spec(void)
 {
     td_deposit_spec s = td_deposit_spec_default();
     s.psd_count = 3;
     s.psd_radius[0] = 2.0e-3, s.psd_radius[1] = 2.5e-3, s.psd_radius[2] = 3.0e-3;
     s.psd_fraction[0] = s.psd_fraction[1] = s.psd_fraction[2] = 1.0;
-    s.dt = 2e-5;
     s.min_time = 0.1;
     s.max_time = 1.0;
     s.porosity_target = 0.40;
@@ -41,9 +42,10 @@ static double heap_angle(const td_particles *ps, double x_end, double r_max)
     int nb = (int)(x_end / w);
     if (nb > BINS) nb = BINS;
     for (int b = 0; b < nb; ++b) h[b] = 0.0;
-    for (int i = 0; i < ps->count; ++i) {
-        int b = (int)(ps->x[i] / w);
-        if (b >= 0 && b < nb) h[b] = fmax(h[b], ps->z[i] + ps->radius[i]);
+    td_particles_view v = particles_view(ps);
+    for (int i = 0; i < v.count; ++i) {
+        int b = (int)(v.x[i] / w);
+        if (b >= 0 && b < nb) h[b] = fmax(h[b], v.z[i] + v.radius[i]);
     }
     double top = 0.0;
     for (int b = 0; b < nb; ++b) top = fmax(top, h[b]);
@@ -64,7 +66,7 @@ static double heap_angle(const td_particles *ps, double x_end, double r_max)
 static double repose_run(const td_deposit_spec *s, double mu, double mu_r, double collapse_time, td_error *err)
 {
     td_dem_pair_spec pair = {.restitution = 0.5, .friction = mu, .rolling_friction = mu_r, .rolling_damping = mu_r > 0.0 ? 0.3 : 0.0};
-    td_particles *ps = deposit_create(s, &soil, &pair, err);
+    td_particles *ps = deposit_create(s, bulk_dt, &soil, &pair, err);
     if (!ps) return NAN;
     td_deposit_result res;
     if (deposit_relax(ps, s, &res, err) != TD_OK) {
@@ -73,7 +75,7 @@ static double repose_run(const td_deposit_spec *s, double mu, double mu_r, doubl
     }
     double L = 4.0 * (s->hi.x - s->lo.x);
     dem_move_plane(ps, 2, v3(L, 0, 0), v3(-1, 0, 0)); /* the retaining wall (deposit_create: floor, lo x, hi x) */
-    int steps = (int)(collapse_time / s->dt);
+    int steps = (int)(collapse_time / bulk_dt);
     dem_step(ps, steps, err);
     double angle = heap_angle(ps, L, s->psd_radius[2]);
     particles_destroy(ps);
@@ -129,7 +131,7 @@ void validate_compression(const td_validate_options *opt, td_validate_report *r)
     s.threads = opt->threads ? opt->threads : (opt->quick ? 1 : 0); /* small systems: one thread */
     td_dem_pair_spec pair = {.restitution = 0.5, .friction = 0.5};
     td_error err = {0};
-    td_particles *ps = deposit_create(&s, &soil, &pair, &err);
+    td_particles *ps = deposit_create(&s, bulk_dt, &soil, &pair, &err);
     td_deposit_result res;
     if (!ps || deposit_relax(ps, &s, &res, &err) != TD_OK) {
         validate_check(r, TD_CHECK_ABS, NAN, 0.0, 0.0, "deposition failed: %s", err.msg);
@@ -137,9 +139,10 @@ void validate_compression(const td_validate_options *opt, td_validate_report *r)
         return;
     }
     double top = 0.0, weight = 0.0;
-    for (int i = 0; i < ps->count; ++i) {
-        top = fmax(top, ps->z[i] + ps->radius[i]);
-        weight += v3_len(s.gravity) / ps->inv_mass[i];
+    td_particles_view pv = particles_view(ps);
+    for (int i = 0; i < pv.count; ++i) {
+        top = fmax(top, pv.z[i] + pv.radius[i]);
+        weight += v3_len(s.gravity) / pv.inv_mass[i];
     }
     double A = (s.hi.x - s.lo.x) * (s.hi.y - s.lo.y);
     /* the lid: a plane facing down, started at the highest particle top. It first seats on the
@@ -150,22 +153,22 @@ void validate_compression(const td_validate_options *opt, td_validate_report *r)
     int lid = dem_add_plane(ps, v3(0, 0, top), v3(0, 0, -1), 0, &err);
     const double strains[] = {0.005, 0.01, 0.02, 0.03, 0.04};
     double stress[TD_COUNT(strains)], floor_stress = 0.0, h0 = -1.0, z = top;
-    int k = 0, max_steps = (int)(0.5 * top / (v * s.dt)), hold = 0;
+    int k = 0, max_steps = (int)(0.5 * top / (v * bulk_dt)), hold = 0;
     for (int step = 0; k < TD_COUNT(strains) && step < max_steps && !td_error_is_set(&err); ++step) {
         double vz = hold > 0 ? 0.0 : v; /* seated: held still for 20 ms, so the seating impact relaxes */
         if (hold > 0) --hold;
-        z -= vz * s.dt;
+        z -= vz * bulk_dt;
         dem_move_plane(ps, lid, v3(0, 0, z), v3(0, 0, -1));
-        dem_set_plane_motion(ps, lid, v3(0, 0, z), v3(0, 0, -vz), v3_zero());
+        dem_set_wall_motion(ps, lid, v3(0, 0, z), v3(0, 0, -vz), v3_zero());
         dem_step(ps, 1, &err);
-        double sigma = dem_plane_force(ps, lid).z / A; /* the particles push the lid up */
+        double sigma = dem_wall_force(ps, lid).z / A; /* the particles push the lid up */
         if (h0 < 0.0) {
-            if (sigma >= sigma_seat) h0 = z, hold = (int)(0.02 / s.dt);
+            if (sigma >= sigma_seat) h0 = z, hold = (int)(0.02 / bulk_dt);
             continue;
         }
         if ((h0 - z) / h0 >= strains[k]) {
             stress[k] = sigma;
-            floor_stress = -dem_plane_force(ps, 0).z / A;
+            floor_stress = -dem_wall_force(ps, 0).z / A;
             validate_check(r, TD_CHECK_INFO, stress[k], sigma_seat, 0.0, "strain %.2f%% after seating: lid stress [Pa]",
                            100.0 * strains[k]);
             ++k;
