@@ -78,8 +78,8 @@ static void pin_init(td_element *e, const td_kin *a, const td_kin *b)
     e->state[6] = 0.0;
 }
 
-static void pin_force(td_element *e, const td_bushing_params *p, const td_kin *a, const td_kin *b, td_wrench *on_a,
-                      td_wrench *on_b)
+/* The bushing kernel's input from the two bodies' states and the element's references. */
+static td_bushing_input pin_input(const td_element *e, const td_kin *a, const td_kin *b)
 {
     td_bushing_input in;
     in.p_a = kin_point(a, e->anchor_a);
@@ -93,6 +93,13 @@ static void pin_force(td_element *e, const td_bushing_params *p, const td_kin *a
     in.ref_a = quat_rotate(a->q, v3(e->state[0], e->state[1], e->state[2]));
     in.ref_b = quat_rotate(b->q, v3(e->state[3], e->state[4], e->state[5]));
     in.theta_prev = e->state[6];
+    return in;
+}
+
+static void pin_force(td_element *e, const td_bushing_params *p, const td_kin *a, const td_kin *b, td_wrench *on_a,
+                      td_wrench *on_b)
+{
+    td_bushing_input in = pin_input(e, a, b);
     td_bushing_output out;
     bushing_force(p, &in, &out);
     e->state[6] = out.theta;
@@ -132,19 +139,8 @@ static void element_store_wrench(const td_kin *a, const td_kin *b, td_vec3 m, co
 static void pin_jacobian(const td_element *e, const td_bushing_params *p, const td_kin *a, const td_kin *b,
                          td_element_jacobian *jac)
 {
-    td_bushing_input in;
-    td_vec3 arm_a = quat_rotate(a->q, e->anchor_a), arm_b = quat_rotate(b->q, e->anchor_b);
-    in.p_a = v3_add(a->x, arm_a);
-    in.p_b = v3_add(b->x, arm_b);
-    in.v_a = kin_point_velocity(a, in.p_a);
-    in.v_b = kin_point_velocity(b, in.p_b);
-    in.w_a = a->w;
-    in.w_b = b->w;
-    in.u_a = quat_rotate(a->q, e->axis_a);
-    in.u_b = quat_rotate(b->q, e->axis_b);
-    in.ref_a = quat_rotate(a->q, v3(e->state[0], e->state[1], e->state[2]));
-    in.ref_b = quat_rotate(b->q, v3(e->state[3], e->state[4], e->state[5]));
-    in.theta_prev = e->state[6];
+    td_bushing_input in = pin_input(e, a, b);
+    td_vec3 arm_a = v3_sub(in.p_a, a->x), arm_b = v3_sub(in.p_b, b->x);
     td_bushing_output out;
     bushing_force(p, &in, &out);
     td_bushing_jacobian bj;
