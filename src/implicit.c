@@ -22,8 +22,9 @@
  * a contact began inside the substep, which is then redone at half the size. That collide is the
  * next substep's, so an accepted substep costs one collision pass.
  *
- * Determinism: assembly runs serially in element and contact order, and KLU is serial, so 1 and 2
- * threads give the same bytes (the contact laws' chunks on threads are pure per point).
+ * Determinism: the pair Jacobians are computed on threads into their own slots and added into the
+ * matrix serially in element and contact order, and KLU is serial, so 1 and 2 threads give the
+ * same bytes (the contact laws' chunks on threads are pure per point).
  */
 #include "implicit.h"
 
@@ -37,7 +38,10 @@
 #include "dem.h"
 #include "linsolve.h"
 
-enum { IMPLICIT_LEVELS = 24 };  /* substep positions are counted in units of dt / 2^IMPLICIT_LEVELS */
+enum { IMPLICIT_LEVELS = 24 };
+/* from this many elements and contact points the pair Jacobians are computed on threads (each is
+   a few microseconds: the weeder's ~150 take ~0.6 ms, well above a thread team's fork and join) */
+enum { IMPLICIT_PARALLEL_PAIRS = 32 };  /* substep positions are counted in units of dt / 2^IMPLICIT_LEVELS */
 
 struct td_implicit {
     int nd;                     /* dynamic bodies = 6x6 diagonal blocks */
@@ -56,6 +60,9 @@ struct td_implicit {
     double *hist0;              /* contact histories at the substep's start */
     td_vec3 *arm_a, *arm_b;     /* contact arms in body frames at the substep's start */
     td_contact_jacobian *cjac;  /* per contact */
+    td_pair_jacobian *pairs;    /* per element, then per contact: this assembly's pair Jacobians */
+    bool *pair_used;            /* which of them apply (a dynamic side, an active point) */
+    int pair_capacity;
     int contact_capacity;
     td_vec3 *ext_force, *ext_torque;  /* per body: loads held over the step (DEM grains) */
     td_body_load *load0;        /* per body: scratch for the grains' share of the loads */
@@ -131,6 +138,8 @@ void implicit_destroy(td_implicit *im)
     td_free(im->arm_a);
     td_free(im->arm_b);
     td_free(im->cjac);
+    td_free(im->pairs);
+    td_free(im->pair_used);
     td_free(im->ext_force);
     td_free(im->ext_torque);
     td_free(im->load0);
@@ -331,21 +340,41 @@ static void evaluate(td_world *w, td_implicit *im, double t1, double h, double h
         }
         add_block(im, k, k, (const double (*)[12])M, 0, 0, 1.0);
     }
-    td_pair_jacobian J;
-    for (int e = 0; e < w->element_count; ++e) {
-        const td_element *el = &w->elements[e];
-        int ba = el->a >= 0 ? im->block_of[el->a] : -1, bb = el->b >= 0 ? im->block_of[el->b] : -1;
-        if (ba < 0 && bb < 0) continue;
-        td_kin ka = world_kin(w, el->a), kb = world_kin(w, el->b);
-        td_elements[el->kind].jacobian(el, &ka, &kb, t1, h, &J);
-        add_pair_jacobian(im, el->a, el->b, &J, hb);
+    /* the pair Jacobians are independent given the state: computed on threads, each into its own
+       slot, then added in element and contact order, so the sum is the same on any thread count */
+    int ne = w->element_count, nc = w->contact_count, np = ne + nc;
+    if (np > im->pair_capacity) {
+        im->pairs = td_realloc(im->pairs, (size_t)np * sizeof *im->pairs);
+        im->pair_used = td_realloc(im->pair_used, (size_t)np * sizeof *im->pair_used);
+        im->pair_capacity = np;
     }
-    for (int i = 0; i < w->contact_count; ++i) {
-        if (!w->trial_active[i]) continue;
-        int ba = w->shapes[w->contacts[i].geo.shape_a].body, bb = w->shapes[w->contacts[i].geo.shape_b].body;
-        if ((ba < 0 || im->block_of[ba] < 0) && (bb < 0 || im->block_of[bb] < 0)) continue;
-        contact_pair_jacobian(w, i, &im->cjac[i], &J);
-        add_pair_jacobian(im, ba, bb, &J, hb);
+#pragma omp parallel for schedule(static) if (np >= IMPLICIT_PARALLEL_PAIRS)
+    for (int k = 0; k < np; ++k) {
+        im->pair_used[k] = false;
+        if (k < ne) {
+            const td_element *el = &w->elements[k];
+            int ba = el->a >= 0 ? im->block_of[el->a] : -1, bb = el->b >= 0 ? im->block_of[el->b] : -1;
+            if (ba < 0 && bb < 0) continue;
+            td_kin ka = world_kin(w, el->a), kb = world_kin(w, el->b);
+            td_elements[el->kind].jacobian(el, &ka, &kb, t1, h, &im->pairs[k]);
+        } else {
+            int i = k - ne;
+            if (!w->trial_active[i]) continue;
+            int ba = w->shapes[w->contacts[i].geo.shape_a].body, bb = w->shapes[w->contacts[i].geo.shape_b].body;
+            if ((ba < 0 || im->block_of[ba] < 0) && (bb < 0 || im->block_of[bb] < 0)) continue;
+            contact_pair_jacobian(w, i, &im->cjac[i], &im->pairs[k]);
+        }
+        im->pair_used[k] = true;
+    }
+    for (int k = 0; k < np; ++k) {
+        if (!im->pair_used[k]) continue;
+        int a, b;
+        if (k < ne) a = w->elements[k].a, b = w->elements[k].b;
+        else {
+            a = w->shapes[w->contacts[k - ne].geo.shape_a].body;
+            b = w->shapes[w->contacts[k - ne].geo.shape_b].body;
+        }
+        add_pair_jacobian(im, a, b, &im->pairs[k], hb);
     }
     double dtj = td_wall_time() - tj;
     im->stats.seconds_jacobian += dtj;
