@@ -10,8 +10,9 @@ threads=${3:-2}
 trackdem=${TRACKDEM:-./trackdem}
 out=${TMPDIR:-/tmp}/trackdem-converge.$$
 mkdir -p "$out"
-dt=${2:-$(python3 -c "import json,sys,subprocess; print('')" )}
+dt=${2:-}
 if [ -z "$dt" ]; then
+    # the case's own step: from the summary of a 1 ms run
     "$trackdem" run "$case_file" --out "$out/probe" --set duration=1e-3 --quiet >/dev/null 2>&1 || true
     dt=$(python3 -c "import json; print(json.load(open('$out/probe/summary.json'))['dt'])")
 fi
