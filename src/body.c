@@ -114,7 +114,17 @@ td_status body_integrate(td_world *world, td_error *err)
     return TD_OK;
 }
 
-td_kin world_kin(const td_world *world, int body)
+double body_effective_mass(const td_world *w, int a, int b)
+{
+    bool da = a >= 0 && w->bodies[a].kind == TD_BODY_DYNAMIC;
+    bool db = b >= 0 && w->bodies[b].kind == TD_BODY_DYNAMIC;
+    if (da && db) return w->bodies[a].mass * w->bodies[b].mass / (w->bodies[a].mass + w->bodies[b].mass);
+    if (da) return w->bodies[a].mass;
+    if (db) return w->bodies[b].mass;
+    return INFINITY;
+}
+
+td_kin body_kin(const td_world *world, int body)
 {
     td_kin k;
     if (body < 0) {
@@ -132,14 +142,14 @@ td_kin world_kin(const td_world *world, int body)
     return k;
 }
 
-td_vec3 world_point_velocity(const td_world *world, int body, td_vec3 p)
+td_vec3 body_point_velocity(const td_world *world, int body, td_vec3 p)
 {
     if (body < 0) return v3_zero();
     const td_body_state *s = &world->state[body];
     return v3_add(s->v, v3_cross(s->w, v3_sub(p, s->x)));
 }
 
-void world_apply_force(td_world *world, int body, td_vec3 force, td_vec3 p)
+void body_apply_force(td_world *world, int body, td_vec3 force, td_vec3 p)
 {
     /* fixed and prescribed bodies accumulate too: their load is the reaction that sensors report
        (the force on a dragged blade); only dynamic bodies are moved by it */

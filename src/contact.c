@@ -14,8 +14,10 @@
  */
 #include "contact.h"
 
+#include <math.h>
 #include <string.h>
 
+#include "body.h"
 #include "jacobian.h"
 
 /* A parallel region costs a few microseconds on a quiet machine and far more on a busy one (the
@@ -31,6 +33,25 @@ static int key_cmp(const td_contact_point *a, const td_contact_point *b)
     if (a->shape_b != b->shape_b) return a->shape_b < b->shape_b ? -1 : 1;
     if (a->feature != b->feature) return a->feature < b->feature ? -1 : 1;
     return 0;
+}
+
+/* Radius of curvature of a shape for Hertz-type laws (inf: flat). */
+static double shape_curvature_radius(const td_shape *s)
+{
+    switch (s->geom.kind) {
+    case TD_SHAPE_SPHERE: return s->geom.u.sphere.radius;
+    case TD_SHAPE_CYLINDER: return s->geom.u.cylinder.radius;
+    case TD_SHAPE_CAPSULE: return s->geom.u.capsule.radius;
+    default: return INFINITY;
+    }
+}
+
+double contact_effective_radius(const td_world *w, int shape_a, int shape_b)
+{
+    double ra = shape_curvature_radius(&w->shapes[shape_a]);
+    double rb = shape_curvature_radius(&w->shapes[shape_b]);
+    double inv = (isfinite(ra) ? 1.0 / ra : 0.0) + (isfinite(rb) ? 1.0 / rb : 0.0);
+    return inv > 0.0 ? 1.0 / inv : INFINITY;
 }
 
 void contact_update(td_world *w, int count)
@@ -136,8 +157,8 @@ static void contact_apply_forces(td_world *w)
     for (int i = 0; i < w->contact_count; ++i) {
         const td_contact *c = &w->contacts[i];
         int ba = w->shapes[c->geo.shape_a].body, bb = w->shapes[c->geo.shape_b].body;
-        world_apply_force(w, bb, c->out.force, c->point_b);
-        world_apply_force(w, ba, v3_neg(c->out.force), c->point_a);
+        body_apply_force(w, bb, c->out.force, c->point_b);
+        body_apply_force(w, ba, v3_neg(c->out.force), c->point_a);
         /* a couple (rolling resistance) on b, its opposite on a */
         if (bb >= 0) w->load[bb].torque = v3_add(w->load[bb].torque, c->out.torque);
         if (ba >= 0) w->load[ba].torque = v3_sub(w->load[ba].torque, c->out.torque);
@@ -166,7 +187,7 @@ void contact_apply(td_world *w)
     for (int i = 0; i < n; ++i) {
         td_contact *c = &w->contacts[i];
         int ba = w->shapes[c->geo.shape_a].body, bb = w->shapes[c->geo.shape_b].body;
-        td_vec3 v_rel = v3_sub(world_point_velocity(w, bb, c->geo.point), world_point_velocity(w, ba, c->geo.point));
+        td_vec3 v_rel = v3_sub(body_point_velocity(w, bb, c->geo.point), body_point_velocity(w, ba, c->geo.point));
         c->point_a = c->point_b = c->geo.point;
         c->in.depth = c->geo.depth;
         c->in.normal = c->geo.normal;
@@ -175,8 +196,8 @@ void contact_apply(td_world *w)
         c->in.i_eff = 0.0; /* no rolling dashpot between bodies */
         c->in.area = 0.0;  /* laws that need it take 2 pi R* d */
         c->in.depth_rate = -v3_dot(v_rel, c->geo.normal);
-        c->in.m_eff = world_effective_mass(w, ba, bb);
-        c->in.r_eff = world_effective_radius(w, c->geo.shape_a, c->geo.shape_b);
+        c->in.m_eff = body_effective_mass(w, ba, bb);
+        c->in.r_eff = contact_effective_radius(w, c->geo.shape_a, c->geo.shape_b);
         c->in.dt = w->spec.dt;
         int share = 1;
         if (body_is_dynamic(w, ba) && w->body_points[ba] > share) share = w->body_points[ba];
@@ -226,7 +247,7 @@ void contact_apply_trial(td_world *w, const td_vec3 *arm_a, const td_vec3 *arm_b
         memcpy(c->history, history0 + (size_t)i * TD_HISTORY_MAX, sizeof c->history);
         c->point_a = contact_material_point(w, ba, arm_a[i]);
         c->point_b = contact_material_point(w, bb, arm_b[i]);
-        td_vec3 v_rel = v3_sub(world_point_velocity(w, bb, c->point_b), world_point_velocity(w, ba, c->point_a));
+        td_vec3 v_rel = v3_sub(body_point_velocity(w, bb, c->point_b), body_point_velocity(w, ba, c->point_a));
         c->in.depth = c->geo.depth - v3_dot(c->geo.normal, v3_sub(c->point_b, c->point_a));
         c->in.normal = c->geo.normal;
         c->in.v_rel = v_rel;
@@ -234,8 +255,8 @@ void contact_apply_trial(td_world *w, const td_vec3 *arm_a, const td_vec3 *arm_b
         c->in.i_eff = 0.0;
         c->in.area = 0.0;
         c->in.depth_rate = -v3_dot(v_rel, c->geo.normal);
-        c->in.m_eff = world_effective_mass(w, ba, bb);
-        c->in.r_eff = world_effective_radius(w, c->geo.shape_a, c->geo.shape_b);
+        c->in.m_eff = body_effective_mass(w, ba, bb);
+        c->in.r_eff = contact_effective_radius(w, c->geo.shape_a, c->geo.shape_b);
         c->in.dt = dt;
         c->in.m_normal = 0.0;  /* no rate limit: the implicit step carries the law as written */
         c->in.m_tangent = 0.0;
@@ -254,7 +275,7 @@ void contact_pair_jacobian(const td_world *w, int i, const td_contact_jacobian *
 {
     const td_contact *c = &w->contacts[i];
     int ba = w->shapes[c->geo.shape_a].body, bb = w->shapes[c->geo.shape_b].body;
-    td_kin ka = world_kin(w, ba), kb = world_kin(w, bb);
+    td_kin ka = body_kin(w, ba), kb = body_kin(w, bb);
     td_vec3 n = c->geo.normal, F = c->out.force;
     td_vec3 r_a = v3_sub(c->point_a, ka.x), r_b = v3_sub(c->point_b, kb.x);
     /* depth = d0 - n.(p_b - p_a), depth_rate = -n.v_rel, v_rel = v_pb - v_pa */

@@ -10,6 +10,8 @@ void contact_update(td_world *world, int count);
 /* Evaluates the contact laws (one batch per material pair) and applies the forces (explicit
    integrator: at the points and depths collide found at this state). */
 void contact_apply(td_world *world);
+/* Effective radius of curvature of shapes a and b for Hertz-type laws (m; inf for flat pairs). */
+double contact_effective_radius(const td_world *world, int shape_a, int shape_b);
 
 /* The implicit integrator's view. The contact set is the one collide found at the step's start;
    within the step each point rides on its two bodies, so its depth and velocity follow the

@@ -83,6 +83,11 @@ void dem_world_integrate(struct td_world *world);
 void dem_world_set_particles(struct td_world *world, td_particles *ps);
 /* Attaches wall (any kind) to world body: its current pose is stored in the body frame. */
 void dem_attach_wall(struct td_world *world, int wall, int body);
+/* Makes every mesh shape of a moving (dynamic or prescribed) body of the world a DEM mesh wall
+   carried by that body (a soil bin's blade), at the shape's current pose, with the contact law of
+   particle material 0 (the bed's grains, as the peer run does). Call after dem_world_set_particles;
+   TD_ERR_INPUT/RUNTIME with err set when a wall cannot be made (dem_add_mesh). */
+td_status dem_world_attach_body_walls(struct td_world *world, td_error *err);
 
 /* Options of the step. profile_kernels: each kernel in its own timed loop (--profile; the default
    fuses them into one pass, the same bits). forces_needed false: the caller will not read the

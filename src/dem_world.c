@@ -6,14 +6,16 @@
  * to a body keeps its pose in the body frame; each step it is placed at the body's current pose and
  * moves with the body's velocity
  * field, and the particles' reaction (force and torque about the wall origin) is applied to the
- * body. The torque is applied as a couple of two forces through world_apply_force, so fixed and
- * prescribed bodies ignore it exactly as they ignore any other force.
+ * body. The torque is applied as a couple of two forces through body_apply_force (body.h), so fixed and
+ * prescribed bodies ignore it exactly as they ignore any other force. Which body shapes become
+ * walls is decided here too (dem_world_attach_body_walls: the mesh shapes of moving bodies), so the
+ * command line only hands the bed over.
  */
 #include "dem.h"
 
 #include "particles_internal.h"
 
-#include "world_internal.h"
+#include "body.h"
 
 void dem_world_set_particles(td_world *world, td_particles *ps)
 {
@@ -28,11 +30,26 @@ void dem_attach_wall(td_world *world, int wall, int body)
     td_particles *ps = world->particles;
     TD_ASSERT(ps && wall >= 0 && wall < ps->wall_count);
     td_dem_wall *pl = &ps->walls[wall];
-    td_kin k = world_kin(world, body);
+    td_kin k = body_kin(world, body);
     pl->body = body;
     pl->local_normal = quat_rotate_inv(k.q, pl->geom.normal);
     pl->local_origin = quat_rotate_inv(k.q, v3_sub(pl->geom.origin, k.x));
     pl->local_rot = m3_mul(m3_transpose(quat_to_mat3(k.q)), pl->geom.rot);
+}
+
+td_status dem_world_attach_body_walls(td_world *world, td_error *err)
+{
+    td_particles *ps = world->particles;
+    TD_ASSERT(ps);
+    for (int i = 0; i < world->shape_count; ++i) {
+        const td_shape *sh = &world->shapes[i];
+        if (sh->geom.kind != TD_SHAPE_MESH || world->bodies[sh->body].kind == TD_BODY_FIXED) continue;
+        td_pose p = pose_mul(pose(world->state[sh->body].x, world->state[sh->body].q), sh->geom.local);
+        int wall = dem_add_mesh(ps, &world->meshes[sh->geom.u.mesh.mesh.index], p.p, p.q, 0, err);
+        if (wall < 0) return err->status;
+        dem_attach_wall(world, wall, sh->body);
+    }
+    return TD_OK;
 }
 
 /* A pure torque tau as a couple: +f at p + a and -f at p, with a perpendicular to tau. */
@@ -43,8 +60,8 @@ static void dem_apply_torque(td_world *world, int body, td_vec3 tau, td_vec3 p)
     td_vec3 u = v3_scale(tau, 1.0 / t);
     td_vec3 a = fabs(u.x) < 0.9 ? v3_normalize(v3_cross(u, v3(1, 0, 0))) : v3_normalize(v3_cross(u, v3(0, 1, 0)));
     td_vec3 f = v3_cross(tau, a);  /* a x (tau x a) = tau for a unit a perpendicular to tau */
-    world_apply_force(world, body, f, v3_add(p, a));
-    world_apply_force(world, body, v3_neg(f), p);
+    body_apply_force(world, body, f, v3_add(p, a));
+    body_apply_force(world, body, v3_neg(f), p);
 }
 
 td_status dem_world_forces(td_world *world, td_error *err)
@@ -54,7 +71,7 @@ td_status dem_world_forces(td_world *world, td_error *err)
     for (int w = 0; w < ps->wall_count; ++w) {
         td_dem_wall *pl = &ps->walls[w];
         if (pl->body < 0) continue;
-        td_kin k = world_kin(world, pl->body);
+        td_kin k = body_kin(world, pl->body);
         td_dem_wall_geom *g = &pl->geom;
         g->origin = v3_add(k.x, quat_rotate(k.q, pl->local_origin));
         g->rot = m3_mul(quat_to_mat3(k.q), pl->local_rot);
@@ -62,7 +79,7 @@ td_status dem_world_forces(td_world *world, td_error *err)
         g->normal = quat_rotate(k.q, pl->local_normal);
         if (g->kind == TD_DEM_WALL_PLANE) g->offset = v3_dot(g->normal, g->origin);
         if (g->kind == TD_DEM_WALL_MESH) dem_mesh_place(pl);
-        g->velocity = world_point_velocity(world, pl->body, g->origin);
+        g->velocity = body_point_velocity(world, pl->body, g->origin);
         g->angular_velocity = k.w;
     }
     /* the particles move in the same pass when they can: nothing between this stage and the
@@ -71,7 +88,7 @@ td_status dem_world_forces(td_world *world, td_error *err)
     for (int w = 0; w < ps->wall_count; ++w) {
         const td_dem_wall *pl = &ps->walls[w];
         if (pl->body < 0) continue;
-        world_apply_force(world, pl->body, pl->force, pl->geom.origin);
+        body_apply_force(world, pl->body, pl->force, pl->geom.origin);
         dem_apply_torque(world, pl->body, pl->torque, pl->geom.origin);
     }
     return dem_check(ps, err);

@@ -35,6 +35,7 @@
 #include "body.h"
 #include "contact.h"
 #include "dem.h"
+#include "element_world.h"
 #include "linsolve.h"
 
 enum { IMPLICIT_LEVELS = 24 };  /* substep positions are counted in units of dt / 2^IMPLICIT_LEVELS */
@@ -304,7 +305,7 @@ static void evaluate(td_world *w, td_implicit *im, double t1, double h, double h
     double t0 = td_wall_time();
     contact_apply_trial(w, im->arm_a, im->arm_b, im->hist0, h, want_jac ? im->cjac : NULL);
     double t1w = td_wall_time();
-    world_elements_apply(w, t1, h);
+    element_world_apply(w, t1, h);
     double t2w = td_wall_time();
     w->profile.seconds[TD_STAGE_CONTACTS] += t1w - t0;
     w->profile.seconds[TD_STAGE_ELEMENTS] += t2w - t1w;
@@ -336,7 +337,7 @@ static void evaluate(td_world *w, td_implicit *im, double t1, double h, double h
         const td_element *el = &w->elements[e];
         int ba = el->a >= 0 ? im->block_of[el->a] : -1, bb = el->b >= 0 ? im->block_of[el->b] : -1;
         if (ba < 0 && bb < 0) continue;
-        td_kin ka = world_kin(w, el->a), kb = world_kin(w, el->b);
+        td_kin ka = body_kin(w, el->a), kb = body_kin(w, el->b);
         td_elements[el->kind].jacobian(el, &ka, &kb, t1, h, &J);
         add_pair_jacobian(im, el->a, el->b, &J, hb);
     }

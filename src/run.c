@@ -26,7 +26,7 @@
 #include "io/vtk.h"
 #include "io/vtk_shapes.h"
 #include "progress.h"
-#include "world_internal.h"
+#include "world.h"
 
 td_run_options td_run_options_default(void)
 {
@@ -46,14 +46,15 @@ static td_status make_dirs(const char *path, td_error *err)
 
 static void print_profile(const td_world *w, double wall)
 {
-    fprintf(stderr, "profile (wall seconds per stage, %lld steps):\n", (long long)w->step);
+    const td_profile *pr = world_profile(w);
+    fprintf(stderr, "profile (wall seconds per stage, %lld steps):\n", (long long)world_step_count(w));
     double sum = 0.0;
-    for (int i = 0; i < TD_STAGE_COUNT; ++i) sum += w->profile.seconds[i];
+    for (int i = 0; i < TD_STAGE_COUNT; ++i) sum += pr->seconds[i];
     for (int i = 0; i < TD_STAGE_COUNT; ++i) {
-        if (w->profile.calls[i] == 0) continue;
-        fprintf(stderr, "  %-10s %9.4f s  %5.1f %%  %8.3f us/step\n", td_stage_names[i], w->profile.seconds[i],
-                wall > 0 ? 100.0 * w->profile.seconds[i] / wall : 0.0,
-                1e6 * w->profile.seconds[i] / (double)(w->profile.calls[i] ? w->profile.calls[i] : 1));
+        if (pr->calls[i] == 0) continue;
+        fprintf(stderr, "  %-10s %9.4f s  %5.1f %%  %8.3f us/step\n", td_stage_names[i], pr->seconds[i],
+                wall > 0 ? 100.0 * pr->seconds[i] / wall : 0.0,
+                1e6 * pr->seconds[i] / (double)(pr->calls[i] ? pr->calls[i] : 1));
     }
     fprintf(stderr, "  %-10s %9.4f s  %5.1f %%\n", "other", wall - sum, wall > 0 ? 100.0 * (wall - sum) / wall : 0.0);
 }
@@ -110,11 +111,11 @@ static void columns_free(td_columns *c)
 
 static void collect_result(const td_sensor_set *set, const td_world *w, double wall, td_run_result *r)
 {
-    r->dt = w->spec.dt;
-    r->steps = w->step;
-    r->sim_time_s = w->time;
+    r->dt = world_dt(w);
+    r->steps = world_step_count(w);
+    r->sim_time_s = world_time(w);
     r->wall_s = wall;
-    r->rtf = wall > 0.0 ? w->time / wall : 0.0;
+    r->rtf = wall > 0.0 ? world_time(w) / wall : 0.0;
     r->threads = omp_get_max_threads();
     r->sensor_count = sensor_set_count(set);
     r->sensors = td_calloc((size_t)(r->sensor_count > 0 ? r->sensor_count : 1), sizeof *r->sensors);
@@ -171,7 +172,7 @@ static td_status write_summary(const char *dir, const td_case *c, const td_run_r
     s.sensor_count = r->sensor_count;
     s.values = values;
     s.value_count = value_count;
-    s.profile_s = w->profile.seconds;
+    s.profile_s = world_profile(w)->seconds;
     s.profile_names = td_stage_names;
     s.profile_count = TD_STAGE_COUNT;
     char path[1024];
@@ -197,32 +198,29 @@ static td_status snapshots_open(td_snapshots *sn, const td_world *w, const char 
                                 td_error *err)
 {
     memset(sn, 0, sizeof *sn);
-    sn->every = (int64_t)llround(interval / w->spec.dt);
+    sn->every = (int64_t)llround(interval / world_dt(w));
     if (sn->every < 1) sn->every = 1;
     snprintf(sn->dir, sizeof sn->dir, "%s/vtk", out_dir);
     if (output_make_dirs(sn->dir, sn->dir, TD_ERR_RUNTIME, err) != TD_OK) return err->status;
     char path[1100];
     snprintf(path, sizeof path, "%s/run.pvd", sn->dir);
     if (!(sn->pvd = vtk_pvd_open(path, err))) return err->status;
-    sn->surface = td_calloc((size_t)(w->shape_count > 0 ? w->shape_count : 1), sizeof *sn->surface);
-    sn->parts = td_calloc((size_t)(w->shape_count > 0 ? w->shape_count : 1), sizeof *sn->parts);
-    for (int i = 0; i < w->shape_count; ++i) {
-        const td_shape *sh = &w->shapes[i];
-        const td_mesh *mesh = sh->geom.kind == TD_SHAPE_MESH ? &w->meshes[sh->geom.u.mesh.mesh.index] : NULL;
-        vtk_shape_surface(&sh->geom, sh->points, mesh, &sn->surface[i]);
-    }
+    int count = world_shape_count(w);
+    sn->surface = td_calloc((size_t)(count > 0 ? count : 1), sizeof *sn->surface);
+    sn->parts = td_calloc((size_t)(count > 0 ? count : 1), sizeof *sn->parts);
+    for (int i = 0; i < count; ++i)
+        vtk_shape_surface(world_shape_spec(w, i), world_shape_points(w, i), world_shape_mesh(w, i), &sn->surface[i]);
     return TD_OK;
 }
 
 static td_status snapshots_write(td_snapshots *sn, const td_world *w, td_error *err)
 {
     int n = 0;
-    for (int i = 0; i < w->shape_count; ++i) {
+    for (int i = 0; i < world_shape_count(w); ++i) {
         if (sn->surface[i].vertex_count == 0) continue;
-        const td_shape *sh = &w->shapes[i];
         sn->parts[n].mesh = &sn->surface[i];
-        sn->parts[n].pose = pose_mul(pose(w->state[sh->body].x, w->state[sh->body].q), sh->geom.local);
-        sn->parts[n].body = sh->body;
+        sn->parts[n].pose = world_shape_pose(w, i);
+        sn->parts[n].body = world_shape_body(w, i);
         ++n;
     }
     char file[64], path[1200];
@@ -230,14 +228,14 @@ static td_status snapshots_write(td_snapshots *sn, const td_world *w, td_error *
         snprintf(file, sizeof file, "bodies_%06d.vtu", sn->index);
         snprintf(path, sizeof path, "%s/%s", sn->dir, file);
         if (vtk_write_meshes(path, sn->parts, n, TD_VTK_RAW, err) != TD_OK ||
-            vtk_pvd_add(sn->pvd, w->time, 1, file, err) != TD_OK)
+            vtk_pvd_add(sn->pvd, world_time(w), 1, file, err) != TD_OK)
             return err->status;
     }
-    if (w->particles) {
+    if (world_particles(w)) {
         snprintf(file, sizeof file, "particles_%06d.vtu", sn->index);
         snprintf(path, sizeof path, "%s/%s", sn->dir, file);
-        if (vtk_write_dem(path, w->particles, TD_VTK_RAW, err) != TD_OK ||
-            vtk_pvd_add(sn->pvd, w->time, 0, file, err) != TD_OK)
+        if (vtk_write_dem(path, world_particles(w), TD_VTK_RAW, err) != TD_OK ||
+            vtk_pvd_add(sn->pvd, world_time(w), 0, file, err) != TD_OK)
             return err->status;
     }
     sn->index += 1;
@@ -247,13 +245,13 @@ static td_status snapshots_write(td_snapshots *sn, const td_world *w, td_error *
 static void snapshots_close(td_snapshots *sn, const td_world *w)
 {
     if (sn->pvd) vtk_pvd_close(sn->pvd);
-    for (int i = 0; sn->surface && i < w->shape_count; ++i) mesh_free(&sn->surface[i]);
+    for (int i = 0; sn->surface && i < world_shape_count(w); ++i) mesh_free(&sn->surface[i]);
     td_free(sn->surface);
     td_free(sn->parts);
 }
 
-/* A soil-bin case: make (or load) the bed, give it to the world, and turn every mesh shape of a
-   moving body into a DEM mesh wall carried by that body (the blade). The bed's statistics go to
+/* A soil-bin case: make (or load) the bed and give it to the world, whose mesh shapes of moving
+   bodies become DEM mesh walls carried by those bodies (the blade; dem_world.c). The bed's statistics go to
    summary.json's "results". Deposition runs before the timed run, as its own DEM system. */
 enum { TD_RUN_VALUES_MAX = 24 };
 static td_status run_attach_soil(td_case *c, td_world *w, const char *out_dir, bool write_outputs,
@@ -272,17 +270,9 @@ static td_status run_attach_soil(td_case *c, td_world *w, const char *out_dir, b
                             derr.msg[0] ? derr.msg : "the soil bed could not be made");
     }
     dem_world_set_particles(w, ps); /* the world owns it from here on, also on error */
-    for (int i = 0; i < w->shape_count; ++i) {
-        const td_shape *sh = &w->shapes[i];
-        if (sh->geom.kind != TD_SHAPE_MESH || w->bodies[sh->body].kind == TD_BODY_FIXED) continue;
-        td_pose p = pose_mul(pose(w->state[sh->body].x, w->state[sh->body].q), sh->geom.local);
-        /* the wall takes the grains' own contact law (material 0 of the bed), as the peer run does */
-        int wall = dem_add_mesh(ps, &w->meshes[sh->geom.u.mesh.mesh.index], p.p, p.q, 0, err);
-        if (wall < 0) {
-            bed_free(&bed);
-            return err->status;
-        }
-        dem_attach_wall(w, wall, sh->body);
+    if (dem_world_attach_body_walls(w, err) != TD_OK) {
+        bed_free(&bed);
+        return err->status;
     }
     int n = 0;
     values[n++] = (td_summary_value){"particles", "1", (double)particles_count(ps)};
@@ -378,38 +368,37 @@ td_status run_case(const td_run_options *opt, td_run_result *result, td_error *e
     sensor_set_sample(set, w);
     if (series) {
         columns_fill(&cols, set);
-        series_write(series, w->time, cols.values);
+        series_write(series, world_time(w), cols.values);
     }
+    td_particles *ps = world_particles(w);
     for (int64_t k = 0; k < steps; ++k) {
         /* particle forces are read only by the snapshots: other steps may keep them in cache */
-        if (w->particles) dem_set_forces_needed(w->particles, vtk && (w->step + 1) % snap.every == 0);
+        if (ps) dem_set_forces_needed(ps, vtk && (world_step_count(w) + 1) % snap.every == 0);
         st = world_step(w, &run_err);
         if (st != TD_OK) break;
         double t0 = td_wall_time();
         sensor_set_sample(set, w);
-        w->profile.seconds[TD_STAGE_SENSORS] += td_wall_time() - t0;
-        w->profile.calls[TD_STAGE_SENSORS] += 1;
-        if (series && (w->step % every == 0 || k + 1 == steps)) {
+        world_profile_add(w, TD_STAGE_SENSORS, td_wall_time() - t0, 1);
+        if (series && (world_step_count(w) % every == 0 || k + 1 == steps)) {
             double t1 = td_wall_time();
             columns_fill(&cols, set);
-            series_write(series, w->time, cols.values);
+            series_write(series, world_time(w), cols.values);
             if (t1 - last_flush > 1.0) {
                 series_flush(series);
                 last_flush = t1;
             }
-            w->profile.seconds[TD_STAGE_OUTPUT] += td_wall_time() - t1;
-            w->profile.calls[TD_STAGE_OUTPUT] += 1;
+            world_profile_add(w, TD_STAGE_OUTPUT, td_wall_time() - t1, 1);
         }
-        if (vtk && w->step % snap.every == 0) {
+        if (vtk && world_step_count(w) % snap.every == 0) {
             double t2 = td_wall_time();
             st = snapshots_write(&snap, w, &run_err);
-            w->profile.seconds[TD_STAGE_OUTPUT] += td_wall_time() - t2;
+            world_profile_add(w, TD_STAGE_OUTPUT, td_wall_time() - t2, 0);
             if (st != TD_OK) break;
         }
-        progress_update(&prog, w->time, w->step);
+        progress_update(&prog, world_time(w), world_step_count(w));
     }
     snapshots_close(&snap, w);
-    progress_finish(&prog, w->time, w->step);
+    progress_finish(&prog, world_time(w), world_step_count(w));
     double wall = td_wall_time() - wall0;
     collect_result(set, w, wall, result);
 
@@ -429,15 +418,16 @@ td_status run_case(const td_run_options *opt, td_run_result *result, td_error *e
             values[value_count++] = (td_summary_value){"tcpca_table2", "m/s^2", tr.a_c_table};
             values[value_count++] = (td_summary_value){"tcpca_eq2", "m/s^2", tr.a_c_eq2};
         }
-        if (w->contact_point_steps > 0 && value_count + 2 <= TD_RUN_VALUES_MAX) {
-            double n = (double)w->contact_point_steps;
+        td_contact_stats cs = world_contact_stats(w);
+        if (cs.point_steps > 0 && value_count + 2 <= TD_RUN_VALUES_MAX) {
+            double n = (double)cs.point_steps;
             values[value_count++] = (td_summary_value){"contact_damping_limited_fraction", "1",
-                                                       (double)w->contact_limited_steps[0] / n};
+                                                       (double)cs.damping_limited / n};
             values[value_count++] = (td_summary_value){"contact_friction_limited_fraction", "1",
-                                                       (double)w->contact_limited_steps[1] / n};
+                                                       (double)cs.friction_limited / n};
         }
         td_integrator_report ir = world_integrator_report(w);
-        if (w->implicit && value_count + 9 <= TD_RUN_VALUES_MAX) {
+        if (ir.is_implicit_active && value_count + 9 <= TD_RUN_VALUES_MAX) {
             values[value_count++] = (td_summary_value){"integrator_substeps", "1", (double)ir.substeps};
             values[value_count++] = (td_summary_value){"integrator_rejected_events", "1", (double)ir.rejected_events};
             values[value_count++] = (td_summary_value){"integrator_rejected_newton", "1", (double)ir.rejected_newton};

@@ -10,7 +10,7 @@
 
 #include <stddef.h>
 
-#include "world_internal.h"
+#include "body.h"
 
 const td_param_desc body_sensor_desc[TD_BODY_SENSOR_PARAM_COUNT] = {
     {"axis", TD_Q_CHOICE, offsetof(td_body_sensor_params, axis), TD_ANY, TD_OPTIONAL, TD_AXIS_Z,
@@ -48,7 +48,7 @@ void body_position_sample(const td_world *w, const td_sensor_spec *s, void *stat
 void body_velocity_sample(const td_world *w, const td_sensor_spec *s, void *state, double *out)
 {
     (void)state;
-    *out = pick(world_point_velocity(w, s->body, body_point_world(w, s)), s, w->state[s->body].q);
+    *out = pick(body_point_velocity(w, s->body, body_point_world(w, s)), s, w->state[s->body].q);
 }
 
 void body_acceleration_sample(const td_world *w, const td_sensor_spec *s, void *state, double *out)

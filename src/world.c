@@ -19,6 +19,7 @@
 #include "body.h"
 #include "contact.h"
 #include "dem.h"
+#include "element_world.h"
 #include "implicit.h"
 #include "element_motor.h"
 #include "law_penalty.h"
@@ -272,35 +273,6 @@ static td_status finalize_mass(td_world *w, int bi, td_error *err)
     return TD_OK;
 }
 
-/* Radius of curvature of a shape for Hertz-type laws (inf: flat). */
-static double shape_curvature_radius(const td_shape *s)
-{
-    switch (s->geom.kind) {
-    case TD_SHAPE_SPHERE: return s->geom.u.sphere.radius;
-    case TD_SHAPE_CYLINDER: return s->geom.u.cylinder.radius;
-    case TD_SHAPE_CAPSULE: return s->geom.u.capsule.radius;
-    default: return INFINITY;
-    }
-}
-
-double world_effective_radius(const td_world *w, int shape_a, int shape_b)
-{
-    double ra = shape_curvature_radius(&w->shapes[shape_a]);
-    double rb = shape_curvature_radius(&w->shapes[shape_b]);
-    double inv = (isfinite(ra) ? 1.0 / ra : 0.0) + (isfinite(rb) ? 1.0 / rb : 0.0);
-    return inv > 0.0 ? 1.0 / inv : INFINITY;
-}
-
-double world_effective_mass(const td_world *w, int a, int b)
-{
-    bool da = a >= 0 && w->bodies[a].kind == TD_BODY_DYNAMIC;
-    bool db = b >= 0 && w->bodies[b].kind == TD_BODY_DYNAMIC;
-    if (da && db) return w->bodies[a].mass * w->bodies[b].mass / (w->bodies[a].mass + w->bodies[b].mass);
-    if (da) return w->bodies[a].mass;
-    if (db) return w->bodies[b].mass;
-    return INFINITY;
-}
-
 /* Moment of inertia of body i about a world axis (inf for the ground and non-dynamic bodies). */
 static double body_axis_inertia(const td_world *w, int i, td_vec3 axis_world)
 {
@@ -361,8 +333,8 @@ static td_status finalize_dt_check(td_world *w, td_error *err)
                                     "touch): add one to \"contacts\", or filter the pair with category/mask",
                                     w->materials[ma].name, w->materials[mb].name, w->bodies[ba].name, w->bodies[bb].name);
             const td_pair_law *p = &w->pair_laws[pl];
-            double m_eff = world_effective_mass(w, ba, bb);
-            double r_eff = world_effective_radius(w, i, j);
+            double m_eff = body_effective_mass(w, ba, bb);
+            double r_eff = contact_effective_radius(w, i, j);
             double t = td_laws[p->law].critical_time(p->params, &w->materials[ma].m, &w->materials[mb].m, m_eff, r_eff);
             if (t < t_min) {
                 t_min = t;
@@ -376,7 +348,7 @@ static td_status finalize_dt_check(td_world *w, td_error *err)
         const td_element *e = &w->elements[i];
         const td_element_info *info = &td_elements[e->kind];
         if (!info->critical_time) continue;
-        double m_eff = world_effective_mass(w, e->a, e->b);
+        double m_eff = body_effective_mass(w, e->a, e->b);
         td_vec3 axis = e->a >= 0 ? quat_rotate(w->state[e->a].q, e->axis_a) : e->axis_a;
         double ia = body_axis_inertia(w, e->a, axis), ib = body_axis_inertia(w, e->b, axis);
         double i_eff = isfinite(ia) && isfinite(ib) ? ia * ib / (ia + ib) : (isfinite(ia) ? ia : ib);
@@ -390,12 +362,7 @@ static td_status finalize_dt_check(td_world *w, td_error *err)
     w->critical_dt = t_min;
     snprintf(w->critical_what, sizeof w->critical_what, "%s", what);
     if (w->spec.integrator == TD_INTEGRATOR_IMPLICIT) return finalize_accuracy_check(w, err);
-    if (isfinite(t_min) && w->spec.dt > TD_DT_SAFETY * t_min)
-        return td_error_set(err, TD_ERR_INPUT,
-                            "dt: %.4g s is above the safe step for %s: its critical time is %.3g s, "
-                            "so use dt <= %.3g s (%.0f %% of it)",
-                            w->spec.dt, what, t_min, TD_DT_SAFETY * t_min, 100.0 * TD_DT_SAFETY);
-    return TD_OK;
+    return law_dt_check(w->spec.dt, t_min, what, err);  /* the grains' check too (particles_material.c) */
 }
 
 td_status world_finalize(td_world *w, td_error *err)
@@ -448,7 +415,7 @@ td_status world_finalize(td_world *w, td_error *err)
     /* 3. elements see the assembled initial poses */
     for (int i = 0; i < w->element_count; ++i) {
         td_element *e = &w->elements[i];
-        td_kin ka = world_kin(w, e->a), kb = world_kin(w, e->b);
+        td_kin ka = body_kin(w, e->a), kb = body_kin(w, e->b);
         if (td_elements[e->kind].init) td_elements[e->kind].init(e, &ka, &kb);
     }
     /* 4. collision objects, 5. the step-size check */
@@ -460,41 +427,6 @@ td_status world_finalize(td_world *w, td_error *err)
 }
 
 /* ---- step ----------------------------------------------------------------------------------- */
-
-/* Elements are independent given the bodies' states (each writes only its own report and
-   state), so they run on threads, each into its own pair of wrench slots; the sums onto the bodies
-   then go in element order, so 1 and 2 threads give the same bytes. */
-/* From this many elements: a vehicle's ~60 bushings take ~10 us, less than what a thread team's
-   fork and join cost on a busy machine (measured: 1 thread 11 us/step, 2 threads 290 us/step on
-   the weeder under load 5), so they stay serial */
-enum { TD_ELEMENTS_PARALLEL_MIN = 512 };
-
-void world_elements_apply(td_world *w, double t, double dt)
-{
-    int n = w->element_count;
-    if (n == 0) return;
-    TD_RESERVE(w->element_wrench, w->element_wrench_capacity, 2 * n);
-    td_wrench *wr = w->element_wrench;
-#pragma omp parallel for schedule(static) if (n >= TD_ELEMENTS_PARALLEL_MIN)
-    for (int i = 0; i < n; ++i) {
-        td_element *e = &w->elements[i];
-        td_kin ka = world_kin(w, e->a), kb = world_kin(w, e->b);
-        wr[2 * i] = (td_wrench){v3_zero(), v3_zero()};
-        wr[2 * i + 1] = (td_wrench){v3_zero(), v3_zero()};
-        td_elements[e->kind].force(e, &ka, &kb, t, dt, &wr[2 * i], &wr[2 * i + 1]);
-    }
-    for (int i = 0; i < n; ++i) {
-        const td_element *e = &w->elements[i];
-        if (e->a >= 0) {
-            w->load[e->a].force = v3_add(w->load[e->a].force, wr[2 * i].force);
-            w->load[e->a].torque = v3_add(w->load[e->a].torque, wr[2 * i].torque);
-        }
-        if (e->b >= 0) {
-            w->load[e->b].force = v3_add(w->load[e->b].force, wr[2 * i + 1].force);
-            w->load[e->b].torque = v3_add(w->load[e->b].torque, wr[2 * i + 1].torque);
-        }
-    }
-}
 
 #define TD_TIMED(w, stage, call)                                   \
     do {                                                           \
@@ -519,7 +451,7 @@ td_status world_step(td_world *w, td_error *err)
     int found = 0;
     TD_TIMED(w, TD_STAGE_BROADPHASE, found = collide_find(w->collide, w, &w->found, &w->found_capacity));
     TD_TIMED(w, TD_STAGE_CONTACTS, contact_update(w, found); contact_apply(w));
-    TD_TIMED(w, TD_STAGE_ELEMENTS, world_elements_apply(w, w->time, w->spec.dt));
+    TD_TIMED(w, TD_STAGE_ELEMENTS, element_world_apply(w, w->time, w->spec.dt));
     if (w->particles) TD_TIMED(w, TD_STAGE_PARTICLES, st = dem_world_forces(w, err));  /* DEM hook */
     if (st == TD_OK) TD_TIMED(w, TD_STAGE_INTEGRATE, st = body_integrate(w, err));
     if (w->particles && st == TD_OK) TD_TIMED(w, TD_STAGE_INTEGRATE, dem_world_integrate(w));  /* DEM hook */
@@ -540,7 +472,7 @@ void world_evaluate_loads(td_world *w)
     double *hist = td_alloc((size_t)(w->contact_count > 0 ? w->contact_count : 1) * sizeof w->contacts[0].history);
     for (int i = 0; i < w->contact_count; ++i) memcpy(hist + (size_t)i * TD_HISTORY_MAX, w->contacts[i].history, sizeof w->contacts[i].history);
     contact_apply(w);
-    world_elements_apply(w, w->time, w->spec.dt);
+    element_world_apply(w, w->time, w->spec.dt);
     for (int i = 0; i < w->contact_count; ++i) memcpy(w->contacts[i].history, hist + (size_t)i * TD_HISTORY_MAX, sizeof w->contacts[i].history);
     td_free(hist);
     for (int i = 0; i < w->element_count; ++i) memcpy(w->elements[i].state, saved + (size_t)i * TD_ELEMENT_STATE_MAX, sizeof w->elements[i].state);
@@ -564,6 +496,7 @@ td_integrator_report world_integrator_report(const td_world *w)
         r.analyses = s.analyses;
         r.smallest_substep = w->spec.dt / (double)((int64_t)1 << s.smallest_level);
         r.max_correction = s.max_correction;
+        r.is_implicit_active = true;
     }
     return r;
 }
@@ -587,3 +520,32 @@ td_pose world_body_pose(const td_world *w, td_body_id id)
 td_vec3 world_body_velocity(const td_world *w, td_body_id id) { return w->state[id.index].v; }
 td_vec3 world_body_angular_velocity(const td_world *w, td_body_id id) { return w->state[id.index].w; }
 const char *world_body_name(const td_world *w, td_body_id id) { return w->bodies[id.index].name; }
+
+const td_profile *world_profile(const td_world *w) { return &w->profile; }
+void world_profile_add(td_world *w, td_stage stage, double seconds, int64_t calls)
+{
+    w->profile.seconds[stage] += seconds;
+    w->profile.calls[stage] += calls;
+}
+
+td_contact_stats world_contact_stats(const td_world *w)
+{
+    return (td_contact_stats){w->contact_point_steps, w->contact_limited_steps[0], w->contact_limited_steps[1]};
+}
+
+int world_shape_count(const td_world *w) { return w->shape_count; }
+const td_shape_spec *world_shape_spec(const td_world *w, int shape) { return &w->shapes[shape].geom; }
+const td_vec3 *world_shape_points(const td_world *w, int shape) { return w->shapes[shape].points; }
+const td_mesh *world_shape_mesh(const td_world *w, int shape)
+{
+    const td_shape *sh = &w->shapes[shape];
+    return sh->geom.kind == TD_SHAPE_MESH ? &w->meshes[sh->geom.u.mesh.mesh.index] : NULL;
+}
+int world_shape_body(const td_world *w, int shape) { return w->shapes[shape].body; }
+td_pose world_shape_pose(const td_world *w, int shape)
+{
+    const td_shape *sh = &w->shapes[shape];
+    return pose_mul(pose(w->state[sh->body].x, w->state[sh->body].q), sh->geom.local);
+}
+
+struct td_particles *world_particles(const td_world *w) { return w->particles; }

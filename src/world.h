@@ -12,6 +12,31 @@
 #include "types.h"
 
 typedef struct td_world td_world;
+struct td_particles;
+
+/* The stages of a step (SPEC 1), each timed into the world's profile for --profile. */
+typedef enum td_stage {
+    TD_STAGE_BROADPHASE = 0, /* broad- and narrowphase of body shapes (collide_find) */
+    TD_STAGE_CONTACTS,       /* history matching and contact laws */
+    TD_STAGE_ELEMENTS,       /* bushings, joints, springs, motors */
+    TD_STAGE_PARTICLES,      /* DEM: neighbour lists, pair and wall forces */
+    TD_STAGE_TERRAIN,        /* continuum soil */
+    TD_STAGE_INTEGRATE,      /* symplectic Euler (explicit); DEM grains */
+    TD_STAGE_JACOBIAN,       /* implicit: assembling the Jacobian from elements and contacts */
+    TD_STAGE_FACTOR,         /* implicit: sparse LU factorisation (KLU) */
+    TD_STAGE_SOLVE,          /* implicit: sparse triangular solves */
+    TD_STAGE_SENSORS,        /* sampling, filters, statistics */
+    TD_STAGE_OUTPUT,         /* series.csv, vtk */
+    TD_STAGE_COUNT
+} td_stage;
+
+typedef struct td_profile {
+    double seconds[TD_STAGE_COUNT];  /* s  wall time spent in each stage */
+    int64_t calls[TD_STAGE_COUNT];   /* 1  times each stage ran */
+} td_profile;
+
+/* Short names of the stages ("collide", "contacts", ...), for --profile and summary.json. */
+extern const char *const td_stage_names[TD_STAGE_COUNT];
 
 td_world *world_create(const td_world_spec *spec);
 void world_destroy(td_world *world);
@@ -57,6 +82,8 @@ typedef struct td_integrator_report {
     double max_correction;       /* m/s implicit: the largest final Newton correction accepted */
     double tolerance;            /* m/s implicit: Newton's tolerance */
     double explicit_limit;       /* s  the step an explicit run would need (20 % of the critical time) */
+    bool is_implicit_active;     /* the implicit integrator steps this world (implicit, with bodies):
+                                    the implicit counts above are its */
 } td_integrator_report;
 td_integrator_report world_integrator_report(const td_world *world);
 
@@ -76,5 +103,35 @@ td_vec3 world_body_velocity(const td_world *world, td_body_id id);
 td_vec3 world_body_angular_velocity(const td_world *world, td_body_id id);
 const char *world_body_name(const td_world *world, td_body_id id);
 
+
+/* Wall seconds and calls per stage since the world was created. */
+const td_profile *world_profile(const td_world *world);
+/* Books work done outside world_step (the caller's sensors and output) under stage. */
+void world_profile_add(td_world *world, td_stage stage, double seconds, int64_t calls);
+
+/* Contact points summed over the steps run, and of those the points where a rate limit capped the
+   normal dashpot or the friction (summary.json's contact_*_limited_fraction). */
+typedef struct td_contact_stats {
+    int64_t point_steps;
+    int64_t damping_limited;
+    int64_t friction_limited;
+} td_contact_stats;
+td_contact_stats world_contact_stats(const td_world *world);
+
+/* Shape queries (VTK snapshots). Shapes are numbered 0..world_shape_count-1 in the order added. */
+int world_shape_count(const td_world *world);
+/* Kind, local pose, material, dimensions, as given to world_add_shape. */
+const td_shape_spec *world_shape_spec(const td_world *world, int shape);
+/* Convex hull points in the shape frame (NULL unless a hull). */
+const td_vec3 *world_shape_points(const td_world *world, int shape);
+/* The mesh of a mesh shape (NULL for the other kinds). */
+const td_mesh *world_shape_mesh(const td_world *world, int shape);
+/* Index of the body that carries the shape. */
+int world_shape_body(const td_world *world, int shape);
+/* World pose of the shape frame: body pose * shape local pose. */
+td_pose world_shape_pose(const td_world *world, int shape);
+
+/* The DEM soil given to the world (dem_world_set_particles, dem.h), or NULL. */
+struct td_particles *world_particles(const td_world *world);
 
 #endif

@@ -66,28 +66,6 @@ typedef struct td_contact {
     double history[TD_HISTORY_MAX];
 } td_contact;
 
-typedef enum td_stage {
-    TD_STAGE_BROADPHASE = 0, /* broad- and narrowphase of body shapes (collide_find) */
-    TD_STAGE_CONTACTS,       /* history matching and contact laws */
-    TD_STAGE_ELEMENTS,       /* bushings, joints, springs, motors */
-    TD_STAGE_PARTICLES,      /* DEM: neighbour lists, pair and wall forces */
-    TD_STAGE_TERRAIN,        /* continuum soil */
-    TD_STAGE_INTEGRATE,      /* symplectic Euler (explicit); DEM grains */
-    TD_STAGE_JACOBIAN,       /* implicit: assembling the Jacobian from elements and contacts */
-    TD_STAGE_FACTOR,         /* implicit: sparse LU factorisation (KLU) */
-    TD_STAGE_SOLVE,          /* implicit: sparse triangular solves */
-    TD_STAGE_SENSORS,        /* sampling, filters, statistics */
-    TD_STAGE_OUTPUT,         /* series.csv, vtk */
-    TD_STAGE_COUNT
-} td_stage;
-
-typedef struct td_profile {
-    double seconds[TD_STAGE_COUNT];
-    int64_t calls[TD_STAGE_COUNT];
-} td_profile;
-
-extern const char *const td_stage_names[TD_STAGE_COUNT];
-
 struct td_world {
     td_world_spec spec;
     double time;             /* s */
@@ -161,21 +139,5 @@ static inline bool world_shapes_can_touch(const td_world *world, int a, int b)
         return false;
     return (sa->geom.category & sb->geom.mask) != 0 && (sb->geom.category & sa->geom.mask) != 0;
 }
-
-/* Every element's wrenches at time t over a step dt, summed onto the bodies in element order. */
-void world_elements_apply(td_world *world, double t, double dt);
-
-/* Effective mass of bodies a and b (kg; the dynamic one's mass against a non-dynamic one, inf when
-   neither is dynamic) and effective radius of curvature of shapes a and b (m; inf for flat pairs). */
-double world_effective_mass(const td_world *world, int body_a, int body_b);
-double world_effective_radius(const td_world *world, int shape_a, int shape_b);
-
-/* The kinematic state of body index i as elements and laws see it (the ground for i < 0). */
-td_kin world_kin(const td_world *world, int body);
-/* Velocity of the material point of body i at world point p (zero for the ground). */
-td_vec3 world_point_velocity(const td_world *world, int body, td_vec3 p);
-/* Adds a force at world point p on body i (no-op for the ground). Fixed and prescribed bodies
-   accumulate it as their reaction load but are not moved by it. */
-void world_apply_force(td_world *world, int body, td_vec3 force, td_vec3 p);
 
 #endif

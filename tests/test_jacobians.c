@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "body.h"
 #include "bushing.h"
 #include "contact.h"
 #include "element.h"
@@ -320,7 +321,7 @@ static void contact_chain_case(const char *law_name, const void *params, size_t 
     td_rng r = td_rng_seed(21);
     for (int i = 0; i < n; ++i)
         for (int k = 0; k < 3; ++k) hist0[i * TD_HISTORY_MAX + k] = td_rng_uniform(&r, -2e-7, 2e-7);
-    td_kin k0[2] = {world_kin(w, 0), world_kin(w, 1)};
+    td_kin k0[2] = {body_kin(w, 0), body_kin(w, 1)};
     k0[0].v = v3(0.01, -0.004, 0.002), k0[0].w = v3(0.1, 0.2, -0.3);
     k0[1].v = v3(0.005, 0.008, -0.02), k0[1].w = v3(-0.2, 0.1, 0.05);
     /* the analytic Jacobian at k0 */
