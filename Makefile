@@ -3,10 +3,15 @@
 # `make demo` runs cases/weeder_exciter_g5.json end to end (scripts/demo.sh); `make bench` runs the
 # benchmarks; `make deps` installs packages.
 #
-# Sources are picked up by wildcard, so a new module is a new file and no Makefile edit:
-#   src/*.c src/io/*.c src/analytic/*.c kernels/*.c  -> libtrackdem.a (+ src/fcl_bridge.cpp)
-#   src/main.c                                        -> trackdem
-#   tests/test_<name>.c                               -> one cmocka binary per module
+# Sources are picked up by wildcard, so a new module is a new file and no Makefile edit, and a new
+# subsystem folder under src/ is picked up the same way (docs/DEVELOPING.md, "The house"):
+#   src/*/*.c src/*/*/*.c kernels/*.c  -> libtrackdem.a (+ src/*/*.cpp: src/mb/fcl_bridge.cpp)
+#   src/cli/main.c                     -> trackdem
+#   bench/*.c                          -> linked into trackdem and the tests, not into the library
+#                                         (the scenes `trackdem bench` and small-N tests share)
+#   tests/test_<name>.c                -> one cmocka binary per module
+# Includes name a header by its path under src/ ("mb/world.h") unless it sits in the same folder,
+# and kernels/ headers by their name.
 
 # The outer make checks the Debian packages first, then runs the real build in an inner make, so
 # that pkg-config and mpicc are asked only once the packages are there (a fresh machine has none).
@@ -32,13 +37,13 @@ WARN     := -Wall -Wextra -Werror
 CFLAGS_  := -std=c11 $(OPT) -g $(WARN) -fopenmp -D_DEFAULT_SOURCE -MMD -MP
 # The kernel boundary (docs/DEVELOPING.md, STYLE 1): kernels/ sees only kernels/ and the C library
 # (-Ikernels, no package or MPI flags) and holds no threading: its rule refuses `omp parallel`,
-# omp_* calls and __atomic builtins (the threads and the work stealing are src/dem_parallel.c's).
+# omp_* calls and __atomic builtins (the threads and the work stealing are src/dem/dem_parallel.c's).
 # Everything else sees src/ and kernels/.
 SRC_INC  := -Isrc -Ikernels
 KERN_INC := -Ikernels
 KERN_THREADING := pragma omp (parallel|for|barrier|critical|atomic|single|master|task)|omp_[a-z_]+\(|__atomic_|<omp\.h>
 CXXFLAGS_:= -std=c++17 $(OPT) -g $(WARN) -fopenmp -Isrc -Ikernels -MMD -MP
-# SuiteSparse KLU (the implicit integrator's sparse LU, src/linsolve.c): Debian's 5.12 ships no
+# SuiteSparse KLU (the implicit integrator's sparse LU, src/mb/linsolve.c): Debian's 5.12 ships no
 # pkg-config file, so its include directory and libraries are named here.
 KLU_LIBS := -lklu -lamd -lcolamd -lbtf -lsuitesparseconfig
 LDLIBS_   = $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lfcl -lccd -lcjson -lcmocka -lgsl -lgslcblas) $(KLU_LIBS) -lstdc++ -lm
@@ -59,7 +64,7 @@ ifeq ($(SAN),1)
   LDFLAGS_ += $(SANFLAGS)
 endif
 # The DEM kernels (kernels/dem_pair.c, see there; the plane-wall scan and the block move of dem_wall.c
-# and dem_integrate.c; and the fused step's chunk loop in src/dem_parallel.c, which inlines the
+# and dem_integrate.c; and the fused step's chunk loop in src/dem/dem_parallel.c, which inlines the
 # kernels' per-particle moves) are written for the vectoriser: sqrt
 # without errno and divisions that may be computed in every lane (no FP traps): neither changes a
 # result, only errno and exception flags. Plus the build machine's vector ISA
@@ -68,14 +73,15 @@ endif
 # vectorisation) changes no result either: no fast-math.
 DEM_ARCH ?= -march=native
 $(BUILD)/kernels/dem_pair.o: CFLAGS_ += -O3 -fno-math-errno -fno-trapping-math $(DEM_ARCH)
-$(BUILD)/kernels/dem_wall.o $(BUILD)/kernels/dem_integrate.o $(BUILD)/src/dem_parallel.o: CFLAGS_ += -O3 $(DEM_ARCH)
+$(BUILD)/kernels/dem_wall.o $(BUILD)/kernels/dem_integrate.o $(BUILD)/src/dem/dem_parallel.o: CFLAGS_ += -O3 $(DEM_ARCH)
 CFLAGS_   += $(CFLAGS)
 CXXFLAGS_ += $(CXXFLAGS)
 LDFLAGS_  += -fopenmp $(LDFLAGS)
 
-LIB_C    := $(filter-out src/main.c,$(wildcard src/*.c src/io/*.c src/analytic/*.c kernels/*.c bench/*.c))
-LIB_CXX  := $(wildcard src/*.cpp)
+LIB_C    := $(filter-out src/cli/main.c,$(wildcard src/*.c src/*/*.c src/*/*/*.c kernels/*.c))
+LIB_CXX  := $(wildcard src/*.cpp src/*/*.cpp src/*/*/*.cpp)
 LIB_OBJ  := $(LIB_C:%.c=$(BUILD)/%.o) $(LIB_CXX:%.cpp=$(BUILD)/%.o)
+BENCH_OBJ:= $(patsubst %.c,$(BUILD)/%.o,$(wildcard bench/*.c))
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 
@@ -91,7 +97,7 @@ all: $(TRACKDEM)
 $(BUILD)/kernels/%.o: kernels/%.c
 	@mkdir -p $(dir $@)
 	@! grep -nE '$(KERN_THREADING)' $< $(wildcard kernels/*.h) || \
-	  { echo "kernels/: threading found above; it belongs in src/ (src/dem_parallel.c)"; exit 1; }
+	  { echo "kernels/: threading found above; it belongs in src/ (src/dem/dem_parallel.c)"; exit 1; }
 	$(CC) $(CFLAGS_) $(KERN_INC) -c $< -o $@
 $(BUILD)/%.o: %.c
 	@mkdir -p $(dir $@)
@@ -104,10 +110,10 @@ $(BUILD)/libtrackdem.a: $(LIB_OBJ)
 	@rm -f $@
 	ar rcs $@ $^
 
-$(TRACKDEM): $(BUILD)/src/main.o $(BUILD)/libtrackdem.a
+$(TRACKDEM): $(BUILD)/src/cli/main.o $(BENCH_OBJ) $(BUILD)/libtrackdem.a
 	$(CXX) $(LDFLAGS_) -o $@ $^ $(LDLIBS_)
 
-$(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/libtrackdem.a
+$(BUILD)/tests/%: $(BUILD)/tests/%.o $(BENCH_OBJ) $(BUILD)/libtrackdem.a
 	$(CXX) $(LDFLAGS_) -o $@ $^ $(LDLIBS_)
 
 # The suite: every tests/test_*.c binary, then one closing line "N passed, N failed".

@@ -7,7 +7,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "dem.h"
+#include "dem/dem.h"
 
 /* Cache file: magic, version, n, the 6 n doubles, and an FNV-1a checksum of those bytes. */
 #define SETTLE_MAGIC "tdsettle"

@@ -10,7 +10,7 @@
 #ifndef TD_BENCH_DEM_SETTLE_H
 #define TD_BENCH_DEM_SETTLE_H
 
-#include "particles.h"
+#include "dem/particles.h"
 
 enum { TD_SETTLE_BASE_N = 25600 };
 #define TD_SETTLE_BASE_L 0.24      /* m   lateral period of the base bed */

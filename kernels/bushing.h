@@ -20,7 +20,7 @@
  * wheels carries no bending preload; the bending springs rest at parallel axes.
  * Both forces act at the anchors' midpoint, so the pair has no net moment about any point
  * (Newton's third law holds for torques as well as forces even while the anchors are apart).
- * The kernel is pure: the element (src/element.c) turns body poses into this input.
+ * The kernel is pure: the element (src/mb/element.c) turns body poses into this input.
  */
 #ifndef TD_BUSHING_H
 #define TD_BUSHING_H
@@ -154,7 +154,7 @@ static inline double bushing_critical_time(const td_bushing_params *p, double m_
 /* Derivatives of bushing_force's outputs (force F on b and couple C on b) with respect to its
    kinematic inputs, at the same input: d = p_b - p_a and v = v_b - v_a (the anchors' offset and
    its rate), the axes u_a, u_b, the references ref_a, ref_b and w_rel = w_b - w_a. The element
-   (src/element.c) chains them to the bodies' coordinates for the implicit integrator. Exact,
+   (src/mb/element.c) chains them to the bodies' coordinates for the implicit integrator. Exact,
    including the turning of the shared axis n = (u_a + u_b)/|u_a + u_b| and the atan2 of the pin
    angle (tests/test_jacobians.c checks every block against central differences). */
 typedef struct td_bushing_jacobian {

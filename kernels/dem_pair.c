@@ -1,7 +1,7 @@
 /* kernels/dem_pair.c: the pair rows, the gather, and the batched kernel (see dem_pair.h and, for the
  * batch, dem_pair_batch.h). The batch's instruction-set passes come from dem_pair_avx512.h or
  * dem_pair_portable.h, chosen by the build's ISA; the threads that run the rows are src/'s
- * (src/dem_parallel.c).
+ * (src/dem/dem_parallel.c).
  */
 #include "dem_pair.h"
 

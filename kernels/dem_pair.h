@@ -31,7 +31,7 @@
 #include "law_rolling.h"
 
 /* Per material pair constants of the pair and wall kernels: the Hertz-Mindlin law's (law_hertz.h)
-   and the added laws' (0 = none, set by the owner: src/particles_material.c). */
+   and the added laws' (0 = none, set by the owner: src/dem/particles_material.c). */
 typedef struct td_dem_pair_coef {
     td_hertz_coef hertz;  /*             the base law, regrouped (hertz_coef) */
     double mu_r;          /* 1           EPSD rolling friction (law_rolling.h; 0 = none) */
@@ -233,7 +233,7 @@ typedef struct td_dem_gather_arrays {
     int fbase;                      /* particle i's force and torque are at [i - fbase] */
     int count;
 } td_dem_gather_arrays;
-/* The gather of particle i (serial; src/dem_parallel.c runs it over the particles). */
+/* The gather of particle i (serial; src/dem/dem_parallel.c runs it over the particles). */
 void dem_gather_one(const td_dem_gather_arrays *g, int i);
 
 #endif

@@ -32,7 +32,7 @@ typedef enum td_dem_wall_kind {
     TD_DEM_WALL_KIND_COUNT
 } td_dem_wall_kind;
 
-/* Triangle bins of a mesh wall (built by src/dem_mesh.c), a uniform grid in the mesh's own frame.
+/* Triangle bins of a mesh wall (built by src/dem/dem_mesh.c), a uniform grid in the mesh's own frame.
    Each triangle is listed, in ascending order, in every cell its local AABB inflated by `inflate`
    overlaps. A sphere whose radius is at most `radius` (< inflate) touches a triangle only if its
    centre lies in that inflated box, so the triangles of the centre's cell are all it can touch; a
@@ -129,7 +129,7 @@ typedef struct td_dem_wall_arrays {
 } td_dem_wall_arrays;
 
 /* Block b (serial): zeroes its particles' f, t, adds every wall contact, fills the block's
-   block_sum; returns the number of wall contacts. src/dem_parallel.c runs the blocks. */
+   block_sum; returns the number of wall contacts. src/dem/dem_parallel.c runs the blocks. */
 int dem_wall_forces_block(const td_dem_wall_arrays *a, int b);
 
 /* The law at one contact of particle i with wall pl: unit normal n from the wall to the particle,

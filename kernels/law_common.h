@@ -18,7 +18,7 @@
  * resistance writes `torque` from the normal force and k_t that came before it.
  *
  * Every law also supplies a critical-time estimate sqrt(m/k) for the loader's dt check
- * (SPEC 2.1): a new law cannot skip it because the registry row requires it (src/law.c).
+ * (SPEC 2.1): a new law cannot skip it because the registry row requires it (src/mb/law.c).
  */
 #ifndef TD_LAW_COMMON_H
 #define TD_LAW_COMMON_H

@@ -255,7 +255,7 @@ extern const int hertz_params_desc_count;
 void hertz_batch(const void *params, int count, const td_contact_input *in, double *history,
                  td_contact_output *out, int history_stride);
 
-/* Critical time: Hertz stiffness is depth-dependent, so the dt check (src/law.c, the law table's
+/* Critical time: Hertz stiffness is depth-dependent, so the dt check (src/mb/law.c, the law table's
    hertz_mindlin row, for bodies and grains alike) uses a Rayleigh time from density, E and nu. */
 
 /* The derivatives of hertz_mindlin_force (law_common.h); history before the call. k_n d, S_t and

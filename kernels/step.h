@@ -1,4 +1,4 @@
-/* kernels/step.h: RecurDyn's STEP function, shared by the engine (prescribed motion, src/core.h)
+/* kernels/step.h: RecurDyn's STEP function, shared by the engine (prescribed motion, src/core/core.h)
  * and the kernels (penalty damping ramp, motor speed profile), so that one cubic serves both.
  */
 #ifndef TD_STEP_H

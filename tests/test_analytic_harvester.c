@@ -11,7 +11,7 @@
 #include "test_util.h"
 
 #include "analytic/harvester.h"
-#include "core.h"
+#include "core/core.h"
 
 typedef struct crossing_ctx {
     int which;        /* state index watched */

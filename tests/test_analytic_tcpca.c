@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "analytic/tcpca.h"
-#include "core.h"
+#include "core/core.h"
 
 /* weeder-exciter Table 2: V_c(max) (m/s), V_c(test) (m/s), H_R (mm), TCPCA (m/s^2) */
 static const double table2[9][4] = {

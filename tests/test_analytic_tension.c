@@ -13,7 +13,7 @@
 #include <unistd.h>
 
 #include "analytic/tension.h"
-#include "core.h"
+#include "core/core.h"
 #include "io/case.h"
 #include "io/case_analytic.h"
 

@@ -16,8 +16,8 @@
 
 #include <string.h>
 
-#include "anova.h"
-#include "doe.h"
+#include "study/anova.h"
+#include "study/doe.h"
 
 static void test_anova_montgomery_plasma_etch(void **state)
 {

@@ -6,10 +6,10 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "deposit.h"
+#include "dem/deposit.h"
+#include "io/bed.h"
 #include "io/case.h"
 #include "io/case_particles.h"
-#include "io/bed.h"
 
 static char path[256];
 

@@ -16,13 +16,13 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "core.h"
+#include "core/core.h"
 #include "io/case.h"
-#include "collide.h"
-#include "law.h"
-#include "sensor.h"
-#include "sensor_kinds.h"
-#include "world.h"
+#include "mb/collide.h"
+#include "mb/law.h"
+#include "mb/world.h"
+#include "sensor/sensor.h"
+#include "sensor/sensor_kinds.h"
 
 static const char base_case[] =
     "{\"why\": \"a ball above a plate: every section once\",\n"
@@ -170,7 +170,7 @@ static void test_case_base_accepted_and_converted(void **state)
     assert_int_equal(c.sensor_count, 3);
     assert_int_equal(c.sensors[0].kind, sensor_kind_find("body_position"));
     assert_int_equal(c.sensors[0].body, 1);
-    /* a body sensor's own params (src/sensor_body.c), read through its descriptor table */
+    /* a body sensor's own params (src/sensor/sensor_body.c), read through its descriptor table */
     const td_body_sensor_params *bp[3];
     for (int i = 0; i < 3; ++i) bp[i] = c.sensors[i].params;
     assert_close(bp[0]->axis, TD_AXIS_Z, 0, 0);  /* default */

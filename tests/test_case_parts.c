@@ -13,7 +13,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "core.h"
+#include "core/core.h"
 #include "io/case.h"
 
 static char tmpdir[256];

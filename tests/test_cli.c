@@ -1,10 +1,10 @@
 /* tests/test_cli.c: the command line as a user meets it (SPEC 3, 4): exit codes, messages on
  * stderr, and nothing written on bad input. Runs the real binary ($TRACKDEM, set by
  * scripts/run_tests.sh) in a scratch folder. */
-#include "test_util.h"
 #include "test_scratch.h"
+#include "test_util.h"
 
-#include "core.h"
+#include "core/core.h"
 
 #include <cJSON.h>
 #include <math.h>

@@ -19,13 +19,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "fcl_bridge.h"
-#include "manifold.h"
-#include "law.h"
 #include "law_hertz.h"
-#include "shape.h"
-#include "world.h"
-#include "world_internal.h"
+#include "manifold.h"
+#include "mb/fcl_bridge.h"
+#include "mb/law.h"
+#include "mb/shape.h"
+#include "mb/world.h"
+#include "mb/world_internal.h"
 
 #include <time.h>
 

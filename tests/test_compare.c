@@ -8,8 +8,8 @@
  *  - cases the comparison cannot use: exit 2, a message naming the file and what is missing, and
  *    nothing written.
  */
-#include "test_util.h"
 #include "test_scratch.h"
+#include "test_util.h"
 
 #include <math.h>
 #include <stdbool.h>
@@ -22,7 +22,7 @@
 #include "analytic/harvester.h"
 #include "analytic/tcpca.h"
 #include "analytic/tension.h"
-#include "compare.h"
+#include "study/compare.h"
 
 static int setup(void **state)
 {

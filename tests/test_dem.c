@@ -9,10 +9,10 @@
 #include <omp.h>
 #endif
 
-#include "dem.h"
+#include "dem/dem.h"
+#include "dem/particles_internal.h" /* tests read the layout (STYLE 3) */
 #include "dem_pair.h"
-#include "world_internal.h"
-#include "particles_internal.h" /* tests read the layout (STYLE 3) */
+#include "mb/world_internal.h"
 
 static const td_material glass = {2500, 5e6, 0.3};  /* the peer case's spheres */
 

@@ -11,10 +11,10 @@
 #include <omp.h>
 #endif
 
-#include "dem.h"
+#include "dem/dem.h"
+#include "dem/dem_parallel.h"
+#include "dem/particles_internal.h" /* tests read the layout (STYLE 3) */
 #include "dem_pair.h"
-#include "dem_parallel.h"
-#include "particles_internal.h" /* tests read the layout (STYLE 3) */
 
 static const td_material glass = {2500, 5e6, 0.3};
 

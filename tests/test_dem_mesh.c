@@ -1,15 +1,15 @@
-/* tests/test_dem_mesh.c: triangle bins of mesh walls (src/dem_mesh.h) against the full triangle
+/* tests/test_dem_mesh.c: triangle bins of mesh walls (src/dem/dem_mesh.h) against the full triangle
  * loop, one contact per mesh feature with the bins on, thread independence, and bins that follow
  * the largest radius. */
 #include "test_util.h"
 
 #include <string.h>
 
-#include "dem.h"
-#include "dem_mesh.h"
-#include "particles.h"
+#include "dem/dem.h"
+#include "dem/dem_mesh.h"
+#include "dem/particles.h"
+#include "dem/particles_internal.h" /* tests read the layout (STYLE 3) */
 #include "quat.h"
-#include "particles_internal.h" /* tests read the layout (STYLE 3) */
 
 static const td_material soil = {2500.0, 5e6, 0.3};
 

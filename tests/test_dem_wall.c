@@ -4,10 +4,10 @@
 
 #include <string.h>
 
+#include "dem/dem.h"
+#include "dem/particles.h"
 #include "io/case.h"
 #include "io/case_particles.h"
-#include "dem.h"
-#include "particles.h"
 
 /* A sphere pressed into a plane to depth d, at rest, spinning at w0 about y; e = 1 (no normal or
    tangential damping) and mu, mu_r large (no Coulomb or rolling cap). One force evaluation from

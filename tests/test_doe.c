@@ -4,7 +4,7 @@
 
 #include <string.h>
 
-#include "doe.h"
+#include "study/doe.h"
 
 /* Strength 2: in every pair of columns every pair of levels occurs run_count / levels^2 times, and
    every level occurs run_count / levels times in each column. */

@@ -7,9 +7,9 @@
 #include <string.h>
 
 #include "bushing.h"
-#include "element.h"
 #include "element_motor.h"
 #include "element_spring.h"
+#include "mb/element.h"
 #include "quat.h"
 #include "step.h"
 

@@ -18,15 +18,15 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "body.h"
 #include "bushing.h"
-#include "contact.h"
-#include "element.h"
 #include "element_motor.h"
 #include "element_spring.h"
 #include "law_hertz.h"
 #include "law_linear.h"
 #include "law_penalty.h"
+#include "mb/body.h"
+#include "mb/contact.h"
+#include "mb/element.h"
 #include "world_builders.h"
 
 static const double FD_STEP = 1e-6;

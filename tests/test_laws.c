@@ -9,12 +9,12 @@
 
 #include <string.h>
 
-#include "law.h"
 #include "law_cohesion.h"
 #include "law_hertz.h"
 #include "law_linear.h"
 #include "law_penalty.h"
 #include "law_rolling.h"
+#include "mb/law.h"
 
 #define TD_PI_TEST 3.14159265358979323846
 

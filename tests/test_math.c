@@ -1,7 +1,7 @@
 /* tests/test_math.c: vec3/quat/mat3 identities and the STEP ramp. */
 #include "test_util.h"
 
-#include "core.h"
+#include "core/core.h"
 #include "quat.h"
 
 static void test_quat_rotation_matches_matrix(void **state)

@@ -14,7 +14,7 @@
 
 #include "analytic/tension.h"
 #include "bekker.h"
-#include "core.h"
+#include "core/core.h"
 #include "janosi.h"
 #include "mckyes.h"
 

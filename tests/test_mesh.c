@@ -12,7 +12,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "mesh.h"
+#include "mb/mesh.h"
 
 /* Signed volume by the divergence theorem: 6 m^3 when all triangles face outwards. */
 static double mesh_signed_volume(const td_mesh *m)

@@ -4,9 +4,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dem/particles.h"
+#include "dem/particles_internal.h" /* tests read the layout (STYLE 3) */
 #include "dem_pair.h"
-#include "particles.h"
-#include "particles_internal.h" /* tests read the layout (STYLE 3) */
 
 /* A random polydisperse cloud in a box periodic in x and y. */
 static td_particles *make_cloud(int n, uint64_t seed, bool px, bool py)

@@ -7,8 +7,8 @@
  * - amplitude: the mean over periods of the largest |x|, on signals whose per-period maxima are known;
  * - bad sensor specs: file, JSON path and what was expected, exit code 2.
  */
-#include "test_util.h"
 #include "test_scratch.h"
+#include "test_util.h"
 
 #include <cJSON.h>
 #include <stdlib.h>
@@ -16,14 +16,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "element.h"
+#include "cli/run.h"
 #include "io/case.h"
-#include "run.h"
-#include "sensor.h"
-#include "sensor_kinds.h"
-#include "world.h"
+#include "mb/element.h"
+#include "mb/world.h"
+#include "mb/world_internal.h"
+#include "sensor/sensor.h"
+#include "sensor/sensor_kinds.h"
 #include "world_builders.h"
-#include "world_internal.h"
 
 static int setup(void **state)
 {
@@ -408,7 +408,7 @@ static void test_bad_specs(void **state)
 }
 
 /* A kind's parameters are read through its descriptor table by the generic reader: units, the
-   default, the choice names (src/sensor_track_tension.c, src/sensor_body.c). */
+   default, the choice names (src/sensor/sensor_track_tension.c, src/sensor/sensor_body.c). */
 static void test_kind_params_through_table(void **state)
 {
     (void)state;

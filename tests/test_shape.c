@@ -8,9 +8,9 @@
 
 #include <stdlib.h>
 
-#include "fcl_bridge.h"
-#include "hull.h"
-#include "shape.h"
+#include "mb/fcl_bridge.h"
+#include "mb/hull.h"
+#include "mb/shape.h"
 
 static void assert_mat_close(td_mat3 a, td_mat3 b, double rel, double abs_tol)
 {

@@ -18,9 +18,9 @@
 #include <unistd.h>
 
 #include "analytic/tension.h"
-#include "cli.h"
+#include "cli/cli.h"
 #include "io/sweep_file.h"
-#include "sweep.h"
+#include "study/sweep.h"
 
 typedef struct test_ctx {
     int fail_run;  /* 0-based run that fails at runtime, -1 none */

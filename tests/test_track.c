@@ -10,8 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core.h"
-#include "track.h"
+#include "core/core.h"
+#include "mb/track.h"
 
 static void test_wrap_two_equal_circles_length(void **state)
 {

@@ -5,7 +5,7 @@
 
 #include <string.h>
 
-#include "core.h"
+#include "core/core.h"
 #include "io/units.h"
 
 static double parse_ok(const char *text, td_quantity q, double exponent)

@@ -2,8 +2,8 @@
  * test per published test, so that `make test` counts it; plus the check arithmetic itself. */
 #include "test_util.h"
 
-#include "block_average.h"
-#include "validate.h"
+#include "cli/validate.h"
+#include "sensor/block_average.h"
 
 static void run_named(const char *name)
 {

@@ -14,14 +14,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "element.h"
+#include "cli/run.h"
 #include "io/case.h"
-#include "world.h"
-#include "world_internal.h"
-#include "run.h"
-#include "terrain.h"
-#include "track.h"
-#include "vehicle.h"
+#include "mb/element.h"
+#include "mb/track.h"
+#include "mb/vehicle.h"
+#include "mb/world.h"
+#include "mb/world_internal.h"
+#include "terrain/terrain.h"
 
 static const double table2_v[9] = {0.30, 0.35, 0.40, 0.45, 0.50, 0.55, 0.60, 0.65, 0.70};
 static const double table2_h[9] = {0.020, 0.030, 0.040, 0.050, 0.060, 0.070, 0.080, 0.090, 0.100};

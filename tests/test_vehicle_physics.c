@@ -32,13 +32,13 @@
 #include <unistd.h>
 
 #include "bushing.h"
-#include "element.h"
 #include "io/case.h"
 #include "law_penalty.h"
-#include "terrain.h"
-#include "vehicle.h"
-#include "world.h"
-#include "world_internal.h"
+#include "mb/element.h"
+#include "mb/vehicle.h"
+#include "mb/world.h"
+#include "mb/world_internal.h"
+#include "terrain/terrain.h"
 
 #define WEEDER "cases/weeder_exciter_g5.json"
 

@@ -6,8 +6,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "dem/particles.h"
 #include "io/vtk.h"
-#include "particles.h"
 
 static char dir[256];
 

@@ -3,11 +3,11 @@
 
 #include <string.h>
 
-#include "body.h"
-#include "law.h"
 #include "law_hertz.h"
-#include "world.h"
-#include "world_internal.h"
+#include "mb/body.h"
+#include "mb/law.h"
+#include "mb/world.h"
+#include "mb/world_internal.h"
 #include "world_builders.h"
 
 /* Symplectic Euler under constant gravity is exact to the discrete formula

@@ -5,12 +5,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "law.h"
 #include "law_hertz.h"
 #include "law_linear.h"
-#include "world.h"
-#include "world_internal.h"
 #include "law_penalty.h"
+#include "mb/law.h"
+#include "mb/world.h"
+#include "mb/world_internal.h"
 #include "world_builders.h"
 
 /* Hertz: a sphere hitting a flat of the same material at v, without damping (e = 1) and without

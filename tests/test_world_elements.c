@@ -4,10 +4,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "element.h"
-#include "world.h"
+#include "mb/element.h"
+#include "mb/world.h"
+#include "mb/world_internal.h"
 #include "world_builders.h"
-#include "world_internal.h"
 
 /* An element's params with every descriptor at its default, then named overrides. */
 static void *element_params(int kind, const char *const *names, const double *values, int count)

@@ -4,8 +4,8 @@
 
 #include <stdio.h>
 
-#include "world.h"
-#include "world_internal.h"
+#include "mb/world.h"
+#include "mb/world_internal.h"
 
 static inline td_world *world_new(double dt, td_vec3 g)
 {

@@ -3,7 +3,7 @@
  * the third line of bench/results/vm/soilbin_blade.md. Not part of the library (bench/liggghts/ is
  * not compiled by the Makefile); build against it:
  *
- *   cc -std=c11 -O2 -Isrc -Ikernels bench/liggghts/soilbin_blade_mckyes.c build/libtrackdem.a \
+ *   cc -std=c11 -O2 -D_DEFAULT_SOURCE -Isrc -Ikernels bench/liggghts/soilbin_blade_mckyes.c build/libtrackdem.a \
  *      -lgsl -lgslcblas -lm -o /tmp/mckyes && /tmp/mckyes POROSITY
  *
  * Blade vertical (alpha = 90 deg), depth d = 0.025 m, width 0.1 m in plane strain (the bin is

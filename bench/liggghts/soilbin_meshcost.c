@@ -2,13 +2,14 @@
  * bins on (1), off (0, every triangle tested) or no blade (2); docs/dem-mesh-walls.md. Not part of
  * the library; build and run from the repository root:
  *   cc -std=c11 -O2 -fopenmp -D_DEFAULT_SOURCE -Isrc -Ikernels bench/liggghts/soilbin_meshcost.c build/libtrackdem.a \
- *      -lfcl -lccd -lcjson -lgsl -lgslcblas -lm -lstdc++ -o /tmp/meshcost && /tmp/meshcost 1 1000 */
+ *      -lfcl -lccd -lcjson -lgsl -lgslcblas -lklu -lamd -lcolamd -lbtf -lsuitesparseconfig -lm -lstdc++ \
+ *      $(mpicc --showme:link 2>/dev/null) -o /tmp/meshcost && /tmp/meshcost 1 1000 */
 #include <stdio.h>
 #include <stdlib.h>
-#include "dem.h"
-#include "dem_mesh.h"
-#include "mesh.h"
-#include "particles.h"
+#include "dem/dem.h"
+#include "dem/dem_mesh.h"
+#include "dem/particles.h"
+#include "mb/mesh.h"
 #include "quat.h"
 int main(int argc, char **argv)
 {
@@ -35,13 +36,13 @@ int main(int argc, char **argv)
     dem_mesh_set_binning(ps, w, bins);
     dem_set_wall_motion(ps, w, v3(0.0375, 0, 0.025), v3(0.05, 0, 0), v3(0, 0, 0));
     }
-    ps->profile_kernels = true;
+    dem_set_profile_kernels(ps, true);
     dem_step(ps, 50, &err);
-    ps->profile = (td_dem_profile){0};
+    dem_profile_reset(ps);
     dem_step(ps, steps, &err);
     double ps_ = (double)n * steps;
     printf("bins=%d n=%d steps=%d walls %.1f ns/particle-step (4 walls: 3 planes + blade), pairs %.1f ns, wall contacts %d\n", bins, n, steps,
-           1e9 * ps->profile.walls / ps_, 1e9 * ps->profile.pairs / ps_, particles_wall_contact_count(ps));
+           1e9 * dem_profile(ps)->walls / ps_, 1e9 * dem_profile(ps)->pairs / ps_, particles_wall_contact_count(ps));
     particles_destroy(ps); mesh_free(&blade);
     return 0;
 }

@@ -3,15 +3,16 @@
  * speed drifts over seconds, so a whole-run mean swings by +-25 % while the 10th percentile of the
  * per-step times of runs taken back to back stays within a few per cent. Not part of the library;
  * build and run from the repository root (after make):
- *   cc -std=c11 -O2 -fopenmp -D_DEFAULT_SOURCE -Isrc -Ikernels -Ibench bench/tools/dem_steptime.c build/libtrackdem.a \
- *      -lfcl -loctomap -loctomath -lccd -lcjson -lgsl -lgslcblas -lm -lstdc++ $(mpicc --showme:link 2>/dev/null) -o /tmp/steptime
+ *   cc -std=c11 -O2 -fopenmp -D_DEFAULT_SOURCE -Isrc -Ikernels -Ibench bench/tools/dem_steptime.c \
+ *      build/bench/dem_settle.o build/libtrackdem.a -lfcl -loctomap -loctomath -lccd -lcjson -lgsl -lgslcblas \
+ *      -lklu -lamd -lcolamd -lbtf -lsuitesparseconfig -lm -lstdc++ $(mpicc --showme:link 2>/dev/null) -o /tmp/steptime
  *   /tmp/steptime THREADS STEPS        (N = 102 400, 100 untimed steps first) */
 #include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
 
-#include "dem.h"
+#include "dem/dem.h"
 #include "dem_settle.h"
 
 static double now(void)
@@ -47,9 +48,9 @@ int main(int argc, char **argv)
     double *t = malloc(sizeof *t * (size_t)steps);
     for (int s = 0; s < steps; ++s) {
         double t0 = now();
-        ps->forces_not_needed = true;  /* as inside dem_step */
+        dem_set_forces_needed(ps, false);  /* as inside dem_step */
         dem_forces_and_move(ps);
-        t[s] = (now() - t0) / ps->count;
+        t[s] = (now() - t0) / particles_count(ps);
     }
     qsort(t, (size_t)steps, sizeof *t, cmp);
     printf("ns per particle-step, %d threads, %d steps: min %.2f p10 %.2f median %.2f\n", threads, steps, 1e9 * t[0],

@@ -14,7 +14,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
 
-#include "core.h"
+#include "core/core.h"
 
 #define HP(f) offsetof(td_harvester_params, f)
 const td_param_desc harvester_params_desc[] = {

@@ -16,7 +16,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_min.h>
 
-#include "core.h"
+#include "core/core.h"
 
 #define TCPCA_STEP_GUARD 1e-9
 #define TCPCA_ON_BOUND 1e-12 /* m/s: a speed this close to V_max is on the bound, not below it */

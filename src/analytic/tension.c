@@ -20,7 +20,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_min.h>
 
-#include "core.h"
+#include "core/core.h"
 
 #define G_EARTH 9.81 /* m/s^2 for the weights of idler and wheel (the paper gives no g) */
 #define DEG (TD_PI / 180.0)

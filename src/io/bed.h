@@ -31,7 +31,7 @@
 
 #include <stdint.h>
 
-#include "core.h"
+#include "core/core.h"
 #include "vec3.h"
 
 enum { TD_BED_VERSION = 1, TD_BED_HEADER_SIZE = 152 };

@@ -5,11 +5,11 @@
 #ifndef TD_CASE_H
 #define TD_CASE_H
 
-#include "core.h"
-#include "mesh.h"
+#include "core/core.h"
+#include "core/types.h"
+#include "mb/mesh.h"
 #include "params.h"
-#include "sensor.h"
-#include "types.h"
+#include "sensor/sensor.h"
 
 struct td_world;
 struct td_analytic_case;
@@ -47,8 +47,8 @@ typedef struct td_case {
 
     char *params_json;           /* the case as run (after --set), for summary.json "params" */
     struct td_analytic_case *analytic; /* the "analytic" section (src/io/case_analytic.h), NULL when absent */
-    struct td_vehicle_spec *vehicle;   /* the "vehicle" section (src/io/case_track.c, src/vehicle.h), or NULL */
-    struct td_terrain_spec *terrain;   /* the "terrain" section (src/io/case_track.c, src/terrain.h), or NULL */
+    struct td_vehicle_spec *vehicle;   /* the "vehicle" section (src/io/case_track.c, src/mb/vehicle.h), or NULL */
+    struct td_terrain_spec *terrain;   /* the "terrain" section (src/io/case_track.c, src/terrain/terrain.h), or NULL */
 } td_case;
 
 /* Reads and checks a case. overrides are "a.b.c=value" strings (--set), applied to the JSON tree

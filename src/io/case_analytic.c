@@ -7,7 +7,7 @@
  * section, so that `trackdem analytic` works on a case whose resolved part is not complete (or
  * with no case at all), and applies --set overrides the way case_load does.
  */
-#include "io/case_analytic.h"
+#include "case_analytic.h"
 
 #include <errno.h>
 #include <math.h>

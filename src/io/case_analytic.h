@@ -14,10 +14,10 @@
 #ifndef TD_CASE_ANALYTIC_H
 #define TD_CASE_ANALYTIC_H
 
-#include "core.h"
 #include "analytic/harvester.h"
 #include "analytic/tcpca.h"
 #include "analytic/tension.h"
+#include "core/core.h"
 
 #define TD_ANALYTIC_MAX_LIST 64
 

@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "case.h"
-#include "world.h"
+#include "mb/world.h"
 
 /* world_add_mesh takes ownership, while the case keeps its own copy for case_free. */
 static td_mesh mesh_copy(const td_mesh *m)

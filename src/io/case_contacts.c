@@ -1,12 +1,12 @@
 /* src/io/case_contacts.c: "contacts" [{materials: [a, b], law: NAME, ...the law's params}]. The
- * params are read through the law's own descriptor table (src/law.h), so a new law needs no code
+ * params are read through the law's own descriptor table (src/mb/law.h), so a new law needs no code
  * here. */
 #include "case_internal.h"
 
 #include <stdio.h>
 #include <string.h>
 
-#include "law.h"
+#include "mb/law.h"
 
 static const char *law_name(int i) { return td_laws[i].name; }
 

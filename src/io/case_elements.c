@@ -1,12 +1,12 @@
 /* src/io/case_elements.c: "elements" [{name, type, bodies: [a, b | "ground"], anchor_a, anchor_b,
  * axis_a, axis_b, ...the kind's params}], read through the kind's descriptor table
- * (src/element.h), so a new element kind needs no code here. */
+ * (src/mb/element.h), so a new element kind needs no code here. */
 #include "case_internal.h"
 
 #include <stdio.h>
 #include <string.h>
 
-#include "element.h"
+#include "mb/element.h"
 
 static const char *element_name(int i) { return td_elements[i].name; }
 

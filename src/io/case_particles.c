@@ -15,7 +15,7 @@
  *     "load_bed": "beds/soilbin.bed", "save_bed": "soilbin.bed",       optional files
  *     "cut_height": "0.05 m", "resettle_time": "0.05 s"       optional cut, then re-settling
  *   }
- * The grains' base law is the law table's hertz_mindlin (src/law.c td_laws[], as a "contacts"
+ * The grains' base law is the law table's hertz_mindlin (src/mb/law.c td_laws[], as a "contacts"
  * entry's): restitution, friction, tangential_cap and damping_mapping are read through that row's
  * descriptors. The other scalars go through the table below (units, bounds, unknown keys), the rest
  * by hand. The step is the case's dt (deposit_prepare takes it).
@@ -26,7 +26,7 @@
 
 #include "case_internal.h"
 #include "case_particles.h"
-#include "law.h"
+#include "mb/law.h"
 
 static const td_param_desc soil_desc[] = {
     {"rolling_friction", TD_Q_NUMBER, offsetof(td_case_soil, pair.rolling_friction), TD_NONNEG, TD_OPTIONAL, 0.0,

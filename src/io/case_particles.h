@@ -3,7 +3,7 @@
 #ifndef TD_CASE_PARTICLES_H
 #define TD_CASE_PARTICLES_H
 
-#include "deposit.h"
+#include "dem/deposit.h"
 
 typedef struct td_case_soil {
     td_deposit_spec deposit;   /* bin, size distribution, porosity, rain, relaxation (the step: the case's dt) */

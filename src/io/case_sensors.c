@@ -1,5 +1,5 @@
 /* src/io/case_sensors.c: "sensors" [{name, type, ...target, ...the kind's params, window, cutoff,
- * amplitude}] through the sensor-kind registry (src/sensor.h). What every sensor has is read here:
+ * amplitude}] through the sensor-kind registry (src/sensor/sensor.h). What every sensor has is read here:
  * its name and type, its target (body and point | element and report | track and station: names
  * checked against the case, looked up in the built world by case_resolve_sensors), its window,
  * cutoff and amplitude. The kind's own parameters are read through its descriptor table by the
@@ -18,11 +18,11 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "element.h"
-#include "sensor.h"
-#include "terrain.h"
-#include "vehicle.h"
-#include "world.h"
+#include "mb/element.h"
+#include "mb/vehicle.h"
+#include "mb/world.h"
+#include "sensor/sensor.h"
+#include "terrain/terrain.h"
 
 static const char *sensor_name(int i) { return td_sensor_kinds[i].name; }
 

@@ -1,4 +1,4 @@
-/* src/io/case_track.c: the "vehicle" and "terrain" case sections (src/vehicle.h, src/terrain.h),
+/* src/io/case_track.c: the "vehicle" and "terrain" case sections (src/mb/vehicle.h, src/terrain/terrain.h),
  * read with the io getters of case_internal.h against descriptor tables over the spec structs, so
  * units, bounds, unknown keys and defaults are the generic loader's, never written here.
  *
@@ -18,8 +18,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "terrain.h"
-#include "vehicle.h"
+#include "mb/vehicle.h"
+#include "terrain/terrain.h"
 
 /* ---- descriptor tables over the spec structs (doubles only; counts are read as extra keys) ---- */
 

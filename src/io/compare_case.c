@@ -1,5 +1,5 @@
 /* src/io/compare_case.c: the JSON that `trackdem compare` reads besides the case loader's. */
-#include "io/compare_case.h"
+#include "compare_case.h"
 
 #include <cJSON.h>
 #include <math.h>

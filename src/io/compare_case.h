@@ -8,8 +8,8 @@
 
 #include <stdbool.h>
 
-#include "core.h"
-#include "types.h"
+#include "core/core.h"
+#include "core/types.h"
 
 typedef struct td_compare_probe {
     bool has_tcpca;      /* "analytic": {"tcpca": ...} */

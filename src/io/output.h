@@ -7,8 +7,8 @@
 
 #include <stdint.h>
 
-#include "core.h"
-#include "sensor.h"
+#include "core/core.h"
+#include "sensor/sensor.h"
 
 typedef struct td_series td_series;
 

@@ -5,7 +5,7 @@
 
 #include <stdbool.h>
 
-#include "sensor.h"
+#include "sensor/sensor.h"
 
 /* True when `gnuplot` is on PATH. */
 bool plot_available(void);

@@ -1,9 +1,9 @@
 /* src/io/plot_compare.c: gnuplot overlays for `trackdem compare` (plot_compare.h). */
-#include "io/plot_compare.h"
+#include "plot_compare.h"
 
 #include <stdio.h>
 
-#include "io/plot.h"
+#include "plot.h"
 
 /* A gnuplot single-quoted string: a quote inside is written twice (X'' stays X''). */
 static void gp_string(FILE *g, const char *s)

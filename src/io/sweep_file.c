@@ -5,7 +5,7 @@
  * reorder nothing). Physical values are not converted here: a level's text is handed to the case
  * loader as a --set override, which owns the units.
  */
-#include "io/sweep_file.h"
+#include "sweep_file.h"
 
 #include "params.h"
 

@@ -9,12 +9,12 @@
 #ifndef TD_SWEEP_FILE_H
 #define TD_SWEEP_FILE_H
 
-#include "core.h"
-#include "doe.h"
-#include "types.h"
+#include "core/core.h"
+#include "core/types.h"
+#include "study/doe.h"
 
 typedef enum td_sweep_mode {
-    TD_SWEEP_RESOLVED = 0,  /* every run is a resolved simulation of the case (src/run.c) */
+    TD_SWEEP_RESOLVED = 0,  /* every run is a resolved simulation of the case (src/cli/run.c) */
     TD_SWEEP_ANALYTIC,      /* every run evaluates an analytic model on the case (src/analytic/) */
 } td_sweep_mode;
 

@@ -23,7 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "core.h"
+#include "core/core.h"
 
 enum { DIM_M = 0, DIM_KG, DIM_S, DIM_RAD, DIM_COUNT };
 

@@ -11,7 +11,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "particles.h"
+#include "dem/particles.h"
 
 typedef enum vtk_type { VTK_F64, VTK_I32, VTK_I64, VTK_U8 } vtk_type;
 static const char *const vtk_type_names[] = {"Float64", "Int32", "Int64", "UInt8"};

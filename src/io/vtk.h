@@ -17,8 +17,8 @@
 
 #include <stdint.h>
 
-#include "core.h"
-#include "mesh.h"
+#include "core/core.h"
+#include "mb/mesh.h"
 #include "quat.h"
 
 typedef enum td_vtk_encoding {

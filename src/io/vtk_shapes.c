@@ -5,7 +5,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "core.h"
+#include "core/core.h"
 
 static void surface_alloc(td_mesh *m, int nv, int nt)
 {

@@ -6,8 +6,8 @@
 
 #include <stdbool.h>
 
-#include "mesh.h"
-#include "types.h"
+#include "core/types.h"
+#include "mb/mesh.h"
 
 /* Fills out (owned, free with mesh_free) with a surface of the shape; false for a half-space.
    Meshes are copied; cylinders and capsules become 24-sided prisms, spheres 12 x 8 UV spheres,

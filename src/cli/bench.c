@@ -1,0 +1,186 @@
+/* src/cli/bench.c: `trackdem bench NAME [--n N] [--steps S] [--threads T] [--warm W] [--bed CSV]`.
+ *
+ * Benchmarks are commands, never assertions (STYLE 7). dem-settle is the peer case of SPEC 6: the bed
+ * is prepared untimed (read from the LIGGGHTS-settled csv, or settled by our own run of bed.in's
+ * recipe, and cached on disk under $XDG_CACHE_HOME/trackdem or build/bench-cache), replicated
+ * k x k for N = 25 600 k^2, warmed up W steps (the tangential history builds up, as LIGGGHTS'
+ * 300 warm-up steps), then S steps are timed. One JSON line: particle_steps_per_s, the coordination
+ * number (contacts counted on both particles, LIGGGHTS' compute contact/atom), rebuilds in the timed
+ * part, the per-kernel profile, memory per particle and the build.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "../../bench/dem_settle.h"
+#include "cli.h"
+#include "dem/dem.h"
+#include "dem_pair.h" /* dem_pair_isa */
+
+#define TD_DEFAULT_BED "/work/shared/bench/liggghts/bed_25600.csv"
+
+static void bench_cache_dir(char *out, size_t size)
+{
+    const char *xdg = getenv("XDG_CACHE_HOME");
+    if (xdg && xdg[0]) {
+        mkdir(xdg, 0777);
+        snprintf(out, size, "%s/trackdem", xdg);
+    } else {
+        mkdir("build", 0777);
+        snprintf(out, size, "build/bench-cache");
+    }
+}
+
+/* CPU seconds of the whole process (all threads): on a shared machine the wall clock also counts
+   the time others hold the cores, the CPU time does not. */
+static double bench_cpu_time(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static const char *bench_build_flags(void)
+{
+    return "gcc " __VERSION__
+#ifdef __OPTIMIZE__
+           " -O"
+#endif
+#ifdef __AVX512F__
+           " avx512f"
+#elif defined(__AVX2__)
+           " avx2"
+#else
+           " sse2"
+#endif
+#ifdef __FMA__
+           " fma"
+#endif
+#ifdef _OPENMP
+           " openmp"
+#endif
+        ;
+}
+
+/* FNV-1a over the bytes of the final positions and velocities (particle order): two runs, or two
+   builds, agree bit for bit exactly when these agree (up to a 2^-64 chance). */
+static uint64_t bench_state_hash(const td_particles *ps)
+{
+    td_particles_view v = particles_view(ps);
+    const double *arrays[9] = {v.x, v.y, v.z, v.vx, v.vy, v.vz, v.wx, v.wy, v.wz};
+    uint64_t h = 1469598103934665603ull;
+    for (int a = 0; a < 9; ++a) {
+        const unsigned char *b = (const unsigned char *)arrays[a];
+        for (size_t k = 0; k < (size_t)v.count * sizeof(double); ++k) h = (h ^ b[k]) * 1099511628211ull;
+    }
+    return h;
+}
+
+static int bench_dem_settle(int n, int steps, int threads, int warm, const char *csv, bool profile)
+{
+    int k = 1;
+    while (TD_SETTLE_BASE_N * k * k < n) ++k;
+    if (TD_SETTLE_BASE_N * k * k != n)
+        return cli_usage_error("bench dem-settle: --n: expected 25600 k^2 (25600, 102400, 409600, ...), got %d", n);
+#ifdef _OPENMP
+    omp_set_num_threads(threads);
+#endif
+    char cache[4096];
+    bench_cache_dir(cache, sizeof cache);
+    td_settle_bed bed;
+    td_error err = {0};
+    if (settle_bed_load(&bed, csv, cache, threads, &err) != TD_OK) {
+        fprintf(stderr, "trackdem: error: %s\n", err.msg);
+        return TD_EXIT_INPUT;
+    }
+    td_particles *ps = settle_scene_create(&bed, k, threads);
+    dem_set_profile_kernels(ps, profile);  /* each kernel timed in its own loop; the default fuses them */
+    settle_bed_free(&bed);
+    if (dem_step(ps, warm, &err) != TD_OK) {
+        fprintf(stderr, "trackdem: error: %s\n", err.msg);
+        particles_destroy(ps);
+        return TD_EXIT_RUNTIME;
+    }
+    dem_profile_reset(ps);
+    int64_t r0 = particles_stats(ps).rebuilds;
+    double t0 = td_wall_time(), c0 = bench_cpu_time();
+    td_status st = dem_step(ps, steps, &err);
+    double wall = td_wall_time() - t0, cpu = bench_cpu_time() - c0;
+    if (st != TD_OK) {
+        fprintf(stderr, "trackdem: error: %s\n", err.msg);
+        particles_destroy(ps);
+        return TD_EXIT_RUNTIME;
+    }
+    const td_dem_profile *p = dem_profile(ps);
+    const td_particles_stats ss = particles_stats(ps);
+    printf("{\"bench\":\"dem-settle\",\"n\":%d,\"steps\":%d,\"warm\":%d,\"threads\":%d,"
+           "\"particle_steps_per_s\":%.4g,\"wall_s\":%.4g,\"cpu_s\":%.4g,\"particle_steps_per_cpu_s\":%.4g,\"contacts_per_particle\":%.4f,"
+           "\"contact_pairs_per_particle\":%.4f,\"wall_contacts\":%d,\"pairs_per_particle\":%.4f,\"cross_chunk_pair_fraction\":%.4f,"
+           "\"rebuilds\":%lld,\"memory_bytes_per_particle\":%.0f,\"kinetic_energy_J\":%.4g,"
+           "\"state_fnv1a\":\"%016llx\",\"fused\":%s,\"profile_s\":{\"neighbour\":%.4g,\"pairs\":%.4g,\"walls\":%.4g,\"gather\":%.4g,\"integrate\":%.4g},"
+           "\"build\":\"%s, pair kernel %s\"}\n",
+           n, steps, warm, threads, (double)n * steps / wall, wall, cpu, (double)n * steps / cpu, 2.0 * ss.contacts / n, (double)ss.contacts / n,
+           ss.wall_contacts, (double)ss.pairs / n, ss.pairs ? (double)ss.cross_pairs / ss.pairs : 0.0,
+           (long long)(ss.rebuilds - r0),
+           (double)particles_memory_bytes(ps) / n, particles_kinetic_energy(ps),
+           (unsigned long long)bench_state_hash(ps), profile ? "false" : "true", p->neighbour, p->pairs, p->walls,
+           p->gather, p->integrate, bench_build_flags(), dem_pair_isa());
+    particles_destroy(ps);
+    return TD_EXIT_OK;
+}
+
+static void bench_help(void)
+{
+    printf("usage: trackdem bench NAME [--n N] [--steps S] [--threads T] [--warm W] [--bed CSV] [--profile]\n"
+           "  dem-settle   the DEM peer case (SPEC 6): settled bed of r = 2.5 mm spheres, periodic in x, y\n"
+           "    --n N       particles, 25600 k^2 (default 25600)\n"
+           "    --steps S   timed steps (default 500)\n"
+           "    --threads T OpenMP threads (default 1)\n"
+           "    --warm W    untimed warm-up steps (default 300, as the LIGGGHTS input)\n"
+           "    --bed CSV   base bed x,y,z,r,vx,vy,vz (default %s when readable,\n"
+           "                else our own settling of the same recipe; both cached)\n"
+           "    --profile   time each kernel (neighbour, pairs, walls, gather, integrate) in its own\n"
+           "                loop; by default they run as one pass, booked under pairs (same bits)\n"
+           "prints one JSON line.\n",
+           TD_DEFAULT_BED);
+}
+
+int cmd_bench(int argc, char **argv)
+{
+    if (argc < 2 || cli_is_help(argv[1])) {
+        bench_help();
+        return argc < 2 ? TD_EXIT_INPUT : TD_EXIT_OK;
+    }
+    const char *name = argv[1];
+    int n = TD_SETTLE_BASE_N, steps = 500, threads = 1, warm = 300;
+    const char *csv = access(TD_DEFAULT_BED, R_OK) == 0 ? TD_DEFAULT_BED : NULL;
+    bool profile = false;
+    for (int i = 2; i < argc; ++i) {
+        const char *o = argv[i];
+        if (cli_is_help(o)) {
+            bench_help();
+            return TD_EXIT_OK;
+        }
+        if (!strcmp(o, "--profile")) {
+            profile = true;
+            continue;
+        }
+        if (i + 1 >= argc) return cli_usage_error("bench: %s: expected a value", o);
+        const char *v = argv[++i];
+        int *target = !strcmp(o, "--n") ? &n : !strcmp(o, "--steps") ? &steps : !strcmp(o, "--threads") ? &threads
+                                           : !strcmp(o, "--warm") ? &warm : NULL;
+        if (!strcmp(o, "--bed")) csv = v;
+        else if (!target) return cli_usage_error("bench: unknown option %s", o);
+        else if (!cli_parse_int(v, target) || *target < (target == &warm ? 0 : 1))
+            return cli_usage_error("bench: %s: expected a positive integer, got %s", o, v);
+    }
+    if (!strcmp(name, "dem-settle")) return bench_dem_settle(n, steps, threads, warm, csv, profile);
+    return cli_usage_error("bench: unknown benchmark '%s' (known: dem-settle)", name);
+}

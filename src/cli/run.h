@@ -1,0 +1,51 @@
+/* src/cli/run.h: one resolved run of a case, as `trackdem run` does it; also used by sweep and compare. */
+#ifndef TD_RUN_H
+#define TD_RUN_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "core/core.h"
+#include "sensor/sensor.h"
+
+typedef struct td_run_options {
+    const char *case_path;
+    const char *const *overrides;   /* "a.b=value" (--set) */
+    int override_count;
+    const char *out_dir;            /* NULL: out/<case name> */
+    int threads;                    /* 0: the case's, else OpenMP's default */
+    bool profile;                   /* print the time per stage */
+    bool quiet;                     /* no progress line */
+    bool write_outputs;             /* summary.json, series.csv, plots */
+} td_run_options;
+
+typedef struct td_run_sensor {
+    char name[TD_NAME_MAX];
+    char unit[16];
+    td_sensor_stats stats;
+    bool has_filter;
+    double window_t0, window_t1;   /* s  the window the statistics are over (NaN: not detected) */
+    bool window_detected;          /* an edge came from contacts (first_contact / last_separation) */
+    bool has_amplitude;
+    double amplitude;              /* the sensor's unit (see td_sensor_spec.has_amplitude) */
+} td_run_sensor;
+
+typedef struct td_run_result {
+    char out_dir[512];
+    double dt;            /* s */
+    int64_t steps;
+    double sim_time_s;
+    double wall_s;
+    double rtf;
+    int threads;
+    td_run_sensor *sensors;
+    int sensor_count;
+} td_run_result;
+
+td_run_options td_run_options_default(void);
+/* Loads, builds, runs and writes the outputs. Bad input: TD_ERR_INPUT and nothing written.
+   A runtime fault: TD_ERR_RUNTIME, with the outputs up to that point written and valid. */
+td_status run_case(const td_run_options *opt, td_run_result *result, td_error *err);
+void run_result_free(td_run_result *result);
+
+#endif

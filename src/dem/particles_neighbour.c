@@ -1,0 +1,337 @@
+/* src/dem/particles_neighbour.c: the neighbour list of a particle system: cells, the Verlet half list
+ * and the tangential history carried over by tag pair (particles.h; layout particles_internal.h).
+ *
+ * Rebuild, in order (particles_rebuild):
+ *   1. save the tangential history of every old pair that has one, keyed by its tag pair;
+ *   2. wrap positions into the box on periodic axes;
+ *   3. size the cell grid (cells >= the largest cut-off 2 r_max + skin);
+ *   4. counting sort of the particles by cell (stable, so the order depends only on positions and
+ *      the previous order, never on threads) and permutation of every per-particle array;
+ *   5. half pair list by the 27-cell stencil, j > i: counted per particle, prefix-summed, filled
+ *      (both passes parallel over particles, each writing only its own range);
+ *   6. chunks and the transpose of the pairs between them (particles_chunk.c);
+ *   7. history restored by binary search of each new pair's key in the saved, sorted keys.
+ */
+#include "particles_internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+static int cmp_history(const void *a, const void *b)
+{
+    uint64_t ka = ((const td_dem_history_entry *)a)->key, kb = ((const td_dem_history_entry *)b)->key;
+    return ka < kb ? -1 : ka > kb;
+}
+
+/* Step 1: the old pairs that carry a spring, by tag pair, oriented tag_a < tag_b. */
+static int64_t particles_save_history(td_particles *ps)
+{
+    int64_t n = 0;
+    for (int i = 0; i < ps->list_count && ps->pair_count > 0; ++i) {
+        for (int64_t p = ps->pair_start[i]; p < ps->pair_start[i + 1]; ++p) {
+            static const double none[3] = {0.0, 0.0, 0.0};
+            const double *h = ps->pair_history + 3 * p, *m = ps->pair_roll ? ps->pair_roll + 3 * p : none;
+            if (h[0] == 0.0 && h[1] == 0.0 && h[2] == 0.0 && m[0] == 0.0 && m[1] == 0.0 && m[2] == 0.0) continue;
+            if (n >= ps->old_capacity) {
+                ps->old_capacity = ps->old_capacity ? 2 * ps->old_capacity : 1024;
+                ps->old = td_realloc(ps->old, (size_t)ps->old_capacity * sizeof *ps->old);
+            }
+            uint32_t ta = (uint32_t)ps->tag[i], tb = (uint32_t)ps->tag[ps->pair_j[p]];
+            double sign = ta < tb ? 1.0 : -1.0;  /* the spring is s_b - s_a: swapping a, b negates it */
+            td_dem_history_entry *e = &ps->old[n++];
+            e->key = ta < tb ? ((uint64_t)ta << 32 | tb) : ((uint64_t)tb << 32 | ta);
+            e->h[0] = sign * h[0], e->h[1] = sign * h[1], e->h[2] = sign * h[2];
+            /* the couple on b: swapping a, b makes it the couple on the other side, -M */
+            e->roll[0] = sign * m[0], e->roll[1] = sign * m[1], e->roll[2] = sign * m[2];
+        }
+    }
+    if (n > 1) qsort(ps->old, (size_t)n, sizeof *ps->old, cmp_history);  /* ps->old is NULL when n = 0 */
+    return n;
+}
+
+static const td_dem_history_entry *particles_find_history(const td_dem_history_entry *old, int64_t n, uint64_t key)
+{
+    int64_t lo = 0, hi = n;
+    while (lo < hi) {
+        int64_t mid = lo + (hi - lo) / 2;
+        if (old[mid].key < key) lo = mid + 1;
+        else hi = mid;
+    }
+    return lo < n && old[lo].key == key ? &old[lo] : NULL;
+}
+
+static inline int particles_cell_coord(double x, double lo, double size, int n)
+{
+    /* clamped: the map is monotone, so particles within a cut-off stay in the same or adjacent
+       cells even outside the box on a non-periodic axis */
+    double c = floor((x - lo) / size);
+    if (!(c >= 0.0)) return 0;
+    if (c >= n) return n - 1;
+    return (int)c;
+}
+
+/* Cell index of cell coordinates c (x, y, z) in the grid's axis order (particles_rebuild, step 3). */
+static inline int particles_cell_index(const td_particles *ps, const int c[3])
+{
+    const int *o = ps->cell_order, *n = ps->cells;
+    return (c[o[0]] * n[o[1]] + c[o[1]]) * n[o[2]] + c[o[2]];
+}
+
+/* Cell coordinate k on axis a shifted by d: false when it leaves a non-periodic grid. A periodic axis
+   has at least 3 cells (particles_add), so the 27-cell stencil visits no cell twice. */
+static inline bool particles_stencil_axis(const td_particles *ps, int a, int k, int d, int *out)
+{
+    int n = ps->cells[a];
+    k += d;
+    if (k < 0 || k >= n) {
+        bool periodic = a == 0 ? ps->spec.periodic_x : a == 1 ? ps->spec.periodic_y : false;
+        if (!periodic || n < 3) return false;
+        k = (k + n) % n;
+    }
+    *out = k;
+    return true;
+}
+
+/* Pairs of particle i (count only when out is NULL). The stencil runs in the cell order (slowest
+   axis outermost), so partners come in ascending index. */
+static int particles_pairs_of(const td_particles *ps, int i, int32_t *out)
+{
+    const td_particles_spec *s = &ps->spec;
+    double px = s->periodic_x ? s->hi.x - s->lo.x : 0.0, py = s->periodic_y ? s->hi.y - s->lo.y : 0.0;
+    const int *o = ps->cell_order;
+    int c[3] = {particles_cell_coord(ps->x[i], s->lo.x, ps->cell_size[0], ps->cells[0]),
+                particles_cell_coord(ps->y[i], s->lo.y, ps->cell_size[1], ps->cells[1]),
+                particles_cell_coord(ps->z[i], s->lo.z, ps->cell_size[2], ps->cells[2])};
+    double xi = ps->x[i], yi = ps->y[i], zi = ps->z[i], ri = ps->radius[i] + s->skin;
+    int n = 0, q[3];
+    for (int d0 = -1; d0 <= 1; ++d0) {
+        if (!particles_stencil_axis(ps, o[0], c[o[0]], d0, &q[o[0]])) continue;
+        for (int d1 = -1; d1 <= 1; ++d1) {
+            if (!particles_stencil_axis(ps, o[1], c[o[1]], d1, &q[o[1]])) continue;
+            for (int d2 = -1; d2 <= 1; ++d2) {
+                if (!particles_stencil_axis(ps, o[2], c[o[2]], d2, &q[o[2]])) continue;
+                int cell = particles_cell_index(ps, q);
+                for (int j = ps->cell_start[cell]; j < ps->cell_start[cell + 1]; ++j) {
+                    if (j <= i) continue;
+                    double ex = dem_min_image(ps->x[j] - xi, px), ey = dem_min_image(ps->y[j] - yi, py);
+                    double ez = ps->z[j] - zi, rc = ri + ps->radius[j];
+                    if (ex * ex + ey * ey + ez * ez < rc * rc) {
+                        if (out) out[n] = j;
+                        ++n;
+                    }
+                }
+            }
+        }
+    }
+    return n;
+}
+
+/* Step 2: positions wrapped into the box on the periodic axes. */
+static void particles_wrap_all(td_particles *ps)
+{
+    const td_particles_spec *s = &ps->spec;
+    const int n = ps->count;
+    const double lx = s->hi.x - s->lo.x, ly = s->hi.y - s->lo.y;
+    if (s->periodic_x)
+        for (int i = 0; i < n; ++i) ps->x[i] = particles_wrap(ps->x[i], s->lo.x, lx);
+    if (s->periodic_y)
+        for (int i = 0; i < n; ++i) ps->y[i] = particles_wrap(ps->y[i], s->lo.y, ly);
+}
+
+/* Step 3: the grid, its axis order and cell_start's room; returns the cell count. */
+static int particles_grid(td_particles *ps)
+{
+    const td_particles_spec *s = &ps->spec;
+    const int n = ps->count;
+    /* on a non-periodic axis the cells may grow to cap the grid at a few per particle */
+    ps->cutoff = 2.0 * ps->r_max + s->skin;
+    double len[3] = {s->hi.x - s->lo.x, s->hi.y - s->lo.y, s->hi.z - s->lo.z};
+    for (int a = 0; a < 3; ++a) ps->cells[a] = particles_cells_along(len[a], ps->cutoff);
+    int64_t cap = 4 * (int64_t)n + 4096;
+    while ((int64_t)ps->cells[0] * ps->cells[1] * ps->cells[2] > cap) {
+        int a = 2;  /* shrink the non-periodic axes first: z, then x/y when they are not periodic */
+        if (ps->cells[2] <= 1 || (!s->periodic_x && ps->cells[0] > ps->cells[2])) a = 0;
+        if (a == 0 && (s->periodic_x || ps->cells[0] <= 1)) a = 1;
+        if (a == 1 && (s->periodic_y || ps->cells[1] <= 1)) break;
+        ps->cells[a] = (ps->cells[a] + 1) / 2;
+    }
+    for (int a = 0; a < 3; ++a) ps->cell_size[a] = len[a] / ps->cells[a];
+    /* axis order of the cell index: the axis the particles span in the fewest cells runs fastest
+       (in a bed, z: a column of cells is contiguous), so that a row's partners lie within about
+       one plane of the two fastest axes: a window that stays in cache while the rows sweep it */
+    double lo3[3] = {INFINITY, INFINITY, INFINITY}, hi3[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (int i = 0; i < n; ++i) {
+        double q[3] = {ps->x[i], ps->y[i], ps->z[i]};
+        for (int a = 0; a < 3; ++a) lo3[a] = fmin(lo3[a], q[a]), hi3[a] = fmax(hi3[a], q[a]);
+    }
+    int span[3];
+    const double lo_box[3] = {s->lo.x, s->lo.y, s->lo.z};
+    for (int a = 0; a < 3; ++a)
+        span[a] = particles_cell_coord(hi3[a], lo_box[a], ps->cell_size[a], ps->cells[a]) -
+                  particles_cell_coord(lo3[a], lo_box[a], ps->cell_size[a], ps->cells[a]) + 1;
+    int order3[3] = {2, 1, 0};  /* ties: z slowest, then y, then x */
+    for (int u = 0; u < 3; ++u)
+        for (int v = u + 1; v < 3; ++v)
+            if (span[order3[v]] > span[order3[u]]) {
+                int t = order3[u];
+                order3[u] = order3[v], order3[v] = t;
+            }
+    for (int a = 0; a < 3; ++a) ps->cell_order[a] = order3[a];
+    int ncell = ps->cells[0] * ps->cells[1] * ps->cells[2];
+    if (ncell + 1 > ps->cell_capacity) {
+        ps->cell_capacity = ncell + 1;
+        ps->cell_start = td_realloc(ps->cell_start, (size_t)ps->cell_capacity * sizeof(int32_t));
+    }
+    return ncell;
+}
+
+/* Step 4: counting sort by cell (stable) and the permutation of every per-particle array. */
+static void particles_sort(td_particles *ps, int ncell)
+{
+    const td_particles_spec *s = &ps->spec;
+    const int n = ps->count;
+    int32_t *cell = ps->scratch_cell, *order = ps->scratch_order;
+    memset(ps->cell_start, 0, (size_t)(ncell + 1) * sizeof(int32_t));
+    for (int i = 0; i < n; ++i) {
+        int c[3] = {particles_cell_coord(ps->x[i], s->lo.x, ps->cell_size[0], ps->cells[0]),
+                    particles_cell_coord(ps->y[i], s->lo.y, ps->cell_size[1], ps->cells[1]),
+                    particles_cell_coord(ps->z[i], s->lo.z, ps->cell_size[2], ps->cells[2])};
+        cell[i] = particles_cell_index(ps, c);
+        ps->cell_start[cell[i] + 1]++;
+    }
+    for (int c = 0; c < ncell; ++c) ps->cell_start[c + 1] += ps->cell_start[c];
+    int32_t *fill = ps->scratch_count;  /* next free slot per cell; ncell may exceed n: use a copy */
+    if (ncell + 1 > ps->capacity + 1) fill = td_alloc((size_t)(ncell + 1) * sizeof(int32_t));
+    memcpy(fill, ps->cell_start, (size_t)(ncell + 1) * sizeof(int32_t));
+    for (int i = 0; i < n; ++i) order[fill[cell[i]]++] = i;
+    if (fill != ps->scratch_count) td_free(fill);
+
+    double **d[TD_DEM_D_ARRAYS];
+    int32_t **ia[TD_DEM_I_ARRAYS];
+    particles_double_arrays(ps, d);
+    particles_int_arrays(ps, ia);
+    for (int k = 0; k < TD_DEM_D_ARRAYS; ++k) {
+        double *src = *d[k], *dst = ps->scratch_d;
+        for (int i = 0; i < n; ++i) dst[i] = src[order[i]];
+        *d[k] = dst;
+        ps->scratch_d = src;
+    }
+    for (int k = 0; k < TD_DEM_I_ARRAYS; ++k) {
+        int32_t *src = *ia[k], *dst = ps->scratch_i;
+        for (int i = 0; i < n; ++i) dst[i] = src[order[i]];
+        *ia[k] = dst;
+        ps->scratch_i = src;
+    }
+    for (int w = 0; w < ps->wall_count; ++w) {
+        double *src = ps->wall_history[w], *dst = ps->scratch_d3;
+        for (int i = 0; i < n; ++i) memcpy(dst + 3 * i, src + 3 * (int64_t)order[i], 3 * sizeof(double));
+        ps->wall_history[w] = dst;
+        ps->scratch_d3 = src;
+        src = ps->wall_roll[w], dst = ps->scratch_d3;
+        for (int i = 0; i < n; ++i) memcpy(dst + 3 * i, src + 3 * (int64_t)order[i], 3 * sizeof(double));
+        ps->wall_roll[w] = dst;
+        ps->scratch_d3 = src;
+    }
+    for (int i = 0; i < n; ++i) ps->index_of_tag[ps->tag[i]] = i;
+}
+
+/* Step 5: the half list, counted per particle, prefix-summed and filled. */
+static void particles_half_list(td_particles *ps)
+{
+    const int n = ps->count;
+    int32_t *cnt = ps->scratch_count;
+#pragma omp parallel for schedule(dynamic, 256)
+    for (int i = 0; i < n; ++i) cnt[i] = particles_pairs_of(ps, i, NULL);
+    int64_t total = 0;
+    for (int i = 0; i < n; ++i) {
+        ps->pair_start[i] = (int32_t)total;
+        total += cnt[i];
+    }
+    ps->pair_start[n] = (int32_t)total;
+    TD_ASSERT(total < INT32_MAX);
+    if (total > ps->pair_capacity) {
+        int64_t pc = ps->pair_capacity ? ps->pair_capacity : 1024;
+        while (pc < total) pc *= 2;
+        pc += pc / 8;
+        ps->pair_j = td_realloc(ps->pair_j, (size_t)pc * sizeof(int32_t));
+        ps->pair_history = td_realloc(ps->pair_history, (size_t)pc * 3 * sizeof(double));
+        if (ps->rolling) ps->pair_roll = td_realloc(ps->pair_roll, (size_t)pc * 3 * sizeof(double));
+        ps->pair_slot = td_realloc(ps->pair_slot, (size_t)pc * sizeof(int32_t));
+        ps->pair_touch = td_realloc(ps->pair_touch, (size_t)pc);
+        ps->pair_capacity = pc;
+    }
+    ps->pair_count = total;
+#pragma omp parallel for schedule(dynamic, 256)
+    for (int i = 0; i < n; ++i) particles_pairs_of(ps, i, ps->pair_j + ps->pair_start[i]);
+}
+
+/* Step 7: each new pair's history found by its key among the saved ones (zero if none). */
+static void particles_restore_history(td_particles *ps, int64_t old_n)
+{
+    const int n = ps->count;
+    const td_dem_history_entry *old = ps->old;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) {
+        for (int64_t p = ps->pair_start[i]; p < ps->pair_start[i + 1]; ++p) {
+            uint32_t ta = (uint32_t)ps->tag[i], tb = (uint32_t)ps->tag[ps->pair_j[p]];
+            uint64_t key = ta < tb ? ((uint64_t)ta << 32 | tb) : ((uint64_t)tb << 32 | ta);
+            const td_dem_history_entry *e = particles_find_history(old, old_n, key);
+            double *h = ps->pair_history + 3 * p;
+            double sign = ta < tb ? 1.0 : -1.0;
+            h[0] = e ? sign * e->h[0] : 0.0;
+            h[1] = e ? sign * e->h[1] : 0.0;
+            h[2] = e ? sign * e->h[2] : 0.0;
+            if (ps->pair_roll) {
+                double *m = ps->pair_roll + 3 * p;
+                m[0] = e ? sign * e->roll[0] : 0.0;
+                m[1] = e ? sign * e->roll[1] : 0.0;
+                m[2] = e ? sign * e->roll[2] : 0.0;
+            }
+            ps->pair_touch[p] = 1;  /* slot not yet written: the first step writes it */
+        }
+    }
+}
+
+void particles_rebuild(td_particles *ps)
+{
+    int n = ps->count;
+    ps->rebuilds++;
+    ps->needs_rebuild = false;
+    if (n == 0) {
+        ps->pair_count = 0;
+        ps->list_count = 0;
+        return;
+    }
+    int64_t old_n = particles_save_history(ps);  /* 1 */
+    particles_wrap_all(ps);                        /* 2 */
+    particles_sort(ps, particles_grid(ps));        /* 3, 4 */
+    particles_half_list(ps);                       /* 5 */
+    particles_build_chunks(ps);                    /* 6 */
+    particles_restore_history(ps, old_n);          /* 7 */
+    ps->list_count = n;
+    memcpy(ps->x0, ps->x, (size_t)n * sizeof(double));
+    memcpy(ps->y0, ps->y, (size_t)n * sizeof(double));
+    memcpy(ps->z0, ps->z, (size_t)n * sizeof(double));
+}
+
+void particles_update_neighbours(td_particles *ps)
+{
+    if (!ps->needs_rebuild && ps->has_moved2) {
+        double half = 0.5 * ps->spec.skin;
+        if (!(ps->moved2 <= half * half)) ps->needs_rebuild = true;
+    } else if (!ps->needs_rebuild) {
+        /* largest displacement since the last rebuild: a max is exact in any order */
+        double m2 = 0.0;
+        const double *x = ps->x, *y = ps->y, *z = ps->z, *x0 = ps->x0, *y0 = ps->y0, *z0 = ps->z0;
+#pragma omp parallel for simd schedule(static) reduction(max : m2)
+        for (int i = 0; i < ps->count; ++i) {
+            double dx = x[i] - x0[i], dy = y[i] - y0[i], dz = z[i] - z0[i];
+            double d2 = dx * dx + dy * dy + dz * dz;
+            m2 = d2 > m2 ? d2 : m2;
+        }
+        double half = 0.5 * ps->spec.skin;
+        if (!(m2 <= half * half)) ps->needs_rebuild = true;
+    }
+    ps->has_moved2 = false;
+    if (ps->needs_rebuild) particles_rebuild(ps);
+}

@@ -1,4 +1,0 @@
-/* src/main.c: trackdem entry point. */
-#include "cli.h"
-
-int main(int argc, char **argv) { return cli_main(argc, argv); }

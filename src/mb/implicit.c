@@ -1,0 +1,701 @@
+/* src/mb/implicit.c: variable-step BDF2 with Newton iterations for bodies and force elements
+ * (implicit.h; docs/integrator.md).
+ *
+ * Unknowns: V = (v, w) of every dynamic body at t_{n+1} (6 per body, world axes). With
+ * omega = h / h_prev, rho = omega^2 / (1 + 2 omega) and hb = h (1 + omega) / (1 + 2 omega), BDF2 reads
+ *     y_{n+1} = yhat + hb y'_{n+1},   yhat = y_n + rho (y_n - y_{n-1})
+ * for positions (y' = v; rotations as world rotation vectors: q_{n+1} = exp(phihat + hb w) q_n,
+ * phihat = rho log(q_n q_{n-1}^-1)) and momenta (y' = force; the angular momentum L = I_w w, so a
+ * free body keeps |L| and the gyroscopic term needs no special treatment). The first substep
+ * (no history) is backward Euler (rho = 0, hb = h). The residual per body
+ *     R_lin = m (v - vhat) - hb F(x(V), V),   R_ang = I_w w - Lhat - hb T(x(V), V)
+ * and its Jacobian  A = M' - hb dF/dV - hb^2 dF/dx  (M' adds hb (I_w [w]x - [I_w w]x), the turning
+ * of I_w) are assembled from every element's and contact point's 12x12 pair Jacobian; Newton
+ * stops when its last correction is below the tolerance, takes that correction and evaluates the
+ * loads once more there, so loads, element reports and contact histories are those of the
+ * accepted state. The Jacobian is refreshed when a correction shrinks by less than half
+ * (modified Newton).
+ *
+ * Contacts: the set collide found at the substep's start; within the substep each point rides on
+ * its two bodies (contact.h). After a converged substep collide runs at the new state; a point
+ * that was not there before and is deeper than event_depth (and than its pair's points were) means
+ * a contact began inside the substep, which is then redone at half the size. That collide is the
+ * next substep's, so an accepted substep costs one collision pass.
+ *
+ * Determinism: assembly runs serially in element and contact order, and KLU is serial, so 1 and 2
+ * threads give the same bytes (the contact laws' chunks on threads are pure per point).
+ */
+#include "implicit.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "body.h"
+#include "contact.h"
+#include "dem/dem.h"
+#include "element_world.h"
+#include "linsolve.h"
+
+enum { IMPLICIT_LEVELS = 24 };  /* substep positions are counted in units of dt / 2^IMPLICIT_LEVELS */
+
+struct td_implicit {
+    int nd;                     /* dynamic bodies = 6x6 diagonal blocks */
+    int32_t *block_of;          /* per body: its block, or -1 */
+    int32_t *body_of;           /* per block: its body */
+    double *r_gyr;              /* per block: radius of gyration (m), for the angular tolerance */
+
+    td_body_state *start;       /* the state at the substep's start (t_n) */
+    td_body_state *prev;        /* the state at t_{n-1} (BDF2 history) */
+    double h_prev;              /* s  the last accepted substep; 0: no history (backward Euler) */
+    int64_t history_step;       /* world->step at which start/prev/contacts are this world's */
+    bool has_history;
+
+    double *elem_state0;        /* element states at the substep's start */
+    int elem_capacity;
+    double *hist0;              /* contact histories at the substep's start */
+    td_vec3 *arm_a, *arm_b;     /* contact arms in body frames at the substep's start */
+    td_contact_jacobian *cjac;  /* per contact */
+    int contact_capacity;
+    td_vec3 *ext_force, *ext_torque;  /* per body: loads held over the step (DEM grains) */
+    td_body_load *load0;        /* per body: scratch for the grains' share of the loads */
+    td_vec3 *v0, *w0;           /* per body: velocities at the step's start (sensor accelerations) */
+
+    td_vec3 *xhat, *phihat, *vhat, *Lhat;  /* per block */
+    double *V, *dV;             /* 6 nd */
+
+    /* block pattern, columns in order, rows sorted in each column; sticky: it only grows */
+    int32_t *col_start;         /* nd + 1 */
+    int32_t *blk_row;
+    int blk_count, blk_capacity;
+    int32_t *need;              /* scratch: (row, col) block pairs wanted this substep */
+    int need_count, need_capacity;
+    int *Ap, *Ai;
+    double *Ax;
+    int nnz;
+    bool is_analysed;
+    td_linsolve *ls;
+    bool has_factor;            /* the last factorisation may serve the next substep (modified Newton) */
+    double factor_hb;           /* s  the hb it was assembled with */
+
+    td_implicit_stats stats;
+};
+
+/* ---- setup ----------------------------------------------------------------------------------- */
+
+td_implicit *implicit_create(const td_world *w)
+{
+    td_implicit *im = td_calloc(1, sizeof *im);
+    int n = w->body_count;
+    im->block_of = td_alloc((size_t)(n > 0 ? n : 1) * sizeof *im->block_of);
+    im->body_of = td_alloc((size_t)(n > 0 ? n : 1) * sizeof *im->body_of);
+    im->r_gyr = td_alloc((size_t)(n > 0 ? n : 1) * sizeof *im->r_gyr);
+    for (int i = 0; i < n; ++i) {
+        im->block_of[i] = -1;
+        if (w->bodies[i].kind != TD_BODY_DYNAMIC) continue;
+        const td_body *b = &w->bodies[i];
+        im->body_of[im->nd] = i;
+        double tr = b->inertia.m[0][0] + b->inertia.m[1][1] + b->inertia.m[2][2];
+        im->r_gyr[im->nd] = sqrt(fmax(tr, 1e-300) / (3.0 * b->mass));
+        im->block_of[i] = im->nd++;
+    }
+    size_t nb = (size_t)(n > 0 ? n : 1), nd = (size_t)(im->nd > 0 ? im->nd : 1);
+    im->start = td_alloc(nb * sizeof *im->start);
+    im->prev = td_alloc(nb * sizeof *im->prev);
+    im->ext_force = td_calloc(nb, sizeof *im->ext_force);
+    im->ext_torque = td_calloc(nb, sizeof *im->ext_torque);
+    im->load0 = td_alloc(nb * sizeof *im->load0);
+    im->v0 = td_alloc(nb * sizeof *im->v0);
+    im->w0 = td_alloc(nb * sizeof *im->w0);
+    im->xhat = td_alloc(nd * sizeof *im->xhat);
+    im->phihat = td_alloc(nd * sizeof *im->phihat);
+    im->vhat = td_alloc(nd * sizeof *im->vhat);
+    im->Lhat = td_alloc(nd * sizeof *im->Lhat);
+    im->V = td_alloc(6 * nd * sizeof *im->V);
+    im->dV = td_alloc(6 * nd * sizeof *im->dV);
+    im->col_start = td_calloc(nd + 1, sizeof *im->col_start);
+    im->ls = linsolve_create();
+    return im;
+}
+
+void implicit_destroy(td_implicit *im)
+{
+    if (!im) return;
+    td_free(im->block_of);
+    td_free(im->body_of);
+    td_free(im->r_gyr);
+    td_free(im->start);
+    td_free(im->prev);
+    td_free(im->elem_state0);
+    td_free(im->hist0);
+    td_free(im->arm_a);
+    td_free(im->arm_b);
+    td_free(im->cjac);
+    td_free(im->ext_force);
+    td_free(im->ext_torque);
+    td_free(im->load0);
+    td_free(im->v0);
+    td_free(im->w0);
+    td_free(im->xhat);
+    td_free(im->phihat);
+    td_free(im->vhat);
+    td_free(im->Lhat);
+    td_free(im->V);
+    td_free(im->dV);
+    td_free(im->col_start);
+    td_free(im->blk_row);
+    td_free(im->need);
+    td_free(im->Ap);
+    td_free(im->Ai);
+    td_free(im->Ax);
+    linsolve_destroy(im->ls);
+    td_free(im);
+}
+
+td_implicit_stats implicit_stats(const td_implicit *im)
+{
+    td_implicit_stats s = im->stats;
+    s.analyses = linsolve_stats(im->ls).analyses;
+    return s;
+}
+
+/* ---- block pattern ----------------------------------------------------------------------------- */
+
+static void need_pair(td_implicit *im, int r, int c)
+{
+    if (r < 0 || c < 0) return;
+    TD_RESERVE(im->need, im->need_capacity, 2 * (im->need_count + 1));
+    im->need[2 * im->need_count] = r;
+    im->need[2 * im->need_count + 1] = c;
+    im->need_count++;
+}
+
+/* Position of block (r, c) among column c's blocks, or -1. */
+static int block_find(const td_implicit *im, int r, int c)
+{
+    int lo = im->col_start[c], hi = im->col_start[c + 1] - 1;
+    while (lo <= hi) {
+        int mid = (lo + hi) / 2;
+        if (im->blk_row[mid] == r) return mid;
+        if (im->blk_row[mid] < r) lo = mid + 1;
+        else hi = mid - 1;
+    }
+    return -1;
+}
+
+static int pair_cmp(const void *a, const void *b)
+{
+    const int32_t *x = a, *y = b;
+    if (x[1] != y[1]) return x[1] < y[1] ? -1 : 1;
+    return x[0] < y[0] ? -1 : (x[0] > y[0]);
+}
+
+/* Makes the pattern hold every needed block (the old ones stay: a contact that comes back finds
+   its block, and the ordering is redone only when the pattern grows). */
+static void pattern_update(td_implicit *im)
+{
+    int missing = 0;
+    for (int k = 0; k < im->need_count; ++k)
+        if (!im->is_analysed || block_find(im, im->need[2 * k], im->need[2 * k + 1]) < 0) ++missing;
+    if (missing == 0 && im->is_analysed) return;
+    /* old blocks plus the needed ones, sorted by (column, row), duplicates dropped */
+    int total = im->blk_count + im->need_count + im->nd;
+    int32_t *all = td_alloc((size_t)(2 * total) * sizeof *all);
+    int m = 0;
+    for (int c = 0; c < im->nd; ++c)
+        for (int k = im->col_start[c]; k < im->col_start[c + 1]; ++k) all[2 * m] = im->blk_row[k], all[2 * m + 1] = c, ++m;
+    for (int k = 0; k < im->need_count; ++k) all[2 * m] = im->need[2 * k], all[2 * m + 1] = im->need[2 * k + 1], ++m;
+    for (int c = 0; c < im->nd; ++c) all[2 * m] = c, all[2 * m + 1] = c, ++m;
+    qsort(all, (size_t)m, 2 * sizeof *all, pair_cmp);
+    TD_RESERVE(im->blk_row, im->blk_capacity, m);
+    int u = 0;
+    for (int c = 0; c <= im->nd; ++c) im->col_start[c] = 0;
+    for (int k = 0; k < m; ++k) {
+        if (k > 0 && all[2 * k] == all[2 * k - 2] && all[2 * k + 1] == all[2 * k - 1]) continue;
+        im->blk_row[u++] = all[2 * k];
+        im->col_start[all[2 * k + 1] + 1]++;
+    }
+    for (int c = 0; c < im->nd; ++c) im->col_start[c + 1] += im->col_start[c];
+    im->blk_count = u;
+    td_free(all);
+    /* scalar CSC: column 6c + j lists the 6 rows of each block of block column c */
+    int n = 6 * im->nd;
+    im->nnz = 36 * u;
+    im->has_factor = false;
+    im->Ap = td_realloc(im->Ap, (size_t)(n + 1) * sizeof *im->Ap);
+    im->Ai = td_realloc(im->Ai, (size_t)im->nnz * sizeof *im->Ai);
+    im->Ax = td_realloc(im->Ax, (size_t)im->nnz * sizeof *im->Ax);
+    int p = 0;
+    for (int c = 0; c < im->nd; ++c)
+        for (int j = 0; j < 6; ++j) {
+            im->Ap[6 * c + j] = p;
+            for (int k = im->col_start[c]; k < im->col_start[c + 1]; ++k)
+                for (int i = 0; i < 6; ++i) im->Ai[p++] = 6 * im->blk_row[k] + i;
+        }
+    im->Ap[n] = p;
+    im->is_analysed = false;
+}
+
+/* A[6r + i][6c + j] += s * M[i][j] for a 6x6 block M given as rows of a 12-wide array */
+static void add_block(td_implicit *im, int r, int c, const double (*M)[12], int r0, int c0, double s)
+{
+    int k = block_find(im, r, c);
+    TD_ASSERT(k >= 0);
+    int pos = k - im->col_start[c];                   /* the block's place within its column */
+    int per_col = im->col_start[c + 1] - im->col_start[c];
+    for (int j = 0; j < 6; ++j) {
+        double *col = im->Ax + (size_t)(36 * im->col_start[c] + 6 * per_col * j + 6 * pos);
+        for (int i = 0; i < 6; ++i) col[i] += s * M[r0 + i][c0 + j];
+    }
+}
+
+/* The pair Jacobian J of bodies a, b into A: -(hb D + hb^2 K) on the dynamic sides. */
+static void add_pair_jacobian(td_implicit *im, int a, int b, const td_pair_jacobian *J, double hb)
+{
+    int blk[2] = {a >= 0 ? im->block_of[a] : -1, b >= 0 ? im->block_of[b] : -1};
+    for (int rs = 0; rs < 2; ++rs)
+        for (int cs = 0; cs < 2; ++cs) {
+            if (blk[rs] < 0 || blk[cs] < 0) continue;
+            add_block(im, blk[rs], blk[cs], J->D, 6 * rs, 6 * cs, -hb);
+            add_block(im, blk[rs], blk[cs], J->K, 6 * rs, 6 * cs, -hb * hb);
+        }
+}
+
+/* ---- one substep ------------------------------------------------------------------------------- */
+
+/* world rotation vector of the unit quaternion q (angle in [0, pi]) */
+static td_vec3 quat_log_vec(td_quat q)
+{
+    if (q.w < 0.0) q = quat(-q.w, -q.x, -q.y, -q.z);
+    double s = sqrt(q.x * q.x + q.y * q.y + q.z * q.z);
+    if (s < 1e-300) return v3(2.0 * q.x, 2.0 * q.y, 2.0 * q.z);
+    double angle = 2.0 * atan2(s, q.w);
+    return v3_scale(v3(q.x, q.y, q.z), angle / s);
+}
+
+static td_mat3 world_inertia(const td_body *b, td_quat q)
+{
+    td_mat3 R = quat_to_mat3(q);
+    return m3_mul(m3_mul(R, b->inertia), m3_transpose(R));
+}
+
+/* The trial state of every dynamic body from V. */
+static void set_trial_state(td_world *w, td_implicit *im, double hb, bool planar)
+{
+    for (int k = 0; k < im->nd; ++k) {
+        int i = im->body_of[k];
+        td_body_state *s = &w->state[i];
+        const double *V = im->V + 6 * k;
+        s->v = v3(V[0], V[1], V[2]);
+        s->w = v3(V[3], V[4], V[5]);
+        if (planar) s->v.y = 0.0, s->w.x = 0.0, s->w.z = 0.0;
+        s->x = v3_madd(im->xhat[k], s->v, hb);
+        s->q = quat_integrate(im->start[i].q, v3_madd(im->phihat[k], s->w, hb), 1.0);
+    }
+}
+
+/* Loads at the trial state: gravity, contacts, elements and the held loads; with want_jac also
+   the Jacobian A into im->Ax. */
+static void evaluate(td_world *w, td_implicit *im, double t1, double h, double hb, bool want_jac)
+{
+    body_clear_loads(w);
+    for (int e = 0; e < w->element_count; ++e)
+        memcpy(w->elements[e].state, im->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, sizeof w->elements[e].state);
+    double t0 = td_wall_time();
+    contact_apply_trial(w, im->arm_a, im->arm_b, im->hist0, h, want_jac ? im->cjac : NULL);
+    double t1w = td_wall_time();
+    element_world_apply(w, t1, h);
+    double t2w = td_wall_time();
+    w->profile.seconds[TD_STAGE_CONTACTS] += t1w - t0;
+    w->profile.seconds[TD_STAGE_ELEMENTS] += t2w - t1w;
+    w->profile.calls[TD_STAGE_CONTACTS]++;
+    w->profile.calls[TD_STAGE_ELEMENTS]++;
+    for (int i = 0; i < w->body_count; ++i) {
+        w->load[i].force = v3_add(w->load[i].force, im->ext_force[i]);
+        w->load[i].torque = v3_add(w->load[i].torque, im->ext_torque[i]);
+    }
+    if (!want_jac) return;
+    double tj = td_wall_time();
+    memset(im->Ax, 0, (size_t)im->nnz * sizeof *im->Ax);
+    /* M': m I and I_w + hb (I_w [w]x - [I_w w]x) */
+    for (int k = 0; k < im->nd; ++k) {
+        const td_body *b = &w->bodies[im->body_of[k]];
+        const td_body_state *s = &w->state[im->body_of[k]];
+        td_mat3 Iw = world_inertia(b, s->q);
+        td_mat3 Mr = m3_add(Iw, m3_scale(m3_sub(m3_mul(Iw, m3_skew(s->w)), m3_skew(m3_mul_v(Iw, s->w))), hb));
+        double M[12][12];
+        memset(M, 0, sizeof M);
+        for (int i = 0; i < 3; ++i) {
+            M[i][i] = b->mass;
+            for (int j = 0; j < 3; ++j) M[3 + i][3 + j] = Mr.m[i][j];
+        }
+        add_block(im, k, k, (const double (*)[12])M, 0, 0, 1.0);
+    }
+    td_pair_jacobian J;
+    for (int e = 0; e < w->element_count; ++e) {
+        const td_element *el = &w->elements[e];
+        int ba = el->a >= 0 ? im->block_of[el->a] : -1, bb = el->b >= 0 ? im->block_of[el->b] : -1;
+        if (ba < 0 && bb < 0) continue;
+        td_kin ka = body_kin(w, el->a), kb = body_kin(w, el->b);
+        td_elements[el->kind].jacobian(el, &ka, &kb, t1, h, &J);
+        add_pair_jacobian(im, el->a, el->b, &J, hb);
+    }
+    for (int i = 0; i < w->contact_count; ++i) {
+        if (!w->trial_active[i]) continue;
+        int ba = w->shapes[w->contacts[i].geo.shape_a].body, bb = w->shapes[w->contacts[i].geo.shape_b].body;
+        if ((ba < 0 || im->block_of[ba] < 0) && (bb < 0 || im->block_of[bb] < 0)) continue;
+        contact_pair_jacobian(w, i, &im->cjac[i], &J);
+        add_pair_jacobian(im, ba, bb, &J, hb);
+    }
+    double dtj = td_wall_time() - tj;
+    im->stats.seconds_jacobian += dtj;
+    w->profile.seconds[TD_STAGE_JACOBIAN] += dtj;
+    w->profile.calls[TD_STAGE_JACOBIAN]++;
+    im->stats.jacobians++;
+}
+
+/* -R per block into dV (the right-hand side of A dV = -R). */
+static void residual(const td_world *w, td_implicit *im, double hb, bool planar)
+{
+    for (int k = 0; k < im->nd; ++k) {
+        int i = im->body_of[k];
+        const td_body *b = &w->bodies[i];
+        const td_body_state *s = &w->state[i];
+        const td_body_load *l = &w->load[i];
+        td_vec3 rl = v3_sub(v3_scale(v3_sub(s->v, im->vhat[k]), b->mass), v3_scale(l->force, hb));
+        td_vec3 L = m3_mul_v(world_inertia(b, s->q), s->w);
+        td_vec3 ra = v3_sub(v3_sub(L, im->Lhat[k]), v3_scale(l->torque, hb));
+        double *r = im->dV + 6 * k;
+        r[0] = -rl.x, r[1] = -rl.y, r[2] = -rl.z;
+        r[3] = -ra.x, r[4] = -ra.y, r[5] = -ra.z;
+        if (planar) r[1] = 0.0, r[3] = 0.0, r[5] = 0.0;
+    }
+}
+
+/* The planar lock: rows and columns of v_y, w_x, w_z become the identity (their correction is 0). */
+static void lock_planar(td_implicit *im)
+{
+    int n = 6 * im->nd;
+    for (int c = 0; c < n; ++c) {
+        bool c_locked = (c % 6) == 1 || (c % 6) == 3 || (c % 6) == 5;
+        for (int p = im->Ap[c]; p < im->Ap[c + 1]; ++p) {
+            int r = im->Ai[p];
+            bool r_locked = (r % 6) == 1 || (r % 6) == 3 || (r % 6) == 5;
+            if (c_locked || r_locked) im->Ax[p] = r == c ? 1.0 : 0.0;
+        }
+    }
+}
+
+/* Saves what a redone substep must start from again. */
+static void substep_save(td_world *w, td_implicit *im)
+{
+    memcpy(im->start, w->state, (size_t)w->body_count * sizeof *w->state);
+    int ne = w->element_count;
+    if (ne > im->elem_capacity) {
+        im->elem_state0 = td_realloc(im->elem_state0, (size_t)ne * TD_ELEMENT_STATE_MAX * sizeof(double));
+        im->elem_capacity = ne;
+    }
+    for (int e = 0; e < ne; ++e)
+        memcpy(im->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, w->elements[e].state, sizeof w->elements[e].state);
+    int nc = w->contact_count;
+    if (nc > im->contact_capacity) {
+        int cap = td_grow_capacity(im->contact_capacity, nc);
+        im->hist0 = td_realloc(im->hist0, (size_t)cap * TD_HISTORY_MAX * sizeof(double));
+        im->arm_a = td_realloc(im->arm_a, (size_t)cap * sizeof *im->arm_a);
+        im->arm_b = td_realloc(im->arm_b, (size_t)cap * sizeof *im->arm_b);
+        im->cjac = td_realloc(im->cjac, (size_t)cap * sizeof *im->cjac);
+        im->contact_capacity = cap;
+    }
+    for (int i = 0; i < nc; ++i)
+        memcpy(im->hist0 + (size_t)i * TD_HISTORY_MAX, w->contacts[i].history, sizeof w->contacts[i].history);
+    contact_arms(w, im->arm_a, im->arm_b);
+}
+
+static void substep_restore(td_world *w, td_implicit *im)
+{
+    memcpy(w->state, im->start, (size_t)w->body_count * sizeof *w->state);
+    for (int e = 0; e < w->element_count; ++e)
+        memcpy(w->elements[e].state, im->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, sizeof w->elements[e].state);
+    for (int i = 0; i < w->contact_count; ++i)
+        memcpy(w->contacts[i].history, im->hist0 + (size_t)i * TD_HISTORY_MAX, sizeof w->contacts[i].history);
+}
+
+/* Newton over one substep [t, t + h] from the saved start. Returns TD_OK when converged (the
+   world then holds the state at t + h), TD_ERR_RUNTIME otherwise (err says why, world unchanged
+   beyond the saved start). */
+static td_status substep_solve(td_world *w, td_implicit *im, double t, double h, td_error *err)
+{
+    const bool planar = w->spec.planar == TD_PLANAR_XZ;
+    const td_implicit_spec *sp = &w->spec.implicit;
+    double omega = im->h_prev > 0.0 ? h / im->h_prev : 0.0;
+    double rho = omega * omega / (1.0 + 2.0 * omega), hb = h * (1.0 + omega) / (1.0 + 2.0 * omega);
+    /* predictors */
+    for (int k = 0; k < im->nd; ++k) {
+        int i = im->body_of[k];
+        const td_body *b = &w->bodies[i];
+        const td_body_state *s = &im->start[i], *p = &im->prev[i];
+        bool hist = im->h_prev > 0.0;
+        im->xhat[k] = hist ? v3_madd(s->x, v3_sub(s->x, p->x), rho) : s->x;
+        im->phihat[k] = hist ? v3_scale(quat_log_vec(quat_mul(s->q, quat_conj(p->q))), rho) : v3_zero();
+        im->vhat[k] = hist ? v3_madd(s->v, v3_sub(s->v, p->v), rho) : s->v;
+        td_vec3 Ln = m3_mul_v(world_inertia(b, s->q), s->w);
+        im->Lhat[k] = hist ? v3_madd(Ln, v3_sub(Ln, m3_mul_v(world_inertia(b, p->q), p->w)), rho) : Ln;
+        /* the first iterate: the velocities extrapolated linearly from the last two substeps */
+        td_vec3 v0 = hist ? v3_madd(s->v, v3_sub(s->v, p->v), omega) : s->v;
+        td_vec3 w0 = hist ? v3_madd(s->w, v3_sub(s->w, p->w), omega) : s->w;
+        double *V = im->V + 6 * k;
+        V[0] = v0.x, V[1] = v0.y, V[2] = v0.z, V[3] = w0.x, V[4] = w0.y, V[5] = w0.z;
+    }
+    /* prescribed bodies: their speed at t + h, moved by the mean of the speeds at t and t + h
+       (the trapezoid: second order, as BDF2 is) */
+    body_apply_motion(w, t + h);
+    for (int i = 0; i < w->body_count; ++i)
+        if (w->bodies[i].kind == TD_BODY_PRESCRIBED) {
+            td_vec3 v = v3_scale(v3_add(im->start[i].v, w->state[i].v), 0.5);
+            td_vec3 om = v3_scale(v3_add(im->start[i].w, w->state[i].w), 0.5);
+            w->state[i].x = v3_madd(im->start[i].x, v, h);
+            w->state[i].q = quat_integrate(im->start[i].q, om, h);
+        }
+    /* the pattern this substep needs */
+    im->need_count = 0;
+    for (int e = 0; e < w->element_count; ++e) {
+        const td_element *el = &w->elements[e];
+        int ba = el->a >= 0 ? im->block_of[el->a] : -1, bb = el->b >= 0 ? im->block_of[el->b] : -1;
+        if (ba >= 0 && bb >= 0) need_pair(im, ba, bb), need_pair(im, bb, ba);
+    }
+    for (int i = 0; i < w->contact_count; ++i) {
+        int ba = w->shapes[w->contacts[i].geo.shape_a].body, bb = w->shapes[w->contacts[i].geo.shape_b].body;
+        int ka = ba >= 0 ? im->block_of[ba] : -1, kb = bb >= 0 ? im->block_of[bb] : -1;
+        if (ka >= 0 && kb >= 0) need_pair(im, ka, kb), need_pair(im, kb, ka);
+    }
+    pattern_update(im);
+    if (!im->is_analysed && im->nd > 0) {
+        if (linsolve_analyze(im->ls, 6 * im->nd, im->Ap, im->Ai, err) != TD_OK) return err->status;
+        im->is_analysed = true;
+    }
+
+    /* modified Newton across substeps: the last factorisation serves while it was made for this hb
+       and on this pattern, and while the corrections shrink fast enough */
+    double prev_norm = INFINITY;
+    bool want_jac = !(im->has_factor && im->factor_hb == hb);
+    int since_jac = 0;
+    for (int it = 0; it < sp->max_iterations; ++it) {
+        set_trial_state(w, im, hb, planar);
+        evaluate(w, im, t + h, h, hb, want_jac && im->nd > 0);
+        if (im->nd == 0) return TD_OK;
+        if (want_jac) {
+            if (planar) lock_planar(im);
+            double tf = td_wall_time();
+            td_status st = linsolve_factor(im->ls, im->Ax, err);
+            double dtf = td_wall_time() - tf;
+            im->stats.seconds_factor += dtf;
+            w->profile.seconds[TD_STAGE_FACTOR] += dtf;
+            w->profile.calls[TD_STAGE_FACTOR]++;
+            if (st != TD_OK) {
+                im->has_factor = false;
+                return st;
+            }
+            im->has_factor = true;
+            im->factor_hb = hb;
+            since_jac = 0;
+        }
+        residual(w, im, hb, planar);
+        double ts = td_wall_time();
+        if (linsolve_solve(im->ls, im->dV, err) != TD_OK) return err->status;
+        double dts = td_wall_time() - ts;
+        im->stats.seconds_solve += dts;
+        w->profile.seconds[TD_STAGE_SOLVE] += dts;
+        w->profile.calls[TD_STAGE_SOLVE]++;
+        im->stats.iterations++;
+        /* the correction, scaled by the tolerance (angular: by the radius of gyration) */
+        double norm = 0.0;
+        for (int k = 0; k < im->nd; ++k) {
+            const double *d = im->dV + 6 * k;
+            for (int j = 0; j < 6; ++j) {
+                double a = fabs(d[j]) * (j < 3 ? 1.0 : im->r_gyr[k]);
+                if (!(a == a)) a = INFINITY;
+                if (a > norm) norm = a;
+            }
+        }
+        if (!isfinite(norm)) break;
+        if (norm <= sp->tolerance) {
+            if (norm > im->stats.max_correction) im->stats.max_correction = norm;
+            /* take the last correction too and evaluate there, so that loads, reports and histories
+               are those of the accepted state: with a Jacobian kept from an earlier step Newton
+               converges linearly, and stopping at the iterate the correction was computed at left
+               an error of the tolerance's order in every step, which added up over a run (a free
+               body's momentum drifted by 3e-3 in 1e5 steps instead of 1e-7) */
+            for (int j = 0; j < 6 * im->nd; ++j) im->V[j] += im->dV[j];
+            set_trial_state(w, im, hb, planar);
+            evaluate(w, im, t + h, h, hb, false);
+            return TD_OK;
+        }
+        for (int j = 0; j < 6 * im->nd; ++j) im->V[j] += im->dV[j];
+        /* slow contraction (an old Jacobian, a contact that switched): refresh it. An assembly and
+           factorisation cost about as much as ten residuals and solves (weeder g5: 0.8 ms against
+           60 us), so an old Jacobian is kept while it still more than halves the correction */
+        ++since_jac;
+        want_jac = norm > 0.5 * prev_norm || since_jac >= 8;
+        prev_norm = norm;
+    }
+    im->has_factor = false;  /* a failed substep is retried with a fresh Jacobian */
+    return td_error_set(err, TD_ERR_RUNTIME, "Newton did not converge in %d iterations (last correction %.3g m/s, "
+                        "tolerance %.3g m/s)", sp->max_iterations, prev_norm, sp->tolerance);
+}
+
+/* Whether the points collide found at the new state (w->found[0..count)) hold a contact that began
+   inside the substep deeper than event_depth: a point whose key was not in contact before and that
+   is deeper than event_depth plus the deepest point its pair had (a new pair had none). */
+static bool contact_began_deep(const td_world *w, int count, double event_depth)
+{
+    int old = 0;
+    for (int i = 0; i < count; ++i) {
+        const td_contact_point *p = &w->found[i];
+        if (!(p->depth > event_depth)) continue;
+        while (old < w->contact_count &&
+               (w->contacts[old].geo.shape_a < p->shape_a ||
+                (w->contacts[old].geo.shape_a == p->shape_a && w->contacts[old].geo.shape_b < p->shape_b)))
+            ++old;
+        double deepest = 0.0;
+        bool same_key = false;
+        for (int k = old; k < w->contact_count && w->contacts[k].geo.shape_a == p->shape_a &&
+                          w->contacts[k].geo.shape_b == p->shape_b;
+             ++k) {
+            deepest = fmax(deepest, w->contacts[k].geo.depth);
+            if (w->contacts[k].geo.feature == p->feature) same_key = true;
+        }
+        if (!same_key && p->depth > deepest + event_depth) return true;
+    }
+    return false;
+}
+
+static td_status body_check(const td_world *w, const td_implicit *im, td_error *err)
+{
+    for (int k = 0; k < im->nd; ++k) {
+        int i = im->body_of[k];
+        const td_body_state *s = &w->state[i];
+        if (!v3_is_finite(s->x) || !v3_is_finite(s->v) || !v3_is_finite(s->w))
+            return td_error_set(err, TD_ERR_RUNTIME, "body '%s' became non-finite (NaN or inf) at t = %.6g s",
+                                w->bodies[i].name, w->time);
+        if (v3_len(s->v) > TD_BLOWUP_SPEED)
+            return td_error_set(err, TD_ERR_RUNTIME, "body '%s' reached %.3g m/s at t = %.6g s (limit %.0f m/s): the run blew up",
+                                w->bodies[i].name, v3_len(s->v), w->time, TD_BLOWUP_SPEED);
+    }
+    return TD_OK;
+}
+
+/* The bodies whose last Newton correction was largest, for the non-convergence message. */
+static void worst_bodies(const td_world *w, const td_implicit *im, char *out, size_t size)
+{
+    int best[2] = {-1, -1};
+    double val[2] = {-1.0, -1.0};
+    for (int k = 0; k < im->nd; ++k) {
+        double a = 0.0;
+        for (int j = 0; j < 6; ++j) a = fmax(a, fabs(im->dV[6 * k + j]) * (j < 3 ? 1.0 : im->r_gyr[k]));
+        if (!(a == a)) a = INFINITY;
+        if (a > val[0]) best[1] = best[0], val[1] = val[0], best[0] = k, val[0] = a;
+        else if (a > val[1]) best[1] = k, val[1] = a;
+    }
+    if (best[0] < 0) snprintf(out, size, "no dynamic body");
+    else if (best[1] < 0)
+        snprintf(out, size, "'%s' (correction %.3g m/s)", w->bodies[im->body_of[best[0]]].name, val[0]);
+    else
+        snprintf(out, size, "'%s' (correction %.3g m/s) and '%s' (%.3g m/s)", w->bodies[im->body_of[best[0]]].name,
+                 val[0], w->bodies[im->body_of[best[1]]].name, val[1]);
+}
+
+td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
+{
+    const double H = w->spec.dt, t_begin = w->time;
+    const td_implicit_spec *sp = &w->spec.implicit;
+    /* the contact set and the BDF2 history belong to the state the last step left; a world
+       stepped for the first time (or changed from outside between steps) starts afresh */
+    if (!im->has_history || im->history_step != w->step) {
+        int found = collide_find(w->collide, w, &w->found, &w->found_capacity);
+        contact_update(w, found);
+        im->h_prev = 0.0;
+        im->has_history = true;
+    }
+    /* a state made non-finite from outside (or by the last step) is named before Newton sees it */
+    td_status bad = body_check(w, im, err);
+    if (bad != TD_OK) return bad;
+    /* DEM grains: their forces on the bodies at the step's start, held over the step */
+    for (int i = 0; i < w->body_count; ++i) im->ext_force[i] = v3_zero(), im->ext_torque[i] = v3_zero();
+    if (w->particles) {
+        body_clear_loads(w);
+        td_body_load *l0 = im->load0;
+        memcpy(l0, w->load, (size_t)w->body_count * sizeof *l0);
+        td_status st = TD_OK;
+        double t0 = td_wall_time();
+        st = dem_world_forces(w, err);
+        w->profile.seconds[TD_STAGE_PARTICLES] += td_wall_time() - t0;
+        w->profile.calls[TD_STAGE_PARTICLES]++;
+        for (int i = 0; i < w->body_count; ++i) {
+            im->ext_force[i] = v3_sub(w->load[i].force, l0[i].force);
+            im->ext_torque[i] = v3_sub(w->load[i].torque, l0[i].torque);
+        }
+        if (st != TD_OK) return st;
+    }
+    td_vec3 *v0 = im->v0, *w0 = im->w0;
+    for (int i = 0; i < w->body_count; ++i) v0[i] = w->state[i].v, w0[i] = w->state[i].w;
+
+    const int64_t full = (int64_t)1 << IMPLICIT_LEVELS;
+    int64_t pos = 0;
+    int level = 0, max_level = sp->max_halvings < IMPLICIT_LEVELS ? sp->max_halvings : IMPLICIT_LEVELS;
+    td_status st = TD_OK;
+    while (pos < full) {
+        double t = t_begin + H * (double)pos / (double)full;
+        double h = H / (double)((int64_t)1 << level);
+        substep_save(w, im);
+        td_error sub_err = {0};
+        td_status s = substep_solve(w, im, t, h, &sub_err);
+        int found = 0;
+        bool event = false;
+        if (s == TD_OK) {
+            double tc = td_wall_time();
+            found = collide_find(w->collide, w, &w->found, &w->found_capacity);
+            w->profile.seconds[TD_STAGE_BROADPHASE] += td_wall_time() - tc;
+            w->profile.calls[TD_STAGE_BROADPHASE]++;
+            event = level < max_level && contact_began_deep(w, found, sp->event_depth);
+        }
+        if (s != TD_OK || event) {
+            if (s != TD_OK && level >= max_level) {
+                char who[256];
+                worst_bodies(w, im, who, sizeof who);
+                st = td_error_set(err, TD_ERR_RUNTIME,
+                                  "the implicit step failed at t = %.6g s even at the smallest substep %.3g s (dt / 2^%d): "
+                                  "%s; largest corrections on %s; check the stiffnesses and initial overlaps, or raise "
+                                  "integrator.max_iterations / integrator.max_halvings",
+                                  t, h, level, sub_err.msg, who);
+                substep_restore(w, im);
+                break;
+            }
+            if (s != TD_OK) im->stats.rejected_newton++;
+            else im->stats.rejected_events++;
+            substep_restore(w, im);
+            level++;
+            continue;
+        }
+        /* accepted. With grains the bodies stay on backward Euler (no history): the impulse the
+           grains give a body over a step, h F, is then exactly the one it gives them back */
+        memcpy(im->prev, im->start, (size_t)w->body_count * sizeof *im->prev);
+        im->h_prev = w->particles ? 0.0 : h;
+        contact_update(w, found);
+        im->stats.substeps++;
+        if (level > im->stats.smallest_level) im->stats.smallest_level = level;
+        pos += full >> level;
+        /* grow back towards dt where the position is aligned to the larger substep */
+        if (level > 0 && (pos % (full >> (level - 1))) == 0) level--;
+        w->time = t_begin + H * (double)pos / (double)full;
+        if ((st = body_check(w, im, err)) != TD_OK) break;
+    }
+    for (int i = 0; i < w->body_count; ++i) {
+        w->load[i].accel = v3_scale(v3_sub(w->state[i].v, v0[i]), 1.0 / H);
+        w->load[i].alpha = v3_scale(v3_sub(w->state[i].w, w0[i]), 1.0 / H);
+    }
+    if (st != TD_OK) return st;
+    if (w->particles) dem_world_integrate(w);
+    im->history_step = w->step + 1;
+    return TD_OK;
+}
