@@ -27,8 +27,8 @@
  * A missing kind or name is refused with a message that says which, so an integration gap shows
  * as one clear error instead of a wrong model.
  *
- * todo: not yet run in a world: world.c and the element rows (revolute, prismatic, spring, motor,
- * bushing) were not on main when this was written; tests/test_vehicle.c is to come with them.
+ * Run in a world by tests/test_vehicle.c and tests/test_vehicle_physics.c, and by the weeder and
+ * harvester cases.
  */
 #include "track.h"
 

@@ -4,8 +4,8 @@
  * machine with the track's lower surface 50 mm above the ground and lets it fall, §3.3), then the
  * chassis body at its centre of mass in that frame, then each track hung on the chassis.
  *
- * todo: not yet run in a world: world.c and the element rows (revolute, prismatic, spring, motor,
- * bushing) were not on main when this was written; tests/test_vehicle.c is to come with them.
+ * Run in a world by tests/test_vehicle.c and tests/test_vehicle_physics.c, and by the weeder and
+ * harvester cases.
  */
 #include "vehicle.h"
 

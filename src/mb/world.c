@@ -1,14 +1,17 @@
 /* src/mb/world.c: the world owns every array; world_step runs SPEC 1's stages in a fixed order.
  *
- *   1 broadphase + narrowphase  collide_find: sorted contact points of body shapes
+ *   1 broadphase + narrowphase  collide_find: sorted contact points of body shapes (collide.c)
  *   2 contacts                  history by key, contact laws per material pair (contact.c)
- *   3 elements                  bushings, joints, springs, motors, in element order
- *   4 particles                 DEM (when present)
+ *   3 elements                  bushings, joints, springs, motors, in element order (element_world.c)
+ *   4 particles                 DEM, when present (dem/dem_world.c)
  *   5 terrain                   continuum soil (when present)
- *   6 integrate                 symplectic Euler (body.c)
- * Sensors and output are sampled by the caller (run.c) after the step. Each stage is timed into
- * world->profile for --profile. Forces are summed in a fixed order (contacts by key, elements by
- * index), so the result does not depend on the thread count.
+ *   6 integrate                 symplectic Euler (body.c); the implicit integrator (implicit.c)
+ *                               runs stages 1-3 itself and replaces this order when it is on
+ * Sensors and output are sampled by the caller (cli/run.c) after the step. Each stage is timed into
+ * the profile (world_profile) for --profile. Forces are summed in a fixed order (contacts by key,
+ * elements by index), so the result does not depend on the thread count. The stages this file
+ * calls (contact, element_world, implicit, dem_world) call down into body.c, never back into it;
+ * the builders (track, vehicle, terrain) and the sensors sit above the world and use world.h.
  */
 #include "world.h"
 

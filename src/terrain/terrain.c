@@ -4,8 +4,8 @@
  * above the floor, so its top is H_R high: the paper's "exciter height = cylindrical diameter"
  * (weeder paper eq 1). It touches only shoes (and soil), never wheels: the belt is between them.
  *
- * todo: not yet run in a world: world.c and the element rows (revolute, prismatic, spring, motor,
- * bushing) were not on main when this was written; tests/test_vehicle.c is to come with them.
+ * Run in a world by tests/test_vehicle.c and tests/test_vehicle_physics.c, and by the weeder and
+ * harvester cases.
  */
 #include "terrain.h"
 
