@@ -378,7 +378,6 @@ static void evaluate(td_world *w, td_implicit *im, double t1, double h, double h
         add_pair_jacobian(im, a, b, &im->pairs[k], hb);
     }
     double dtj = td_wall_time() - tj;
-    im->stats.seconds_jacobian += dtj;
     w->profile.seconds[TD_STAGE_JACOBIAN] += dtj;
     w->profile.calls[TD_STAGE_JACOBIAN]++;
     im->stats.jacobians++;
@@ -518,7 +517,6 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
             double tf = td_wall_time();
             td_status st = linsolve_factor(im->ls, im->Ax, err);
             double dtf = td_wall_time() - tf;
-            im->stats.seconds_factor += dtf;
             w->profile.seconds[TD_STAGE_FACTOR] += dtf;
             w->profile.calls[TD_STAGE_FACTOR]++;
             if (st != TD_OK) {
@@ -533,7 +531,6 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
         double ts = td_wall_time();
         if (linsolve_solve(im->ls, im->dV, err) != TD_OK) return err->status;
         double dts = td_wall_time() - ts;
-        im->stats.seconds_solve += dts;
         w->profile.seconds[TD_STAGE_SOLVE] += dts;
         w->profile.calls[TD_STAGE_SOLVE]++;
         im->stats.iterations++;

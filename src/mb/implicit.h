@@ -23,7 +23,7 @@ void implicit_destroy(td_implicit *im);
    time when Newton does not converge at the smallest substep or a body goes non-finite. */
 td_status implicit_step(td_world *world, td_implicit *im, td_error *err);
 
-/* Totals since the start of the run, for summary.json and --profile. */
+/* Totals since the start of the run, for summary.json (the stage times are in the world's profile). */
 typedef struct td_implicit_stats {
     int64_t substeps;            /* accepted substeps */
     int64_t rejected_events;     /* substeps redone because a contact began too deep in them */
@@ -33,7 +33,6 @@ typedef struct td_implicit_stats {
     int64_t analyses;            /* symbolic analyses (the block pattern grew) */
     int smallest_level;          /* the deepest halving used: smallest substep dt / 2^level */
     double max_correction;       /* m/s the largest last Newton correction of an accepted substep */
-    double seconds_jacobian, seconds_factor, seconds_solve;  /* wall time of those stages */
 } td_implicit_stats;
 td_implicit_stats implicit_stats(const td_implicit *im);
 
