@@ -30,7 +30,7 @@ fuzz fuzz-smoke:
 	@$(MAKE) --no-print-directory TD_INNER=1 BUILD=build-fuzz SAN=fuzz CC=clang CXX=clang++ DEM_ARCH= fuzz-build
 	@sh scripts/fuzz.sh build-fuzz $(if $(filter fuzz-smoke,$@),smoke,$${FUZZ_SECONDS:-60})
 clean:
-	rm -rf build build-asan build-fuzz trackdem
+	rm -rf build build-asan build-fuzz build-memcheck trackdem
 else
 
 BUILD    ?= build
@@ -90,6 +90,10 @@ FUZZ_BIN := $(FUZZ_SRC:tests/fuzz/%.c=$(BUILD)/fuzz/%)
 # vectorisation) changes no result either: no fast-math.
 DEM_ARCH ?= -march=native
 $(BUILD)/kernels/dem_pair.o: CFLAGS_ += -O3 -fno-math-errno -fno-trapping-math $(DEM_ARCH)
+# The cylinder-box manifold (kernels/manifold_cylinder_box.c: rollers, sprockets and the exciter on
+# track shoes, a third of a vehicle step) batches its candidate normals and runs its three
+# great-circle searches side by side for the same vectoriser, under the same rule: the same bits.
+$(BUILD)/kernels/manifold_cylinder_box.o: CFLAGS_ += -O3 -fno-math-errno -fno-trapping-math $(DEM_ARCH)
 $(BUILD)/kernels/dem_wall.o $(BUILD)/kernels/dem_body_wall.o $(BUILD)/kernels/dem_integrate.o $(BUILD)/src/dem/dem_parallel.o: CFLAGS_ += -O3 $(DEM_ARCH)
 CFLAGS_   += $(CFLAGS)
 CXXFLAGS_ += $(CXXFLAGS)

@@ -60,6 +60,44 @@ static void cb_try(const cb_geom *g, td_vec3 d, double *best, td_vec3 *n)
     if (o < *best) *best = o, *n = d;
 }
 
+/* A batch of candidate directions, tried in the order they were added: each is normalised and
+   its overlap evaluated in one loop the vectoriser can run lane by lane (every lane does exactly
+   cb_try's arithmetic), then the minimum is taken in order, so ties resolve as one cb_try after
+   another would: the same normal and depth to the bit. */
+enum { CB_BATCH = 40 };
+typedef struct cb_batch {
+    double x[CB_BATCH], y[CB_BATCH], z[CB_BATCH];
+    int count;
+} cb_batch;
+
+static void cb_push(cb_batch *b, td_vec3 d)
+{
+    b->x[b->count] = d.x, b->y[b->count] = d.y, b->z[b->count] = d.z;
+    b->count++;
+}
+
+static void cb_try_batch(const cb_geom *g, cb_batch *b, double *best, td_vec3 *n)
+{
+    double o[CB_BATCH];
+    const double px = g->p.x, py = g->p.y, pz = g->p.z, ax = g->a.x, ay = g->a.y, az = g->a.z;
+    const double hc = g->hc, R = g->R, h0 = g->h[0], h1 = g->h[1], h2 = g->h[2];
+    for (int k = 0; k < b->count; ++k) {
+        double dx = b->x[k], dy = b->y[k], dz = b->z[k];
+        double l = sqrt(dx * dx + dy * dy + dz * dz);
+        double inv = 1.0 / l;
+        dx = dx * inv, dy = dy * inv, dz = dz * inv;
+        double da = dx * ax + dy * ay + dz * az;
+        double side = 1.0 - da * da;
+        side = side > 0.0 ? side : 0.0;
+        double ok = dx * px + dy * py + dz * pz + fabs(da) * hc + R * sqrt(side) + fabs(dx) * h0 + fabs(dy) * h1 +
+                    fabs(dz) * h2;
+        o[k] = l > 1e-12 ? ok : INFINITY;
+        b->x[k] = dx, b->y[k] = dy, b->z[k] = dz;
+    }
+    for (int k = 0; k < b->count; ++k)
+        if (o[k] < *best) *best = o[k], *n = v3(b->x[k], b->y[k], b->z[k]);
+}
+
 /* The overlap restricted to the plane spanned by box axes u and w (the great circle
    perpendicular to the third axis j), v = c u + s w with (c, s) not necessarily unit: the same
    support function as cb_overlap, homogeneous of degree 1 in (c, s) (support functions are), so
@@ -78,13 +116,19 @@ static inline double cb_overlap_2d(const cb_plane *q, double c, double s)
            fabs(s) * q->hw;
 }
 
-/* Minimum of o over the great circle perpendicular to box axis j: 16 samples, then a golden
+/* Minimum of o over each great circle perpendicular to a box axis j: 16 samples, then a golden
    section around the best one in the gnomonic coordinate t (d ~ u0 + t w0, t in [-tan 22.5,
    tan 22.5]). 30 steps shrink the bracket to ~5e-7 rad; at a smooth minimum (a rim against an
    edge) that costs nothing measurable in depth, and kinks of o on the circle are the face normals
    and a x e_i, which are candidates of their own. Evaluated in the circle's own 2-D coordinates
-   (cb_plane): a third of the arithmetic of the 3-D form, the same numbers up to rounding. */
-static void cb_circle(const cb_geom *g, int j, double *best, td_vec3 *n)
+   (cb_plane): a third of the arithmetic of the 3-D form, the same numbers up to rounding. The
+   three circles are independent until their minima are tried in order j = 0, 1, 2, so their
+   golden sections run side by side, one lane per circle with selects instead of branches (a
+   fourth lane repeats circle 0 and is dropped): each lane does exactly one circle's arithmetic,
+   and the three chains of square roots and divisions overlap instead of waiting on each other. */
+enum { CB_LANES = 4 };
+
+static void cb_circles(const cb_geom *g, double *best, td_vec3 *n)
 {
     enum { SAMPLES = 16, REFINE = 30 };
     /* cos and sin of k * 22.5 degrees */
@@ -95,33 +139,49 @@ static void cb_circle(const cb_geom *g, int j, double *best, td_vec3 *n)
         {-0.9238795325112867, -0.3826834323650898}, {-0.7071067811865476, -0.7071067811865476},
         {-0.3826834323650898, -0.9238795325112867}, {0, -1}, {0.3826834323650898, -0.9238795325112867},
         {0.7071067811865476, -0.7071067811865476}, {0.9238795325112867, -0.3826834323650898}};
-    int iu = (j + 1) % 3, iw = (j + 2) % 3;
-    cb_plane q = {comp(g->p, iu), comp(g->p, iw), comp(g->a, iu), comp(g->a, iw), g->h[iu], g->h[iw], g->hc, g->R};
-    int k_best = 0;
-    double o_best = INFINITY;
-    for (int k = 0; k < SAMPLES; ++k) {
-        double o = cb_overlap_2d(&q, cs[k][0], cs[k][1]);
-        if (o < o_best) o_best = o, k_best = k;
+    cb_plane q[CB_LANES];
+    double c0[CB_LANES], s0[CB_LANES];
+    for (int j = 0; j < CB_LANES; ++j) {
+        int jj = j < 3 ? j : 0, iu = (jj + 1) % 3, iw = (jj + 2) % 3;
+        q[j] = (cb_plane){comp(g->p, iu), comp(g->p, iw), comp(g->a, iu), comp(g->a, iw), g->h[iu], g->h[iw], g->hc, g->R};
+        double o[SAMPLES];
+        for (int k = 0; k < SAMPLES; ++k) o[k] = cb_overlap_2d(&q[j], cs[k][0], cs[k][1]);
+        int k_best = 0;
+        double o_best = INFINITY;
+        for (int k = 0; k < SAMPLES; ++k)
+            if (o[k] < o_best) o_best = o[k], k_best = k;
+        /* u0 = the best sample, w0 = u0 turned by +90 degrees; d(t) ~ u0 + t w0 */
+        c0[j] = cs[k_best][0], s0[j] = cs[k_best][1];
     }
-    /* u0 = the best sample, w0 = u0 turned by +90 degrees; d(t) ~ u0 + t w0 */
-    double c0 = cs[k_best][0], s0 = cs[k_best][1];
     const double gr = 0.6180339887498949, tmax = 0.41421356237309503;  /* tan(22.5 degrees) */
-    double lo = -tmax, hi = tmax;
-    double x1 = hi - gr * (hi - lo), x2 = lo + gr * (hi - lo);
-    double f1 = cb_overlap_2d(&q, c0 - x1 * s0, s0 + x1 * c0) / sqrt(1.0 + x1 * x1);
-    double f2 = cb_overlap_2d(&q, c0 - x2 * s0, s0 + x2 * c0) / sqrt(1.0 + x2 * x2);
+    double lo[CB_LANES], hi[CB_LANES], x1[CB_LANES], x2[CB_LANES], f1[CB_LANES], f2[CB_LANES];
+    for (int j = 0; j < CB_LANES; ++j) {
+        lo[j] = -tmax, hi[j] = tmax;
+        x1[j] = hi[j] - gr * (hi[j] - lo[j]), x2[j] = lo[j] + gr * (hi[j] - lo[j]);
+        f1[j] = cb_overlap_2d(&q[j], c0[j] - x1[j] * s0[j], s0[j] + x1[j] * c0[j]) / sqrt(1.0 + x1[j] * x1[j]);
+        f2[j] = cb_overlap_2d(&q[j], c0[j] - x2[j] * s0[j], s0[j] + x2[j] * c0[j]) / sqrt(1.0 + x2[j] * x2[j]);
+    }
     for (int it = 0; it < REFINE; ++it) {
-        if (f1 < f2) {
-            hi = x2, x2 = x1, f2 = f1, x1 = hi - gr * (hi - lo);
-            f1 = cb_overlap_2d(&q, c0 - x1 * s0, s0 + x1 * c0) / sqrt(1.0 + x1 * x1);
-        } else {
-            lo = x1, x1 = x2, f1 = f2, x2 = lo + gr * (hi - lo);
-            f2 = cb_overlap_2d(&q, c0 - x2 * s0, s0 + x2 * c0) / sqrt(1.0 + x2 * x2);
+        for (int j = 0; j < CB_LANES; ++j) {
+            /* f1 < f2: the minimum is left of x2 (hi = x2, x2 = x1, a new x1); else right of x1 */
+            bool left = f1[j] < f2[j];
+            double nhi = left ? x2[j] : hi[j], nlo = left ? lo[j] : x1[j];
+            double nx1 = left ? nhi - gr * (nhi - nlo) : x2[j];
+            double nx2 = left ? x1[j] : nlo + gr * (nhi - nlo);
+            double x = left ? nx1 : nx2;
+            double f = cb_overlap_2d(&q[j], c0[j] - x * s0[j], s0[j] + x * c0[j]) / sqrt(1.0 + x * x);
+            double of1 = f1[j], of2 = f2[j];
+            f1[j] = left ? f : of2;
+            f2[j] = left ? of1 : f;
+            lo[j] = nlo, hi[j] = nhi, x1[j] = nx1, x2[j] = nx2;
         }
     }
-    double t = f1 < f2 ? x1 : x2;
-    td_vec3 d = v3_add(axis_vec(iu, c0 - t * s0), axis_vec(iw, s0 + t * c0));
-    cb_try(g, d, best, n);
+    for (int j = 0; j < 3; ++j) {
+        int iu = (j + 1) % 3, iw = (j + 2) % 3;
+        double t = f1[j] < f2[j] ? x1[j] : x2[j];
+        td_vec3 d = v3_add(axis_vec(iu, c0[j] - t * s0[j]), axis_vec(iw, s0[j] + t * c0[j]));
+        cb_try(g, d, best, n);
+    }
 }
 
 static td_vec3 box_vertex(const cb_geom *g, int v)
@@ -425,28 +485,31 @@ int cylinder_box_manifold(td_pose cylinder, double radius, double half_length, t
     /* 1. normal and depth */
     double depth = INFINITY;
     td_vec3 n = v3(0, 0, 1);
-    cb_try(&g, g.a, &depth, &n);
-    cb_try(&g, v3_neg(g.a), &depth, &n);
+    cb_batch cand;
+    cand.count = 0;
+    cb_push(&cand, g.a);
+    cb_push(&cand, v3_neg(g.a));
     for (int v = 0; v < 8; ++v) {
         td_vec3 bv = box_vertex(&g, v);
-        cb_try(&g, v3_reject(v3_sub(bv, g.p), g.a), &depth, &n);
+        cb_push(&cand, v3_reject(v3_sub(bv, g.p), g.a));
         /* from the nearest rim point to the vertex: never the minimum when they overlap (a rim is a
            ridge of the Minkowski difference), but the separating axis of a corner just off a rim */
         for (int c = 0; c < 2; ++c) {
             td_vec3 e = cap_centre(&g, c), rv = v3_reject(v3_sub(bv, e), g.a);
             double l = v3_len(rv);
-            if (l > 0.0) cb_try(&g, v3_sub(bv, v3_madd(e, rv, g.R / l)), &depth, &n);
+            if (l > 0.0) cb_push(&cand, v3_sub(bv, v3_madd(e, rv, g.R / l)));
         }
     }
     for (int j = 0; j < 3; ++j) {
         td_vec3 c = v3_cross(g.a, axis_vec(j, 1.0));
-        cb_try(&g, c, &depth, &n);
-        cb_try(&g, v3_neg(c), &depth, &n);
-        cb_try(&g, axis_vec(j, 1.0), &depth, &n);
-        cb_try(&g, axis_vec(j, -1.0), &depth, &n);
+        cb_push(&cand, c);
+        cb_push(&cand, v3_neg(c));
+        cb_push(&cand, axis_vec(j, 1.0));
+        cb_push(&cand, axis_vec(j, -1.0));
     }
+    cb_try_batch(&g, &cand, &depth, &n);
     if (!(depth > 0.0)) return 0;  /* separated along a closed-form axis: most misses end here */
-    for (int j = 0; j < 3; ++j) cb_circle(&g, j, &depth, &n);
+    cb_circles(&g, &depth, &n);
     if (!(depth > 0.0)) return 0;
 
     /* 2. points: aligned features first; a near-alignment whose features do not meet (a roller

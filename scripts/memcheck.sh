@@ -11,5 +11,9 @@ out=${TMPDIR:-/tmp}/trackdem-memcheck.$$
 win="[\"$(awk -v t="$t" 'BEGIN { print t * 5 / 6 }') s\",\"$t s\"]"
 set --
 for i in 0 3 4 5 6 7; do set -- "$@" --set "sensors[$i].window=$win"; done
-exec valgrind --leak-check=full --error-exitcode=9 "$root/trackdem" run "$root/cases/weeder_exciter_g5.json" \
+# valgrind 3.19 decodes no AVX-512, which the native build's vector kernels use (the DEM and the
+# cylinder-box manifold): memcheck runs a plain x86-64 build of the same sources (the same bits,
+# Makefile DEM_ARCH) in build-memcheck/
+make -C "$root" --no-print-directory TD_INNER=1 BUILD=build-memcheck DEM_ARCH= build-memcheck/trackdem >/dev/null
+exec valgrind --leak-check=full --error-exitcode=9 "$root/build-memcheck/trackdem" run "$root/cases/weeder_exciter_g5.json" \
     --threads 1 --quiet --set duration="$t" "$@" --out "$out"
