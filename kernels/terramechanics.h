@@ -26,6 +26,7 @@
 #define TD_TERRAMECHANICS_H
 
 #include <math.h>
+#include <stdint.h>
 
 #include "mat3.h"
 #include "vec3.h"
@@ -49,9 +50,58 @@ typedef struct td_soil_params {
     double q;          /* Pa        surface surcharge (analytic model's eq 1) */
 } td_soil_params;
 
+/* z^n for one fixed n, several times cheaper than pow() (which was a sixth of the soil's cost: one
+   per contact node and evaluation). z = 2^e m with m in [1, 2); m = m_j (1 + t) with m_j the
+   middle of the j-th of 256 equal intervals, so |t| <= 1/512; then
+       z^n = (2^e)^n  m_j^n  (1 + t)^n,
+   the first two from tables made with pow() and the last from its binomial series to t^5. The
+   series' remainder is below |C(n, 6)| 2^-54 (< 6e-17 for 0 < n <= 6) and the three products,
+   t and the tables' rounding add a few units in the last place: measured, at most 4.4e-16 (two
+   units) from pow() over 10^6 z from 1e-8 to 10 m at each n of 0.13 ... 6 (tests/test_soil.c,
+   which holds it to 1e-15). Outside 2^-64 <= z < 2^64 and for n > 6 it is pow(). */
+enum { TD_SOIL_POW_MANT = 256, TD_SOIL_POW_EMIN = -64, TD_SOIL_POW_EMAX = 63 };
+typedef struct td_soil_pow {
+    double n;
+    int is_tabled;                                            /* 0: n > 6, pow() always */
+    double c[6];                                              /* C(n, k), k = 1..5 in c[1..5] */
+    double mant[TD_SOIL_POW_MANT], inv[TD_SOIL_POW_MANT];    /* m_j^n and 1/m_j */
+    double expo[TD_SOIL_POW_EMAX - TD_SOIL_POW_EMIN + 1];     /* (2^e)^n */
+} td_soil_pow;
+
+static inline void soil_pow_init(td_soil_pow *pw, double n)
+{
+    pw->n = n;
+    pw->is_tabled = n > 0.0 && n <= 6.0;
+    pw->c[0] = 1.0;
+    for (int k = 1; k < 6; ++k) pw->c[k] = pw->c[k - 1] * (n - (k - 1)) / k;
+    for (int j = 0; j < TD_SOIL_POW_MANT; ++j) {
+        double m = 1.0 + (j + 0.5) / TD_SOIL_POW_MANT;
+        pw->mant[j] = pow(m, n);
+        pw->inv[j] = 1.0 / m;
+    }
+    for (int e = TD_SOIL_POW_EMIN; e <= TD_SOIL_POW_EMAX; ++e) pw->expo[e - TD_SOIL_POW_EMIN] = pow(ldexp(1.0, e), n);
+}
+
+static inline double soil_pow(const td_soil_pow *pw, double z)
+{
+    union {
+        double d;
+        uint64_t u;
+    } v = {z};
+    int e = (int)((v.u >> 52) & 0x7ff) - 1023;
+    if (!pw->is_tabled || !(z > 0.0) || e < TD_SOIL_POW_EMIN || e > TD_SOIL_POW_EMAX) return pow(z, pw->n);
+    int j = (int)((v.u >> (52 - 8)) & (TD_SOIL_POW_MANT - 1));
+    v.u = (v.u & 0x000fffffffffffffull) | 0x3ff0000000000000ull;  /* m in [1, 2) */
+    double m0 = 1.0 + (j + 0.5) / TD_SOIL_POW_MANT;
+    double t = (v.d - m0) * pw->inv[j];
+    const double *c = pw->c;
+    double series = 1.0 + t * (c[1] + t * (c[2] + t * (c[3] + t * (c[4] + t * c[5]))));
+    return pw->expo[e - TD_SOIL_POW_EMIN] * pw->mant[j] * series;
+}
+
 /* Bekker's loading curve with the chord below reg_depth: pressure (Pa) at sinkage z (m) under a
-   patch of size b (m), and its slope *dpdz (Pa/m). */
-static inline double soil_bekker_pressure(const td_soil_params *s, double b, double z, double *dpdz)
+   patch of size b (m), and its slope *dpdz (Pa/m); pw: z^n by soil_pow (NULL: pow()). */
+static inline double soil_bekker_pressure(const td_soil_params *s, const td_soil_pow *pw, double b, double z, double *dpdz)
 {
     if (!(z > 0.0)) {
         *dpdz = 0.0;
@@ -60,11 +110,11 @@ static inline double soil_bekker_pressure(const td_soil_params *s, double b, dou
     double k = s->k_c / b + s->k_phi;
     double zr = s->reg_depth;
     if (z < zr) {
-        double pr = k * pow(zr, s->n);
+        double pr = k * (pw ? soil_pow(pw, zr) : pow(zr, s->n));
         *dpdz = pr / zr;
         return pr * z / zr;
     }
-    double p = k * pow(z, s->n);
+    double p = k * (pw ? soil_pow(pw, z) : pow(z, s->n));
     *dpdz = s->n * p / z;
     return p;
 }
@@ -80,15 +130,16 @@ typedef struct td_soil_node_state {
 } td_soil_node_state;
 
 /* Pressure at a node of plastic sinkage zp (m) reached to sinkage z (m) at rate zdot (m/s, > 0
-   sinking), patch size b (m). */
-static inline td_soil_node_state soil_node_pressure(const td_soil_params *s, double b, double z, double zp, double zdot)
+   sinking), patch size b (m); pw as soil_bekker_pressure's. */
+static inline td_soil_node_state soil_node_pressure(const td_soil_params *s, const td_soil_pow *pw, double b, double z,
+                                                    double zp, double zdot)
 {
     td_soil_node_state r = {0.0, 0.0, 0.0, 0.0, 0, 0};
     if (!(z > zp)) return r;
     r.is_contact = 1;
     double dpb;
     double pile = zp < 0.0 ? zp : 0.0;
-    double pb = soil_bekker_pressure(s, b, z - pile, &dpb);
+    double pb = soil_bekker_pressure(s, pw, b, z - pile, &dpb);
     double pe = s->K_e * (z - zp);
     double p, dp;
     if (pb < pe) p = pb, dp = dpb, r.is_plastic = 1;
@@ -183,6 +234,71 @@ static inline int soil_ray_box(td_vec3 c, td_mat3 R, td_vec3 half, double x, dou
     hit->z = t0;
     hit->n = v3_scale(m3_col(R, axis), sign);
     return 1;
+}
+
+/* A box's vertical rays over a grid of nodes, in closed form. soil_ray_box divides by the line's
+   local direction at every node (six divisions, a matrix product); here the division is done once
+   per pose: on the line (x, y) the slab of local axis k is entered and left at heights
+   u_k -/+ w_k, where u_k = c_z + s_kx (x - c_x) + s_ky (y - c_y) is the plane through the centre
+   normal to axis k and w_k = h_k/|d_k| (d = R^T e_z), so a node costs a multiply-add and two
+   comparisons per axis. An axis with |d_k| < 1e-12 (a box lying square: the bench's, a shoe's
+   across axis) bounds the line in x, y only, |a_k| <= h_k, as in soil_ray_box. The same entry
+   height, face and normal as soil_ray_box to rounding (ties go to the lower axis in both). */
+typedef struct td_soil_box_rays {
+    td_vec3 c;                            /* m  centre */
+    /* three slabs and three flats, unused ones neutral (a slab of infinite width, a flat always
+       inside), so that the node loop has fixed trip counts; a slab's entry is its axis */
+    double sx[3], sy[3], sw[3];           /* 1, 1, m  u = c_z + sx dx + sy dy; entry u - sw, exit u + sw */
+    td_vec3 sn[3];                        /* the entry face's outward normal (world) */
+    int s_ok[3];                          /* that normal points down (n_z < -1e-9): a pressing face */
+    double fx[3], fy[3], f0[3], fh[3];    /* flat axes: |fx dx + fy dy + f0| <= fh */
+} td_soil_box_rays;
+
+static inline td_soil_box_rays soil_box_rays(td_vec3 c, td_mat3 R, td_vec3 half)
+{
+    td_soil_box_rays b;
+    b.c = c;
+    const double hk[3] = {half.x, half.y, half.z};
+    for (int k = 0; k < 3; ++k) {
+        double d = R.m[2][k];
+        b.fx[k] = 0.0, b.fy[k] = 0.0, b.f0[k] = 0.0, b.fh[k] = INFINITY;
+        b.sx[k] = 0.0, b.sy[k] = 0.0, b.sw[k] = INFINITY, b.sn[k] = v3(0.0, 0.0, 0.0), b.s_ok[k] = 0;
+        if (fabs(d) < 1e-12) {
+            b.fx[k] = R.m[0][k], b.fy[k] = R.m[1][k], b.f0[k] = R.m[2][k] * -c.z, b.fh[k] = hk[k];
+            continue;
+        }
+        b.sx[k] = -R.m[0][k] / d, b.sy[k] = -R.m[1][k] / d, b.sw[k] = hk[k] / fabs(d);
+        /* d > 0: the line enters through the -h face (outward normal -e_k), as soil_slab */
+        b.sn[k] = v3_scale(m3_col(R, k), d > 0.0 ? -1.0 : 1.0);
+        b.s_ok[k] = b.sn[k].z < -1e-9;
+    }
+    return b;
+}
+
+/* One row of nodes x = (ix0 + i) h (i < count) at y: where the box is lower than wz[i] (and presses
+   there), wz[i], wshape[i] and wn[i] take its entry height, the id and the face's normal. */
+static inline void soil_box_row(const td_soil_box_rays *b, int32_t ix0, double h, int count, double y, double *wz,
+                                int32_t *wshape, td_vec3 *wn, int32_t id)
+{
+    const double dy = y - b->c.y;
+    double ur[3], fr[3];
+    for (int k = 0; k < 3; ++k) ur[k] = b->c.z + b->sy[k] * dy, fr[k] = b->fy[k] * dy + b->f0[k];
+    for (int i = 0; i < count; ++i) {
+        const double dx = (ix0 + i) * h - b->c.x;
+        int inside = 1;
+        for (int k = 0; k < 3; ++k) inside &= fabs(b->fx[k] * dx + fr[k]) <= b->fh[k];
+        double t0 = -INFINITY, t1 = INFINITY;
+        int entry = -1;
+        for (int k = 0; k < 3; ++k) {
+            double u = ur[k] + b->sx[k] * dx, lo = u - b->sw[k], hi = u + b->sw[k];
+            if (lo > t0) t0 = lo, entry = k;
+            if (hi < t1) t1 = hi;
+        }
+        if (!inside || !(t0 <= t1) || entry < 0 || !b->s_ok[entry] || !(t0 < wz[i])) continue;
+        wz[i] = t0;
+        wshape[i] = id;
+        wn[i] = b->sn[entry];
+    }
 }
 
 /* Cylinder of radius r, half length hl along its local z, centre c, rotation R. */

@@ -567,6 +567,98 @@ static void test_soil_presets_hold_the_published_values(void **state)
     assert_int_equal(soil_preset_find("no_such_soil"), -1);
 }
 
+/* kernels' soil_pow against pow() over the sinkages that occur (1e-8 ... 10 m, log-uniform) at the
+   presets' exponents and beyond: held to 1e-15 relative (measured 4.4e-16, two units in the last
+   place; kernels/terramechanics.h); zero, subnormal and huge z and n > 6 go to pow() itself. */
+static void test_soil_pow_matches_libm(void **state)
+{
+    (void)state;
+    const double ns[] = {0.13, 0.463, 0.5, 0.7, 0.79, 1.1, 1.5, 3.0, 6.0};
+    uint64_t r = 12345;
+    double worst_all = 0.0;
+    for (size_t q = 0; q < sizeof ns / sizeof ns[0]; ++q) {
+        td_soil_pow pw;
+        soil_pow_init(&pw, ns[q]);
+        double worst = 0.0;
+        for (int i = 0; i < 1000000; ++i) {
+            r = r * 6364136223846793005ull + 1442695040888963407ull;
+            double z = pow(10.0, -8.0 + 9.0 * (double)(r >> 11) / 9007199254740992.0);
+            double e = fabs(soil_pow(&pw, z) / pow(z, ns[q]) - 1.0);
+            if (e > worst) worst = e;
+        }
+        print_message("n = %g: worst relative difference from pow() %.3g over 1e6 z in [1e-8, 10] m\n", ns[q], worst);
+        if (worst > worst_all) worst_all = worst;
+    }
+    assert_true(worst_all <= 1e-15);
+    td_soil_pow pw;
+    soil_pow_init(&pw, 0.463);
+    assert_true(soil_pow(&pw, 0.0) == pow(0.0, 0.463));
+    assert_true(soil_pow(&pw, 1e-310) == pow(1e-310, 0.463));
+    assert_true(soil_pow(&pw, 1e30) == pow(1e30, 0.463));
+    soil_pow_init(&pw, 7.5);
+    assert_true(soil_pow(&pw, 0.02) == pow(0.02, 7.5));
+}
+
+static double rand01(uint64_t *r)
+{
+    *r = *r * 6364136223846793005ull + 1442695040888963407ull;
+    return (double)(*r >> 11) / 9007199254740992.0;
+}
+
+/* kernels' closed-form box rows (soil_box_row, what the footprint runs) against the vertical ray
+   soil_ray_box node by node: random boxes at random attitudes, square ones and ones tilted by
+   1e-13 rad (the flat-axis branch) included: the same nodes hit, by the same face, at the same
+   height to 1e-12 m. */
+static void test_soil_box_rows_match_the_ray(void **state)
+{
+    (void)state;
+    uint64_t r = 777;
+#define TD_RAND() rand01(&r)
+    const double h = 0.02;
+    int hits = 0, nodes = 0;
+    double worst = 0.0;
+    for (int trial = 0; trial < 400; ++trial) {
+        double hx = 0.02 + 0.3 * TD_RAND(), hy = 0.01 + 0.3 * TD_RAND(), hz = 0.005 + 0.05 * TD_RAND();
+        double cx = -1.0 + 2.0 * TD_RAND(), cy = -1.0 + 2.0 * TD_RAND(), cz = 0.1 * TD_RAND();
+        td_vec3 half = v3(hx, hy, hz), c = v3(cx, cy, cz);
+        td_quat q;
+        int kind = trial % 4;
+        if (kind == 0) q = quat_identity();
+        else if (kind == 1) q = quat_from_axis_angle(v3(0.0, 1.0, 0.0), 1e-13 * (TD_RAND() - 0.5));
+        else if (kind == 2) q = quat_from_axis_angle(v3(0.0, 1.0, 0.0), 0.6 * (TD_RAND() - 0.5));
+        else {
+            double a = TD_RAND() - 0.5, b = TD_RAND() - 0.5, cc = TD_RAND() - 0.5, d = TD_RAND() - 0.5;
+            q = quat_normalize(quat(a, b, cc, d));
+        }
+        td_mat3 R = quat_to_mat3(q);
+        td_soil_box_rays br = soil_box_rays(c, R, half);
+        int32_t ix0 = (int32_t)floor((c.x - 0.7) / h), iy0 = (int32_t)floor((c.y - 0.7) / h);
+        enum { N = 72 };
+        for (int iy = 0; iy < N; ++iy) {
+            double wz[N];
+            int32_t ws[N];
+            td_vec3 wn[N];
+            for (int i = 0; i < N; ++i) wz[i] = INFINITY, ws[i] = -1;
+            soil_box_row(&br, ix0, h, N, (iy0 + iy) * h, wz, ws, wn, 5);
+            for (int i = 0; i < N; ++i) {
+                td_soil_hit hit;
+                int is_hit = soil_ray_box(c, R, half, (ix0 + i) * h, (iy0 + iy) * h, &hit) && hit.n.z < -1e-9;
+                ++nodes;
+                assert_int_equal(is_hit, ws[i] == 5);
+                if (!is_hit) continue;
+                ++hits;
+                double e = fabs(wz[i] - hit.z);
+                if (e > worst) worst = e;
+                assert_true(v3_len(v3_sub(wn[i], hit.n)) < 1e-15);
+            }
+        }
+    }
+#undef TD_RAND
+    print_message("%d of %d nodes hit, worst height difference %.3g m\n", hits, nodes, worst);
+    assert_true(hits > 50000);
+    assert_true(worst <= 1e-12);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -581,6 +673,8 @@ int main(void)
         cmocka_unit_test(test_soil_one_and_two_threads_same_bits),
         cmocka_unit_test(test_soil_check_refuses_bad_parameters),
         cmocka_unit_test(test_soil_presets_hold_the_published_values),
+        cmocka_unit_test(test_soil_pow_matches_libm),
+        cmocka_unit_test(test_soil_box_rows_match_the_ray),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -43,6 +43,7 @@ enum { SOIL_TILE = 16, SOIL_TILE_NODES = SOIL_TILE * SOIL_TILE };
 /* threads from this many contact nodes at the last evaluation (a node costs ~50 ns: below a few
    thousand the team's fork and join cost more than they save); the result is the same either way */
 enum { SOIL_PARALLEL_NODES = 2048 };
+enum { SOIL_NB_REPEAT = INT32_MIN };
 
 typedef struct soil_tile {
     int32_t tx, ty;                  /* tile coordinates: nodes tx*16 .. tx*16+15 */
@@ -96,6 +97,7 @@ typedef struct soil_body {
 
 struct td_terrain {
     td_soil_spec spec;
+    td_soil_pow pw;                  /* z^n of the spec's n (kernels' soil_pow) */
     double h;                        /* m  cell */
     int32_t ix_min, ix_max, iy_min, iy_max;  /* node index range of the patch */
     double pile_max;                 /* m  highest bulldozed pile above the original surface */
@@ -119,6 +121,8 @@ struct td_terrain {
     int32_t *hit_body, *hit_index;   /* global hit k -> body, index in it */
     int32_t *hit_xy;                 /* global hit k -> its node (ix, iy), packed for the lookups */
     int32_t *parent;
+    int32_t *nb;                     /* global hit k -> the first hits at its 4 neighbours (-1: none;
+                                        SOIL_NB_REPEAT in nb[4 k]: k's node is an earlier hit's) */
     int32_t *node_table;             /* hash of node keys -> first global hit, size node_table_size */
     int node_table_size;
     int32_t *dense;                  /* or, when the hits' bounding box is small, a dense grid of it */
@@ -262,6 +266,7 @@ td_status soil_attach(td_world *w, const td_soil_spec *spec, td_error *err)
     if (st != TD_OK) return st;
     td_soil *s = td_calloc(1, sizeof *s);
     s->spec = *spec;
+    soil_pow_init(&s->pw, spec->params.n);
     s->h = spec->cell;
     s->is_fresh = true;
     s->ix_min = (int32_t)ceil(spec->x_min / s->h), s->ix_max = (int32_t)floor(spec->x_max / s->h);
@@ -289,6 +294,7 @@ void soil_destroy(td_soil *s)
     td_free(s->hit_index);
     td_free(s->hit_xy);
     td_free(s->parent);
+    td_free(s->nb);
     td_free(s->node_table);
     td_free(s->dense);
     td_free(s->area);
@@ -447,6 +453,16 @@ static void body_footprint(td_soil *s, const td_world *w, soil_body *sb)
     for (int i = 0; i < cells; ++i) sb->wz[i] = INFINITY;
     for (int k = 0; k < n; ++k) {
         const td_shape_spec *g = &w->shapes[s->shapes[sb->shape_first + k].shape].geom;
+        if (lo[k][0] > hi[k][0]) continue;
+        if (g->kind == TD_SHAPE_BOX) {  /* a shoe: closed-form rows (kernels' soil_box_row) */
+            td_soil_box_rays br = soil_box_rays(c[k], R[k], g->u.box.half);
+            for (int32_t iy = lo[k][1]; iy <= hi[k][1]; ++iy) {
+                int cell = (iy - wy0) * nx + (lo[k][0] - wx0);
+                soil_box_row(&br, lo[k][0], h, hi[k][0] - lo[k][0] + 1, iy * h, sb->wz + cell, sb->wshape + cell,
+                             sb->wn + cell, sb->shape_first + k);
+            }
+            continue;
+        }
         for (int32_t iy = lo[k][1]; iy <= hi[k][1]; ++iy)
             for (int32_t ix = lo[k][0]; ix <= hi[k][0]; ++ix) {
                 td_soil_hit hit;
@@ -459,6 +475,7 @@ static void body_footprint(td_soil *s, const td_world *w, soil_body *sb)
                 }
             }
     }
+    TD_RESERVE(sb->hits, sb->hit_capacity, cells);  /* at most a hit per window node */
     for (int iy = 0; iy < ny; ++iy) {
         int32_t gy = wy0 + iy, ty = floor_div16(gy), tile_x = INT32_MIN;
         const soil_tile *tile = NULL;  /* the row's current tile, looked up once per 16 nodes */
@@ -470,7 +487,6 @@ static void body_footprint(td_soil *s, const td_world *w, soil_body *sb)
             double zp = tile ? tile->zp[(gy - ty * SOIL_TILE) * SOIL_TILE + (gx - tx * SOIL_TILE)] : 0.0;
             double z = z0 - sb->wz[cell];
             if (!(z > zp)) continue;
-            TD_RESERVE(sb->hits, sb->hit_capacity, sb->hit_count + 1);
             soil_hit *ht = &sb->hits[sb->hit_count++];
             ht->ix = gx, ht->iy = gy;
             ht->shape = sb->wshape[cell];
@@ -539,6 +555,7 @@ static void patches(td_soil *s)
         s->parent = td_realloc(s->parent, (size_t)cap * sizeof *s->parent);
         s->area = td_realloc(s->area, (size_t)cap * sizeof *s->area);
         s->edges = td_realloc(s->edges, (size_t)cap * sizeof *s->edges);
+        s->nb = td_realloc(s->nb, (size_t)cap * 4 * sizeof *s->nb);
         s->global_capacity = cap;
     }
     int k = 0;
@@ -553,8 +570,11 @@ static void patches(td_soil *s)
             if (h->iy < y0) y0 = h->iy;
             if (h->iy > y1) y1 = h->iy;
         }
-    /* the hits' bounding box (one row and column more each side) as a dense grid when it is at most
-       a few times the hits (a vehicle's tracks), else the hash (bodies far apart) */
+    /* the node map: the hits' bounding box (one row and column more each side) as a dense grid when
+       it is at most a few times the hits (a vehicle's tracks), else the hash (bodies far apart).
+       parent[k] starts at the first hit of k's node: a node under two bodies is one node, one patch;
+       nb[4 k ...] are the first hits of its +x, -x, +y, -y neighbours (-1: none), for distinct nodes */
+    static const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
     double cells = (double)(x1 - x0 + 3) * (double)(y1 - y0 + 3);
     s->dnx = 0;
     if (cells <= 8.0 * total + 65536.0) {
@@ -567,12 +587,18 @@ static void patches(td_soil *s)
             s->dense_capacity = n;
         }
         for (int i = 0; i < n; ++i) s->dense[i] = -1;
+        const int32_t step[4] = {1, -1, s->dnx, -s->dnx};
         for (k = 0; k < total; ++k) {
-            const soil_hit *h = global_hit(s, k);
-            int32_t *cell = &s->dense[(size_t)(h->iy - s->dy0) * s->dnx + (h->ix - s->dx0)];
-            s->parent[k] = k;
-            if (*cell < 0) *cell = k;
-            else s->parent[k] = *cell;  /* a node under two bodies: one node, one patch */
+            int32_t cell = (s->hit_xy[2 * k + 1] - s->dy0) * s->dnx + (s->hit_xy[2 * k] - s->dx0);
+            if (s->dense[cell] < 0) s->dense[cell] = k;
+            s->parent[k] = s->dense[cell];
+            s->nb[4 * k] = cell;  /* the cell, until the neighbours are read below */
+        }
+        for (k = 0; k < total; ++k) {
+            int32_t cell = s->nb[4 * k];
+            if (s->parent[k] != k) s->nb[4 * k] = SOIL_NB_REPEAT;
+            else
+                for (int d = 0; d < 4; ++d) s->nb[4 * k + d] = s->dense[cell + step[d]];
         }
     } else {
         int size = 64;
@@ -601,18 +627,19 @@ static void patches(td_soil *s)
                 }
             }
         }
+        for (k = 0; k < total; ++k) {
+            if (s->parent[k] != k) s->nb[4 * k] = SOIL_NB_REPEAT;
+            else
+                for (int d = 0; d < 4; ++d)
+                    s->nb[4 * k + d] = node_lookup(s, s->hit_xy[2 * k] + dx[d], s->hit_xy[2 * k + 1] + dy[d]);
+        }
     }
-    static const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
-    for (k = 0; k < total; ++k) s->area[k] = 0, s->edges[k] = 0;
-    /* unions with the +x and +y neighbours (the -x, -y ones are theirs); a duplicate node was
-       linked to its first at once */
+    /* unions of each distinct node with its +x and +y neighbours (the -x, -y ones are theirs) */
     for (k = 0; k < total; ++k) {
-        if (s->parent[k] != k && s->parent[k] < k && s->hit_xy[2 * s->parent[k]] == s->hit_xy[2 * k] &&
-            s->hit_xy[2 * s->parent[k] + 1] == s->hit_xy[2 * k + 1])
-            continue;
-        int32_t x = s->hit_xy[2 * k], y = s->hit_xy[2 * k + 1];
+        s->area[k] = 0, s->edges[k] = 0;
+        if (s->nb[4 * k] == SOIL_NB_REPEAT) continue;
         for (int d = 0; d < 3; d += 2) {
-            int32_t g = node_lookup(s, x + dx[d], y + dy[d]);
+            int32_t g = s->nb[4 * k + d];
             if (g < 0) continue;
             int32_t a = uf_find(s->parent, k), c = uf_find(s->parent, g);
             if (a != c) {
@@ -621,18 +648,17 @@ static void patches(td_soil *s)
             }
         }
     }
+    /* per patch: A = nodes, P = the edges to nodes out of contact; each node counted once */
     for (k = 0; k < total; ++k) {
-        int32_t x = s->hit_xy[2 * k], y = s->hit_xy[2 * k + 1];
-        if (node_lookup(s, x, y) != k) continue;  /* count each node once */
+        if (s->nb[4 * k] == SOIL_NB_REPEAT) continue;
         int32_t root = uf_find(s->parent, k);
+        s->patches += root == k;
         s->area[root]++;
-        for (int d = 0; d < 4; ++d)
-            if (node_lookup(s, x + dx[d], y + dy[d]) < 0) s->edges[root]++;
+        s->edges[root] += (s->nb[4 * k] < 0) + (s->nb[4 * k + 1] < 0) + (s->nb[4 * k + 2] < 0) + (s->nb[4 * k + 3] < 0);
     }
     for (k = 0; k < total; ++k) {
         soil_hit *h = &s->bodies[s->hit_body[k]].hits[s->hit_index[k]];
         int32_t root = uf_find(s->parent, k);
-        if (root == k) s->patches++;
         /* b = 2 A / P with A = count h^2, P = edges h */
         h->b = s->spec.plate_width > 0.0 ? s->spec.plate_width
                                           : s->edges[root] > 0 ? 2.0 * s->area[root] * s->h / s->edges[root] : s->h;
@@ -661,7 +687,7 @@ static void body_forces(const td_soil *s, const td_world *w, soil_body *sb, bool
     for (int i = 0; i < sb->hit_count; ++i) {
         soil_hit *ht = &sb->hits[i];
         const soil_shape *ss = &s->shapes[ht->shape];
-        ht->st = soil_node_pressure(p, ht->b, ht->z, ht->zp, ht->zdot);
+        ht->st = soil_node_pressure(p, &s->pw, ht->b, ht->z, ht->zp, ht->zdot);
         double pr = ht->st.p;
         if (!(pr > 0.0)) continue;
         td_vec3 n = ht->n;
@@ -883,6 +909,7 @@ td_status soil_commit(td_soil *s, td_world *w, td_error *err)
                                 s->spec.y_max, w->time);
     const double A = s->h * s->h;
     if (s->spec.bulldozing > 0.0 && s->is_map_stale) patches(s);  /* the ring needs this evaluation's map */
+    int32_t tile_x = INT32_MIN, tile_y = INT32_MIN, tile = -1;  /* the last tile (hits run along rows) */
     for (int b = 0; b < s->body_count; ++b) {
         soil_body *sb = &s->bodies[b];
         double volume = 0.0;
@@ -891,7 +918,9 @@ td_status soil_commit(td_soil *s, td_world *w, td_error *err)
             if (!ht->st.is_plastic) continue;
             double zp = soil_plastic_sinkage(&s->spec.params, ht->z, ht->st.p_bekker);
             if (!(zp <= s->sink_bound)) return soil_fault(s, w, ht, zp, err);
-            double *slot = node_slot(s, ht->ix, ht->iy);
+            int32_t tx = floor_div16(ht->ix), ty = floor_div16(ht->iy);
+            if (tx != tile_x || ty != tile_y) tile = (int32_t)(tile_get(s, tx, ty) - s->tiles), tile_x = tx, tile_y = ty;
+            double *slot = &s->tiles[tile].zp[(ht->iy - ty * SOIL_TILE) * SOIL_TILE + (ht->ix - tx * SOIL_TILE)];
             if (zp > *slot) {
                 volume += (zp - *slot) * A;
                 *slot = zp;
