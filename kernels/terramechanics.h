@@ -20,12 +20,13 @@
  * shape since it entered the soil (kernels/janosi.h), as a 2-D elastic-plastic law
  * (janosi_return): direction-aware, unloading along a steep line.
  *
- * Pure: <math.h> and kernels/ headers only.
+ * Pure: <math.h>, <stddef.h>, <stdint.h> and kernels/ headers only.
  */
 #ifndef TD_TERRAMECHANICS_H
 #define TD_TERRAMECHANICS_H
 
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "mat3.h"
@@ -99,47 +100,51 @@ static inline double soil_pow(const td_soil_pow *pw, double z)
     return pw->expo[e - TD_SOIL_POW_EMIN] * pw->mant[j] * series;
 }
 
-/* Bekker's loading curve with the chord below reg_depth: pressure (Pa) at sinkage z (m) under a
-   patch of size b (m), and its slope *dpdz (Pa/m); pw: z^n by soil_pow (NULL: pow()). */
-static inline double soil_bekker_pressure(const td_soil_params *s, const td_soil_pow *pw, double b, double z, double *dpdz)
+/* Bekker's modulus k = k_c / b + k_phi (N/m^(n+2)) of a patch of size b (m). */
+static inline double soil_bekker_modulus(const td_soil_params *s, double b) { return s->k_c / b + s->k_phi; }
+
+/* Bekker's loading curve with the chord below reg_depth: pressure (Pa) at sinkage z (m) for the
+   modulus k (soil_bekker_modulus), and its slope *dpdz (Pa/m) when dpdz is not NULL (a division
+   that only the Jacobian needs); pw: z^n by soil_pow (NULL: pow()). */
+static inline double soil_bekker_pressure(const td_soil_params *s, const td_soil_pow *pw, double k, double z, double *dpdz)
 {
     if (!(z > 0.0)) {
-        *dpdz = 0.0;
+        if (dpdz) *dpdz = 0.0;
         return 0.0;
     }
-    double k = s->k_c / b + s->k_phi;
     double zr = s->reg_depth;
     if (z < zr) {
         double pr = k * (pw ? soil_pow(pw, zr) : pow(zr, s->n));
-        *dpdz = pr / zr;
+        if (dpdz) *dpdz = pr / zr;
         return pr * z / zr;
     }
     double p = k * (pw ? soil_pow(pw, z) : pow(z, s->n));
-    *dpdz = s->n * p / z;
+    if (dpdz) *dpdz = s->n * p / z;
     return p;
 }
 
 /* The pressure state of one node under a shape (see the file comment). */
 typedef struct td_soil_node_state {
     double p;          /* Pa    pressure with damping, >= 0 */
-    double dp_dz;      /* Pa/m  its derivative with respect to the sinkage */
-    double dp_dzdot;   /* Pa*s/m with respect to the sinkage rate */
+    double dp_dz;      /* Pa/m  its derivative with respect to the sinkage (0 unless asked for) */
+    double dp_dzdot;   /* Pa*s/m with respect to the sinkage rate (0 unless asked for) */
     double p_bekker;   /* Pa    the loading curve at z (for the plastic update) */
     int is_plastic;    /* 1: the loading curve is the smaller, the committed step yields the node */
     int is_contact;    /* 1: z > z_p (the shape is below the soil surface there) */
 } td_soil_node_state;
 
 /* Pressure at a node of plastic sinkage zp (m) reached to sinkage z (m) at rate zdot (m/s, > 0
-   sinking), patch size b (m); pw as soil_bekker_pressure's. */
-static inline td_soil_node_state soil_node_pressure(const td_soil_params *s, const td_soil_pow *pw, double b, double z,
-                                                    double zp, double zdot)
+   sinking), Bekker modulus k (soil_bekker_modulus of the patch size); pw as soil_bekker_pressure's;
+   the derivatives only with want_slope. */
+static inline td_soil_node_state soil_node_pressure(const td_soil_params *s, const td_soil_pow *pw, double k, double z,
+                                                    double zp, double zdot, int want_slope)
 {
     td_soil_node_state r = {0.0, 0.0, 0.0, 0.0, 0, 0};
     if (!(z > zp)) return r;
     r.is_contact = 1;
-    double dpb;
+    double dpb = 0.0;
     double pile = zp < 0.0 ? zp : 0.0;
-    double pb = soil_bekker_pressure(s, pw, b, z - pile, &dpb);
+    double pb = soil_bekker_pressure(s, pw, k, z - pile, want_slope ? &dpb : NULL);
     double pe = s->K_e * (z - zp);
     double p, dp;
     if (pb < pe) p = pb, dp = dpb, r.is_plastic = 1;
@@ -148,8 +153,7 @@ static inline td_soil_node_state soil_node_pressure(const td_soil_params *s, con
     double pd = p + s->damping * zdot;
     if (!(pd > 0.0)) return r;  /* lifting off faster than the soil springs back */
     r.p = pd;
-    r.dp_dz = dp;
-    r.dp_dzdot = s->damping;
+    if (want_slope) r.dp_dz = dp, r.dp_dzdot = s->damping;
     return r;
 }
 
@@ -246,8 +250,7 @@ static inline int soil_ray_box(td_vec3 c, td_mat3 R, td_vec3 half, double x, dou
    height, face and normal as soil_ray_box to rounding (ties go to the lower axis in both). */
 typedef struct td_soil_box_rays {
     td_vec3 c;                            /* m  centre */
-    /* three slabs and three flats, unused ones neutral (a slab of infinite width, a flat always
-       inside), so that the node loop has fixed trip counts; a slab's entry is its axis */
+    int slab_count, flat_count;           /* slab_count + flat_count = 3 */
     double sx[3], sy[3], sw[3];           /* 1, 1, m  u = c_z + sx dx + sy dy; entry u - sw, exit u + sw */
     td_vec3 sn[3];                        /* the entry face's outward normal (world) */
     int s_ok[3];                          /* that normal points down (n_z < -1e-9): a pressing face */
@@ -258,21 +261,51 @@ static inline td_soil_box_rays soil_box_rays(td_vec3 c, td_mat3 R, td_vec3 half)
 {
     td_soil_box_rays b;
     b.c = c;
+    b.slab_count = b.flat_count = 0;
     const double hk[3] = {half.x, half.y, half.z};
     for (int k = 0; k < 3; ++k) {
         double d = R.m[2][k];
-        b.fx[k] = 0.0, b.fy[k] = 0.0, b.f0[k] = 0.0, b.fh[k] = INFINITY;
-        b.sx[k] = 0.0, b.sy[k] = 0.0, b.sw[k] = INFINITY, b.sn[k] = v3(0.0, 0.0, 0.0), b.s_ok[k] = 0;
         if (fabs(d) < 1e-12) {
-            b.fx[k] = R.m[0][k], b.fy[k] = R.m[1][k], b.f0[k] = R.m[2][k] * -c.z, b.fh[k] = hk[k];
+            int f = b.flat_count++;
+            b.fx[f] = R.m[0][k], b.fy[f] = R.m[1][k], b.f0[f] = R.m[2][k] * -c.z, b.fh[f] = hk[k];
             continue;
         }
-        b.sx[k] = -R.m[0][k] / d, b.sy[k] = -R.m[1][k] / d, b.sw[k] = hk[k] / fabs(d);
+        int q = b.slab_count++;  /* slabs stay in axis order: ties go to the lower axis */
+        b.sx[q] = -R.m[0][k] / d, b.sy[q] = -R.m[1][k] / d, b.sw[q] = hk[k] / fabs(d);
         /* d > 0: the line enters through the -h face (outward normal -e_k), as soil_slab */
-        b.sn[k] = v3_scale(m3_col(R, k), d > 0.0 ? -1.0 : 1.0);
-        b.s_ok[k] = b.sn[k].z < -1e-9;
+        b.sn[q] = v3_scale(m3_col(R, k), d > 0.0 ? -1.0 : 1.0);
+        b.s_ok[q] = b.sn[q].z < -1e-9;
     }
     return b;
+}
+
+/* soil_box_row for nf flat axes (3 - nf slabs), a constant at each call so that the loops unroll */
+static inline __attribute__((always_inline)) void soil_box_row_nf(const td_soil_box_rays *b, const int nf, int32_t ix0,
+                                                                   double h, int count, double y, double *wz,
+                                                                   int32_t *wshape, td_vec3 *wn, int32_t id)
+{
+    const int ns = 3 - nf;
+    const double dy = y - b->c.y;
+    double ur[3], fr[3];
+    for (int q = 0; q < ns; ++q) ur[q] = b->c.z + b->sy[q] * dy;
+    for (int f = 0; f < nf; ++f) fr[f] = b->fy[f] * dy + b->f0[f];
+    for (int i = 0; i < count; ++i) {
+        const double dx = (ix0 + i) * h - b->c.x;
+        int inside = 1;
+        for (int f = 0; f < nf; ++f) inside &= fabs(b->fx[f] * dx + fr[f]) <= b->fh[f];
+        const double u0 = ur[0] + b->sx[0] * dx;
+        double t0 = u0 - b->sw[0], t1 = u0 + b->sw[0];
+        int entry = 0;
+        for (int q = 1; q < ns; ++q) {
+            double u = ur[q] + b->sx[q] * dx, lo = u - b->sw[q], hi = u + b->sw[q];
+            if (lo > t0) t0 = lo, entry = q;
+            if (hi < t1) t1 = hi;
+        }
+        if (!inside || !(t0 <= t1) || !b->s_ok[entry] || !(t0 < wz[i])) continue;
+        wz[i] = t0;
+        wshape[i] = id;
+        wn[i] = b->sn[entry];
+    }
 }
 
 /* One row of nodes x = (ix0 + i) h (i < count) at y: where the box is lower than wz[i] (and presses
@@ -280,24 +313,10 @@ static inline td_soil_box_rays soil_box_rays(td_vec3 c, td_mat3 R, td_vec3 half)
 static inline void soil_box_row(const td_soil_box_rays *b, int32_t ix0, double h, int count, double y, double *wz,
                                 int32_t *wshape, td_vec3 *wn, int32_t id)
 {
-    const double dy = y - b->c.y;
-    double ur[3], fr[3];
-    for (int k = 0; k < 3; ++k) ur[k] = b->c.z + b->sy[k] * dy, fr[k] = b->fy[k] * dy + b->f0[k];
-    for (int i = 0; i < count; ++i) {
-        const double dx = (ix0 + i) * h - b->c.x;
-        int inside = 1;
-        for (int k = 0; k < 3; ++k) inside &= fabs(b->fx[k] * dx + fr[k]) <= b->fh[k];
-        double t0 = -INFINITY, t1 = INFINITY;
-        int entry = -1;
-        for (int k = 0; k < 3; ++k) {
-            double u = ur[k] + b->sx[k] * dx, lo = u - b->sw[k], hi = u + b->sw[k];
-            if (lo > t0) t0 = lo, entry = k;
-            if (hi < t1) t1 = hi;
-        }
-        if (!inside || !(t0 <= t1) || entry < 0 || !b->s_ok[entry] || !(t0 < wz[i])) continue;
-        wz[i] = t0;
-        wshape[i] = id;
-        wn[i] = b->sn[entry];
+    switch (b->flat_count) {  /* d = R^T e_z is a unit vector: at least one slab */
+    case 0: soil_box_row_nf(b, 0, ix0, h, count, y, wz, wshape, wn, id); break;
+    case 1: soil_box_row_nf(b, 1, ix0, h, count, y, wz, wshape, wn, id); break;
+    default: soil_box_row_nf(b, 2, ix0, h, count, y, wz, wshape, wn, id); break;
     }
 }
 

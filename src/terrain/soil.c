@@ -43,7 +43,6 @@ enum { SOIL_TILE = 16, SOIL_TILE_NODES = SOIL_TILE * SOIL_TILE };
 /* threads from this many contact nodes at the last evaluation (a node costs ~50 ns: below a few
    thousand the team's fork and join cost more than they save); the result is the same either way */
 enum { SOIL_PARALLEL_NODES = 2048 };
-enum { SOIL_NB_REPEAT = INT32_MIN };
 
 typedef struct soil_tile {
     int32_t tx, ty;                  /* tile coordinates: nodes tx*16 .. tx*16+15 */
@@ -93,6 +92,7 @@ typedef struct soil_body {
     td_pair_jacobian jac;            /* with want_jac */
     bool has_jac;
     bool is_clipped;                 /* a footprint below the surface reached past the patch */
+    bool needs_patches;              /* a hit without a b (given or held): the labelling must run */
 } soil_body;
 
 struct td_terrain {
@@ -117,18 +117,20 @@ struct td_terrain {
     int32_t *jac_bodies;             /* bodies with a Jacobian at the last want_jac evaluation */
     int jac_count;
 
-    /* step 2 scratch: all hits, a hash of their nodes, union-find parents, patch sizes */
+    /* step 2 scratch: all hits, a map of their nodes, the patches found by flood fill */
     int32_t *hit_body, *hit_index;   /* global hit k -> body, index in it */
     int32_t *hit_xy;                 /* global hit k -> its node (ix, iy), packed for the lookups */
-    int32_t *parent;
-    int32_t *nb;                     /* global hit k -> the first hits at its 4 neighbours (-1: none;
-                                        SOIL_NB_REPEAT in nb[4 k]: k's node is an earlier hit's) */
+    int32_t *first;                  /* global hit k -> the first hit at its node (a node under two
+                                        bodies is one node, one patch) */
+    int32_t *cell_of;                /* global hit k -> its cell of the dense map */
+    int32_t *patch_of;               /* first hit k -> its patch (-1: not reached yet) */
+    int32_t *stack;                  /* the flood fill's */
+    double *patch_b;                 /* m  per patch: 2 A / P */
     int32_t *node_table;             /* hash of node keys -> first global hit, size node_table_size */
     int node_table_size;
     int32_t *dense;                  /* or, when the hits' bounding box is small, a dense grid of it */
     int dense_capacity;
     int32_t dx0, dy0, dnx, dny;      /* its origin and size (dnx = 0: the hash is used) */
-    int32_t *area, *edges;           /* per root: nodes, boundary edges */
     int global_capacity;
     int contact_nodes, patches;
     double h_step;                   /* s  the step of the last evaluation */
@@ -293,12 +295,13 @@ void soil_destroy(td_soil *s)
     td_free(s->hit_body);
     td_free(s->hit_index);
     td_free(s->hit_xy);
-    td_free(s->parent);
-    td_free(s->nb);
+    td_free(s->first);
+    td_free(s->cell_of);
+    td_free(s->patch_of);
+    td_free(s->stack);
+    td_free(s->patch_b);
     td_free(s->node_table);
     td_free(s->dense);
-    td_free(s->area);
-    td_free(s->edges);
     td_free(s);
 }
 
@@ -408,7 +411,8 @@ static void body_footprint(td_soil *s, const td_world *w, soil_body *sb)
 {
     sb->hit_count = 0;
     sb->is_clipped = false;
-    const double h = s->h, z0 = s->spec.surface_z, top = z0 + s->pile_max;
+    sb->needs_patches = false;
+    const double h = s->h, z0 = s->spec.surface_z, top = z0 + s->pile_max, b_given = s->spec.plate_width;
     td_vec3 c[64];
     td_mat3 R[64];
     int n = sb->shape_count < 64 ? sb->shape_count : 64;
@@ -423,6 +427,7 @@ static void body_footprint(td_soil *s, const td_world *w, soil_body *sb)
         R[k] = quat_to_mat3(P.q);
         ss->rc = v3_sub(P.p, bs->x);
         ss->contact_count = 0;
+        ss->b_last = 0.0;
         double ex, ey, zmin;
         shape_bounds(&sh->geom, c[k], R[k], &ex, &ey, &zmin);
         lo[k][0] = (int32_t)ceil((c[k].x - ex) / h), hi[k][0] = (int32_t)floor((c[k].x + ex) / h);
@@ -496,7 +501,10 @@ static void body_footprint(td_soil *s, const td_world *w, soil_body *sb)
             ht->n = sb->wn[cell];
             td_vec3 vp = v3_add(bs->v, v3_cross(bs->w, v3_sub(ht->X, bs->x)));
             ht->zdot = -v3_dot(ht->n, vp) / soil_face_nz(ht->n.z);
-            ht->b = 0.0;
+            /* b: given, or held over the step, or (0) the labelling's (soil_evaluate) */
+            const soil_shape *hs = &s->shapes[ht->shape];
+            ht->b = b_given > 0.0 ? b_given : s->is_fresh ? 0.0 : hs->b_hold;
+            sb->needs_patches |= ht->b == 0.0;
             s->shapes[ht->shape].contact_count++;
         }
     }
@@ -508,15 +516,6 @@ static inline uint32_t node_hash(int32_t ix, int32_t iy)
 {
     uint32_t h = (uint32_t)ix * 0x9E3779B1u ^ ((uint32_t)iy * 0xC2B2AE35u);
     return h ^ (h >> 16);
-}
-
-static int32_t uf_find(int32_t *parent, int32_t i)
-{
-    while (parent[i] != i) {
-        parent[i] = parent[parent[i]];
-        i = parent[i];
-    }
-    return i;
 }
 
 static inline const soil_hit *global_hit(const td_soil *s, int k)
@@ -540,6 +539,35 @@ static int32_t node_lookup(const td_soil *s, int32_t ix, int32_t iy)
     }
 }
 
+/* The flood fill of patches(): from each first hit not yet reached, the nodes 4-connected to it
+   through the map (dense: a constant at each call, so that the neighbour lookup is the grid's
+   index arithmetic), counting A (nodes) and P (edges to nodes out of contact). */
+static inline __attribute__((always_inline)) void flood_patches(td_soil *s, int total, const bool dense)
+{
+    static const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
+    const int32_t step[4] = {1, -1, s->dnx, -s->dnx};
+    for (int k = 0; k < total; ++k) {
+        if (s->first[k] != k || s->patch_of[k] >= 0) continue;
+        int32_t patch = s->patches++, top = 0, area = 0, edges = 0;
+        s->patch_of[k] = patch;
+        s->stack[top++] = k;
+        while (top > 0) {
+            int32_t g = s->stack[--top];
+            ++area;
+            for (int d = 0; d < 4; ++d) {
+                int32_t o = dense ? s->dense[s->cell_of[g] + step[d]]
+                                  : node_lookup(s, s->hit_xy[2 * g] + dx[d], s->hit_xy[2 * g + 1] + dy[d]);
+                if (o < 0) ++edges;
+                else if (s->patch_of[o] < 0) s->patch_of[o] = patch, s->stack[top++] = o;
+            }
+        }
+        s->patch_b[patch] = edges > 0 ? 2.0 * area * s->h / edges : s->h;
+    }
+}
+
+/* The contact patches of all hits and each one's b = 2 A / P (A = nodes h^2, P = edges to nodes out
+   of contact h), by flood fill over the node map; hits whose b is set already (held over the step)
+   keep it. */
 static void patches(td_soil *s)
 {
     int total = 0;
@@ -552,10 +580,11 @@ static void patches(td_soil *s)
         s->hit_body = td_realloc(s->hit_body, (size_t)cap * sizeof *s->hit_body);
         s->hit_index = td_realloc(s->hit_index, (size_t)cap * sizeof *s->hit_index);
         s->hit_xy = td_realloc(s->hit_xy, (size_t)cap * 2 * sizeof *s->hit_xy);
-        s->parent = td_realloc(s->parent, (size_t)cap * sizeof *s->parent);
-        s->area = td_realloc(s->area, (size_t)cap * sizeof *s->area);
-        s->edges = td_realloc(s->edges, (size_t)cap * sizeof *s->edges);
-        s->nb = td_realloc(s->nb, (size_t)cap * 4 * sizeof *s->nb);
+        s->first = td_realloc(s->first, (size_t)cap * sizeof *s->first);
+        s->cell_of = td_realloc(s->cell_of, (size_t)cap * sizeof *s->cell_of);
+        s->patch_of = td_realloc(s->patch_of, (size_t)cap * sizeof *s->patch_of);
+        s->stack = td_realloc(s->stack, (size_t)cap * sizeof *s->stack);
+        s->patch_b = td_realloc(s->patch_b, (size_t)cap * sizeof *s->patch_b);
         s->global_capacity = cap;
     }
     int k = 0;
@@ -571,10 +600,7 @@ static void patches(td_soil *s)
             if (h->iy > y1) y1 = h->iy;
         }
     /* the node map: the hits' bounding box (one row and column more each side) as a dense grid when
-       it is at most a few times the hits (a vehicle's tracks), else the hash (bodies far apart).
-       parent[k] starts at the first hit of k's node: a node under two bodies is one node, one patch;
-       nb[4 k ...] are the first hits of its +x, -x, +y, -y neighbours (-1: none), for distinct nodes */
-    static const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
+       it is at most a few times the hits (a vehicle's tracks), else the hash (bodies far apart) */
     double cells = (double)(x1 - x0 + 3) * (double)(y1 - y0 + 3);
     s->dnx = 0;
     if (cells <= 8.0 * total + 65536.0) {
@@ -587,18 +613,11 @@ static void patches(td_soil *s)
             s->dense_capacity = n;
         }
         for (int i = 0; i < n; ++i) s->dense[i] = -1;
-        const int32_t step[4] = {1, -1, s->dnx, -s->dnx};
         for (k = 0; k < total; ++k) {
             int32_t cell = (s->hit_xy[2 * k + 1] - s->dy0) * s->dnx + (s->hit_xy[2 * k] - s->dx0);
             if (s->dense[cell] < 0) s->dense[cell] = k;
-            s->parent[k] = s->dense[cell];
-            s->nb[4 * k] = cell;  /* the cell, until the neighbours are read below */
-        }
-        for (k = 0; k < total; ++k) {
-            int32_t cell = s->nb[4 * k];
-            if (s->parent[k] != k) s->nb[4 * k] = SOIL_NB_REPEAT;
-            else
-                for (int d = 0; d < 4; ++d) s->nb[4 * k + d] = s->dense[cell + step[d]];
+            s->first[k] = s->dense[cell];
+            s->cell_of[k] = cell;
         }
     } else {
         int size = 64;
@@ -612,7 +631,7 @@ static void patches(td_soil *s)
         uint32_t mask = (uint32_t)s->node_table_size - 1u;
         for (k = 0; k < total; ++k) {
             const soil_hit *h = global_hit(s, k);
-            s->parent[k] = k;
+            s->first[k] = k;
             uint32_t slot = node_hash(h->ix, h->iy) & mask;
             for (;; slot = (slot + 1u) & mask) {
                 int32_t g = s->node_table[slot];
@@ -622,47 +641,21 @@ static void patches(td_soil *s)
                 }
                 const soil_hit *o = global_hit(s, g);
                 if (o->ix == h->ix && o->iy == h->iy) {
-                    s->parent[k] = g;
+                    s->first[k] = g;
                     break;
                 }
             }
         }
-        for (k = 0; k < total; ++k) {
-            if (s->parent[k] != k) s->nb[4 * k] = SOIL_NB_REPEAT;
-            else
-                for (int d = 0; d < 4; ++d)
-                    s->nb[4 * k + d] = node_lookup(s, s->hit_xy[2 * k] + dx[d], s->hit_xy[2 * k + 1] + dy[d]);
+    }
+    for (k = 0; k < total; ++k) s->patch_of[k] = -1;
+    if (s->dnx > 0) flood_patches(s, total, true);
+    else flood_patches(s, total, false);
+    k = 0;
+    for (int b = 0; b < s->body_count; ++b)
+        for (int i = 0; i < s->bodies[b].hit_count; ++i, ++k) {
+            soil_hit *h = &s->bodies[b].hits[i];
+            if (h->b == 0.0) h->b = s->patch_b[s->patch_of[s->first[k]]];
         }
-    }
-    /* unions of each distinct node with its +x and +y neighbours (the -x, -y ones are theirs) */
-    for (k = 0; k < total; ++k) {
-        s->area[k] = 0, s->edges[k] = 0;
-        if (s->nb[4 * k] == SOIL_NB_REPEAT) continue;
-        for (int d = 0; d < 3; d += 2) {
-            int32_t g = s->nb[4 * k + d];
-            if (g < 0) continue;
-            int32_t a = uf_find(s->parent, k), c = uf_find(s->parent, g);
-            if (a != c) {
-                if (a < c) s->parent[c] = a;
-                else s->parent[a] = c;
-            }
-        }
-    }
-    /* per patch: A = nodes, P = the edges to nodes out of contact; each node counted once */
-    for (k = 0; k < total; ++k) {
-        if (s->nb[4 * k] == SOIL_NB_REPEAT) continue;
-        int32_t root = uf_find(s->parent, k);
-        s->patches += root == k;
-        s->area[root]++;
-        s->edges[root] += (s->nb[4 * k] < 0) + (s->nb[4 * k + 1] < 0) + (s->nb[4 * k + 2] < 0) + (s->nb[4 * k + 3] < 0);
-    }
-    for (k = 0; k < total; ++k) {
-        soil_hit *h = &s->bodies[s->hit_body[k]].hits[s->hit_index[k]];
-        int32_t root = uf_find(s->parent, k);
-        /* b = 2 A / P with A = count h^2, P = edges h */
-        h->b = s->spec.plate_width > 0.0 ? s->spec.plate_width
-                                          : s->edges[root] > 0 ? 2.0 * s->area[root] * s->h / s->edges[root] : s->h;
-    }
 }
 
 /* ---- step 4: forces ------------------------------------------------------------------------------- */
@@ -670,7 +663,7 @@ static void patches(td_soil *s)
 /* r x v for the rows: out = r x a */
 static inline td_vec3 cross(td_vec3 a, td_vec3 b) { return v3_cross(a, b); }
 
-static void body_forces(const td_soil *s, const td_world *w, soil_body *sb, bool want_jac)
+static void body_forces(td_soil *s, const td_world *w, soil_body *sb, bool want_jac)
 {
     const td_soil_params *p = &s->spec.params;
     const double A = s->h * s->h, tphi = tan(p->phi);
@@ -684,16 +677,22 @@ static void body_forces(const td_soil *s, const td_world *w, soil_body *sb, bool
         int n = sb->shape_count < 64 ? sb->shape_count : 64;
         for (int k = 0; k < n; ++k) S_sum[k] = 0.0, Sr_sum[k] = v3_zero();
     }
+    /* the divisions for Bekker's modulus and the normal's vertical part repeat along a shape's
+       nodes (one b, one face): made when they change */
+    double b_of_k = -1.0, k = 0.0, nz_of_inv = 0.0, inv_nz = 0.0;
     for (int i = 0; i < sb->hit_count; ++i) {
         soil_hit *ht = &sb->hits[i];
-        const soil_shape *ss = &s->shapes[ht->shape];
-        ht->st = soil_node_pressure(p, &s->pw, ht->b, ht->z, ht->zp, ht->zdot);
+        soil_shape *ss = &s->shapes[ht->shape];
+        if (ss->b_last == 0.0) ss->b_last = ht->b;  /* the b of the shape's first hit (its own body's) */
+        if (ht->b != b_of_k) b_of_k = ht->b, k = soil_bekker_modulus(p, ht->b);
+        ht->st = soil_node_pressure(p, &s->pw, k, ht->z, ht->zp, ht->zdot, sb->has_jac);
         double pr = ht->st.p;
         if (!(pr > 0.0)) continue;
         td_vec3 n = ht->n;
         const double nz = soil_face_nz(n.z);
         const bool is_steep = !(n.z < SOIL_FACE_NZ);
-        td_vec3 m = v3_scale(n, 1.0 / nz);           /* along -n, unit vertical part (steep: less) */
+        if (nz != nz_of_inv) nz_of_inv = nz, inv_nz = 1.0 / nz;
+        td_vec3 m = v3_scale(n, inv_nz);             /* along -n, unit vertical part (steep: less) */
         double S = A * (p->c + pr * tphi);
         td_vec3 g3 = v3(ss->g[0], ss->g[1], 0.0);
         td_vec3 Fi = v3_sub(v3_scale(m, A * pr), v3_scale(g3, S));
@@ -790,30 +789,16 @@ void soil_evaluate(td_soil *s, td_world *w, double h, bool want_jac)
 #pragma omp parallel for schedule(dynamic, 4) if (s->body_count >= 8 && s->contact_nodes >= SOIL_PARALLEL_NODES)
     for (int b = 0; b < s->body_count; ++b) body_footprint(s, w, &s->bodies[b]);
     /* 2. patches and their b; within a step (between commits) a shape keeps the b it had first, so
-       the labelling is needed only when a shape without one touches the soil */
-    bool need = s->is_fresh;
+       the labelling is needed only when a shape without one touches the soil (the footprint set the
+       b of every hit that has one); with Bekker's b given there are no patches to label
+       (bulldozing labels them itself when on) */
+    bool need = s->is_fresh && s->spec.plate_width <= 0.0;
     int total = 0;
-    for (int b = 0; b < s->body_count; ++b) {
-        total += s->bodies[b].hit_count;
-        for (int i = 0; i < s->bodies[b].hit_count && !need; ++i)
-            if (s->shapes[s->bodies[b].hits[i].shape].b_hold == 0.0) need = true;
-    }
-    if (s->spec.plate_width > 0.0) {
-        /* Bekker's b is given: no patches to label (bulldozing labels them itself when on) */
-        for (int b = 0; b < s->body_count; ++b)
-            for (int i = 0; i < s->bodies[b].hit_count; ++i) s->bodies[b].hits[i].b = s->spec.plate_width;
-        need = false;
-        s->patches = 0;
-    }
+    for (int b = 0; b < s->body_count; ++b) total += s->bodies[b].hit_count, need |= s->bodies[b].needs_patches;
+    if (s->spec.plate_width > 0.0) s->patches = 0;
     if (need) patches(s);
     else s->contact_nodes = total;
     s->is_map_stale = !need;
-    if (!s->is_fresh)
-        for (int b = 0; b < s->body_count; ++b)
-            for (int i = 0; i < s->bodies[b].hit_count; ++i) {
-                soil_hit *ht = &s->bodies[b].hits[i];
-                if (s->shapes[ht->shape].b_hold > 0.0) ht->b = s->shapes[ht->shape].b_hold;
-            }
     /* 3. trial shear per shape: the slip increment h v_c (v_c the shape centre's horizontal
        velocity) through the elastic-plastic Janosi law from the committed state */
     for (int i = 0; i < s->shape_count; ++i) {
@@ -837,12 +822,6 @@ void soil_evaluate(td_soil *s, td_world *w, double h, bool want_jac)
         l->contact_force = v3_add(l->contact_force, sb->force);
         if (sb->has_jac && w->bodies[sb->body].kind == TD_BODY_DYNAMIC) s->jac_bodies[s->jac_count++] = b;
     }
-    for (int i = 0; i < s->shape_count; ++i) {
-        soil_shape *ss = &s->shapes[i];
-        ss->b_last = 0.0;
-    }
-    for (int b = 0; b < s->body_count; ++b)
-        for (int i = s->bodies[b].hit_count - 1; i >= 0; --i) s->shapes[s->bodies[b].hits[i].shape].b_last = s->bodies[b].hits[i].b;
     for (int i = 0; i < s->shape_count; ++i)
         if (s->is_fresh || s->shapes[i].b_hold == 0.0) s->shapes[i].b_hold = s->shapes[i].b_last;
     s->is_fresh = false;
