@@ -65,6 +65,7 @@ typedef struct td_soil_pow {
     double n;
     int is_tabled;                                            /* 0: n > 6, pow() always */
     double c[6];                                              /* C(n, k), k = 1..5 in c[1..5] */
+    double mid[TD_SOIL_POW_MANT];                            /* m_j */
     double mant[TD_SOIL_POW_MANT], inv[TD_SOIL_POW_MANT];    /* m_j^n and 1/m_j */
     double expo[TD_SOIL_POW_EMAX - TD_SOIL_POW_EMIN + 1];     /* (2^e)^n */
 } td_soil_pow;
@@ -77,6 +78,7 @@ static inline void soil_pow_init(td_soil_pow *pw, double n)
     for (int k = 1; k < 6; ++k) pw->c[k] = pw->c[k - 1] * (n - (k - 1)) / k;
     for (int j = 0; j < TD_SOIL_POW_MANT; ++j) {
         double m = 1.0 + (j + 0.5) / TD_SOIL_POW_MANT;
+        pw->mid[j] = m;
         pw->mant[j] = pow(m, n);
         pw->inv[j] = 1.0 / m;
     }
@@ -93,8 +95,7 @@ static inline double soil_pow(const td_soil_pow *pw, double z)
     if (!pw->is_tabled || !(z > 0.0) || e < TD_SOIL_POW_EMIN || e > TD_SOIL_POW_EMAX) return pow(z, pw->n);
     int j = (int)((v.u >> (52 - 8)) & (TD_SOIL_POW_MANT - 1));
     v.u = (v.u & 0x000fffffffffffffull) | 0x3ff0000000000000ull;  /* m in [1, 2) */
-    double m0 = 1.0 + (j + 0.5) / TD_SOIL_POW_MANT;
-    double t = (v.d - m0) * pw->inv[j];
+    double t = (v.d - pw->mid[j]) * pw->inv[j];
     const double *c = pw->c;
     double series = 1.0 + t * (c[1] + t * (c[2] + t * (c[3] + t * (c[4] + t * c[5]))));
     return pw->expo[e - TD_SOIL_POW_EMIN] * pw->mant[j] * series;
@@ -146,9 +147,9 @@ static inline td_soil_node_state soil_node_pressure(const td_soil_params *s, con
     double pile = zp < 0.0 ? zp : 0.0;
     double pb = soil_bekker_pressure(s, pw, k, z - pile, want_slope ? &dpb : NULL);
     double pe = s->K_e * (z - zp);
-    double p, dp;
-    if (pb < pe) p = pb, dp = dpb, r.is_plastic = 1;
-    else p = pe, dp = s->K_e;
+    /* which branch is a coin toss along a shoe's nodes: selected, not branched on */
+    r.is_plastic = pb < pe;
+    double p = pb < pe ? pb : pe, dp = pb < pe ? dpb : s->K_e;
     r.p_bekker = pb;
     double pd = p + s->damping * zdot;
     if (!(pd > 0.0)) return r;  /* lifting off faster than the soil springs back */

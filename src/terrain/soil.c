@@ -481,6 +481,7 @@ static void body_footprint(td_soil *s, const td_world *w, soil_body *sb)
             }
     }
     TD_RESERVE(sb->hits, sb->hit_capacity, cells);  /* at most a hit per window node */
+    double nz_of_inv = 0.0, minus_inv_nz = 0.0;
     for (int iy = 0; iy < ny; ++iy) {
         int32_t gy = wy0 + iy, ty = floor_div16(gy), tile_x = INT32_MIN;
         const soil_tile *tile = NULL;  /* the row's current tile, looked up once per 16 nodes */
@@ -500,7 +501,9 @@ static void body_footprint(td_soil *s, const td_world *w, soil_body *sb)
             ht->X = v3(gx * h, gy * h, sb->wz[cell]);
             ht->n = sb->wn[cell];
             td_vec3 vp = v3_add(bs->v, v3_cross(bs->w, v3_sub(ht->X, bs->x)));
-            ht->zdot = -v3_dot(ht->n, vp) / soil_face_nz(ht->n.z);
+            const double nzf = soil_face_nz(ht->n.z);
+            if (nzf != nz_of_inv) nz_of_inv = nzf, minus_inv_nz = -1.0 / nzf;  /* one face: many nodes */
+            ht->zdot = v3_dot(ht->n, vp) * minus_inv_nz;
             /* b: given, or held over the step, or (0) the labelling's (soil_evaluate) */
             const soil_shape *hs = &s->shapes[ht->shape];
             ht->b = b_given > 0.0 ? b_given : s->is_fresh ? 0.0 : hs->b_hold;
@@ -782,35 +785,57 @@ static void body_forces(td_soil *s, const td_world *w, soil_body *sb, bool want_
     sb->torque = T;
 }
 
-void soil_evaluate(td_soil *s, td_world *w, double h, bool want_jac)
+/* Step 3 for one body's shapes: the trial shear, the slip increment h v_c (v_c the shape centre's
+   horizontal velocity) through the elastic-plastic Janosi law from the committed state. */
+static void body_shear(td_soil *s, const td_world *w, const soil_body *sb, double h)
 {
-    s->h_step = h;
-    /* 1. footprints, per body on threads (each writes only its own hits; tiles are only read) */
-#pragma omp parallel for schedule(dynamic, 4) if (s->body_count >= 8 && s->contact_nodes >= SOIL_PARALLEL_NODES)
-    for (int b = 0; b < s->body_count; ++b) body_footprint(s, w, &s->bodies[b]);
-    /* 2. patches and their b; within a step (between commits) a shape keeps the b it had first, so
-       the labelling is needed only when a shape without one touches the soil (the footprint set the
-       b of every hit that has one); with Bekker's b given there are no patches to label
-       (bulldozing labels them itself when on) */
-    bool need = s->is_fresh && s->spec.plate_width <= 0.0;
-    int total = 0;
-    for (int b = 0; b < s->body_count; ++b) total += s->bodies[b].hit_count, need |= s->bodies[b].needs_patches;
-    if (s->spec.plate_width > 0.0) s->patches = 0;
-    if (need) patches(s);
-    else s->contact_nodes = total;
-    s->is_map_stale = !need;
-    /* 3. trial shear per shape: the slip increment h v_c (v_c the shape centre's horizontal
-       velocity) through the elastic-plastic Janosi law from the committed state */
-    for (int i = 0; i < s->shape_count; ++i) {
-        soil_shape *ss = &s->shapes[i];
-        const td_body_state *bs = &w->state[ss->body];
+    const td_body_state *bs = &w->state[sb->body];
+    for (int k = 0; k < sb->shape_count; ++k) {
+        soil_shape *ss = &s->shapes[sb->shape_first + k];
+        if (ss->contact_count == 0) continue;  /* off the soil: its g is not read, the commit resets it */
         td_vec3 vc = v3_add(bs->v, v3_cross(bs->w, ss->rc));
         double d[2] = {h * vc.x, h * vc.y};
         janosi_return(ss->g0, ss->j0, d, s->spec.params.K, ss->g, &ss->j, ss->G);
     }
-    /* 4. forces (and Jacobians) per body on threads */
+}
+
+void soil_evaluate(td_soil *s, td_world *w, double h, bool want_jac)
+{
+    s->h_step = h;
+    /* 1. footprints, per body on threads (each writes only its own hits and shapes; tiles are only
+       read); a body whose hits all have their b (given, or held over the step) goes on at once to
+       its shear (3) and forces (4), while its hits are in the cache: the same sums in the same
+       order as when they come after step 2 */
 #pragma omp parallel for schedule(dynamic, 4) if (s->body_count >= 8 && s->contact_nodes >= SOIL_PARALLEL_NODES)
-    for (int b = 0; b < s->body_count; ++b) body_forces(s, w, &s->bodies[b], want_jac);
+    for (int b = 0; b < s->body_count; ++b) {
+        soil_body *sb = &s->bodies[b];
+        body_footprint(s, w, sb);
+        if (sb->needs_patches) continue;
+        body_shear(s, w, sb, h);
+        body_forces(s, w, sb, want_jac);
+    }
+    /* 2. patches and their b; within a step (between commits) a shape keeps the b it had first, so
+       the labelling is needed only when a shape without one touches the soil (the footprint set the
+       b of every hit that has one); with Bekker's b given there are no patches to label
+       (bulldozing labels them itself when on) */
+    bool need = false;
+    int total = 0;
+    for (int b = 0; b < s->body_count; ++b) total += s->bodies[b].hit_count, need |= s->bodies[b].needs_patches;
+    if (s->spec.plate_width > 0.0) s->patches = 0;
+    else if (s->is_fresh && total == 0) need = true;  /* (no hits: no patches, counted so) */
+    if (need) patches(s);
+    else s->contact_nodes = total;
+    s->is_map_stale = !need;
+    /* 3. and 4. for the bodies that waited for their b, per body on threads */
+    if (need) {
+#pragma omp parallel for schedule(dynamic, 4) if (s->body_count >= 8 && s->contact_nodes >= SOIL_PARALLEL_NODES)
+        for (int b = 0; b < s->body_count; ++b) {
+            soil_body *sb = &s->bodies[b];
+            if (!sb->needs_patches) continue;
+            body_shear(s, w, sb, h);
+            body_forces(s, w, sb, want_jac);
+        }
+    }
     /* 5. onto the bodies, in body order */
     s->jac_count = 0;
     for (int b = 0; b < s->body_count; ++b) {
