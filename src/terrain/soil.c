@@ -8,15 +8,18 @@
  *
  * One evaluation (soil_evaluate), at the bodies' trial poses:
  *   1. per body (threads): the window of nodes under the union of its shapes' footprints; per
- *      node the lowest point of the body's shapes on the vertical line (kernels' ray queries), so
- *      a shoe's plate and grousers press the node with whichever is lowest; nodes below the soil
- *      surface (z > z_p) become the body's hits, in window order.
- *   2. serially, over all hits in body order: the connected contact patches (4-neighbours, union
- *      find over a hash of the hit nodes; contiguous shoes of a track make one patch) and each
- *      patch's b = 2 A / P (SCM's choice: the width of a long strip, the radius of a disc).
- *   3. per shape: the slip increment h v_c (v_c the horizontal velocity of the shape's centre)
- *      through the elastic-plastic Janosi law (kernels' janosi_return): the mobilised vector g.
- *   4. per body (threads): node pressure, the force along the shape's normal (vertical load
+ *      node the lowest point of the body's shapes on the vertical line (kernels' ray queries; a
+ *      box's in closed form row by row, soil_box_row), so a shoe's plate and grousers press the
+ *      node with whichever is lowest; nodes below the soil surface (z > z_p) become the body's
+ *      hits, in window order. A body whose hits all have their b already (given, or held over
+ *      the step) runs its steps 3 and 4 here, while its hits are in the cache.
+ *   2. serially, over all hits in body order, when a hit has no b: the connected contact patches
+ *      (4-neighbours, flood fill over a map of the hit nodes; contiguous shoes of a track make one
+ *      patch) and each patch's b = 2 A / P (SCM's choice: the width of a long strip, the radius
+ *      of a disc).
+ *   3. per shape in contact: the slip increment h v_c (v_c the horizontal velocity of the shape's
+ *      centre) through the elastic-plastic Janosi law (kernels' janosi_return): the mobilised g.
+ *   4. per body (threads): node pressure (z^n by kernels' soil_pow), the force along the shape's normal (vertical load
  *      p h^2, so a wheel's rim gets Bekker's horizontal compaction resistance), the shear force
  *      -(c + p tan phi) h^2 g(j), their torques, and with want_jac their derivatives with respect
  *      to the body's position, rotation, velocity and angular velocity (kernels/jacobian.h's
