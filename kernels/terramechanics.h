@@ -93,7 +93,7 @@ static inline double soil_pow(const td_soil_pow *pw, double z)
     } v = {z};
     int e = (int)((v.u >> 52) & 0x7ff) - 1023;
     if (!pw->is_tabled || !(z > 0.0) || e < TD_SOIL_POW_EMIN || e > TD_SOIL_POW_EMAX) return pow(z, pw->n);
-    int j = (int)((v.u >> (52 - 8)) & (TD_SOIL_POW_MANT - 1));
+    int j = (int)((v.u >> (52 - 8)) & (TD_SOIL_POW_MANT - 1));  /* the mantissa's top 8 bits: 256 intervals */
     v.u = (v.u & 0x000fffffffffffffull) | 0x3ff0000000000000ull;  /* m in [1, 2) */
     double t = (v.d - pw->mid[j]) * pw->inv[j];
     const double *c = pw->c;
