@@ -182,7 +182,6 @@ static int dem_batch_rows(const td_dem_pair_arrays *a, td_dem_batch *b, int r0, 
     double *restrict fxa = a->fx, *restrict fya = a->fy, *restrict fza = a->fz;
     double *restrict txa = a->tx, *restrict tya = a->ty, *restrict tza = a->tz;
     const int32_t *restrict slot = a->slot;
-    uint8_t *restrict touch = a->touch + q0;
     const int32_t cross_from = dem_pair_cross_from(a, r0);  /* the batch lies in one chunk */
     const int fb = a->fbase;
     const double *restrict iri = b->ir, *restrict crj = b->crj;
@@ -191,7 +190,6 @@ static int dem_batch_rows(const td_dem_pair_arrays *a, td_dem_batch *b, int r0, 
         double *h = hist + 3 * k;
         double f0 = b->f[0][t], f1 = b->f[1][t], f2 = b->f[2][t], f3 = b->f[3][t], f4 = b->f[4][t], f5 = b->f[5][t];
         h[0] = b->sx[t], h[1] = b->sy[t], h[2] = b->sz[t];
-        touch[k] = 1;
         int j = b->cj[t];
         if (j >= cross_from) {  /* as dem_pair_deliver */
             double *f = slots + 6 * (int64_t)slot[q0 + k];

@@ -226,6 +226,7 @@ static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict
         _mm512_storeu_pd(b->crj + n, _mm512_maskz_compress_pd(hit, rj));  /* the law needs it again */
         n += __builtin_popcount(hit);
         __mmask8 was = _mm_test_epi8_mask(_mm_maskz_loadu_epi8(live, a->touch + q0 + k), _mm_set1_epi8(-1));
+        _mm_mask_storeu_epi8(a->touch + q0 + k, live, _mm_maskz_mov_epi8(hit, _mm_set1_epi8(1)));  /* the new flags */
         for (unsigned ended = was & (__mmask8)~hit; ended; ended &= ended - 1u)
             dem_batch_forget(a, q0 + k + __builtin_ctz(ended));
     }

@@ -13,8 +13,8 @@
  * branches. So consecutive rows are taken together, up to TD_DEM_BATCH pairs (a contiguous range
  * of the half list), through three passes:
  *   A. per pair: separation (minimum image) and overlap test, and the touching pairs compacted
- *      into a contact list (row, partner, pair, separation); the slot and spring of a pair that
- *      stopped touching zeroed. With AVX-512 one vector loop with compress stores (no branch but
+ *      into a contact list (row, partner, pair, separation); the touch flags written; the slot
+ *      and spring of a pair that stopped touching zeroed. With AVX-512 one vector loop with compress stores (no branch but
  *      the rare ended contact); otherwise a vector loop and a branch-free scalar compaction;
  *   B. per contact, one straight-line vector loop (selects only, no branch): the stick part of
  *      the law of dem_pair_force_one, operation for operation (hertz_mindlin_lane_stick), then

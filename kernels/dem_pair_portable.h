@@ -44,6 +44,7 @@ static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict
         b->cdx[n] = bdx[k], b->cdy[n] = bdy[k], b->cdz[n] = bdz[k], b->cd2[n] = bd2[k], b->crj[n] = rad[pj[k]];
         n += hit[k];
         if (!hit[k] && a->touch[q0 + k]) dem_batch_forget(a, q0 + k);
+        a->touch[q0 + k] = (uint8_t)hit[k];
     }
     return n;
 }
