@@ -186,6 +186,7 @@ static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict
     int n = 0;
     for (int k = 0; k < m; k += 8) {
         dem_prefetch_springs(ahead + 24 * k, hend);
+        dem_prefetch_pairs(a, q0 + TD_DEM_PREFETCH + k, a->pair_start[a->count]);
         __mmask8 live = m - k >= 8 ? (__mmask8)0xff : (__mmask8)((1u << (m - k)) - 1u);
         __m256i vi = _mm256_maskz_loadu_epi32(live, b->i + k);
         __m256i vj = _mm256_maskz_loadu_epi32(live, a->pair_j + q0 + k);

@@ -66,6 +66,17 @@ static inline void dem_prefetch_springs(const char *c, const char *end)
     __builtin_prefetch(c + 128, 1, 3);
 }
 
+/* The other pair streams of pass A at pair p (TD_DEM_PREFETCH ahead, called every 8 pairs), before
+   end: the partners (4 bytes a pair) and the touch flags (1 byte, a line per 64 pairs). The
+   hardware does not keep these slow streams ahead either: pass A's touch test was the step's
+   hottest instruction (it waited on the flags' lines). */
+static inline void dem_prefetch_pairs(const td_dem_pair_arrays *a, int64_t p, int64_t end)
+{
+    if (p >= end) return;
+    __builtin_prefetch(a->pair_j + p, 0, 3);
+    if ((p & 63) < 8) __builtin_prefetch(a->touch + p, 1, 3);
+}
+
 /* A pair that stopped touching forgets its spring and slot (as dem_pair_force_one). */
 static inline void dem_batch_forget(const td_dem_pair_arrays *a, int64_t p)
 {

@@ -25,7 +25,10 @@ static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict
     double *restrict bdx = b->dx, *restrict bdy = b->dy, *restrict bdz = b->dz, *restrict bd2 = b->d2;
     const char *ahead = (const char *)(a->history + 3 * (q0 + TD_DEM_PREFETCH));
     const char *hend = (const char *)(a->history + 3 * (int64_t)a->pair_start[a->count]);
-    for (int k = 0; k < m; k += 8) dem_prefetch_springs(ahead + 24 * k, hend);
+    for (int k = 0; k < m; k += 8) {
+        dem_prefetch_springs(ahead + 24 * k, hend);
+        dem_prefetch_pairs(a, q0 + TD_DEM_PREFETCH + k, a->pair_start[a->count]);
+    }
 #pragma omp simd
     for (int k = 0; k < m; ++k) {
         int i = bi[k], j = pj[k];
