@@ -266,6 +266,7 @@ static void dem_step_fused(td_particles *ps, bool keep_forces)
     td_dem_gather_arrays ga = dem_gather_arrays(ps);
     td_dem_integrate_arrays ia = dem_integrate_arrays(ps);
     td_dem_chunks ch = {.size = particles_chunk(ps), .first = ps->pair_first, .block_reach = ps->block_reach,
+                        .block_first = ps->block_first,
                         .claim = ps->chunk_claim,
                         .done = ps->chunk_done, .deferred_count = ps->chunk_deferred_count,
                         .deferred = ps->chunk_deferred};

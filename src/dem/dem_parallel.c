@@ -191,11 +191,10 @@ static void dem_step_chunk(const dem_step_ctx *s0, int c, int t, int *touching, 
         *touching += dem_pair_forces_rows(s->pa, b0, b1);
         /* a block whose particles' first rows all lie in this chunk (all but its first plane of
            columns) moves in one vector loop; otherwise particle by particle, some deferred */
-        int lo = b1;
-        for (int i = b0; i < b1; ++i) lo = ch->first[i] < lo ? ch->first[i] : lo;
-        if (lo >= i0) {
-            for (int i = b0; i < b1; ++i)
-                if (s->g->rev_start[i] != s->g->rev_start[i + 1]) dem_gather_one(s->g, i);
+        if (ch->block_first[b0 / block] >= i0) {
+            if (s->g->rev_start[b0] != s->g->rev_start[b1])  /* some particle of the block has slots */
+                for (int i = b0; i < b1; ++i)
+                    if (s->g->rev_start[i] != s->g->rev_start[i + 1]) dem_gather_one(s->g, i);
             double d = dem_integrate_range(s->ia, b0, b1, s->x0, s->y0, s->z0);
             *m2 = d > *m2 ? d : *m2;
             continue;

@@ -48,6 +48,7 @@ typedef struct td_dem_chunks {
     int size;                  /* particles per chunk, a multiple of the wall block */
     const int32_t *first;      /* count: the first row that pairs with j (j itself when none) */
     const int32_t *block_reach;   /* blocks: 1 + the farthest partner of the block's rows */
+    const int32_t *block_first;   /* blocks: the least first[] of the block's particles */
     int32_t *claim;            /* chunks: 0 free, t + 1 claimed by thread t */
     int32_t *done;             /* chunks: 1 when its rows have run */
     int32_t *deferred_count;   /* chunks */

@@ -61,6 +61,7 @@ void particles_destroy(td_particles *ps)
     td_free(ps->index_of_tag);
     td_free(ps->pair_first);
     td_free(ps->block_reach);
+    td_free(ps->block_first);
     td_free(ps->chunk_claim);
     td_free(ps->chunk_done);
     td_free(ps->chunk_deferred);
@@ -153,6 +154,7 @@ static void particles_grow(td_particles *ps, int need)
     int nblocks = (cap + TD_DEM_BLOCK - 1) / TD_DEM_BLOCK;
     ps->block_wall = td_realloc(ps->block_wall, (size_t)nblocks * TD_DEM_WALL_MAX * 6 * sizeof(double));
     ps->block_reach = td_realloc(ps->block_reach, (size_t)nblocks * sizeof(int32_t));
+    ps->block_first = td_realloc(ps->block_first, (size_t)nblocks * sizeof(int32_t));
     ps->block_capacity = nblocks;
     int old_cap = ps->capacity;
     ps->capacity = cap;

@@ -76,5 +76,8 @@ void particles_build_chunks(td_particles *ps)
         int32_t far = i1 - 1;
         for (int64_t p = ps->pair_start[i0]; p < ps->pair_start[i1]; ++p) far = ps->pair_j[p] > far ? ps->pair_j[p] : far;
         ps->block_reach[b] = far + 1;
+        int32_t lo = i1;
+        for (int i = i0; i < i1; ++i) lo = ps->pair_first[i] < lo ? ps->pair_first[i] : lo;
+        ps->block_first[b] = lo;
     }
 }

@@ -137,6 +137,8 @@ struct td_particles {
                                   when j may move in the fused step (src/dem/dem_parallel.h) */
     int32_t *block_reach;      /* blocks: 1 + the farthest partner of the block's rows (at least the
                                   block's end): the fused step's walls run that far ahead */
+    int32_t *block_first;      /* blocks: the least pair_first of the block's particles (the fused
+                                  step moves a block in one loop when it lies in the block's chunk) */
     int32_t *chunk_claim;      /* chunks: work claims of the fused step */
     int32_t *chunk_done;       /* chunks: rows done (the fused step) */
     int32_t *chunk_deferred;   /* count: per chunk, the particles the fused step moves late */
