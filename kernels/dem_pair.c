@@ -151,11 +151,7 @@ static inline __attribute__((always_inline)) void dem_batch_law_body(const td_de
     int32_t *restrict slip = b->slip;
 #pragma omp simd
     for (int t = 0; t < n; ++t) slip[t] = dem_batch_stick_at(a, b, hist, t, h, r_eff0, m_eff0, one, uni);
-    int m = 0;
-    for (int t = 0; t < n; ++t) {  /* the sliding contacts' list, over the flags (m <= t: each read first) */
-        int s = slip[t];
-        slip[m] = t, m += s != 0;
-    }
+    int m = dem_batch_slips(slip, n);  /* the sliding contacts' list */
     for (int q = 0; q < m; ++q) dem_batch_slide_at(a, b, slip[q], h, one);
 }
 
