@@ -56,111 +56,71 @@ void dem_gather_one(const td_dem_gather_arrays *g, int i)
     if (g->couple) g->tx[q] += mx, g->ty[q] += my, g->tz[q] += mz;
 }
 
-/* v_rel of contact t of the batch against the unit normal n: v_j - v_i - (r_i w_i + r_j w_j) x n. */
-static inline __attribute__((always_inline)) void dem_batch_vrel(const td_dem_batch *restrict b, int t, double nx,
-                                                                 double ny, double nz, double *vx, double *vy,
-                                                                 double *vz)
-{
-    double ri = b->ir[t], rj = b->crj[t];
-    double ox = ri * b->iwx[t] + rj * b->jwx[t], oy = ri * b->iwy[t] + rj * b->jwy[t], oz = ri * b->iwz[t] + rj * b->jwz[t];
-    *vx = b->jvx[t] - b->ivx[t] - (oy * nz - oz * ny);
-    *vy = b->jvy[t] - b->ivy[t] - (oz * nx - ox * nz);
-    *vz = b->jvz[t] - b->ivz[t] - (ox * ny - oy * nx);
-}
-
-/* Contact t's law coefficients: the loop constants h (one material pair) or its pair's row. */
-static inline __attribute__((always_inline)) td_hertz_coef dem_batch_coef(const td_dem_pair_arrays *a,
-                                                                          const td_dem_batch *restrict b, int t,
-                                                                          td_hertz_coef h, bool one)
-{
-    return one ? h : a->coef[a->material[b->ci[t]] * a->law_stride + a->material[b->cj[t]]].hertz;
-}
-
-/* The stick part of the law at contact t of the batch whose first pair is q0 (pass B's vector
-   loop): its spring and force into the batch, or, when it slides, what the sliding part needs
-   (dem_batch_slide_at: the tested force in sx .. sz, F_n, k_t, c_t in f[0 .. 2], the normal in
-   f[3 .. 5]); returns whether it slides. one: a single material pair (coefficients h, loop
-   constants); uni: every particle of one radius and one mass (R* and m* are r_eff0, m_eff0, loop
-   constants: the same inputs give the same bits). Always inlined with constant flags, so each loop
-   is specialised. */
-static inline __attribute__((always_inline)) bool dem_batch_stick_at(const td_dem_pair_arrays *a,
-                                                                     td_dem_batch *restrict b,
-                                                                     const double *restrict hist, int t,
-                                                                     td_hertz_coef h, double r_eff0, double m_eff0,
-                                                                     bool one, bool uni)
-{
-    int k = b->ck[t];
-    double dx = b->cdx[t], dy = b->cdy[t], dz = b->cdz[t], d2 = b->cd2[t];
-    double ri = b->ir[t], rj = b->crj[t];
-    double rsum = ri + rj;
-    td_hertz_coef c = dem_batch_coef(a, b, t, h, one);
-    double dist = sqrt(d2);
-    double inv = 1.0 / dist;
-    double nx = dx * inv, ny = dy * inv, nz = dz * inv;
-    double depth = rsum - dist;
-    double m_eff = uni ? m_eff0 : 1.0 / (b->iim[t] + b->jim[t]);
-    double r_eff = uni ? r_eff0 : ri * rj / rsum;
-    double vx, vy, vz;
-    dem_batch_vrel(b, t, nx, ny, nz, &vx, &vy, &vz);
-    double sx = hist[3 * k], sy = hist[3 * k + 1], sz = hist[3 * k + 2], Fx, Fy, Fz;
-    double depth_rate = -(vx * nx + vy * ny + vz * nz);
-    td_hertz_slide l;
-    bool slip = hertz_mindlin_lane_stick(c.k43y, c.c_n, c.t_ratio, c.g8, c.mu, (int)c.cap, depth, depth_rate, r_eff,
-                                         m_eff, nx, ny, nz, vx, vy, vz, a->dt, &sx, &sy, &sz, &Fx, &Fy, &Fz, &l);
-    b->sx[t] = slip ? l.ftx : sx, b->sy[t] = slip ? l.fty : sy, b->sz[t] = slip ? l.ftz : sz;
-    b->f[0][t] = slip ? l.fn : Fx, b->f[1][t] = slip ? l.St : Fy, b->f[2][t] = slip ? l.gt : Fz;
-    b->f[3][t] = slip ? nx : ny * Fz - nz * Fy;
-    b->f[4][t] = slip ? ny : nz * Fx - nx * Fz;
-    b->f[5][t] = slip ? nz : nx * Fy - ny * Fx;
-    return slip;
-}
-
-/* The sliding part at contact t, from what dem_batch_stick_at left: its spring and force. */
-static inline __attribute__((always_inline)) void dem_batch_slide_at(const td_dem_pair_arrays *a,
-                                                                     td_dem_batch *restrict b, int t,
-                                                                     td_hertz_coef h, bool one)
-{
-    td_hertz_coef c = dem_batch_coef(a, b, t, h, one);
-    double nx = b->f[3][t], ny = b->f[4][t], nz = b->f[5][t];
-    td_hertz_slide l = {.fn = b->f[0][t], .St = b->f[1][t], .gt = b->f[2][t], .ftx = b->sx[t], .fty = b->sy[t],
-                        .ftz = b->sz[t], .tx = 0.0, .ty = 0.0, .tz = 0.0};
-    if ((int)c.cap == TD_TANGENTIAL_CAP_LAMMPS) {  /* the damping's velocity again, as the stick part had it */
-        double vx, vy, vz;
-        dem_batch_vrel(b, t, nx, ny, nz, &vx, &vy, &vz);
-        hertz_lane_tangent(nx, ny, nz, vx, vy, vz, &l.tx, &l.ty, &l.tz);
-    }
-    double Fx, Fy, Fz;
-    hertz_mindlin_lane_slide(c.mu, (int)c.cap, nx, ny, nz, &l, &b->sx[t], &b->sy[t], &b->sz[t], &Fx, &Fy, &Fz);
-    b->f[0][t] = Fx, b->f[1][t] = Fy, b->f[2][t] = Fz;
-    b->f[3][t] = ny * Fz - nz * Fy;
-    b->f[4][t] = nz * Fx - nx * Fz;
-    b->f[5][t] = nx * Fy - ny * Fx;
-}
-
-/* Pass B over contacts 0 .. n-1 of the batch whose first pair is q0: the stick part as one vector
-   loop, then the sliding part for the contacts that slide (7 % of them in the settled peer bed).
-   The same operations on the same values as hertz_mindlin_lane in every lane, so the same bits. */
+/* Pass B over contacts 0 .. n-1 of the batch whose first pair is q0; one: a single material pair
+   (coef[0], a loop constant). Always inlined with a constant one, so each loop is specialised. */
 static inline __attribute__((always_inline)) void dem_batch_law_body(const td_dem_pair_arrays *a,
                                                                      td_dem_batch *restrict b, int64_t q0, int n,
-                                                                     bool one, bool uni)
+                                                                     bool one)
 {
+    const double *restrict vxa = b->jvx, *restrict vya = b->jvy, *restrict vza = b->jvz;
+    const double *restrict wxa = b->jwx, *restrict wya = b->jwy, *restrict wza = b->jwz;
+    const double *restrict im = b->jim;
     const double *restrict hist = a->history + 3 * q0;
-    const td_hertz_coef h = a->coef[0].hertz;
-    const double r0 = a->radius[0], im0 = a->inv_mass[0];
-    const double r_eff0 = r0 * r0 / (r0 + r0), m_eff0 = 1.0 / (im0 + im0);
-    int32_t *restrict slip = b->slip;
+    const int32_t *restrict mat = a->material;
+    const td_dem_pair_coef *restrict coef = a->coef;
+    const int stride = a->law_stride;
+    const double dt = a->dt;
+    const int32_t *restrict bk = b->ck, *restrict bi = b->ci, *restrict bj = b->cj;
+    const double *restrict iri = b->ir, *restrict iimi = b->iim;
+    const double *restrict ivx = b->ivx, *restrict ivy = b->ivy, *restrict ivz = b->ivz;
+    const double *restrict iwx = b->iwx, *restrict iwy = b->iwy, *restrict iwz = b->iwz;
+    const double *restrict bdx = b->cdx, *restrict bdy = b->cdy, *restrict bdz = b->cdz, *restrict bd2 = b->cd2;
+    const double *restrict crj = b->crj;
+    double *restrict osx = b->sx, *restrict osy = b->sy, *restrict osz = b->sz;
+    double *restrict of0 = b->f[0], *restrict of1 = b->f[1], *restrict of2 = b->f[2];
+    double *restrict of3 = b->f[3], *restrict of4 = b->f[4], *restrict of5 = b->f[5];
+    const double k43y0 = coef[0].hertz.k43y, c_n0 = coef[0].hertz.c_n, t_ratio0 = coef[0].hertz.t_ratio;
+    const double g80 = coef[0].hertz.g8;
+    const double mu0 = coef[0].hertz.mu;
+    const int cap0 = (int)coef[0].hertz.cap;
 #pragma omp simd
-    for (int t = 0; t < n; ++t) slip[t] = dem_batch_stick_at(a, b, hist, t, h, r_eff0, m_eff0, one, uni);
-    int m = dem_batch_slips(slip, n);  /* the sliding contacts' list */
-    for (int q = 0; q < m; ++q) dem_batch_slide_at(a, b, slip[q], h, one);
+    for (int t = 0; t < n; ++t) {
+        int k = bk[t];
+        int i = bi[t], j = bj[t];
+        double dx = bdx[t], dy = bdy[t], dz = bdz[t], d2 = bd2[t];
+        double ri = iri[t], rj = crj[t];
+        double rsum = ri + rj;
+        const td_dem_pair_coef *c = one ? coef : &coef[mat[i] * stride + mat[j]];
+        double k43y = one ? k43y0 : c->hertz.k43y, c_n = one ? c_n0 : c->hertz.c_n;
+        double t_ratio = one ? t_ratio0 : c->hertz.t_ratio;
+        double g8 = one ? g80 : c->hertz.g8, mu = one ? mu0 : c->hertz.mu;
+        int cap = one ? cap0 : (int)c->hertz.cap;
+        double dist = sqrt(d2);
+        double inv = 1.0 / dist;
+        double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+        double depth = rsum - dist;
+        double m_eff = 1.0 / (iimi[t] + im[t]);
+        double r_eff = ri * rj / rsum;
+        double ox = ri * iwx[t] + rj * wxa[t], oy = ri * iwy[t] + rj * wya[t], oz = ri * iwz[t] + rj * wza[t];
+        double vx = vxa[t] - ivx[t] - (oy * nz - oz * ny);
+        double vy = vya[t] - ivy[t] - (oz * nx - ox * nz);
+        double vz = vza[t] - ivz[t] - (ox * ny - oy * nx);
+        double sx = hist[3 * k], sy = hist[3 * k + 1], sz = hist[3 * k + 2], Fx, Fy, Fz;
+        double depth_rate = -(vx * nx + vy * ny + vz * nz);
+        hertz_mindlin_lane(k43y, c_n, t_ratio, g8, mu, cap, depth, depth_rate, r_eff, m_eff, nx, ny, nz, vx, vy, vz, dt,
+                           &sx, &sy, &sz, &Fx, &Fy, &Fz);
+        osx[t] = sx, osy[t] = sy, osz[t] = sz;
+        of0[t] = Fx, of1[t] = Fy, of2[t] = Fz;
+        of3[t] = ny * Fz - nz * Fy;
+        of4[t] = nz * Fx - nx * Fz;
+        of5[t] = nx * Fy - ny * Fx;
+    }
 }
 
 static void dem_batch_law(const td_dem_pair_arrays *a, td_dem_batch *b, int64_t q0, int n)
 {
-    if (a->one_material && a->one_size) dem_batch_law_body(a, b, q0, n, true, true);
-    else if (a->one_material) dem_batch_law_body(a, b, q0, n, true, false);
-    else if (a->one_size) dem_batch_law_body(a, b, q0, n, false, true);
-    else dem_batch_law_body(a, b, q0, n, false, false);
+    if (a->one_material) dem_batch_law_body(a, b, q0, n, true);
+    else dem_batch_law_body(a, b, q0, n, false);
 }
 
 /* Rows r0 .. r1-1, whose pairs q0 .. q0+m-1 (m <= TD_DEM_BATCH) form one batch; returns the

@@ -85,8 +85,6 @@ typedef struct td_dem_pair_arrays {
     int ring_mask;                  /*        entries - 1 (a power of two, at least 8) */
     int ring_hi;
     bool one_material;              /* every particle of one material: coef[0] is every pair's */
-    bool one_size;                  /* every particle of one radius and one inverse mass (those of
-                                       particle 0): R* and m* are every pair's */
     bool hertz_only;                /* no material pair rolls or coheres: dem_pair_forces_rows may
                                        run the batched kernel (false: the per-pair path throughout) */
 } td_dem_pair_arrays;

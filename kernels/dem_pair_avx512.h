@@ -19,21 +19,6 @@ static inline __m512d dem_min_image8(__m512d d, double per)
     return _mm512_mask_add_pd(d, lo, d, p);
 }
 
-/* The contacts t < n whose flag slip[t] is set, ascending, into slip[0 ..]: returns how many (8
-   flags per compress; slip has a vector of slack). */
-static inline int dem_batch_slips(int32_t *slip, int n)
-{
-    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    int m = 0;
-    for (int t = 0; t < n; t += 8) {  /* slip[m ..] is written after slip[t ..] is read, and m <= t */
-        __mmask8 live = n - t >= 8 ? (__mmask8)0xff : (__mmask8)((1u << (n - t)) - 1u);
-        __mmask8 s = _mm256_mask_test_epi32_mask(live, _mm256_maskz_loadu_epi32(live, slip + t), _mm256_set1_epi32(-1));
-        _mm256_storeu_si256((__m256i *)(slip + m), _mm256_maskz_compress_epi32(s, _mm256_add_epi32(lane, _mm256_set1_epi32(t))));
-        m += __builtin_popcount(s);
-    }
-    return m;
-}
-
 /* The row of each pair of rows r0 .. r1-1 (a row of up to 8 pairs in one masked store). */
 static void dem_batch_fill(const td_dem_pair_arrays *a, td_dem_batch *restrict b, int r0, int r1, int64_t q0)
 {

@@ -16,11 +16,9 @@
  *      into a contact list (row, partner, pair, separation); the touch flags written; the slot
  *      and spring of a pair that stopped touching zeroed. With AVX-512 one vector loop with compress stores (no branch but
  *      the rare ended contact); otherwise a vector loop and a branch-free scalar compaction;
- *   B. per contact, one straight-line vector loop (selects only, no branch): the stick part of
- *      the law of dem_pair_force_one, operation for operation (hertz_mindlin_lane_stick), then
- *      the sliding part (a square root and two divisions) for the contacts that slide only; one
- *      material pair: the coefficients are loop constants instead of gathers; one radius and one
- *      mass (particles_rebuild's one_size): R* and m* too (two divisions fewer per contact);
+ *   B. per contact, one straight-line vector loop (selects only, no branch): the law of
+ *      dem_pair_force_one, operation for operation; one material pair: the coefficients are
+ *      loop constants instead of gathers;
  *   C. per contact in pair order: spring written back, the j side delivered (its slot, or j's
  *      force directly: dem_pair_deliver), the i side added to i's force.
  * IEEE +, -, *, / and sqrt round the same in a vector lane as in a scalar register, and the C
@@ -39,7 +37,6 @@ enum {
 typedef struct td_dem_batch {
     int32_t i[TD_DEM_BATCH_I];               /* row of each pair of the batch */
     int32_t hit[TD_DEM_BATCH_I];             /* 1 = touching (portable pass A only) */
-    int32_t slip[TD_DEM_BATCH_I];            /* per contact: 1 = slides (pass B) */
     double dx[TD_DEM_BATCH_D], dy[TD_DEM_BATCH_D], dz[TD_DEM_BATCH_D], d2[TD_DEM_BATCH_D];  /* per pair (portable A) */
     /* per contact, in pair order */
     int32_t ck[TD_DEM_BATCH_I], ci[TD_DEM_BATCH_I], cj[TD_DEM_BATCH_I];                     /* pair of the batch, i, j */

@@ -7,17 +7,6 @@
 
 #include "dem_pair_batch.h"
 
-/* The contacts t < n whose flag slip[t] is set, ascending, into slip[0 ..]: returns how many. */
-static inline int dem_batch_slips(int32_t *slip, int n)
-{
-    int m = 0;
-    for (int t = 0; t < n; ++t) {  /* m <= t: each flag is read before its place is written */
-        int s = slip[t];
-        slip[m] = t, m += s != 0;
-    }
-    return m;
-}
-
 /* The row of each pair of rows r0 .. r1-1. */
 static void dem_batch_fill(const td_dem_pair_arrays *a, td_dem_batch *restrict b, int r0, int r1, int64_t q0)
 {

@@ -174,53 +174,27 @@ static inline double hertz_mindlin_law(const td_hertz_coef *c, double depth, dou
     return fn;
 }
 
-/* What the sliding part of hertz_mindlin_lane needs from its stick part. */
-typedef struct td_hertz_slide {
-    double fn, St, gt;        /* N, N/m, N*s/m */
-    double tx, ty, tz;        /* m/s  tangential relative velocity (read by the lammps cap only) */
-    double ftx, fty, ftz;     /* N    the force the cap tests (the spring alone for liggghts) */
-} td_hertz_slide;
-
-/* The tangential part (tx, ty, tz) of v against the unit normal n, as the lanes compute it. */
-static inline __attribute__((always_inline)) void hertz_lane_tangent(double nx, double ny, double nz, double vx,
-                                                                     double vy, double vz, double *tx, double *ty,
-                                                                     double *tz)
-{
-    double vn = vx * nx + vy * ny + vz * nz;
-    *tx = vx - vn * nx, *ty = vy - vn * ny, *tz = vz - vn * nz;
-}
-
-/* The Coulomb test of the lanes: |F_t| > mu F_n on the force the cap tests. */
-static inline __attribute__((always_inline)) bool hertz_lane_slides(double mu, const td_hertz_slide *l)
-{
-    double ft2 = l->ftx * l->ftx + l->fty * l->fty + l->ftz * l->ftz, ftmax = mu * l->fn;
-    return ft2 > ftmax * ftmax;
-}
-
-/* The stick part of hertz_mindlin_lane (the same arguments): everything up to the Coulomb test,
-   branch-free. Writes the spring advanced in the tangent plane to *sx_ .. *sz_ and the force on the
-   second body as if the contact sticks to *Fx .. *Fz (F_t = -k_t s - c_t v_t for every cap, plus
-   F_n n: exactly what the whole lane gives below the cap, where its scale is 1), and to *l what the
-   sliding part needs; returns whether the contact slides. A vector loop that runs only this part,
-   then the sliding part on the contacts that slide, gives the same bits as hertz_mindlin_lane in
-   every lane, without the sliding part's square root and two divisions in every lane
-   (kernels/dem_pair.c). */
-static inline __attribute__((always_inline)) bool hertz_mindlin_lane_stick(double k43y, double c_n, double t_ratio,
-                                                                           double g8, double mu, int cap, double depth,
-                                                                           double depth_rate, double r_eff, double m_eff,
-                                                                           double nx, double ny, double nz, double vx,
-                                                                           double vy, double vz, double dt, double *sx_,
-                                                                           double *sy_, double *sz_, double *Fx,
-                                                                           double *Fy, double *Fz, td_hertz_slide *l)
+/* hertz_mindlin_law for one lane of a vector loop, the vector form: branch-free (every lane
+   computes both sides, selects choose), the same operations and so the same bits; all three
+   tangential caps (cap: TD_TANGENTIAL_CAP_*); the coefficients as loose values (loop constants for one
+   material pair, gathers otherwise). *sx .. *sz: the spring, in and out; *Fx .. *Fz: the force on
+   the second body, F_t + F_n n. The batched DEM pair kernel's law (kernels/dem_pair.c). */
+static inline __attribute__((always_inline)) void hertz_mindlin_lane(double k43y, double c_n, double t_ratio, double g8,
+                                                                     double mu, int cap, double depth,
+                                                                     double depth_rate, double r_eff, double m_eff,
+                                                                     double nx, double ny, double nz, double vx,
+                                                                     double vy, double vz, double dt, double *sx_,
+                                                                     double *sy_, double *sz_, double *Fx, double *Fy,
+                                                                     double *Fz)
 {
     double sRd = sqrt(r_eff * depth);
     double gn = c_n * sqrt(sRd * m_eff);
     double gt = t_ratio * gn;
     double St = g8 * sRd;
+    double vn = vx * nx + vy * ny + vz * nz;
     double fn = k43y * sRd * depth + gn * depth_rate;
     fn = fn < 0.0 ? 0.0 : fn;
-    double tx, ty, tz;
-    hertz_lane_tangent(nx, ny, nz, vx, vy, vz, &tx, &ty, &tz);
+    double tx = vx - vn * nx, ty = vy - vn * ny, tz = vz - vn * nz;
     /* the spring turned into the tangent plane with its length kept: a zero spring stays exactly
        zero through the projection, and a scale of 1 is exact */
     double sx = *sx_, sy = *sy_, sz = *sz_;
@@ -233,56 +207,26 @@ static inline __attribute__((always_inline)) bool hertz_mindlin_lane_stick(doubl
     double ks = keep ? ks_all : 1.0;
     sx = turn ? px * ks : sx, sy = turn ? py * ks : sy, sz = turn ? pz * ks : sz;
     sx += tx * dt, sy += ty * dt, sz += tz * dt;
-    bool liggghts = cap == TD_TANGENTIAL_CAP_LIGGGHTS;
+    bool lammps = cap == TD_TANGENTIAL_CAP_LAMMPS, liggghts = cap == TD_TANGENTIAL_CAP_LIGGGHTS;
     /* spring alone (the liggghts test) and spring + damping (the others, and liggghts below the cap) */
     double fsx = -St * sx, fsy = -St * sy, fsz = -St * sz;
     double fdx = fsx - gt * tx, fdy = fsy - gt * ty, fdz = fsz - gt * tz;
-    *sx_ = sx, *sy_ = sy, *sz_ = sz;
-    *Fx = fdx + fn * nx, *Fy = fdy + fn * ny, *Fz = fdz + fn * nz;
-    *l = (td_hertz_slide){.fn = fn, .St = St, .gt = gt, .tx = tx, .ty = ty, .tz = tz,
-                          .ftx = liggghts ? fsx : fdx, .fty = liggghts ? fsy : fdy, .ftz = liggghts ? fsz : fdz};
-    return hertz_lane_slides(mu, l);
-}
-
-/* The sliding part of hertz_mindlin_lane: the tested force of the stick part scaled to mu F_n, the
-   spring that holds it (tangential_cap coulomb and liggghts, -k_t s = F_t) or it minus the damping
-   (lammps, -k_t s - c_t v_t = F_t), and the force F_t + F_n n on the second body. */
-static inline __attribute__((always_inline)) void hertz_mindlin_lane_slide(double mu, int cap, double nx, double ny,
-                                                                           double nz, const td_hertz_slide *l,
-                                                                           double *sx_, double *sy_, double *sz_,
-                                                                           double *Fx, double *Fy, double *Fz)
-{
-    double ft2 = l->ftx * l->ftx + l->fty * l->fty + l->ftz * l->ftz, ftmax = mu * l->fn;
-    double kc = ftmax / sqrt(ft2);
-    double ftx = l->ftx * kc, fty = l->fty * kc, ftz = l->ftz * kc;
-    bool lammps = cap == TD_TANGENTIAL_CAP_LAMMPS, stiff = l->St > 0.0;
-    double is = -1.0 / (stiff ? l->St : 1.0);
-    *sx_ = stiff ? (lammps ? ftx + l->gt * l->tx : ftx) * is : 0.0;
-    *sy_ = stiff ? (lammps ? fty + l->gt * l->ty : fty) * is : 0.0;
-    *sz_ = stiff ? (lammps ? ftz + l->gt * l->tz : ftz) * is : 0.0;
-    *Fx = ftx + l->fn * nx, *Fy = fty + l->fn * ny, *Fz = ftz + l->fn * nz;
-}
-
-/* hertz_mindlin_law for one lane of a vector loop, the vector form: branch-free (every lane
-   computes both parts, a select chooses), the same operations and so the same bits; all three
-   tangential caps (cap: TD_TANGENTIAL_CAP_*); the coefficients as loose values (loop constants for one
-   material pair, gathers otherwise). *sx_ .. *sz_: the spring, in and out; *Fx .. *Fz: the force on
-   the second body, F_t + F_n n. */
-static inline __attribute__((always_inline)) void hertz_mindlin_lane(double k43y, double c_n, double t_ratio, double g8,
-                                                                     double mu, int cap, double depth,
-                                                                     double depth_rate, double r_eff, double m_eff,
-                                                                     double nx, double ny, double nz, double vx,
-                                                                     double vy, double vz, double dt, double *sx_,
-                                                                     double *sy_, double *sz_, double *Fx, double *Fy,
-                                                                     double *Fz)
-{
-    td_hertz_slide l;
-    double sx = *sx_, sy = *sy_, sz = *sz_, Sx, Sy, Sz, qx, qy, qz, Qx, Qy, Qz;
-    bool slip = hertz_mindlin_lane_stick(k43y, c_n, t_ratio, g8, mu, cap, depth, depth_rate, r_eff, m_eff, nx, ny, nz,
-                                         vx, vy, vz, dt, &sx, &sy, &sz, &Sx, &Sy, &Sz, &l);
-    hertz_mindlin_lane_slide(mu, cap, nx, ny, nz, &l, &qx, &qy, &qz, &Qx, &Qy, &Qz);
+    double ftx = liggghts ? fsx : fdx, fty = liggghts ? fsy : fdy, ftz = liggghts ? fsz : fdz;
+    double ft2 = ftx * ftx + fty * fty + ftz * ftz, ftmax = mu * fn;
+    bool slip = ft2 > ftmax * ftmax;
+    double kc_all = ftmax / sqrt(slip ? ft2 : 1.0);
+    double kc = slip ? kc_all : 1.0;
+    ftx *= kc, fty *= kc, ftz *= kc;
+    bool damped_below = liggghts & !slip;
+    ftx = damped_below ? fdx : ftx, fty = damped_below ? fdy : fty, ftz = damped_below ? fdz : ftz;
+    /* sliding: the spring holds the capped force (tangential_cap coulomb and liggghts, -k_t s = F_t)
+       or it minus the damping (lammps, -k_t s - c_t v_t = F_t) */
+    bool stiff = St > 0.0;
+    double is = -1.0 / (stiff ? St : 1.0);
+    double qx = stiff ? (lammps ? ftx + gt * tx : ftx) * is : 0.0, qy = stiff ? (lammps ? fty + gt * ty : fty) * is : 0.0;
+    double qz = stiff ? (lammps ? ftz + gt * tz : ftz) * is : 0.0;
     *sx_ = slip ? qx : sx, *sy_ = slip ? qy : sy, *sz_ = slip ? qz : sz;
-    *Fx = slip ? Qx : Sx, *Fy = slip ? Qy : Sy, *Fz = slip ? Qz : Sz;
+    *Fx = ftx + fn * nx, *Fy = fty + fn * ny, *Fz = ftz + fn * nz;
 }
 
 /* One contact point of the law table's interface (law_common.h): hertz_mindlin_law on the

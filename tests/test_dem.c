@@ -42,8 +42,7 @@ static int32_t add(td_particles *ps, td_vec3 x, td_vec3 v, td_vec3 w, double r)
 }
 
 /* A random dense cloud: radii 2-2.5 mm, many overlaps, random velocities and spins. */
-/* A cloud of n grains of radii uniform in r_lo .. r_hi (one radius when they are equal). */
-static td_particles *make_cloud_sized(int n, uint64_t seed, bool floor, double r_lo, double r_hi)
+static td_particles *make_cloud(int n, uint64_t seed, bool floor)
 {
     td_particles *ps = make_system(v3(0, 0, 0), v3(0.03, 0.03, 0.1), true, true, 0.5, 0.5, v3(0, 0, -9.81));
     td_rng r = td_rng_seed(seed);
@@ -51,7 +50,7 @@ static td_particles *make_cloud_sized(int n, uint64_t seed, bool floor, double r
         double x = td_rng_uniform(&r, 0, 0.03), y = td_rng_uniform(&r, 0, 0.03), z = td_rng_uniform(&r, 0.002, 0.02);
         double vx = td_rng_uniform(&r, -0.1, 0.1), vy = td_rng_uniform(&r, -0.1, 0.1), vz = td_rng_uniform(&r, -0.1, 0.1);
         double wx = td_rng_uniform(&r, -10, 10), wy = td_rng_uniform(&r, -10, 10), wz = td_rng_uniform(&r, -10, 10);
-        double rad = td_rng_uniform(&r, r_lo, r_hi);
+        double rad = td_rng_uniform(&r, 2e-3, 2.5e-3);
         add(ps, v3(x, y, z), v3(vx, vy, vz), v3(wx, wy, wz), rad);
     }
     if (floor) {
@@ -60,8 +59,6 @@ static td_particles *make_cloud_sized(int n, uint64_t seed, bool floor, double r
     }
     return ps;
 }
-
-static td_particles *make_cloud(int n, uint64_t seed, bool floor) { return make_cloud_sized(n, seed, floor, 2e-3, 2.5e-3); }
 
 static td_hertz_params glass_params(double e, double mu)
 {
@@ -447,25 +444,21 @@ static void test_history_survives_rebuilds(void **state)
 /* The batched pair kernel (hertz_only) is the per-pair kernel operation for operation: on a dense
    cloud after 60 steps (springs built up, some sliding, some contacts just ended), one force pass
    by each gives the same bytes in every slot, spring, touch flag, force and torque; the batched
-   kernel with the coefficients gathered per pair and with them as loop constants alike; and in a
-   cloud of one radius (uniform) also with R* and m* as loop constants (one_size). */
-static uint64_t batched_pair_kernel_same_bits(int cap, bool uniform)
+   kernel with the coefficients gathered per pair and with them as loop constants alike. */
+static uint64_t batched_pair_kernel_same_bits(int cap)
 {
-    double r_lo = uniform ? 2.25e-3 : 2e-3, r_hi = uniform ? 2.25e-3 : 2.5e-3;
-    td_particles *ps = make_cloud_sized(400, 5, true, r_lo, r_hi);
+    td_particles *ps = make_cloud(400, 5, true);
     run_cloud(ps, 60, 0);
-    assert_true(ps->one_size == uniform);
-    const int variants = uniform ? 4 : 3;
     for (int m = 0; m < TD_DEM_MATERIAL_MAX * TD_DEM_MATERIAL_MAX; ++m) ps->coef[m].hertz.cap = cap;
     int n = ps->count;
     int64_t np = ps->pair_count;
     assert_true(ps->contacts > n);  /* dense: more than one contact per particle */
     int64_t ns = ps->cross_count;
     assert_true(ns > 0 && ns < np);  /* pairs within and between chunks */
-    double *h[4], *f[4], *ft[4];
-    uint8_t *touch[4];
-    int touching[4];
-    for (int k = 0; k < variants; ++k) {
+    double *h[3], *f[3], *ft[3];
+    uint8_t *touch[3];
+    int touching[3];
+    for (int k = 0; k < 3; ++k) {
         h[k] = malloc((size_t)np * 3 * sizeof(double));
         f[k] = malloc((size_t)ns * 6 * sizeof(double));
         ft[k] = calloc((size_t)n * 6, sizeof(double));
@@ -481,8 +474,7 @@ static uint64_t batched_pair_kernel_same_bits(int cap, bool uniform)
             .fx = ft[k], .fy = ft[k] + n, .fz = ft[k] + 2 * n, .tx = ft[k] + 3 * n, .ty = ft[k] + 4 * n,
             .tz = ft[k] + 5 * n, .coef = ps->coef, .law_stride = TD_DEM_MATERIAL_MAX, .count = n,
             .chunk = particles_chunk(ps), .period_x = 0.03, .period_y = 0.03, .dt = ps->spec.dt, .hertz_only = k > 0,
-            .one_material = k >= 2,  /* the coefficients as loop constants, or gathered per pair */
-            .one_size = k == 3,      /* R* and m* as loop constants */
+            .one_material = k == 2,  /* the coefficients as loop constants, or gathered per pair */
         };
         /* row ranges cut unevenly within each chunk, so that batches are cut at other places than
            in dem_step (a range never spans two chunks) */
@@ -493,7 +485,7 @@ static uint64_t batched_pair_kernel_same_bits(int cap, bool uniform)
         }
     }
     assert_true(touching[0] > n);
-    for (int k = 1; k < variants; ++k) {
+    for (int k = 1; k < 3; ++k) {
         assert_int_equal(touching[0], touching[k]);
         assert_memory_equal(h[0], h[k], (size_t)np * 3 * sizeof(double));
         assert_memory_equal(f[0], f[k], (size_t)ns * 6 * sizeof(double));
@@ -503,7 +495,7 @@ static uint64_t batched_pair_kernel_same_bits(int cap, bool uniform)
     uint64_t hash = 1469598103934665603ull;  /* FNV-1a of the per-pair kernel's forces, torques and springs */
     for (size_t b = 0; b < (size_t)n * 6 * sizeof(double); ++b) hash = (hash ^ ((const uint8_t *)ft[0])[b]) * 1099511628211ull;
     for (size_t b = 0; b < (size_t)np * 3 * sizeof(double); ++b) hash = (hash ^ ((const uint8_t *)h[0])[b]) * 1099511628211ull;
-    for (int k = 0; k < variants; ++k) free(h[k]), free(f[k]), free(ft[k]), free(touch[k]);
+    for (int k = 0; k < 3; ++k) free(h[k]), free(f[k]), free(ft[k]), free(touch[k]);
     particles_destroy(ps);
     return hash;
 }
@@ -513,13 +505,11 @@ static uint64_t batched_pair_kernel_same_bits(int cap, bool uniform)
 static void test_batched_pair_kernel_same_bits(void **state)
 {
     (void)state;
-    for (int u = 0; u < 2; ++u) {
-        uint64_t coulomb = batched_pair_kernel_same_bits(TD_TANGENTIAL_CAP_COULOMB, u);
-        uint64_t liggghts = batched_pair_kernel_same_bits(TD_TANGENTIAL_CAP_LIGGGHTS, u);
-        uint64_t lammps = batched_pair_kernel_same_bits(TD_TANGENTIAL_CAP_LAMMPS, u);
-        /* the caps did differ here (some contacts slide), so each cap's branch was compared */
-        assert_true(coulomb != liggghts && coulomb != lammps && liggghts != lammps);
-    }
+    uint64_t coulomb = batched_pair_kernel_same_bits(TD_TANGENTIAL_CAP_COULOMB);
+    uint64_t liggghts = batched_pair_kernel_same_bits(TD_TANGENTIAL_CAP_LIGGGHTS);
+    uint64_t lammps = batched_pair_kernel_same_bits(TD_TANGENTIAL_CAP_LAMMPS);
+    /* the caps did differ here (some contacts slide), so each cap's branch was compared */
+    assert_true(coulomb != liggghts && coulomb != lammps && liggghts != lammps);
 }
 
 /* The fused pass moves a particle as soon as the rows that pair with it are done, and defers those

@@ -157,7 +157,7 @@ static td_dem_pair_arrays dem_pair_arrays(td_particles *ps)
         .coef = ps->coef, .law_stride = TD_DEM_MATERIAL_MAX, .count = ps->count, .chunk = particles_chunk(ps),
         .period_x = ps->spec.periodic_x ? ps->spec.hi.x - ps->spec.lo.x : 0.0,
         .period_y = ps->spec.periodic_y ? ps->spec.hi.y - ps->spec.lo.y : 0.0, .dt = ps->spec.dt,
-        .one_material = ps->material_count == 1, .one_size = ps->one_size,
+        .one_material = ps->material_count == 1,
         .hertz_only = !ps->rolling && !ps->cohesive,
     };
     return pa;

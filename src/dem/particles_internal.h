@@ -185,8 +185,6 @@ struct td_particles {
     int contacts;              /* particle-particle pairs in contact at the last step */
     int wall_contacts;         /* particle-wall contacts at the last step */
     bool needs_rebuild;
-    bool one_size;             /* at the last rebuild every particle had particle 0's radius and
-                                  inverse mass (the pair kernel's R* and m* are then loop constants) */
     double moved2;             /* m^2  largest squared displacement since the rebuild, when has_moved2 */
     bool has_moved2;           /* set by the fused step, used and cleared by the next update; code that
                                   moves particles outside dem_step sets needs_rebuild instead */

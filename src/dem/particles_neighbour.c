@@ -403,9 +403,6 @@ void particles_rebuild(td_particles *ps)
     particles_half_list(ps);                       /* 5 */
     particles_build_chunks(ps);                    /* 6 */
     particles_restore_history(ps);                 /* 7 */
-    bool same = true;  /* radii and masses change only with a rebuild after them (particles_add) */
-    for (int i = 1; i < n; ++i) same &= ps->radius[i] == ps->radius[0] && ps->inv_mass[i] == ps->inv_mass[0];
-    ps->one_size = same;
     ps->list_count = n;
     memcpy(ps->x0, ps->x, (size_t)n * sizeof(double));
     memcpy(ps->y0, ps->y, (size_t)n * sizeof(double));
