@@ -186,6 +186,7 @@ static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict
     int n = 0;
     for (int k = 0; k < m; k += 8) {
         dem_prefetch_springs(ahead + 24 * k, hend);
+        dem_prefetch_pairs(a, q0 + TD_DEM_PREFETCH + k, a->pair_start[a->count]);
         __mmask8 live = m - k >= 8 ? (__mmask8)0xff : (__mmask8)((1u << (m - k)) - 1u);
         __m256i vi = _mm256_maskz_loadu_epi32(live, b->i + k);
         __m256i vj = _mm256_maskz_loadu_epi32(live, a->pair_j + q0 + k);
@@ -226,6 +227,7 @@ static int dem_batch_overlap(const td_dem_pair_arrays *a, td_dem_batch *restrict
         _mm512_storeu_pd(b->crj + n, _mm512_maskz_compress_pd(hit, rj));  /* the law needs it again */
         n += __builtin_popcount(hit);
         __mmask8 was = _mm_test_epi8_mask(_mm_maskz_loadu_epi8(live, a->touch + q0 + k), _mm_set1_epi8(-1));
+        _mm_mask_storeu_epi8(a->touch + q0 + k, live, _mm_maskz_mov_epi8(hit, _mm_set1_epi8(1)));  /* the new flags */
         for (unsigned ended = was & (__mmask8)~hit; ended; ended &= ended - 1u)
             dem_batch_forget(a, q0 + k + __builtin_ctz(ended));
     }

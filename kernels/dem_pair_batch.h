@@ -13,8 +13,8 @@
  * branches. So consecutive rows are taken together, up to TD_DEM_BATCH pairs (a contiguous range
  * of the half list), through three passes:
  *   A. per pair: separation (minimum image) and overlap test, and the touching pairs compacted
- *      into a contact list (row, partner, pair, separation); the slot and spring of a pair that
- *      stopped touching zeroed. With AVX-512 one vector loop with compress stores (no branch but
+ *      into a contact list (row, partner, pair, separation); the touch flags written; the slot
+ *      and spring of a pair that stopped touching zeroed. With AVX-512 one vector loop with compress stores (no branch but
  *      the rare ended contact); otherwise a vector loop and a branch-free scalar compaction;
  *   B. per contact, one straight-line vector loop (selects only, no branch): the law of
  *      dem_pair_force_one, operation for operation; one material pair: the coefficients are
@@ -61,6 +61,17 @@ static inline void dem_prefetch_springs(const char *c, const char *end)
     __builtin_prefetch(c, 1, 3);
     __builtin_prefetch(c + 64, 1, 3);
     __builtin_prefetch(c + 128, 1, 3);
+}
+
+/* The other pair streams of pass A at pair p (TD_DEM_PREFETCH ahead, called every 8 pairs), before
+   end: the partners (4 bytes a pair) and the touch flags (1 byte, a line per 64 pairs). The
+   hardware does not keep these slow streams ahead either: pass A's touch test was the step's
+   hottest instruction (it waited on the flags' lines). */
+static inline void dem_prefetch_pairs(const td_dem_pair_arrays *a, int64_t p, int64_t end)
+{
+    if (p >= end) return;
+    __builtin_prefetch(a->pair_j + p, 0, 3);
+    if ((p & 63) < 8) __builtin_prefetch(a->touch + p, 1, 3);
 }
 
 /* A pair that stopped touching forgets its spring and slot (as dem_pair_force_one). */
