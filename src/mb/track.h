@@ -159,6 +159,12 @@ enum {
     TD_CAT_CHASSIS = 1u << 3,
 };
 
+/* The bushing element's params blob as track_build makes it from b (kind: its element kind), for
+   shoes whose smallest principal inertia is i_min (the bending damping's default depends on it);
+   td_free it. NULL with err set when this build lacks the kind or a parameter name. Also used by
+   `trackdem calibrate --segment`'s shoes (src/study/calibrate_segment.c). */
+void *track_bushing_params(const td_bushing_spec *b, double i_min, int *kind, const char *ctx, td_error *err);
+
 enum { TD_SHOE_PARTS_MAX = 8, TD_WHEEL_PARTS_MAX = 2 + 64 };
 
 /* The shoe's convex parts in its pin frame (origin at the middle of the pin line, x along the

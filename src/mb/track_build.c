@@ -121,6 +121,31 @@ static td_body_id add_body(td_world *world, const char *name, double mass, td_ma
     return world_add_body(world, &b);
 }
 
+void *track_bushing_params(const td_bushing_spec *b, double i_min, int *kind, const char *ctx, td_error *err)
+{
+    void *bus = element_blob("bushing", kind, ctx, err);
+    if (!bus) return NULL;
+    /* bending (across the pin): 100 x the pin stiffness keeps the belt flat; damped at 0.1 of
+       critical for half a shoe, because an explicit step needs c < 2 I / dt and a shoe's inertia
+       across its width is small (a copy of the pin's damping x 100 would set dt ~ 1e-6 s) */
+    double k_bend = b->tilt_stiffness > 0 ? b->tilt_stiffness : 100.0 * b->rot_stiffness;
+    double c_bend = b->tilt_damping > 0 ? b->tilt_damping : 0.2 * sqrt(k_bend * 0.5 * i_min);
+    bool ok = element_set(*kind, bus, "radial_stiffness", b->stiffness, ctx, err) &&
+              element_set(*kind, bus, "axial_stiffness", b->stiffness, ctx, err) &&
+              element_set(*kind, bus, "radial_damping", b->damping, ctx, err) &&
+              element_set(*kind, bus, "axial_damping", b->damping, ctx, err) &&
+              element_set(*kind, bus, "rotation_stiffness", b->rot_stiffness, ctx, err) &&
+              element_set(*kind, bus, "rotation_damping", b->rot_damping, ctx, err) &&
+              element_set(*kind, bus, "bending_stiffness", k_bend, ctx, err) &&
+              element_set(*kind, bus, "bending_damping", c_bend, ctx, err) &&
+              element_set(*kind, bus, "free_angle", b->free_angle, ctx, err);
+    if (!ok) {
+        td_free(bus);
+        return NULL;
+    }
+    return bus;
+}
+
 void track_ids_free(td_track_ids *ids)
 {
     td_free(ids->shoe);
@@ -157,8 +182,6 @@ td_status track_build(td_world *world, const td_track_spec *s, td_pose frame, td
     void *pri = rev ? element_blob("prismatic", &k_pri, ctx, err) : NULL;
     void *spr = pri ? element_blob("spring", &k_spr, ctx, err) : NULL;
     void *mot = spr ? element_blob("motor", &k_mot, ctx, err) : NULL;
-    void *bus = mot ? element_blob("bushing", &k_bus, ctx, err) : NULL;
-    bool ok = bus != NULL;
     /* the shoe's mass properties first: the bushing's bending damping default depends on them */
     td_shape_spec parts[TD_SHOE_PARTS_MAX];
     int np = track_shoe_parts(s, parts);
@@ -166,21 +189,8 @@ td_status track_build(td_world *world, const td_track_spec *s, td_pose frame, td
     td_mat3 inertia;
     track_parts_mass(parts, np, s->shoe.mass, &com, &inertia);
     double i_min = fmin(inertia.m[0][0], fmin(inertia.m[1][1], inertia.m[2][2]));
-    const td_bushing_spec *b = &s->bushing;
-    /* bending (across the pin): 100 x the pin stiffness keeps the belt flat; damped at 0.1 of
-       critical for half a shoe, because an explicit step needs c < 2 I / dt and a shoe's inertia
-       across its width is small (a copy of the pin's damping x 100 would set dt ~ 1e-6 s) */
-    double k_bend = b->tilt_stiffness > 0 ? b->tilt_stiffness : 100.0 * b->rot_stiffness;
-    double c_bend = b->tilt_damping > 0 ? b->tilt_damping : 0.2 * sqrt(k_bend * 0.5 * i_min);
-    ok = ok && element_set(k_bus, bus, "radial_stiffness", b->stiffness, ctx, err) &&
-         element_set(k_bus, bus, "axial_stiffness", b->stiffness, ctx, err) &&
-         element_set(k_bus, bus, "radial_damping", b->damping, ctx, err) &&
-         element_set(k_bus, bus, "axial_damping", b->damping, ctx, err) &&
-         element_set(k_bus, bus, "rotation_stiffness", b->rot_stiffness, ctx, err) &&
-         element_set(k_bus, bus, "rotation_damping", b->rot_damping, ctx, err) &&
-         element_set(k_bus, bus, "bending_stiffness", k_bend, ctx, err) &&
-         element_set(k_bus, bus, "bending_damping", c_bend, ctx, err) &&
-         element_set(k_bus, bus, "free_angle", b->free_angle, ctx, err);
+    void *bus = mot ? track_bushing_params(&s->bushing, i_min, &k_bus, ctx, err) : NULL;
+    bool ok = bus != NULL;
     /* wheel axles and the slide: holding springs stiff against the vehicle's weight (the weeder's
        340 kg on six rollers sinks 0.06 mm at the default 1e7 N/m; td_axle_spec) */
     ok = ok && element_set(k_rev, rev, "stiffness", s->axles.stiffness, ctx, err) &&
