@@ -1,18 +1,23 @@
 /* src/cli/calibrate_cmd.c: `trackdem calibrate SOIL.json [--out DIR] [--threads N] [--quick]
- * [--reuse-beds] [--quiet]` (src/study/calibrate.h, docs/calibrate.md). */
+ * [--reuse-beds] [--shoe | --segment [--shoes N] [--wheel-load F] [--continuum-only]] [--quiet]`
+ * (src/study/calibrate.h, docs/calibrate.md). */
+#include <math.h>
 #include <omp.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "cli.h"
 #include "io/output.h"
+#include "io/units.h"
 #include "study/calibrate.h"
+#include "study/calibrate_segment.h"
 #include "study/calibrate_shoe.h"
 
 static void calibrate_help(FILE *f)
 {
     fprintf(f,
-            "usage: trackdem calibrate SOIL.json [--out DIR] [--threads N] [--quick] [--reuse-beds] [--shoe] [--quiet]\n\n"
+            "usage: trackdem calibrate SOIL.json [--out DIR] [--threads N] [--quick] [--reuse-beds]\n"
+            "                          [--shoe | --segment [--shoes N] [--wheel-load F] [--continuum-only]] [--quiet]\n\n"
             "Virtual soil tests on a DEM soil, fitted to the continuum terrain's parameters (docs/calibrate.md):\n"
             "  plate sinkage  a rigid strip plate pressed at constant speed into a bed, at 3 or more widths\n"
             "                 (plane strain: the bin is periodic across the plate); Bekker p = (k_c/b + k_phi) z^n\n"
@@ -38,6 +43,15 @@ static void calibrate_help(FILE *f)
             "                 sinkage at slips 0.05, 0.1, 0.2, 0.4 of a 0.2 m contact length (shoe.csv,\n"
             "                 shoe_table.csv, plots/shoe.png), and McKyes' soilbin_blade draught with the\n"
             "                 calibrated c and phi (2-3 minutes on 1 thread, 7639 grains)\n"
+            "  --segment      instead of calibrating: the same on a track segment: N shoes (default 5) in a row,\n"
+            "                 joined by the vehicle track's bushings (the harvester's rubber-band values), under a\n"
+            "                 road wheel (a 40 mm radius cylinder over the middle) pressed by a servo with the wheel\n"
+            "                 load, then dragged 80 mm by a horizontal tow at its front pin (segment.csv,\n"
+            "                 segment_table.csv, plots/segment.png, segment.bed; ~13 thousand grains)\n"
+            "  --shoes N      shoes in the segment, 2 to 20 (default 5)\n"
+            "  --wheel-load F the wheel's load, a force (\"50 N\"; a bare number is N; default: 3 kPa of mean\n"
+            "                 ground pressure over the shoes' plan area less their weight, 50.2 N for 5 shoes)\n"
+            "  --continuum-only  with --segment: the continuum run alone (seconds; no bed)\n"
             "  --quiet        no progress lines\n\n"
             "writes into DIR: soil_preset.json (\"terrain\": {\"soil\": {...}}: a case uses it with\n"
             "\"include\": \"DIR/soil_preset.json\"), calibrate.json (fits, intervals, per-test figures),\n"
@@ -62,27 +76,31 @@ static void calibrate_quick(td_calibrate_spec *s)
     if (d->max_time > 0.5) d->max_time = 0.5;
 }
 
-/* --shoe: the cross-validation on the preset of an earlier calibration into dir */
-static int calibrate_shoe_cmd(const td_calibrate_spec *spec, const td_lab_options *o, const char *dir)
+/* --shoe and --segment: the cross-validation on the preset of an earlier calibration into dir; g
+   is the segment, NULL for the single shoe */
+static int calibrate_cross_cmd(const td_calibrate_spec *spec, const td_lab_options *o, const char *dir,
+                               const td_segment_spec *g, td_segment_soils soils)
 {
+    const char *what = g ? "segment" : "shoe";
     char preset[700];
     snprintf(preset, sizeof preset, "%s/soil_preset.json", dir);
     FILE *f = fopen(preset, "r");
     if (!f)
-        return cli_usage_error("calibrate --shoe: %s: no preset: run 'trackdem calibrate %s --out %s' first", preset,
-                               spec->path, dir);
+        return cli_usage_error("calibrate --%s: %s: no preset: run 'trackdem calibrate %s --out %s' first", what,
+                               preset, spec->path, dir);
     fclose(f);
-    td_shoe_spec S = td_shoe_spec_default();
+    td_shoe_test_spec S = td_shoe_test_spec_default();
     td_shoe_result r;
     td_error err = {0};
-    td_status st = calibrate_shoe_run(spec, o, preset, &S, &r, &err);
-    if (st == TD_OK) st = calibrate_shoe_write(dir, &S, &r, &err);
+    td_status st = g ? calibrate_segment_run(spec, o, preset, g, soils, &r, &err)
+                     : calibrate_shoe_run(spec, o, preset, &S, &r, &err);
+    if (st == TD_OK) st = g ? calibrate_segment_write(dir, g, &r, &err) : calibrate_shoe_write(dir, &S, &r, &err);
     calibrate_shoe_free(&r);
     if (st != TD_OK) {
         fprintf(stderr, "trackdem: error: %s\n", err.msg);
         return st == TD_ERR_INPUT ? TD_EXIT_INPUT : TD_EXIT_RUNTIME;
     }
-    printf("wrote %s/shoe.csv, shoe_table.csv, plots/shoe.png\n", dir);
+    printf("wrote %s/%s.csv, %s_table.csv, plots/%s.png\n", dir, what, what, what);
     return TD_EXIT_OK;
 }
 
@@ -90,7 +108,9 @@ int cmd_calibrate(int argc, char **argv)
 {
     const char *file = NULL, *out = NULL;
     td_lab_options o = {.threads = 1};
-    bool quick = false, shoe = false;
+    bool quick = false, shoe = false, segment = false, continuum_only = false;
+    int shoes = 0;
+    double wheel_load = 0.0;
     for (int i = 1; i < argc; ++i) {
         if (cli_is_help(argv[i])) {
             calibrate_help(stdout);
@@ -106,6 +126,20 @@ int cmd_calibrate(int argc, char **argv)
             o.reuse_beds = true;
         } else if (strcmp(argv[i], "--shoe") == 0) {
             shoe = true;
+        } else if (strcmp(argv[i], "--segment") == 0) {
+            segment = true;
+        } else if (strcmp(argv[i], "--shoes") == 0 && i + 1 < argc) {
+            if (!cli_parse_int(argv[++i], &shoes) || shoes < 2 || shoes > TD_SEGMENT_SHOES_MAX)
+                return cli_usage_error("--shoes: expected an integer from 2 to %d, got '%s'", TD_SEGMENT_SHOES_MAX,
+                                       argv[i]);
+        } else if (strcmp(argv[i], "--wheel-load") == 0 && i + 1 < argc) {
+            char why[160];
+            if (!units_parse(argv[++i], TD_Q_FORCE, 1.0, &wheel_load, why, sizeof why))
+                return cli_usage_error("--wheel-load '%s': %s", argv[i], why);
+            if (!(wheel_load > 0.0) || !isfinite(wheel_load))
+                return cli_usage_error("--wheel-load: expected a positive force, got '%s'", argv[i]);
+        } else if (strcmp(argv[i], "--continuum-only") == 0) {
+            continuum_only = true;
         } else if (strcmp(argv[i], "--quiet") == 0) {
             o.quiet = true;
         } else if (argv[i][0] == '-') {
@@ -117,6 +151,9 @@ int cmd_calibrate(int argc, char **argv)
         }
     }
     if (!file) return cli_usage_error("calibrate: expected SOIL.json (see 'trackdem calibrate --help')");
+    if (shoe && segment) return cli_usage_error("calibrate: --shoe and --segment are two runs: give one");
+    if (!segment && (shoes || wheel_load > 0.0 || continuum_only))
+        return cli_usage_error("calibrate: --shoes, --wheel-load and --continuum-only go with --segment");
     td_calibrate_spec spec;
     td_error err = {0};
     if (calibrate_file_load(file, &spec, &err) != TD_OK) return cli_usage_error("%s", err.msg);
@@ -128,7 +165,14 @@ int cmd_calibrate(int argc, char **argv)
     o.bed_dir = dir;
     /* the beds are saved into DIR as they are made: it must exist first */
     if (output_make_dirs(dir, dir, TD_ERR_INPUT, &err) != TD_OK) return cli_usage_error("%s", err.msg);
-    if (shoe) return calibrate_shoe_cmd(&spec, &o, dir);
+    if (shoe) return calibrate_cross_cmd(&spec, &o, dir, NULL, TD_SEGMENT_BOTH);
+    if (segment) {
+        double g = fabs(spec.soil.deposit.gravity.z);
+        td_segment_spec sg = td_segment_spec_default(spec.plate.bin_width, g);
+        if (shoes) sg.count = shoes, sg.wheel_load = calibrate_segment_default_load(&sg, spec.plate.bin_width, g);
+        if (wheel_load > 0.0) sg.wheel_load = wheel_load;
+        return calibrate_cross_cmd(&spec, &o, dir, &sg, continuum_only ? TD_SEGMENT_CONTINUUM : TD_SEGMENT_BOTH);
+    }
     td_calibrate_result res;
     td_status st = calibrate_run(&spec, &o, &res, &err);
     if (st == TD_OK) st = calibrate_write(dir, &spec, &res, &err);

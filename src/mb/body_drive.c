@@ -21,3 +21,8 @@ void world_body_drive(td_world *world, td_body_id body, td_vec3 v)
 }
 
 td_vec3 world_body_force(const td_world *world, td_body_id body) { return world->load[body.index].force; }
+
+td_vec3 world_body_contact_force(const td_world *world, td_body_id body)
+{
+    return world->load[body.index].contact_force;
+}

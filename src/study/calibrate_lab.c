@@ -90,14 +90,16 @@ td_status calibrate_lab_bed(const td_calibrate_spec *s, const td_deposit_spec *d
     return TD_OK;
 }
 
-/* A world of kinematic boxes of the grains' material; bodies added by the caller. */
-td_world *calibrate_lab_world(const td_calibrate_spec *s, int threads)
+/* A world of kinematic boxes of the grains' material; bodies added by the caller. planar: the lock
+   of the dynamic bodies (the segment's shoes), none for kinematic ones. */
+td_world *calibrate_lab_world(const td_calibrate_spec *s, int threads, td_planar planar)
 {
     td_world_spec ws = td_world_spec_default();
     ws.dt = s->dt;
     ws.integrator = TD_INTEGRATOR_EXPLICIT;
     ws.gravity = s->soil.deposit.gravity;
     ws.threads = threads;
+    ws.planar = planar;
     td_world *w = world_create(&ws);
     td_material_spec ms = {.m = s->soil.material};
     snprintf(ms.name, sizeof ms.name, "%s", s->soil_material);
@@ -202,7 +204,7 @@ td_status calibrate_plate_run(const td_calibrate_spec *s, const td_lab_options *
         R->area = b * P->bin_width;
         R->surface = calibrate_lab_surface(&bed, xm - 0.5 * b, xm + 0.5 * b, 0.0, P->bin_width, r_max);
         double start = calibrate_lab_max_top(&bed, xm - 0.5 * b, xm + 0.5 * b) + 5e-4;
-        td_world *w = calibrate_lab_world(s, o->threads);
+        td_world *w = calibrate_lab_world(s, o->threads, TD_PLANAR_NONE);
         double ye = 0.1 * P->bin_width + 2.0 * r_max; /* beyond the period on both sides */
         td_body_id plate = calibrate_lab_box(w, "plate", TD_BODY_PRESCRIBED, v3(xm - 0.5 * b, -ye, start),
                                    v3(xm + 0.5 * b, P->bin_width + ye, start + P->thickness));
@@ -279,7 +281,7 @@ td_status calibrate_shear_run(const td_calibrate_spec *s, const td_lab_options *
         R->sigma_target = S->normal_stress[k];
         R->area = A;
         R->sigma_weight = w_up / A;
-        td_world *w = calibrate_lab_world(s, o->threads);
+        td_world *w = calibrate_lab_world(s, o->threads, TD_PLANAR_NONE);
         calibrate_lab_box(w, "lower_left", TD_BODY_FIXED, v3(-t, y0, -0.01), v3(0.0, y1, zs - g2));
         calibrate_lab_box(w, "lower_right", TD_BODY_FIXED, v3(S->length, y0, -0.01), v3(S->length + t, y1, zs - g2));
         td_body_id ul = calibrate_lab_box(w, "ring_left", TD_BODY_PRESCRIBED, v3(-t, y0, zs + g2), v3(0.0, y1, ztop));

@@ -76,8 +76,9 @@ td_deposit_spec calibrate_lab_bin(const td_calibrate_spec *s, const td_lab_optio
    rained, cut at cut (m), re-settled 50 ms and saved there. */
 td_status calibrate_lab_bed(const td_calibrate_spec *s, const td_deposit_spec *d, double cut, const td_lab_options *opt,
                             const char *name, td_bed *bed, td_error *err);
-/* An explicit world (the soil's dt and gravity) holding the grains' material as material 0. */
-struct td_world *calibrate_lab_world(const td_calibrate_spec *s, int threads);
+/* An explicit world (the soil's dt and gravity, planar lock planar) holding the grains' material as
+   material 0. */
+struct td_world *calibrate_lab_world(const td_calibrate_spec *s, int threads, td_planar planar);
 /* A box body from lo to hi (world), of material 0, colliding with no body (mask 0). */
 td_body_id calibrate_lab_box(struct td_world *w, const char *name, td_body_kind kind, td_vec3 lo, td_vec3 hi);
 /* Finalizes w, gives it bed's grains in d's bin and attaches the body walls; NULL with err set. */

@@ -39,9 +39,9 @@
 #include "quat.h"
 #include "terrain/terrain.h"
 
-td_shoe_spec td_shoe_spec_default(void)
+td_shoe_test_spec td_shoe_test_spec_default(void)
 {
-    td_shoe_spec s;
+    td_shoe_test_spec s;
     memset(&s, 0, sizeof s);
     s.length = 0.08;
     s.thickness = 0.008;
@@ -57,21 +57,26 @@ td_shoe_spec td_shoe_spec_default(void)
     return s;
 }
 
-/* the shoe: plate and two grousers; mask 0 on grains (walls only), all bits on the continuum */
-static td_body_id shoe_body(td_world *w, const td_shoe_spec *S, double y0, double y1, double x, double tip_z,
-                            bool collide)
+td_body_id calibrate_shoe_body(td_world *w, const td_shoe_test_spec *S, td_body_kind kind, double mass, double w_soil,
+                               double y0, double y1, double x, double tip_z, uint32_t category, uint32_t mask)
 {
     td_body_spec b = td_body_spec_default();
     snprintf(b.name, sizeof b.name, "shoe");
-    b.kind = TD_BODY_PRESCRIBED;
-    b.mass = 1.0;
-    b.inertia = m3_diag(v3(1e-3, 1e-3, 1e-3));
+    b.kind = kind;
+    b.mass = mass;
+    /* a kinematic shoe ignores its inertia; a dynamic one turns as its plate would */
+    double L = S->length, t = S->thickness;
+    b.inertia = kind == TD_BODY_DYNAMIC
+                    ? m3_diag(v3(mass * (w_soil * w_soil + t * t) / 12.0, mass * (L * L + t * t) / 12.0,
+                                 mass * (L * L + w_soil * w_soil) / 12.0))
+                    : m3_diag(v3(1e-3, 1e-3, 1e-3));
     double zc = tip_z + S->grouser_h + 0.5 * S->thickness;
     b.position = v3(x, 0.5 * (y0 + y1), zc);
     td_body_id id = world_add_body(w, &b);
     td_shape_spec sh = td_shape_spec_default(TD_SHAPE_BOX);
     sh.material = 0;
-    if (!collide) sh.mask = 0;
+    sh.category = category;
+    sh.mask = mask;
     sh.u.box.half = v3(0.5 * S->length, 0.5 * (y1 - y0), 0.5 * S->thickness);
     world_add_shape(w, id, &sh);
     for (int k = -1; k <= 1; k += 2) {
@@ -83,65 +88,80 @@ static td_body_id shoe_body(td_world *w, const td_shoe_spec *S, double y0, doubl
     return id;
 }
 
-typedef td_vec3 (*shoe_force_fn)(const td_world *w, const void *ctx, td_body_id shoe);
-static td_vec3 force_dem(const td_world *w, const void *ctx, td_body_id shoe)
+/* The soil's force on the rig's shoes: the grains' on their walls, or on the continuum the shoes'
+   contact forces plus the driven body's (its contacts with the shoes cancel in the sum). */
+static td_vec3 rig_soil_force(const td_world *w, const td_shoe_rig *rig)
 {
-    (void)w;
-    return calibrate_lab_force(ctx, shoe);
-}
-static td_vec3 force_world(const td_world *w, const void *ctx, td_body_id shoe)
-{
-    (void)ctx;
-    return world_body_force(w, shoe);
+    td_vec3 f = v3_zero();
+    for (int k = 0; k < rig->shoe_count; ++k)
+        f = v3_add(f, rig->grains ? calibrate_lab_force(rig->grains, rig->shoes[k])
+                                  : world_body_contact_force(w, rig->shoes[k]));
+    if (!rig->grains && rig->servo_on_driven) f = v3_add(f, world_body_contact_force(w, rig->driven));
+    return f;
 }
 
+static double *run_array(size_t cap) { return td_calloc(cap, sizeof(double)); }
+
 /* press and drag (steps 2-3) */
-static td_status shoe_drive(td_world *w, const void *ctx, shoe_force_fn force, td_body_id shoe, const td_shoe_spec *S,
-                            double area, double surface, double dt, double j_max, const char *what, bool quiet,
-                            td_shoe_run *R, td_error *err)
+td_status calibrate_shoe_drive(td_world *w, const td_shoe_rig *rig, const td_shoe_test_spec *S, double dt, double j_max,
+                               const char *what, bool quiet, td_shoe_run *R, td_error *err)
 {
     memset(R, 0, sizeof *R);
-    double W = S->pressure * area, F_f = 0.0;
+    double W = rig->target, F_f = 0.0;
     int64_t n_press = (int64_t)ceil(S->press_time / dt), n_drag = (int64_t)ceil(j_max / (S->speed * dt));
     int64_t every = (int64_t)fmax(1.0, floor(1e-3 / (S->speed * dt)));
     size_t cap = (size_t)(n_drag / every + 2);
-    R->j = td_calloc(cap, sizeof *R->j);
-    R->pull = td_calloc(cap, sizeof *R->pull);
-    R->sinkage = td_calloc(cap, sizeof *R->sinkage);
-    R->load = td_calloc(cap, sizeof *R->load);
+    R->j = run_array(cap), R->pull = run_array(cap), R->sinkage = run_array(cap), R->load = run_array(cap);
+    R->wheel = run_array(cap), R->spread = run_array(cap);
     td_lab_progress prog = {quiet, td_wall_time(), td_wall_time()};
-    double t0 = td_wall_time(), x0 = 0.0, ps = 0.0, zs = 0.0, ls = 0.0;
-    int ns = 0;
+    double t0 = td_wall_time(), x0 = 0.0, ps = 0.0, zs = 0.0, ls = 0.0, ws = 0.0, ss = 0.0, pl = 0.0, pw = 0.0;
+    int ns = 0, np = 0, n = rig->shoe_count;
     td_status st = TD_OK;
     for (int64_t i = 0; i < n_press + n_drag; ++i) {
         bool drag = i >= n_press;
-        if (i == n_press) x0 = world_body_pose(w, shoe).p.x;
+        double x = 0.0;
+        for (int k = 0; k < n; ++k) x += world_body_pose(w, rig->shoes[k]).p.x / n;
+        if (i == n_press) x0 = x;
         double e = (W - F_f) / W;
         e = e > 1.0 ? 1.0 : e < -1.0 ? -1.0 : e;
-        world_body_drive(w, shoe, v3(drag ? S->speed : 0.0, 0.0, -S->servo_speed * e));
+        world_body_drive(w, rig->driven, v3(drag ? S->speed : 0.0, 0.0, -S->servo_speed * e));
         if ((st = world_step(w, err)) != TD_OK) break;
-        td_vec3 f = force(w, ctx, shoe);
-        F_f += 0.1 * (f.z - F_f);
-        if (!drag) continue;
-        td_pose p = world_body_pose(w, shoe);
-        ps += -f.x, zs += surface - (p.p.z - 0.5 * S->thickness), ls += f.z;
+        td_vec3 f = rig_soil_force(w, rig);
+        double fs = rig->servo_on_driven ? world_body_force(w, rig->driven).z : f.z;
+        F_f += 0.1 * (fs - F_f);
+        if (!drag) {
+            if (4 * i >= 3 * n_press) pl += f.z, pw += fs, ++np;
+            continue;
+        }
+        double z = 0.0, z_lo = INFINITY, z_hi = -INFINITY;
+        for (int k = 0; k < n; ++k) {
+            double zk = rig->surface - (world_body_pose(w, rig->shoes[k]).p.z - 0.5 * S->thickness);
+            z += zk / n, z_lo = fmin(z_lo, zk), z_hi = fmax(z_hi, zk);
+        }
+        x = 0.0;
+        for (int k = 0; k < n; ++k) x += world_body_pose(w, rig->shoes[k]).p.x / n;
+        ps += -f.x, zs += z, ls += f.z, ws += fs, ss += z_hi - z_lo;
         if (++ns == every) {
-            R->j[R->count] = p.p.x - x0;
+            R->j[R->count] = x - x0;
             R->pull[R->count] = ps / ns;
             R->sinkage[R->count] = zs / ns;
             R->load[R->count] = ls / ns;
+            R->wheel[R->count] = ws / ns;
+            R->spread[R->count] = ss / ns;
             R->count++;
-            ps = zs = ls = 0.0;
+            ps = zs = ls = ws = ss = 0.0;
             ns = 0;
             calibrate_lab_progress(&prog, what, 1e3 * R->j[R->count - 1], 1e3 * j_max, "mm drag");
         }
     }
+    R->press_load = np ? pl / np : NAN;
+    R->press_wheel = np ? pw / np : NAN;
     R->steps = world_step_count(w);
     R->wall_s = td_wall_time() - t0;
     return st;
 }
 
-static void shoe_slips(const td_shoe_spec *S, const td_shoe_run *R, double *pull, double *sink)
+static void shoe_slips(const td_shoe_test_spec *S, const td_shoe_run *R, double *pull, double *sink)
 {
     for (int k = 0; k < TD_SHOE_SLIPS; ++k) {
         double jm = S->slips[k] * S->contact_length, sum = 0.0;
@@ -158,15 +178,9 @@ static void shoe_slips(const td_shoe_spec *S, const td_shoe_run *R, double *pull
     }
 }
 
-td_status calibrate_shoe_run(const td_calibrate_spec *s, const td_lab_options *o, const char *preset_path,
-                             const td_shoe_spec *S, td_shoe_result *res, td_error *err)
+td_status calibrate_shoe_terrain(const td_calibrate_spec *s, const td_shoe_test_spec *S, const char *preset_path,
+                                 double x_max, td_case *c, td_error *err)
 {
-    memset(res, 0, sizeof *res);
-    double j_max = 0.0;
-    for (int k = 0; k < TD_SHOE_SLIPS; ++k) j_max = fmax(j_max, S->slips[k] * S->contact_length);
-    double Wy = s->plate.bin_width, area = S->length * Wy;
-
-    /* the preset through a case that includes it, with the shoe's b and a patch of the bed's width */
     char dir[1024], casep[1100];
     const char *slash = strrchr(preset_path, '/');
     snprintf(dir, sizeof dir, "%.*s", slash ? (int)(slash - preset_path) : 1, slash ? preset_path : ".");
@@ -176,11 +190,49 @@ td_status calibrate_shoe_run(const td_calibrate_spec *s, const td_lab_options *o
     fprintf(f, "{\"name\": \"shoe_continuum\", \"include\": \"%s\", \"dt\": %.9g, \"duration\": 1,\n"
                " \"terrain\": {\"soil\": {\"plate_width\": %.9g, \"cell\": \"2.5 mm\", \"x_min\": -0.05125, \"x_max\": %.9g,"
                " \"y_min\": -0.02125, \"y_max\": %.9g}}}\n",
-            slash ? slash + 1 : preset_path, s->dt, S->length, S->bin_length + 0.1, Wy + 0.02);
+            slash ? slash + 1 : preset_path, s->dt, S->length, x_max, s->plate.bin_width + 0.02);
     fclose(f);
-    td_case c;
-    td_status st = case_load(casep, NULL, 0, &c, err);
+    td_status st = case_load(casep, NULL, 0, c, err);
     remove(casep);
+    return st;
+}
+
+void calibrate_shoe_results(const td_shoe_test_spec *S, const td_soil_params *sp, double area, td_shoe_result *res)
+{
+    shoe_slips(S, &res->dem, res->pull_dem, res->sink_dem);
+    shoe_slips(S, &res->continuum, res->pull_cont, res->sink_cont);
+    for (int k = 0; k < TD_SHOE_SLIPS; ++k) {
+        double il = S->slips[k] * S->contact_length, W = 0.0;
+        int n = 0;
+        for (int i = 0; i < res->continuum.count; ++i)
+            if (res->continuum.j[i] <= il + 1e-9) W += res->continuum.load[i], ++n;
+        W = n ? W / n : S->pressure * area;
+        res->pull_wong[k] = (area * sp->c + W * tan(sp->phi)) * (1.0 - sp->K / il * (1.0 - exp(-il / sp->K)));
+    }
+    /* the K the DEM run's own pull curve shows */
+    const td_shoe_run *R = &res->dem;
+    res->K_shoe = res->K_shoe_ci95 = NAN;
+    if (R->count <= 2) return;
+    double *tm = td_calloc((size_t)R->count + 1, sizeof *tm);
+    for (int i = 0; i < R->count; ++i) tm[i] = area * sp->c + fmax(R->load[i], 1e-9) * tan(sp->phi);
+    td_fit_result kf;
+    td_error kerr = {0};
+    if (calibrate_fit_janosi(R->j, R->pull, tm, R->count, &kf, &kerr) == TD_OK)
+        res->K_shoe = kf.x[0], res->K_shoe_ci95 = kf.ci95[0];
+    td_free(tm);
+}
+
+td_status calibrate_shoe_run(const td_calibrate_spec *s, const td_lab_options *o, const char *preset_path,
+                             const td_shoe_test_spec *S, td_shoe_result *res, td_error *err)
+{
+    memset(res, 0, sizeof *res);
+    double j_max = 0.0;
+    for (int k = 0; k < TD_SHOE_SLIPS; ++k) j_max = fmax(j_max, S->slips[k] * S->contact_length);
+    double Wy = s->plate.bin_width, area = S->length * Wy;
+
+    /* the preset through a case that includes it, with the shoe's b and a patch of the bed's width */
+    td_case c;
+    td_status st = calibrate_shoe_terrain(s, S, preset_path, S->bin_length + 0.1, &c, err);
     if (st != TD_OK) {
         case_free(&c);
         return st;
@@ -188,16 +240,17 @@ td_status calibrate_shoe_run(const td_calibrate_spec *s, const td_lab_options *o
     td_soil_params sp = c.terrain->soil.params;
 
     /* continuum */
-    td_world *w = calibrate_lab_world(s, o->threads);
+    td_world *w = calibrate_lab_world(s, o->threads, TD_PLANAR_NONE);
     /* the nodes are at multiples of the 2.5 mm cell: the shoe starts half a cell off them, so that
        20 x 32 nodes cover its 50 x 80 mm (a node on each edge would add 8 % of area) */
-    td_body_id shoe = shoe_body(w, S, 1.25e-3, Wy + 1.25e-3, 0.08 + 1.25e-3, 5e-4, true);
+    td_body_id shoe = calibrate_shoe_body(w, S, TD_BODY_PRESCRIBED, 1.0, Wy, 1.25e-3, Wy + 1.25e-3, 0.08 + 1.25e-3,
+                                          5e-4, ~0u, ~0u);
     td_terrain_spec t = *c.terrain;
     t.floor_material = 0;
     td_body_id ground;
+    td_shoe_rig rig = {shoe, false, &shoe, 1, NULL, S->pressure * area, t.floor_z};
     if ((st = terrain_build(w, &t, &ground, err)) == TD_OK && (st = world_finalize(w, err)) == TD_OK)
-        st = shoe_drive(w, NULL, force_world, shoe, S, area, t.floor_z, s->dt, j_max, "shoe on the continuum", o->quiet,
-                        &res->continuum, err);
+        st = calibrate_shoe_drive(w, &rig, S, s->dt, j_max, "shoe on the continuum", o->quiet, &res->continuum, err);
     world_destroy(w);
     case_free(&c);
     if (st != TD_OK) return st;
@@ -211,42 +264,22 @@ td_status calibrate_shoe_run(const td_calibrate_spec *s, const td_lab_options *o
         bed_free(&bed);
         return st;
     }
-    double surface = calibrate_lab_surface(&bed, 0.05, S->bin_length - 0.05, 0.0, Wy, r_max);
+    rig.surface = calibrate_lab_surface(&bed, 0.05, S->bin_length - 0.05, 0.0, Wy, r_max);
     double tip = calibrate_lab_max_top(&bed, 0.08 - 0.5 * S->length, 0.08 + 0.5 * S->length) + 5e-4;
-    w = calibrate_lab_world(s, o->threads);
+    w = calibrate_lab_world(s, o->threads, TD_PLANAR_NONE);
     double ye = 0.1 * Wy + 2.0 * r_max;
-    shoe = shoe_body(w, S, -ye, Wy + ye, 0.08, tip, false);
+    /* mask 0 on the grains: walls only */
+    shoe = calibrate_shoe_body(w, S, TD_BODY_PRESCRIBED, 1.0, Wy, -ye, Wy + ye, 0.08, tip, ~0u, 0u);
+    rig.driven = shoe;
     td_particles *ps = calibrate_lab_attach(w, s, &d, &bed, err);
-    st = ps ? shoe_drive(w, ps, force_dem, shoe, S, area, surface, s->dt, j_max, "shoe on the grains", o->quiet,
-                         &res->dem, err)
+    rig.grains = ps;
+    st = ps ? calibrate_shoe_drive(w, &rig, S, s->dt, j_max, "shoe on the grains", o->quiet, &res->dem, err)
             : (err->status ? err->status : TD_ERR_INPUT);
     world_destroy(w);
     bed_free(&bed);
     if (st != TD_OK) return st;
 
-    shoe_slips(S, &res->dem, res->pull_dem, res->sink_dem);
-    shoe_slips(S, &res->continuum, res->pull_cont, res->sink_cont);
-    for (int k = 0; k < TD_SHOE_SLIPS; ++k) {
-        double il = S->slips[k] * S->contact_length, W = 0.0;
-        int n = 0;
-        for (int i = 0; i < res->continuum.count; ++i)
-            if (res->continuum.j[i] <= il + 1e-9) W += res->continuum.load[i], ++n;
-        W = n ? W / n : S->pressure * area;
-        res->pull_wong[k] = (area * sp.c + W * tan(sp.phi)) * (1.0 - sp.K / il * (1.0 - exp(-il / sp.K)));
-    }
-    /* the K the DEM shoe's own pull curve shows */
-    {
-        const td_shoe_run *R = &res->dem;
-        double *tm = td_calloc((size_t)R->count + 1, sizeof *tm);
-        for (int i = 0; i < R->count; ++i) tm[i] = area * sp.c + fmax(R->load[i], 1e-9) * tan(sp.phi);
-        td_fit_result kf;
-        td_error kerr = {0};
-        if (R->count > 2 && calibrate_fit_janosi(R->j, R->pull, tm, R->count, &kf, &kerr) == TD_OK)
-            res->K_shoe = kf.x[0], res->K_shoe_ci95 = kf.ci95[0];
-        else
-            res->K_shoe = res->K_shoe_ci95 = NAN;
-        td_free(tm);
-    }
+    calibrate_shoe_results(S, &sp, area, res);
     /* the blade */
     td_mckyes_blade bl = {0.5 * TD_PI, atan(s->soil.pair.friction), sp.phi, 0.025, INFINITY};
     td_mckyes_factors mf;
@@ -261,36 +294,41 @@ td_status calibrate_shoe_run(const td_calibrate_spec *s, const td_lab_options *o
     return TD_OK;
 }
 
-void calibrate_shoe_free(td_shoe_result *res)
+void calibrate_shoe_run_free(td_shoe_run *r)
 {
-    td_shoe_run *r[2] = {&res->dem, &res->continuum};
-    for (int k = 0; k < 2; ++k) {
-        td_free(r[k]->j), td_free(r[k]->pull), td_free(r[k]->sinkage), td_free(r[k]->load);
-        memset(r[k], 0, sizeof *r[k]);
-    }
+    td_free(r->j), td_free(r->pull), td_free(r->sinkage), td_free(r->load), td_free(r->wheel), td_free(r->spread);
+    memset(r, 0, sizeof *r);
 }
 
-td_status calibrate_shoe_write(const char *dir, const td_shoe_spec *S, const td_shoe_result *r, td_error *err)
+void calibrate_shoe_free(td_shoe_result *res)
+{
+    calibrate_shoe_run_free(&res->dem);
+    calibrate_shoe_run_free(&res->continuum);
+}
+
+td_status calibrate_shoe_write_as(const char *dir, const char *name, const char *title, const td_shoe_test_spec *S,
+                                  const td_shoe_result *r, td_error *err)
 {
     char path[1100];
-    snprintf(path, sizeof path, "%s/shoe.csv", dir);
+    snprintf(path, sizeof path, "%s/%s.csv", dir, name);
     FILE *f = fopen(path, "w");
     if (!f) return td_error_set(err, TD_ERR_RUNTIME, "%s: cannot write", path);
-    fprintf(f, "soil,drag [m],pull [N],sinkage [m],load [N]\n");
+    fprintf(f, "soil,drag [m],pull [N],sinkage [m],load [N],servo reading [N],sinkage spread [m]\n");
     const td_shoe_run *runs[2] = {&r->dem, &r->continuum};
     const char *names[2] = {"dem", "continuum"};
     for (int k = 0; k < 2; ++k)
         for (int i = 0; i < runs[k]->count; ++i)
-            fprintf(f, "%s,%.9g,%.9g,%.9g,%.9g\n", names[k], runs[k]->j[i], runs[k]->pull[i], runs[k]->sinkage[i],
-                    runs[k]->load[i]);
+            fprintf(f, "%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", names[k], runs[k]->j[i], runs[k]->pull[i],
+                    runs[k]->sinkage[i], runs[k]->load[i], runs[k]->wheel[i], runs[k]->spread[i]);
     fclose(f);
-    snprintf(path, sizeof path, "%s/shoe_table.csv", dir);
+    snprintf(path, sizeof path, "%s/%s_table.csv", dir, name);
     f = fopen(path, "w");
     if (!f) return td_error_set(err, TD_ERR_RUNTIME, "%s: cannot write", path);
     fprintf(f, "slip,j_max [m],pull_dem [N],pull_continuum [N],pull_wong [N],pull_difference,sinkage_dem [m],"
                "sinkage_continuum [m],sinkage_difference\n");
-    printf("shoe %.0f mm, grousers %.0f mm, %.3g kPa, l = %.2f m: DEM %.0f s, continuum %.0f s\n", 1e3 * S->length,
-           1e3 * S->grouser_h, 1e-3 * S->pressure, S->contact_length, r->dem.wall_s, r->continuum.wall_s);
+    printf("%s: %.0f mm shoes, grousers %.0f mm, %.3g kPa, l = %.2f m: DEM %.0f s, continuum %.0f s\n", name,
+           1e3 * S->length, 1e3 * S->grouser_h, 1e-3 * S->pressure, S->contact_length, r->dem.wall_s,
+           r->continuum.wall_s);
     printf("  slip  pull DEM   continuum  (Wong)  diff    sinkage DEM  continuum  diff\n");
     for (int k = 0; k < TD_SHOE_SLIPS; ++k) {
         double dp = (r->pull_cont[k] - r->pull_dem[k]) / fabs(r->pull_dem[k]);
@@ -301,35 +339,50 @@ td_status calibrate_shoe_write(const char *dir, const td_shoe_spec *S, const td_
                r->pull_dem[k], r->pull_cont[k], r->pull_wong[k], 100 * dp, 1e3 * r->sink_dem[k], 1e3 * r->sink_cont[k],
                100 * dz);
     }
-    fprintf(f, "# janosi K of the DEM shoe's pull curve: %.6g m +- %.3g (the shear box's: the preset's)\n", r->K_shoe,
+    fprintf(f, "# janosi K of the DEM run's pull curve: %.6g m +- %.3g (the shear box's: the preset's)\n", r->K_shoe,
             r->K_shoe_ci95);
-    printf("  Janosi K of the DEM shoe's own pull curve: %.3g +- %.2g mm (the preset's, from the shear box, is used "
+    fprintf(f, "# at the end of the press: soil load dem %.6g N continuum %.6g N; servo reading dem %.6g N "
+               "continuum %.6g N\n",
+            r->dem.press_load, r->continuum.press_load, r->dem.press_wheel, r->continuum.press_wheel);
+    printf("  Janosi K of the DEM run's own pull curve: %.3g +- %.2g mm (the preset's, from the shear box, is used "
            "by the continuum)\n",
            1e3 * r->K_shoe, 1e3 * r->K_shoe_ci95);
-    fprintf(f, "# mckyes soilbin_blade (calibrated c, phi): draught %.6g N, vertical %.6g N, beta %.4f deg\n",
-            r->mckyes_draught, r->mckyes_vertical, r->mckyes_beta * 180.0 / TD_PI);
     fclose(f);
-    printf("McKyes-Ali, soilbin_blade's blade with the calibrated c and phi: draught %.3f N, vertical %.3f N "
-           "(failure angle %.1f deg)\n",
-           r->mckyes_draught, r->mckyes_vertical, r->mckyes_beta * 180.0 / TD_PI);
     if (!plot_available()) return TD_OK;
     char pd[1100];
     snprintf(pd, sizeof pd, "%s/plots", dir);
     mkdir(pd, 0777);
     FILE *g = popen("gnuplot 2>/dev/null", "w");
     if (!g) return TD_OK;
-    fprintf(g, "set terminal pngcairo size 1100,500 noenhanced\nset output '%s/shoe.png'\nset grid\nset key top left\n"
-               "set multiplot layout 1,2 title 'grousered shoe: DEM grains vs the continuum calibrated from them'\n",
-            pd);
+    fprintf(g, "set terminal pngcairo size 1100,500 noenhanced\nset output '%s/%s.png'\nset grid\nset key top left\n"
+               "set multiplot layout 1,2 title '%s: DEM grains vs the continuum calibrated from them'\n",
+            pd, name, title);
     fprintf(g, "$t << EOD\n");
     for (int k = 0; k < TD_SHOE_SLIPS; ++k)
         fprintf(g, "%.6g %.6g %.6g %.6g %.6g %.6g\n", S->slips[k], r->pull_dem[k], r->pull_cont[k], r->pull_wong[k],
                 1e3 * r->sink_dem[k], 1e3 * r->sink_cont[k]);
-    fprintf(g, "EOD\nset xlabel 'slip i'\nset ylabel 'pull per shoe [N]'\nset yrange [0:*]\n"
+    fprintf(g, "EOD\nset xlabel 'slip i'\nset ylabel 'pull [N]'\nset yrange [0:*]\n"
                "plot $t using 1:2 with linespoints pt 7 lw 2 title 'DEM', $t using 1:3 with linespoints pt 5 lw 2 "
                "title 'continuum (calibrated)', $t using 1:4 with lines dt 2 title 'Wong closed form'\n"
                "set ylabel 'plate sinkage [mm]'\nplot $t using 1:5 with linespoints pt 7 lw 2 title 'DEM', $t using 1:6 "
                "with linespoints pt 5 lw 2 title 'continuum (calibrated)'\nunset multiplot\n");
     pclose(g);
+    return TD_OK;
+}
+
+td_status calibrate_shoe_write(const char *dir, const td_shoe_test_spec *S, const td_shoe_result *r, td_error *err)
+{
+    td_status st = calibrate_shoe_write_as(dir, "shoe", "grousered shoe", S, r, err);
+    if (st != TD_OK) return st;
+    char path[1100];
+    snprintf(path, sizeof path, "%s/shoe_table.csv", dir);
+    FILE *f = fopen(path, "a");
+    if (!f) return td_error_set(err, TD_ERR_RUNTIME, "%s: cannot write", path);
+    fprintf(f, "# mckyes soilbin_blade (calibrated c, phi): draught %.6g N, vertical %.6g N, beta %.4f deg\n",
+            r->mckyes_draught, r->mckyes_vertical, r->mckyes_beta * 180.0 / TD_PI);
+    fclose(f);
+    printf("McKyes-Ali, soilbin_blade's blade with the calibrated c and phi: draught %.3f N, vertical %.3f N "
+           "(failure angle %.1f deg)\n",
+           r->mckyes_draught, r->mckyes_vertical, r->mckyes_beta * 180.0 / TD_PI);
     return TD_OK;
 }

@@ -8,10 +8,12 @@
 #define TD_CALIBRATE_SHOE_H
 
 #include "calibrate_lab.h"
+#include "io/case.h"
+#include "terrain/soil.h"
 
 enum { TD_SHOE_SLIPS = 4 };
 
-typedef struct td_shoe_spec {
+typedef struct td_shoe_test_spec {
     double length;        /* m    shoe plate along x (the travel) */
     double thickness;     /* m    plate thickness */
     double grouser_h;     /* m    grouser height below the plate */
@@ -23,15 +25,19 @@ typedef struct td_shoe_spec {
     double press_time;    /* s    loading before the drag */
     double servo_speed;   /* m/s  */
     double bin_length;    /* m    DEM bin along x */
-} td_shoe_spec;
-td_shoe_spec td_shoe_spec_default(void);
+} td_shoe_test_spec;
+td_shoe_test_spec td_shoe_test_spec_default(void);
 
 typedef struct td_shoe_run {
     int count;
-    double *j;            /* m    drag displacement */
-    double *pull;         /* N    horizontal force of the soil against the drag */
-    double *sinkage;      /* m    plate bottom below the surface */
-    double *load;         /* N    vertical force of the soil on the shoe */
+    double *j;            /* m    drag displacement (the shoes' mean x travel) */
+    double *pull;         /* N    horizontal force of the soil against the drag (all shoes) */
+    double *sinkage;      /* m    plate bottom below the surface (mean over the shoes, at their centres) */
+    double *load;         /* N    vertical force of the soil on the shoes */
+    double *wheel;        /* N    the servo's reading: the wheel's load (segment), the soil's (one shoe) */
+    double *spread;       /* m    deepest less shallowest shoe's sinkage (0 for one shoe) */
+    double press_load;    /* N    load, mean over the last quarter of the press */
+    double press_wheel;   /* N    wheel, the same mean */
     double wall_s;
     int64_t steps;
 } td_shoe_run;
@@ -51,9 +57,45 @@ typedef struct td_shoe_result {
 
 /* Runs both shoe tests (the preset read from preset_path) and the McKyes estimate. */
 td_status calibrate_shoe_run(const td_calibrate_spec *s, const td_lab_options *o, const char *preset_path,
-                             const td_shoe_spec *shoe, td_shoe_result *res, td_error *err);
+                             const td_shoe_test_spec *shoe, td_shoe_result *res, td_error *err);
 /* out_dir/shoe.csv, shoe_table.csv, plots/shoe.png; prints the table. */
-td_status calibrate_shoe_write(const char *out_dir, const td_shoe_spec *shoe, const td_shoe_result *res, td_error *err);
+td_status calibrate_shoe_write(const char *out_dir, const td_shoe_test_spec *shoe, const td_shoe_result *res, td_error *err);
 void calibrate_shoe_free(td_shoe_result *res);
+
+/* ---- the pieces the segment (calibrate_segment.c) is built of too ---- */
+
+/* A shoe body (plate and two grousers) centred on its plate at x, grouser tips at tip_z, across y
+   from y0 to y1, of material 0, with the collision filter category/mask. A dynamic shoe gets mass
+   and the plate's inertia over the soil's width w_soil (so that it is the same on both soils). */
+td_body_id calibrate_shoe_body(td_world *w, const td_shoe_test_spec *S, td_body_kind kind, double mass, double w_soil,
+                               double y0, double y1, double x, double tip_z, uint32_t category, uint32_t mask);
+/* The preset at preset_path read through a case that includes it, its soil patch under a bed
+   x_max long (2.5 mm cells, Bekker's b = the shoe's length): c->terrain (case_free it). */
+td_status calibrate_shoe_terrain(const td_calibrate_spec *s, const td_shoe_test_spec *S, const char *preset_path,
+                                 double x_max, td_case *c, td_error *err);
+
+/* What one press-and-drag moves and measures. */
+typedef struct td_shoe_rig {
+    td_body_id driven;        /* prescribed: the shoe itself, or the segment's wheel */
+    bool servo_on_driven;     /* the servo reads the driven body's force (the wheel's load), else the
+                                 soil's on the shoes */
+    const td_body_id *shoes;  /* the bodies the soil's force is measured on */
+    int shoe_count;
+    const td_particles *grains; /* the DEM soil, or NULL: the continuum (the soil's force is then the
+                                   shoes' and the driven body's contact forces) */
+    double target;            /* N  the servo's vertical force */
+    double surface;           /* m  the soil's surface (sinkage from it) */
+} td_shoe_rig;
+/* Press for S->press_time, then drag along +x at S->speed to j_max, the servo holding the target;
+   a record every 1 mm of drag into R (free with calibrate_shoe_run_free). */
+td_status calibrate_shoe_drive(td_world *w, const td_shoe_rig *rig, const td_shoe_test_spec *S, double dt, double j_max,
+                               const char *what, bool quiet, td_shoe_run *R, td_error *err);
+void calibrate_shoe_run_free(td_shoe_run *r);
+/* From the two runs in res: pull and sinkage at the slips, Wong's closed form on the preset's soil
+   sp for plan area area, and the K of the DEM run's pull curve. */
+void calibrate_shoe_results(const td_shoe_test_spec *S, const td_soil_params *sp, double area, td_shoe_result *res);
+/* out_dir/NAME.csv, NAME_table.csv, plots/NAME.png (titled title) and the table on stdout. */
+td_status calibrate_shoe_write_as(const char *out_dir, const char *name, const char *title, const td_shoe_test_spec *S,
+                                  const td_shoe_result *r, td_error *err);
 
 #endif
