@@ -2,7 +2,8 @@
  * docs/calibrate.md): the fits recover known parameters from exact synthetic curves and their 95 %
  * intervals hold the truth under noise; bad SOIL.json files give exit 2 naming the file and the
  * JSON path, writing nothing; and a tiny end-to-end calibration (--quick) writes a preset that a
- * case reads as its terrain.soil, with physically sane values.
+ * case reads as its terrain.soil, with physically sane values; the 5-shoe segment under a wheel on
+ * the continuum balances its loads and pulls Wong's closed form, and its bad options give exit 2.
  */
 #include "test_scratch.h"
 #include "test_util.h"
@@ -18,6 +19,7 @@
 #include "core/core.h"
 #include "io/case.h"
 #include "study/calibrate_fit.h"
+#include "study/calibrate_segment.h"
 #include "terrain/terrain.h"
 
 #define DEG (TD_PI / 180.0)
@@ -310,6 +312,88 @@ static void test_calibrate_committed_preset_plate_case(void **state)
     cJSON_Delete(root);
 }
 
+/* The segment on the continuum (the committed preset, a short drag: slips of a 0.1 m contact
+   length, j to 40 mm, so that the smallest mean spans 5 records), the checks its physics gives:
+   * at the end of the press the row is at rest (sinking at under 10 mm/s with a 0.2 kg shoe's
+     inertia), so the soil carries the wheel's measured load plus the shoes' weight: within 1 %
+     (measured 0.1 %); a soil force summed from the wrong bodies (the wheel's contact missing, or
+     the grains' accessor on the continuum) is off by the wheel's load;
+   * the servo has brought the wheel's load within 10 % of its target (its time constant is 0.06-0.09
+     s of the 0.4 s press: measured 4.6 % short);
+   * the pull at every slip is Wong's closed form for the row's plan area and the run's measured
+     load, (A c + W tan phi)[1 - K/(i l)(1 - exp(-i l/K))], within 6 % (the shoes cross the 2.5 mm
+     nodes, 32 or 33 under each 80 mm plate, and the grousers' faces add some: measured +2-3 %);
+   * pull and sinkage grow with the slip. */
+static void test_calibrate_segment_continuum_balances_and_wong(void **state)
+{
+    (void)state;
+    td_calibrate_spec s;
+    td_error err = {0};
+    assert_int_equal(calibrate_file_load("cases/calibrate/soilbin_sand.json", &s, &err), TD_OK);
+    double g_z = fabs(s.soil.deposit.gravity.z);
+    td_segment_spec g = td_segment_spec_default(s.plate.bin_width, g_z);
+    g.shoe.contact_length = 0.1;
+    td_lab_options o = {.threads = 1, .quiet = true};
+    /* the preset in the scratch folder: the run writes its terrain case beside it */
+    char preset[600];
+    snprintf(preset, sizeof preset, "%s/soil_preset.json", scratch);
+    char *text = scratch_slurp("cases/calibrate/soilbin_sand_preset.json");
+    assert_non_null(text);
+    FILE *f = fopen(preset, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+    free(text);
+    td_shoe_result r;
+    td_status st = calibrate_segment_run(&s, &o, preset, &g, TD_SEGMENT_CONTINUUM, &r, &err);
+    if (st != TD_OK) print_error("%s\n", err.msg);
+    assert_int_equal(st, TD_OK);
+    const td_shoe_run *R = &r.continuum;
+    double weight = g.count * g.shoe_mass * g_z;
+    print_message("segment at rest: soil %.3f N, wheel %.3f N + weight %.3f N (target %.3f N)\n", R->press_load,
+                  R->press_wheel, weight, g.wheel_load);
+    assert_close(R->press_load, R->press_wheel + weight, 0.01, 0.0);
+    assert_close(R->press_wheel, g.wheel_load, 0.10, 0.0);
+    for (int k = 0; k < TD_SHOE_SLIPS; ++k) {
+        print_message("slip %.2f: pull %.3f N, Wong %.3f N, sinkage %.2f mm\n", g.shoe.slips[k], r.pull_cont[k],
+                      r.pull_wong[k], 1e3 * r.sink_cont[k]);
+        assert_close(r.pull_cont[k], r.pull_wong[k], 0.06, 0.0);
+        if (k > 0) assert_true(r.pull_cont[k] > r.pull_cont[k - 1] && r.sink_cont[k] > r.sink_cont[k - 1]);
+    }
+    calibrate_shoe_free(&r);
+}
+
+/* Bad segment options: exit 2, one message naming the option and what it expects, nothing made. */
+static void test_calibrate_segment_bad_options_exit_2(void **state)
+{
+    (void)state;
+    const char *cases[][2] = {
+        {"--segment --shoes 1", "--shoes: expected an integer from 2 to 20, got '1'"},
+        {"--segment --shoes five", "--shoes: expected an integer from 2 to 20, got 'five'"},
+        {"--segment --wheel-load '5 m'", "--wheel-load '5 m': 'm' is a length (m), expected a force (N)"},
+        {"--segment --wheel-load -3", "--wheel-load: expected a positive force, got '-3'"},
+        {"--shoes 3", "--shoes, --wheel-load and --continuum-only go with --segment"},
+        {"--shoe --segment", "--shoe and --segment are two runs: give one"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        char args[1200], errp[600], outd[600];
+        snprintf(outd, sizeof outd, "%s/seg_bad_%zu", scratch, i);
+        snprintf(args, sizeof args, "calibrate cases/calibrate/soilbin_sand.json --quiet --out '%s' %s", outd,
+                 cases[i][0]);
+        int rc = scratch_trackdem(args);
+        snprintf(errp, sizeof errp, "%s/err.txt", scratch);
+        char *msg = scratch_slurp(errp);
+        struct stat st;
+        bool made = stat(outd, &st) == 0;
+        if (rc != 2 || !msg || !strstr(msg, cases[i][1]) || made) {
+            print_error("%s: exit %d, made %d\n  got:    %s  wanted: %s\n", cases[i][0], rc, made, msg ? msg : "",
+                        cases[i][1]);
+            fail();
+        }
+        free(msg);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -321,6 +405,8 @@ int main(void)
         cmocka_unit_test(test_calibrate_bad_soil_files_exit_2),
         cmocka_unit_test(test_calibrate_quick_end_to_end_preset_loads),
         cmocka_unit_test(test_calibrate_committed_preset_plate_case),
+        cmocka_unit_test(test_calibrate_segment_continuum_balances_and_wong),
+        cmocka_unit_test(test_calibrate_segment_bad_options_exit_2),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
