@@ -51,7 +51,7 @@ static void calibrate_help(FILE *f)
             "  --shoes N      shoes in the segment, 2 to 20 (default 5)\n"
             "  --wheel-load F the wheel's load, a force (\"50 N\"; a bare number is N; default: 3 kPa of mean\n"
             "                 ground pressure over the shoes' plan area less their weight, 50.2 N for 5 shoes)\n"
-            "  --continuum-only  with --segment: the continuum run alone (seconds; no bed)\n"
+            "  --continuum-only  with --segment: the continuum run alone (under a minute; no bed)\n"
             "  --quiet        no progress lines\n\n"
             "writes into DIR: soil_preset.json (\"terrain\": {\"soil\": {...}}: a case uses it with\n"
             "\"include\": \"DIR/soil_preset.json\"), calibrate.json (fits, intervals, per-test figures),\n"
