@@ -372,7 +372,9 @@ static void test_calibrate_segment_bad_options_exit_2(void **state)
         {"--segment --shoes five", "--shoes: expected an integer from 2 to 20, got 'five'"},
         {"--segment --wheel-load '5 m'", "--wheel-load '5 m': 'm' is a length (m), expected a force (N)"},
         {"--segment --wheel-load -3", "--wheel-load: expected a positive force, got '-3'"},
-        {"--shoes 3", "--shoes, --wheel-load and --continuum-only go with --segment"},
+        {"--segment --bed-height 0", "--bed-height: expected a length in (0, 0.5 m], got '0'"},
+        {"--segment --bed-height '2 N'", "--bed-height '2 N': 'N' is a force (N), expected a length (m)"},
+        {"--shoes 3", "--shoes, --wheel-load, --bed-height and --continuum-only go with --segment"},
         {"--shoe --segment", "--shoe and --segment are two runs: give one"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {

@@ -1,5 +1,5 @@
 /* src/cli/calibrate_cmd.c: `trackdem calibrate SOIL.json [--out DIR] [--threads N] [--quick]
- * [--reuse-beds] [--shoe | --segment [--shoes N] [--wheel-load F] [--continuum-only]] [--quiet]`
+ * [--reuse-beds] [--shoe | --segment [--shoes N] [--wheel-load F] [--bed-height H] [--continuum-only]] [--quiet]`
  * (src/study/calibrate.h, docs/calibrate.md). */
 #include <math.h>
 #include <omp.h>
@@ -17,7 +17,8 @@ static void calibrate_help(FILE *f)
 {
     fprintf(f,
             "usage: trackdem calibrate SOIL.json [--out DIR] [--threads N] [--quick] [--reuse-beds]\n"
-            "                          [--shoe | --segment [--shoes N] [--wheel-load F] [--continuum-only]] [--quiet]\n\n"
+            "                          [--shoe | --segment [--shoes N] [--wheel-load F] [--bed-height H] [--continuum-only]]\n"
+            "                          [--quiet]\n\n"
             "Virtual soil tests on a DEM soil, fitted to the continuum terrain's parameters (docs/calibrate.md):\n"
             "  plate sinkage  a rigid strip plate pressed at constant speed into a bed, at 3 or more widths\n"
             "                 (plane strain: the bin is periodic across the plate); Bekker p = (k_c/b + k_phi) z^n\n"
@@ -47,10 +48,12 @@ static void calibrate_help(FILE *f)
             "                 joined by the vehicle track's bushings (the harvester's rubber-band values), under a\n"
             "                 road wheel (a 40 mm radius cylinder over the middle) pressed by a servo with the wheel\n"
             "                 load, then dragged 80 mm by a horizontal tow at its front pin (segment.csv,\n"
-            "                 segment_table.csv, plots/segment.png, segment.bed; ~13 thousand grains)\n"
+            "                 segment_table.csv, plots/segment.png, segment_100mm.bed; 26822 grains, ~6 min of\n"
+            "                 one core, ~11 min on a busy machine)\n"
             "  --shoes N      shoes in the segment, 2 to 20 (default 5)\n"
             "  --wheel-load F the wheel's load, a force (\"50 N\"; a bare number is N; default: 3 kPa of mean\n"
             "                 ground pressure over the shoes' plan area less their weight, 50.2 N for 5 shoes)\n"
+            "  --bed-height H the segment's DEM bed depth, a length (default 0.1 m; 0.05 m: the plate bed's)\n"
             "  --continuum-only  with --segment: the continuum run alone (under a minute; no bed)\n"
             "  --quiet        no progress lines\n\n"
             "writes into DIR: soil_preset.json (\"terrain\": {\"soil\": {...}}: a case uses it with\n"
@@ -110,7 +113,7 @@ int cmd_calibrate(int argc, char **argv)
     td_lab_options o = {.threads = 1};
     bool quick = false, shoe = false, segment = false, continuum_only = false;
     int shoes = 0;
-    double wheel_load = 0.0;
+    double wheel_load = 0.0, bed_height = 0.0;
     for (int i = 1; i < argc; ++i) {
         if (cli_is_help(argv[i])) {
             calibrate_help(stdout);
@@ -138,6 +141,12 @@ int cmd_calibrate(int argc, char **argv)
                 return cli_usage_error("--wheel-load '%s': %s", argv[i], why);
             if (!(wheel_load > 0.0) || !isfinite(wheel_load))
                 return cli_usage_error("--wheel-load: expected a positive force, got '%s'", argv[i]);
+        } else if (strcmp(argv[i], "--bed-height") == 0 && i + 1 < argc) {
+            char why[160];
+            if (!units_parse(argv[++i], TD_Q_LENGTH, 1.0, &bed_height, why, sizeof why))
+                return cli_usage_error("--bed-height '%s': %s", argv[i], why);
+            if (!(bed_height > 0.0 && bed_height <= 0.5))
+                return cli_usage_error("--bed-height: expected a length in (0, 0.5 m], got '%s'", argv[i]);
         } else if (strcmp(argv[i], "--continuum-only") == 0) {
             continuum_only = true;
         } else if (strcmp(argv[i], "--quiet") == 0) {
@@ -152,8 +161,8 @@ int cmd_calibrate(int argc, char **argv)
     }
     if (!file) return cli_usage_error("calibrate: expected SOIL.json (see 'trackdem calibrate --help')");
     if (shoe && segment) return cli_usage_error("calibrate: --shoe and --segment are two runs: give one");
-    if (!segment && (shoes || wheel_load > 0.0 || continuum_only))
-        return cli_usage_error("calibrate: --shoes, --wheel-load and --continuum-only go with --segment");
+    if (!segment && (shoes || wheel_load > 0.0 || bed_height > 0.0 || continuum_only))
+        return cli_usage_error("calibrate: --shoes, --wheel-load, --bed-height and --continuum-only go with --segment");
     td_calibrate_spec spec;
     td_error err = {0};
     if (calibrate_file_load(file, &spec, &err) != TD_OK) return cli_usage_error("%s", err.msg);
@@ -171,6 +180,7 @@ int cmd_calibrate(int argc, char **argv)
         td_segment_spec sg = td_segment_spec_default(spec.plate.bin_width, g);
         if (shoes) sg.count = shoes, sg.wheel_load = calibrate_segment_default_load(&sg, spec.plate.bin_width, g);
         if (wheel_load > 0.0) sg.wheel_load = wheel_load;
+        if (bed_height > 0.0) sg.bed_height = bed_height;
         return calibrate_cross_cmd(&spec, &o, dir, &sg, continuum_only ? TD_SEGMENT_CONTINUUM : TD_SEGMENT_BOTH);
     }
     td_calibrate_result res;

@@ -75,6 +75,10 @@ td_segment_spec td_segment_spec_default(double soil_width, double gravity)
     g.wheel_damping = 50.0;
     /* 8 cm of bed behind the rear grouser, the 0.4 m row, 8 cm of drag and 8 cm before the end wall */
     g.bin_length = 0.6;
+    /* a quarter of the row's length: the continuum has no floor under it, and on the plate tests'
+       0.05 m the rigid floor 40 mm under the grouser tips held the row up and slowed its shear
+       (docs/calibrate.md has both beds) */
+    g.bed_height = 0.1;
     return g;
 }
 
@@ -153,6 +157,9 @@ td_status calibrate_segment_run(const td_calibrate_spec *s, const td_lab_options
     if (n < 2 || n > TD_SEGMENT_SHOES_MAX)
         return td_error_set(err, TD_ERR_INPUT, "calibrate --segment: expected 2 to %d shoes, got %d",
                             TD_SEGMENT_SHOES_MAX, n);
+    if (!(g->bed_height > 0.0))
+        return td_error_set(err, TD_ERR_INPUT, "calibrate --segment: expected a positive bed height, got %g m",
+                            g->bed_height);
     if (!(g->wheel_load > 0.0))
         return td_error_set(err, TD_ERR_INPUT, "calibrate --segment: expected a positive wheel load, got %g N",
                             g->wheel_load);
@@ -191,10 +198,12 @@ td_status calibrate_segment_run(const td_calibrate_spec *s, const td_lab_options
 
     /* DEM */
     double r_max = calibrate_lab_r_max(&s->soil.deposit);
-    td_deposit_spec d = calibrate_lab_bin(s, o, bin, Wy, s->plate.bed_height);
+    td_deposit_spec d = calibrate_lab_bin(s, o, bin, Wy, g->bed_height);
     td_bed bed;
     memset(&bed, 0, sizeof bed);
-    if ((st = calibrate_lab_bed(s, &d, s->plate.bed_height, o, "segment.bed", &bed, err)) != TD_OK) {
+    char bed_name[64];
+    snprintf(bed_name, sizeof bed_name, "segment_%.0fmm.bed", 1e3 * g->bed_height);
+    if ((st = calibrate_lab_bed(s, &d, g->bed_height, o, bed_name, &bed, err)) != TD_OK) {
         bed_free(&bed);
         return st;
     }
@@ -209,7 +218,9 @@ td_status calibrate_segment_run(const td_calibrate_spec *s, const td_lab_options
     if (st == TD_OK)
         st = ps ? calibrate_shoe_drive(w, &rig, S, s->dt, j_max, "segment on the grains", o->quiet, &res->dem, err)
                 : (err->status ? err->status : TD_ERR_INPUT);
-    if (ps && !o->quiet) fprintf(stderr, "calibrate: segment bed: %d grains, bin %.2f m\n", particles_count(ps), bin);
+    if (ps && !o->quiet)
+        fprintf(stderr, "calibrate: segment bed: %d grains, bin %.2f m, %.0f mm deep, porosity %.3f\n",
+                particles_count(ps), bin, 1e3 * g->bed_height, bed.info.porosity);
     world_destroy(w);
     bed_free(&bed);
     if (st != TD_OK) return st;
@@ -227,8 +238,8 @@ td_status calibrate_segment_write(const char *dir, const td_segment_spec *g, con
     snprintf(path, sizeof path, "%s/segment_table.csv", dir);
     FILE *f = fopen(path, "a");
     if (!f) return td_error_set(err, TD_ERR_RUNTIME, "%s: cannot write", path);
-    fprintf(f, "# %d shoes of %.6g kg, pitch %.6g m; wheel load %.6g N (servo target), radius %.6g m\n", g->count,
-            g->shoe_mass, g->pitch, g->wheel_load, g->wheel_radius);
+    fprintf(f, "# %d shoes of %.6g kg, pitch %.6g m; wheel load %.6g N (servo target), radius %.6g m; DEM bed %.6g m deep\n",
+            g->count, g->shoe_mass, g->pitch, g->wheel_load, g->wheel_radius, g->bed_height);
     fclose(f);
     printf("  at the end of the press: soil load %.2f N (DEM) %.2f N (continuum); wheel %.2f / %.2f N, target %.2f N\n",
            r->dem.press_load, r->continuum.press_load, r->dem.press_wheel, r->continuum.press_wheel, g->wheel_load);

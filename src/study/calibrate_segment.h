@@ -26,6 +26,7 @@ typedef struct td_segment_spec {
     double wheel_stiffness;   /* N/m   the wheel-plate penalty contact (frictionless: a free wheel) */
     double wheel_damping;     /* N*s/m */
     double bin_length;        /* m     DEM bin along x */
+    double bed_height;        /* m     DEM bed depth (saved as segment_<mm>mm.bed) */
 } td_segment_spec;
 /* 5 shoes, 3 kPa of mean ground pressure over their plan area (the shoe's) from the wheel's load
    and the shoes' weight together. */
