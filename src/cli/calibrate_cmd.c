@@ -1,5 +1,6 @@
 /* src/cli/calibrate_cmd.c: `trackdem calibrate SOIL.json [--out DIR] [--threads N] [--quick]
- * [--reuse-beds] [--shoe | --segment [--shoes N] [--wheel-load F] [--bed-height H] [--continuum-only]] [--quiet]`
+ * [--reuse-beds] [--shoe | --segment [--shoes N] [--wheel-load F] [--bed-height H] [--continuum-only]]
+ * [--quiet]`
  * (src/study/calibrate.h, docs/calibrate.md). */
 #include <math.h>
 #include <omp.h>
@@ -17,8 +18,8 @@ static void calibrate_help(FILE *f)
 {
     fprintf(f,
             "usage: trackdem calibrate SOIL.json [--out DIR] [--threads N] [--quick] [--reuse-beds]\n"
-            "                          [--shoe | --segment [--shoes N] [--wheel-load F] [--bed-height H] [--continuum-only]]\n"
-            "                          [--quiet]\n\n"
+            "                          [--shoe | --segment [--shoes N] [--wheel-load F] [--bed-height H]\n"
+            "                           [--continuum-only]] [--quiet]\n\n"
             "Virtual soil tests on a DEM soil, fitted to the continuum terrain's parameters (docs/calibrate.md):\n"
             "  plate sinkage  a rigid strip plate pressed at constant speed into a bed, at 3 or more widths\n"
             "                 (plane strain: the bin is periodic across the plate); Bekker p = (k_c/b + k_phi) z^n\n"

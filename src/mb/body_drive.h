@@ -17,8 +17,9 @@ void world_body_drive(td_world *world, td_body_id body, td_vec3 v);
    soil and grain load; for a fixed or prescribed body the reaction it takes (no gravity). */
 td_vec3 world_body_force(const td_world *world, td_body_id body);
 /* The contact part of it (N, world): body contacts and the continuum soil; no gravity, no force
-   elements, no grains (dem_world.c adds those to the force only). The soil's force on a group of bodies is the sum of theirs
-   plus that of every body touching them (each contact is equal and opposite). */
+   elements, no grains (dem_world.c adds those to the force only). The soil's force on a group of
+   bodies is the sum of theirs plus that of every body touching them (each contact is equal and
+   opposite). */
 td_vec3 world_body_contact_force(const td_world *world, td_body_id body);
 
 #endif

@@ -238,7 +238,8 @@ td_status calibrate_segment_write(const char *dir, const td_segment_spec *g, con
     snprintf(path, sizeof path, "%s/segment_table.csv", dir);
     FILE *f = fopen(path, "a");
     if (!f) return td_error_set(err, TD_ERR_RUNTIME, "%s: cannot write", path);
-    fprintf(f, "# %d shoes of %.6g kg, pitch %.6g m; wheel load %.6g N (servo target), radius %.6g m; DEM bed %.6g m deep\n",
+    fprintf(f, "# %d shoes of %.6g kg, pitch %.6g m; wheel load %.6g N (servo target), radius %.6g m; "
+               "DEM bed %.6g m deep\n",
             g->count, g->shoe_mass, g->pitch, g->wheel_load, g->wheel_radius, g->bed_height);
     fclose(f);
     printf("  at the end of the press: soil load %.2f N (DEM) %.2f N (continuum); wheel %.2f / %.2f N, target %.2f N\n",

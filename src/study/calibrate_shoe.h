@@ -59,7 +59,8 @@ typedef struct td_shoe_result {
 td_status calibrate_shoe_run(const td_calibrate_spec *s, const td_lab_options *o, const char *preset_path,
                              const td_shoe_test_spec *shoe, td_shoe_result *res, td_error *err);
 /* out_dir/shoe.csv, shoe_table.csv, plots/shoe.png; prints the table. */
-td_status calibrate_shoe_write(const char *out_dir, const td_shoe_test_spec *shoe, const td_shoe_result *res, td_error *err);
+td_status calibrate_shoe_write(const char *out_dir, const td_shoe_test_spec *shoe, const td_shoe_result *res,
+                               td_error *err);
 void calibrate_shoe_free(td_shoe_result *res);
 
 /* ---- the pieces the segment (calibrate_segment.c) is built of too ---- */
