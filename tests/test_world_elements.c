@@ -36,11 +36,15 @@ typedef struct pendulum {
 /* A compact bob (solid sphere r = 0.05 m, m = 1 kg) on a massless arm of L = 0.5 m, pinned to the
    ground at the origin by a revolute (a stiff bushing that frees rotation about y), released
    from theta0 without damping. */
-static pendulum pendulum_make(double theta0, double dt)
+static pendulum pendulum_make_in(double theta0, double dt, td_planar planar)
 {
     pendulum s = {.m = 1.0, .L = 0.5, .g = 9.81};
     s.I_cm = 0.4 * s.m * 0.05 * 0.05;
-    s.w = world_new(dt, v3(0, 0, -s.g));
+    td_world_spec ws = td_world_spec_default();
+    ws.dt = dt;
+    ws.gravity = v3(0, 0, -s.g);
+    ws.planar = planar;
+    s.w = world_create(&ws);
     td_quat q = quat_from_axis_angle(v3(0, 1, 0), theta0);
     td_body_spec b = td_body_spec_default();
     snprintf(b.name, sizeof b.name, "bob");
@@ -74,6 +78,8 @@ static pendulum pendulum_make(double theta0, double dt)
     assert_int_equal(st, TD_OK);
     return s;
 }
+
+static pendulum pendulum_make(double theta0, double dt) { return pendulum_make_in(theta0, dt, TD_PLANAR_NONE); }
 
 static double pendulum_energy(const pendulum *s)
 {
@@ -131,10 +137,37 @@ static void test_pendulum_on_revolute_keeps_energy_and_period(void **state)
     world_destroy(s.w);
 }
 
+/* The planar lock solves for v_x, v_z and w_y only (src/mb/implicit.c drops the locked rows and
+   columns before KLU). A pendulum swinging in x-z about y has no out-of-plane load, so the 3-D
+   run stays in the plane by symmetry and must follow the same trajectory: the two runs solve the
+   same equations in different orders, so they may differ by rounding only (a wrong unknown map
+   moves the bob by centimetres). 2 s, theta0 = 0.5 rad, implicit at 100 us. */
+static void test_planar_lock_solves_the_same_system(void **state)
+{
+    (void)state;
+    pendulum a = pendulum_make_in(0.5, 1e-4, TD_PLANAR_NONE), b = pendulum_make_in(0.5, 1e-4, TD_PLANAR_XZ);
+    td_error err;
+    td_error_clear(&err);
+    double worst = 0.0, swing = 0.0;
+    for (int i = 0; i < 20000; ++i) {
+        assert_int_equal(world_step(a.w, &err), TD_OK);
+        assert_int_equal(world_step(b.w, &err), TD_OK);
+        td_vec3 xa = world_body_pose(a.w, a.bob).p, xb = world_body_pose(b.w, b.bob).p;
+        worst = fmax(worst, v3_len(v3_sub(xa, xb)));
+        swing = fmax(swing, fabs(xa.x));
+        assert_true(fabs(xa.y) < 1e-12);
+    }
+    assert_true(swing > 0.2);  /* it swung: 0.5 sin 0.5 = 0.24 m */
+    assert_true(worst < 1e-9);
+    world_destroy(a.w);
+    world_destroy(b.w);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_pendulum_on_revolute_keeps_energy_and_period),
+        cmocka_unit_test(test_planar_lock_solves_the_same_system),
     };
     return cmocka_run_group_tests_name("world_elements", tests, NULL, NULL);
 }

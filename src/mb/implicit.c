@@ -85,6 +85,16 @@ struct td_implicit {
     int nnz;
     bool is_analysed;
     td_linsolve *ls;
+    /* planar cases solve for v_x, v_z and w_y only (3 of each block's 6): the locked rows and
+       columns are the identity with zero couplings, so dropping them is the same system, and KLU
+       then factors a quarter of the entries instead of carrying the locked ones' structural
+       zeros through its ordering and fill. R*: that reduced CSC, gathered from Ax. */
+    bool planar;
+    int n_solve;                /* unknowns KLU sees: 6 nd, or 3 nd when planar */
+    int *Rp, *Ri;
+    int32_t *Rsrc;              /* per reduced entry: its position in Ax */
+    double *Rx, *Rb;
+    int rnnz;
     bool has_factor;            /* the last factorisation may serve the next substep (modified Newton) */
     double factor_hb;           /* s  the hb it was assembled with */
 
@@ -125,6 +135,9 @@ td_implicit *implicit_create(const td_world *w)
     im->dV = td_alloc(6 * nd * sizeof *im->dV);
     im->col_start = td_calloc(nd + 1, sizeof *im->col_start);
     im->ls = linsolve_create();
+    im->planar = w->spec.planar == TD_PLANAR_XZ;
+    im->n_solve = (im->planar ? 3 : 6) * im->nd;
+    if (im->planar) im->Rb = td_alloc((size_t)(im->n_solve > 0 ? im->n_solve : 1) * sizeof *im->Rb);
     return im;
 }
 
@@ -160,6 +173,11 @@ void implicit_destroy(td_implicit *im)
     td_free(im->Ap);
     td_free(im->Ai);
     td_free(im->Ax);
+    td_free(im->Rp);
+    td_free(im->Ri);
+    td_free(im->Rsrc);
+    td_free(im->Rx);
+    td_free(im->Rb);
     linsolve_destroy(im->ls);
     td_free(im);
 }
@@ -254,6 +272,52 @@ static void pattern_scalar(td_implicit *im)
         }
     im->Ap[n] = p;
     im->is_analysed = false;
+    if (!im->planar) return;
+    /* the free unknowns of each block, in the order of the block's rows */
+    static const int free_dof[3] = {0, 2, 4};
+    im->rnnz = 9 * u;
+    im->Rp = td_realloc(im->Rp, (size_t)(im->n_solve + 1) * sizeof *im->Rp);
+    im->Ri = td_realloc(im->Ri, (size_t)im->rnnz * sizeof *im->Ri);
+    im->Rsrc = td_realloc(im->Rsrc, (size_t)im->rnnz * sizeof *im->Rsrc);
+    im->Rx = td_realloc(im->Rx, (size_t)im->rnnz * sizeof *im->Rx);
+    int q = 0;
+    for (int c = 0; c < im->nd; ++c) {
+        int per_col = im->col_start[c + 1] - im->col_start[c];
+        for (int jj = 0; jj < 3; ++jj) {
+            int j = free_dof[jj];
+            im->Rp[3 * c + jj] = q;
+            for (int k = im->col_start[c]; k < im->col_start[c + 1]; ++k)
+                for (int ii = 0; ii < 3; ++ii) {
+                    int i = free_dof[ii];
+                    im->Ri[q] = 3 * im->blk_row[k] + ii;
+                    /* add_block's layout: block column c, scalar column j, the block's place, row i */
+                    im->Rsrc[q++] = 36 * im->col_start[c] + 6 * per_col * j + 6 * (k - im->col_start[c]) + i;
+                }
+        }
+    }
+    im->Rp[im->n_solve] = q;
+}
+
+/* The values KLU factors: Ax itself, or its free part when planar. */
+static const double *solve_values(td_implicit *im)
+{
+    if (!im->planar) return im->Ax;
+    for (int q = 0; q < im->rnnz; ++q) im->Rx[q] = im->Ax[im->Rsrc[q]];
+    return im->Rx;
+}
+
+/* A dV = -R: dV holds -R on entry (the locked entries 0), the correction on return. */
+static td_status solve_correction(td_implicit *im, td_error *err)
+{
+    if (!im->planar) return linsolve_solve(im->ls, im->dV, err);
+    for (int k = 0; k < im->nd; ++k)
+        im->Rb[3 * k] = im->dV[6 * k], im->Rb[3 * k + 1] = im->dV[6 * k + 2], im->Rb[3 * k + 2] = im->dV[6 * k + 4];
+    if (linsolve_solve(im->ls, im->Rb, err) != TD_OK) return err->status;
+    for (int k = 0; k < im->nd; ++k) {
+        double *d = im->dV + 6 * k;
+        d[0] = im->Rb[3 * k], d[1] = 0.0, d[2] = im->Rb[3 * k + 1], d[3] = 0.0, d[4] = im->Rb[3 * k + 2], d[5] = 0.0;
+    }
+    return TD_OK;
 }
 
 /* A[6r + i][6c + j] += s * M[i][j] for a 6x6 block M given as rows of a 12-wide array */
@@ -422,20 +486,6 @@ static void residual(const td_world *w, td_implicit *im, double hb, bool planar)
     }
 }
 
-/* The planar lock: rows and columns of v_y, w_x, w_z become the identity (their correction is 0). */
-static void lock_planar(td_implicit *im)
-{
-    int n = 6 * im->nd;
-    for (int c = 0; c < n; ++c) {
-        bool c_locked = (c % 6) == 1 || (c % 6) == 3 || (c % 6) == 5;
-        for (int p = im->Ap[c]; p < im->Ap[c + 1]; ++p) {
-            int r = im->Ai[p];
-            bool r_locked = (r % 6) == 1 || (r % 6) == 3 || (r % 6) == 5;
-            if (c_locked || r_locked) im->Ax[p] = r == c ? 1.0 : 0.0;
-        }
-    }
-}
-
 /* Saves what a redone substep must start from again. */
 static void substep_save(td_world *w, td_implicit *im)
 {
@@ -520,7 +570,9 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
     }
     pattern_update(im);
     if (!im->is_analysed && im->nd > 0) {
-        if (linsolve_analyze(im->ls, 6 * im->nd, im->Ap, im->Ai, err) != TD_OK) return err->status;
+        if (linsolve_analyze(im->ls, im->n_solve, im->planar ? im->Rp : im->Ap, im->planar ? im->Ri : im->Ai, err) !=
+            TD_OK)
+            return err->status;
         im->is_analysed = true;
     }
 
@@ -534,9 +586,8 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
         evaluate(w, im, t + h, h, hb, want_jac && im->nd > 0);
         if (im->nd == 0) return TD_OK;
         if (want_jac) {
-            if (planar) lock_planar(im);
             double tf = td_wall_time();
-            td_status st = linsolve_factor(im->ls, im->Ax, err);
+            td_status st = linsolve_factor(im->ls, solve_values(im), err);
             double dtf = td_wall_time() - tf;
             w->profile.seconds[TD_STAGE_FACTOR] += dtf;
             w->profile.calls[TD_STAGE_FACTOR]++;
@@ -550,7 +601,7 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
         }
         residual(w, im, hb, planar);
         double ts = td_wall_time();
-        if (linsolve_solve(im->ls, im->dV, err) != TD_OK) return err->status;
+        if (solve_correction(im, err) != TD_OK) return err->status;
         double dts = td_wall_time() - ts;
         w->profile.seconds[TD_STAGE_SOLVE] += dts;
         w->profile.calls[TD_STAGE_SOLVE]++;
@@ -841,7 +892,9 @@ td_status implicit_state_read(td_implicit *im, const td_world *w, td_state_in *i
     }
     if (Ax) memcpy(im->Ax, Ax, (size_t)nnz * sizeof *Ax);
     td_free(Ax);
-    td_status st = linsolve_state_read(im->ls, in, is_analysed && im->nd > 0, 6 * im->nd, im->Ap, im->Ai, im->Ax, err);
+    const double *values = solve_values(im);
+    td_status st = linsolve_state_read(im->ls, in, is_analysed && im->nd > 0, im->n_solve, im->planar ? im->Rp : im->Ap,
+                                       im->planar ? im->Ri : im->Ai, values, err);
     if (st != TD_OK) return st;
     im->is_analysed = is_analysed && im->nd > 0;
     im->has_factor = has_factor;
