@@ -4,6 +4,7 @@
 # side with their relative difference (issue 11: a production step is one whose results do not
 # move by more than 5 % when the step is quartered). Also the integrator's counters and the wall
 # time of each run. A benchmark, not a test: it asserts nothing. Needs python3 for the JSON.
+# CONVERGE_DURATION="10 s" runs both longer than the case (the window then runs to the end).
 set -eu
 case_file=${1:?usage: bench/converge.sh CASE.json [DT_seconds] [THREADS]}
 threads=${3:-2}
@@ -18,22 +19,39 @@ if [ -z "$dt" ]; then
 fi
 quarter=$(python3 -c "print($dt / 4)")
 echo "converge: $case_file at dt = $dt s and dt/4 = $quarter s on $threads thread(s)" >&2
-"$trackdem" run "$case_file" --out "$out/a" --set dt="$dt" --threads "$threads" --quiet
-"$trackdem" run "$case_file" --out "$out/b" --set dt="$quarter" --threads "$threads" --quiet
+# CONVERGE_DURATION (e.g. "10 s"): a longer run than the case's, for statistics over more periods
+run_at() {
+    if [ -n "${CONVERGE_DURATION:-}" ]; then
+        "$trackdem" run "$case_file" --out "$1" --set dt="$2" --set duration="$CONVERGE_DURATION" --threads "$threads" --quiet
+    else
+        "$trackdem" run "$case_file" --out "$1" --set dt="$2" --threads "$threads" --quiet
+    fi
+}
+run_at "$out/a" "$dt"
+run_at "$out/b" "$quarter"
 python3 - "$out/a/summary.json" "$out/b/summary.json" <<'PY'
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:3])
-print(f"{'metric':44s} {'dt':>14s} {'dt/4':>14s} {'rel. diff':>10s}")
-def row(name, x, y):
+print(f"{'metric':44s} {'dt':>14s} {'dt/4':>14s} {'rel. diff':>10s} {'diff/sigma':>10s}")
+# diff/sigma: the difference over the two runs' combined standard error, where the statistic has
+# one (a mean: block averages; an amplitude: the spread of its periods' maxima). A chaotic run
+# (plates and teeth landing) is a sample of its motion: a difference of 2 sigma or less is what
+# two samples of the same motion show, whatever the step.
+def row(name, x, y, sx=None, sy=None):
     if x is None or y is None:
         return
     d = (x - y) / abs(y) if y else float('nan')
-    print(f"{name:44s} {x:14.6g} {y:14.6g} {100 * d:9.2f}%")
+    z = ''
+    if sx is not None and sy is not None and (sx * sx + sy * sy) > 0:
+        z = f"{abs(x - y) / (sx * sx + sy * sy) ** 0.5:10.2f}"
+    print(f"{name:44s} {x:14.6g} {y:14.6g} {100 * d:9.2f}% {z}")
 for name, s in a['sensors'].items():
     t = b['sensors'][name]
     for key in ('mean', 'max', 'min', 'rms', 'min_filtered', 'max_filtered', 'amplitude'):
         if key in s:
-            row(f"{name}.{key} [{s['unit']}]", s[key], t.get(key))
+            err = {'mean': 'mean_std_error', 'amplitude': 'amplitude_std_error'}.get(key)
+            row(f"{name}.{key} [{s['unit']}]", s[key], t.get(key), s.get(err) if err else None,
+                t.get(err) if err else None)
     if 'min_filtered' in s and s['min_filtered'] is not None and t.get('min_filtered') is not None:
         row(f"{name}.filtered_interval [{s['unit']}]", s['max_filtered'] - s['min_filtered'],
             t['max_filtered'] - t['min_filtered'])

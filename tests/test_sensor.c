@@ -372,7 +372,7 @@ static void test_amplitude_sum_of_sines(void **state)
     }
     int periods = 0;
     /* window [0.013, 0.2 s]: three complete periods from 0.013 s on, the fourth cut short */
-    double amp = sensor_amplitude(t, x, N, 0.013, 0.2, T, &periods);
+    double amp = sensor_amplitude(t, x, N, 0.013, 0.2, T, &periods, NULL);
     assert_int_equal(periods, 3);
     /* sampling error at a peak: |x''| (w dt)^2 / 8 with |x''| = 0.1 w^2 of the peak's curvature */
     assert_close(amp, 0.9, 0, 0.1 * pow(w * dt, 2) / 8.0 + 1e-12);
@@ -396,16 +396,21 @@ static void test_amplitude_period_maxima(void **state)
         x[k] = -A[p < 5 ? p : 4] * sin(2.0 * TD_PI * t[k] / T);  /* signs do not matter: |x| */
     }
     int periods = 0;
-    double amp = sensor_amplitude(t, x, N, 0.0, 0.45, T, &periods);
+    double se = 0.0;
+    double amp = sensor_amplitude(t, x, N, 0.0, 0.45, T, &periods, &se);
     assert_int_equal(periods, 4);
     assert_close(amp, (1.0 + 2.0 + 0.5 + 3.0) / 4.0, 1e-12, 0);
+    /* its standard error: the maxima's sample standard deviation over sqrt(4) (mean 1.625; squared
+       deviations 0.390625, 0.140625, 1.265625, 1.890625; sum 3.6875, over 3) */
+    assert_close(se, sqrt(3.6875 / 3.0 / 4.0), 1e-12, 0);
     /* the full fifth period in: 100 joins the mean */
-    amp = sensor_amplitude(t, x, N, 0.0, 0.5, T, &periods);
+    amp = sensor_amplitude(t, x, N, 0.0, 0.5, T, &periods, NULL);
     assert_int_equal(periods, 5);
     assert_close(amp, (1.0 + 2.0 + 0.5 + 3.0 + 100.0) / 5.0, 1e-12, 0);
     /* a window shorter than a period: the largest |x| in it (the quarter period of A_1 = 2) */
-    amp = sensor_amplitude(t, x, N, 0.1, 0.125, T, &periods);
+    amp = sensor_amplitude(t, x, N, 0.1, 0.125, T, &periods, &se);
     assert_int_equal(periods, 0);
+    assert_true(isnan(se));  /* no spread from fewer than two periods */
     assert_close(amp, 2.0, 1e-12, 0);
     free(t);
     free(x);

@@ -140,7 +140,7 @@ static void collect_result(const td_sensor_set *set, const td_world *w, double w
         o->stats = sensor_set_stats(set, i, isnan(t0) ? INFINITY : t0, isnan(t1) ? 0.0 : t1);
         o->has_filter = s->cutoff > 0.0;
         o->has_amplitude = s->has_amplitude;
-        o->amplitude = sensor_set_amplitude(set, i, t0, t1);
+        o->amplitude = sensor_set_amplitude(set, i, t0, t1, &o->amplitude_std_error);
     }
 }
 
@@ -155,6 +155,7 @@ static td_status write_summary(const char *dir, const td_case *c, const td_run_r
         ss[i].has_filter = r->sensors[i].has_filter;
         ss[i].has_amplitude = r->sensors[i].has_amplitude;
         ss[i].amplitude = r->sensors[i].amplitude;
+        ss[i].amplitude_std_error = r->sensors[i].amplitude_std_error;
         ss[i].has_window = true;
         ss[i].window_t0 = r->sensors[i].window_t0;
         ss[i].window_t1 = r->sensors[i].window_t1;

@@ -29,6 +29,7 @@ typedef struct td_run_sensor {
     bool window_detected;          /* an edge came from contacts (first_contact / last_separation) */
     bool has_amplitude;
     double amplitude;              /* the sensor's unit (see td_sensor_spec.has_amplitude) */
+    double amplitude_std_error;    /* its standard error over the periods (NaN below 2 periods) */
 } td_run_sensor;
 
 typedef struct td_run_result {

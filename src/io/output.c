@@ -11,7 +11,7 @@
  *   {"case", "name", "status", "params" (the case as run, an object), "dt", "steps",
  *    "sim_time_s", "wall_s", "rtf", "threads", ["peak_rss_mb"],
  *    "sensors": {name: {"unit", "min", "max", "mean", "rms", "samples", ["min_filtered",
- *                "max_filtered"], ["amplitude"], "window": {"t0", "t1", "from", "to"}}},
+ *                "max_filtered"], ["amplitude", "amplitude_std_error"], "window": {"t0", "t1", "from", "to"}}},
  *    "results": {name: {"value", "unit"}}, "profile": {stage: seconds}}
  */
 #include "output.h"
@@ -198,6 +198,8 @@ static cJSON *summary_tree(const td_summary *s)
             add_number(o, "max_filtered", x->stats.max_filtered);
         }
         if (x->has_amplitude) add_number(o, "amplitude", x->amplitude);
+        /* the periods' spread: the amplitude of a chaotic run (plates landing on wheels) is a sample */
+        if (x->has_amplitude && isfinite(x->amplitude_std_error)) add_number(o, "amplitude_std_error", x->amplitude_std_error);
         if (x->has_window) {
             /* the window the statistics are over, as used (edges detected from contacts included) */
             cJSON *win = cJSON_AddObjectToObject(o, "window");

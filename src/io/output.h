@@ -31,6 +31,7 @@ typedef struct td_summary_sensor {
     bool has_filter;      /* write min_filtered / max_filtered */
     bool has_amplitude;   /* write amplitude */
     double amplitude;
+    double amplitude_std_error;  /* written when finite */
     bool has_window;      /* write "window": {"t0", "t1", "from", "to"} */
     double window_t0, window_t1;  /* s (NaN: an edge that was never detected, written as null) */
     const char *window_from, *window_to;  /* "time", "first_contact", "last_separation" */

@@ -295,9 +295,9 @@ bool sensor_set_window(const td_sensor_set *s, int i, double *t0, double *t1)
 }
 
 double sensor_amplitude(const double *t, const double *x, int64_t n, double t0, double t1, double period,
-                        int *periods)
+                        int *periods, double *std_error)
 {
-    double sum = 0.0, cur = -1.0;
+    double sum = 0.0, sum2 = 0.0, cur = -1.0;
     int64_t current = -1;
     int count = 0;
     for (int64_t k = 0; k < n; ++k) {
@@ -307,6 +307,7 @@ double sensor_amplitude(const double *t, const double *x, int64_t n, double t0, 
         if (p != current) {
             if (current >= 0) {   /* period `current` is complete: a later one started inside the window */
                 sum += cur;
+                sum2 += cur * cur;
                 ++count;
             }
             current = p;
@@ -317,20 +318,26 @@ double sensor_amplitude(const double *t, const double *x, int64_t n, double t0, 
     /* the last period counts only when the window reaches its end */
     if (current >= 0 && t0 + (double)(current + 1) * period <= t1 + 1e-9 * period) {
         sum += cur;
+        sum2 += cur * cur;
         ++count;
     }
     if (periods) *periods = count;
+    if (std_error) {
+        double mean = count > 0 ? sum / count : 0.0, var = count > 1 ? (sum2 - count * mean * mean) / (count - 1) : NAN;
+        *std_error = count > 1 ? sqrt(fmax(var, 0.0) / count) : NAN;
+    }
     if (count > 0) return sum / count;
     return cur >= 0.0 ? cur : NAN;
 }
 
-double sensor_set_amplitude(const td_sensor_set *s, int i, double t0, double t1)
+double sensor_set_amplitude(const td_sensor_set *s, int i, double t0, double t1, double *std_error)
 {
     const td_sensor_rec *r = &s->rec[i];
+    if (std_error) *std_error = NAN;
     if (!r->spec.has_amplitude || isnan(t0) || isnan(t1)) return NAN;
     const double *x = r->spec.cutoff > 0.0 ? r->filtered : r->raw;
     double eps = 0.5 * s->dt;  /* as sensor_set_stats: a window in round times keeps its end samples */
-    return sensor_amplitude(s->t, x, s->n, t0 - eps, t1 + eps, r->spec.amplitude_period, NULL);
+    return sensor_amplitude(s->t, x, s->n, t0 - eps, t1 + eps, r->spec.amplitude_period, NULL, std_error);
 }
 
 int sensor_set_count(const td_sensor_set *s) { return s->count; }

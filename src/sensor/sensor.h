@@ -147,11 +147,14 @@ double sensor_set_filtered(const td_sensor_set *set, int i);
    never detected: NaN, returns false). t1 of a fixed window without an end: the last sample. */
 bool sensor_set_window(const td_sensor_set *set, int i, double *t0, double *t1);
 /* The amplitude of sensor i over [t0, t1] (see td_sensor_spec.has_amplitude): NaN for an empty window. */
-double sensor_set_amplitude(const td_sensor_set *set, int i, double t0, double t1);
+/* std_error (may be NULL) gets the standard error of that mean over the periods (NaN below 2). */
+double sensor_set_amplitude(const td_sensor_set *set, int i, double t0, double t1, double *std_error);
 /* The same from arrays: mean over the complete periods [t0 + k T, t0 + (k+1) T) of max |x|; when
-   no period is complete, the max |x| over the window. periods (may be NULL) gets the count used. */
+   no period is complete, the max |x| over the window. periods (may be NULL) gets the count used,
+   std_error (may be NULL) the sample standard deviation of the periods' maxima over sqrt(count)
+   (NaN for fewer than 2 periods): how far another stretch of the same motion could put the mean. */
 double sensor_amplitude(const double *t, const double *x, int64_t n, double t0, double t1, double period,
-                        int *periods);
+                        int *periods, double *std_error);
 /* Statistics over [t0, t1] (s); t1 < 0 means up to the last sample. */
 td_sensor_stats sensor_set_stats(const td_sensor_set *set, int i, double t0, double t1);
 /* Recorded samples: times and raw values of sensor i (count returned). */
