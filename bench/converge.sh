@@ -15,6 +15,7 @@ dt=${2:-}
 if [ -z "$dt" ]; then
     # the case's own step: from the summary of a 1 ms run
     "$trackdem" run "$case_file" --out "$out/probe" --set duration=1e-3 --quiet >/dev/null 2>&1 || true
+    [ -f "$out/probe/summary.json" ] || { echo "$0: the case does not run for 1 ms (sensor windows?): give DT" >&2; exit 2; }
     dt=$(python3 -c "import json; print(json.load(open('$out/probe/summary.json'))['dt'])")
 fi
 quarter=$(python3 -c "print($dt / 4)")
