@@ -37,7 +37,11 @@ BUILD    ?= build
 SAN      ?= 0
 CC       ?= gcc
 CXX      ?= g++
-OPT      ?= -O2
+# -O3 (unrolling, inlining, more vectorisation) changes no result: no fast-math, ISO C mode
+# contracts no multiply-add, and the generic x86-64 ISA has no fused multiply-add to contract
+# into (the native ISA is for the objects named under DEM_ARCH below, checked for it). Measured
+# against -O2 on the harvester: the same bytes, 1.3x less time (docs/integrator.md).
+OPT      ?= -O3
 PKGS     := fcl ccd libcjson cmocka gsl
 
 WARN     := -Wall -Wextra -Werror
@@ -94,6 +98,14 @@ $(BUILD)/kernels/dem_pair.o: CFLAGS_ += -O3 -fno-math-errno -fno-trapping-math $
 # track shoes, a third of a vehicle step) batches its candidate normals and runs its three
 # great-circle searches side by side for the same vectoriser, under the same rule: the same bits.
 $(BUILD)/kernels/manifold_cylinder_box.o: CFLAGS_ += -O3 -fno-math-errno -fno-trapping-math $(DEM_ARCH)
+# The native objects are checked after compiling for fused multiply-adds, which would change the
+# bits against the portable build: GCC 12's vectoriser fuses a*b -+ c lane pairs into vfmaddsub
+# even under -ffp-contract=off (seen in src/mb/collide.c at -O3 -march=native), so the rule for
+# these objects is a check, not a flag.
+NATIVE_OBJ := $(addprefix $(BUILD)/,kernels/dem_pair.o kernels/dem_wall.o kernels/dem_body_wall.o kernels/dem_integrate.o \
+                kernels/manifold_cylinder_box.o src/dem/dem_parallel.o)
+no_fma = $(if $(filter $(1),$(NATIVE_OBJ)),@! objdump -d $(1) | grep -qE '[[:space:]]vfn?m(add|sub)' || \
+  { echo "$(1): fused multiply-add in a native object (not the portable build's bits); see the Makefile"; rm -f $(1); exit 1; })
 $(BUILD)/kernels/dem_wall.o $(BUILD)/kernels/dem_body_wall.o $(BUILD)/kernels/dem_integrate.o $(BUILD)/src/dem/dem_parallel.o: CFLAGS_ += -O3 $(DEM_ARCH)
 CFLAGS_   += $(CFLAGS)
 CXXFLAGS_ += $(CXXFLAGS)
@@ -128,9 +140,11 @@ $(BUILD)/kernels/%.o: kernels/%.c
 	@! grep -nE '$(KERN_THREADING)' $< $(wildcard kernels/*.h) || \
 	  { echo "kernels/: threading found above; it belongs in src/ (src/dem/dem_parallel.c)"; exit 1; }
 	$(CC) $(CFLAGS_) $(KERN_INC) -c $< -o $@
+	$(call no_fma,$@)
 $(BUILD)/%.o: %.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_) $(SRC_INC) $(PKGCFLAGS) -c $< -o $@
+	$(call no_fma,$@)
 $(BUILD)/%.o: %.cpp
 	@mkdir -p $(dir $@)
 	$(CXX) $(CXXFLAGS_) $(PKGCFLAGS) -c $< -o $@

@@ -46,7 +46,7 @@ static td_status sweep_check_keys(const td_sweep_reader *rd, const char *path, c
         for (int k = 0; k < key_count; ++k) known = known || strcmp(it->string, keys[k]) == 0;
         if (!known) {
             char p[300], allowed[300] = "";
-            snprintf(p, sizeof p, "%s%s%s", path, *path ? "." : "", it->string);
+            snprintf(p, sizeof p, "%.150s%s%.140s", path, *path ? "." : "", it->string);  /* a message: bounded */
             for (int k = 0; k < key_count; ++k)
                 snprintf(allowed + strlen(allowed), sizeof allowed - strlen(allowed), "%s%s", k ? ", " : "", keys[k]);
             return sweep_fail(rd, p, "unknown key, expected one of: ", allowed);

@@ -78,7 +78,7 @@ static td_element_id add_element(td_world *world, const char *name, int kind, co
                                  td_vec3 anchor_a, td_vec3 axis_a, td_body_id b, td_vec3 anchor_b, td_vec3 axis_b)
 {
     td_element_spec e = {0};
-    snprintf(e.name, sizeof e.name, "%s", name);
+    snprintf(e.name, sizeof e.name, "%.*s", (int)sizeof e.name - 1, name);  /* the builder's names are short */
     e.kind = kind;
     e.a = a;
     e.b = b;
@@ -111,7 +111,7 @@ static td_body_id add_body(td_world *world, const char *name, double mass, td_ma
                            td_quat q)
 {
     td_body_spec b = td_body_spec_default();
-    snprintf(b.name, sizeof b.name, "%s", name);
+    snprintf(b.name, sizeof b.name, "%.*s", (int)sizeof b.name - 1, name);
     b.kind = TD_BODY_DYNAMIC;
     b.mass = mass;
     b.inertia = inertia;

@@ -162,7 +162,7 @@ static td_status case_rows(const td_compare_case *c, const td_compare_summary *s
         double v = NAN;
         char status[320] = "ok";
         if (why_none) {
-            snprintf(status, sizeof status, "%s", why_none);
+            snprintf(status, sizeof status, "%.*s", (int)sizeof status - 1, why_none);
         } else if (!compare_summary_stat(sum, m->sensor, m->stat, &v)) {
             bool filtered = strstr(m->stat, "_filtered") != NULL;
             if (!compare_summary_has_sensor(sum, m->sensor))
