@@ -32,7 +32,9 @@ LAW="--set soil_bin.tangential_cap=\"liggghts\" --set soil_bin.damping_mapping=\
 
 CACHE=${XDG_CACHE_HOME:-$ROOT/build}/trackdem-peer
 mkdir -p "$CACHE"
-BED=${BLADE_BED:-$CACHE/blade_start.bed}
+# the cached bed is named by the case's checksum: a changed case (its bin, its recipe) makes its own
+CASE_SUM=$(cksum < "$CASE" | cut -d' ' -f1)
+BED=${BLADE_BED:-$CACHE/blade_start-$CASE_SUM.bed}
 if [ ! -f "$BED" ]; then
     echo "peer_blade.sh: making the starting bed once (rain, settle, cut at 0.05 m, re-settle: a few minutes) -> $BED" >&2
     # shellcheck disable=SC2086
