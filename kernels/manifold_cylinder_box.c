@@ -37,6 +37,8 @@ typedef struct cb_geom {
 } cb_geom;
 
 static double comp(td_vec3 v, int i) { return i == 0 ? v.x : (i == 1 ? v.y : v.z); }
+/* h[i] without an index the compiler cannot bound (-O3's array-bounds check on a face's axis) */
+static double half_along(const double h[3], int i) { return i == 0 ? h[0] : (i == 1 ? h[1] : h[2]); }
 static td_vec3 axis_vec(int i, double s) { return v3(i == 0 ? s : 0.0, i == 1 ? s : 0.0, i == 2 ? s : 0.0); }
 
 /* Overlap along unit d (from cylinder to box): max over the cylinder of d.x - min over the box. */
@@ -240,7 +242,7 @@ typedef struct cb_face { int i, j, k; double s; uint32_t id; } cb_face;
 /* Side line against a face: the line lifted onto the face plane, clipped by the rectangle. */
 static void line_face(const cb_geom *g, cb_list *l, td_vec3 l0, td_vec3 l1, cb_face f)
 {
-    td_vec3 m = axis_vec(f.i, 1.0), q = axis_vec(f.i, f.s * g->h[f.i]);
+    td_vec3 m = axis_vec(f.i, 1.0), q = axis_vec(f.i, f.s * half_along(g->h, f.i));
     td_vec3 y0 = lift(l0, l->n, q, m), y1 = lift(l1, l->n, q, m);
     double t0 = 0.0, t1 = 1.0;
     int side0 = -1, side1 = -1;  /* which rectangle boundary clipped each end (-1: none) */
@@ -332,7 +334,7 @@ static void edge_line(cb_list *l, td_vec3 b0, td_vec3 b1, uint32_t v0, uint32_t 
    crossing), face boundary edges crossing the rim. */
 static void face_disc(const cb_geom *g, cb_list *l, cb_face f, int cap, td_vec3 u)
 {
-    td_vec3 q = cap_centre(g, cap), m = axis_vec(f.i, 1.0), qf = axis_vec(f.i, f.s * g->h[f.i]);
+    td_vec3 q = cap_centre(g, cap), m = axis_vec(f.i, 1.0), qf = axis_vec(f.i, f.s * half_along(g->h, f.i));
     int vbase = f.s > 0 ? 1 << f.i : 0;
     for (int c = 0; c < 4; ++c) {
         int v = vbase | ((c & 1) << f.j) | (((c >> 1) & 1) << f.k);
