@@ -376,6 +376,9 @@ static void test_calibrate_segment_bad_options_exit_2(void **state)
         {"--segment --bed-height '2 N'", "--bed-height '2 N': 'N' is a force (N), expected a length (m)"},
         {"--shoes 3", "--shoes, --wheel-load, --bed-height and --continuum-only go with --segment"},
         {"--shoe --segment", "--shoe and --segment are two runs: give one"},
+        /* the cross-validations need an earlier calibration's preset in DIR; without one, no empty DIR */
+        {"--segment", "no preset: run 'trackdem calibrate"},
+        {"--shoe", "no preset: run 'trackdem calibrate"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         char args[1200], errp[600], outd[600];

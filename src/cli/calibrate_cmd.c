@@ -173,8 +173,8 @@ int cmd_calibrate(int argc, char **argv)
     else snprintf(dir, sizeof dir, "out/calibrate_%s", spec.name);
     omp_set_num_threads(o.threads);
     o.bed_dir = dir;
-    /* the beds are saved into DIR as they are made: it must exist first */
-    if (output_make_dirs(dir, dir, TD_ERR_INPUT, &err) != TD_OK) return cli_usage_error("%s", err.msg);
+    /* --shoe and --segment run on DIR's preset, so DIR is there when they can run (and a missing
+       preset leaves no empty DIR behind) */
     if (shoe) return calibrate_cross_cmd(&spec, &o, dir, NULL, TD_SEGMENT_BOTH);
     if (segment) {
         double g = fabs(spec.soil.deposit.gravity.z);
@@ -184,6 +184,8 @@ int cmd_calibrate(int argc, char **argv)
         if (bed_height > 0.0) sg.bed_height = bed_height;
         return calibrate_cross_cmd(&spec, &o, dir, &sg, continuum_only ? TD_SEGMENT_CONTINUUM : TD_SEGMENT_BOTH);
     }
+    /* the beds are saved into DIR as they are made: it must exist first */
+    if (output_make_dirs(dir, dir, TD_ERR_INPUT, &err) != TD_OK) return cli_usage_error("%s", err.msg);
     td_calibrate_result res;
     td_status st = calibrate_run(&spec, &o, &res, &err);
     if (st == TD_OK) st = calibrate_write(dir, &spec, &res, &err);
