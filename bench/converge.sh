@@ -12,12 +12,7 @@ trackdem=${TRACKDEM:-./trackdem}
 out=${TMPDIR:-/tmp}/trackdem-converge.$$
 mkdir -p "$out"
 dt=${2:-}
-if [ -z "$dt" ]; then
-    # the case's own step: from the summary of a 1 ms run
-    "$trackdem" run "$case_file" --out "$out/probe" --set duration=1e-3 --quiet >/dev/null 2>&1 || true
-    [ -f "$out/probe/summary.json" ] || { echo "$0: the case does not run for 1 ms (sensor windows?): give DT" >&2; exit 2; }
-    dt=$(python3 -c "import json; print(json.load(open('$out/probe/summary.json'))['dt'])")
-fi
+[ -n "$dt" ] || dt=$(sh "$(dirname "$0")/case_dt.sh" "$case_file" "$trackdem")
 quarter=$(python3 -c "print($dt / 4)")
 echo "converge: $case_file at dt = $dt s and dt/4 = $quarter s on $threads thread(s)" >&2
 # CONVERGE_DURATION (e.g. "10 s"): a longer run than the case's, for statistics over more periods

@@ -18,11 +18,7 @@ set_tpl=${ENSEMBLE_SET:-vehicle.position=[Ke-9,0,0]}
 out=${TMPDIR:-/tmp}/trackdem-ensemble.$$
 mkdir -p "$out"
 dt=${3:-}
-if [ -z "$dt" ]; then
-    "$trackdem" run "$case_file" --out "$out/probe" --set duration=1e-3 --quiet >/dev/null 2>&1 || true
-    [ -f "$out/probe/summary.json" ] || { echo "$0: the case does not run for 1 ms (sensor windows?): give DT" >&2; exit 2; }
-    dt=$(python3 -c "import json; print(json.load(open('$out/probe/summary.json'))['dt'])")
-fi
+[ -n "$dt" ] || dt=$(sh "$(dirname "$0")/case_dt.sh" "$case_file" "$trackdem")
 quarter=$(python3 -c "print($dt / 4)")
 echo "ensemble: $case_file, $n runs at dt = $dt s and $n at dt/4 = $quarter s, $threads thread(s), '$set_tpl'" >&2
 k=0

@@ -78,6 +78,8 @@ static void cb_push(cb_batch *b, td_vec3 d)
     b->count++;
 }
 
+/* The loop body is cb_overlap written out on scalars: called through the struct (its h[] and
+   the td_vec3), gcc 12 does not vectorise the loop. */
 static void cb_try_batch(const cb_geom *g, cb_batch *b, double *best, td_vec3 *n)
 {
     double o[CB_BATCH];

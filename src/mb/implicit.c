@@ -525,7 +525,7 @@ static void substep_restore(td_world *w, td_implicit *im)
    beyond the saved start). */
 static td_status substep_solve(td_world *w, td_implicit *im, double t, double h, td_error *err)
 {
-    const bool planar = w->spec.planar == TD_PLANAR_XZ;
+    const bool planar = im->planar;
     const td_implicit_spec *sp = &w->spec.implicit;
     double omega = im->h_prev > 0.0 ? h / im->h_prev : 0.0;
     double rho = omega * omega / (1.0 + 2.0 * omega), hb = h * (1.0 + omega) / (1.0 + 2.0 * omega);
