@@ -163,6 +163,24 @@ static void test_resume_vehicle_is_bit_identical(void **state)
     resume_matches("tests/ckpt/vehicle.json", "", "vehicle");
 }
 
+/* the same with the local error control on: the last accepted rates and the level the next step
+   starts at carry over too; the control must have redone substeps for the check to mean anything */
+static void test_resume_vehicle_with_error_control_is_bit_identical(void **state)
+{
+    (void)state;
+    resume_matches("tests/ckpt/vehicle.json", "--set 'integrator={\"type\": \"implicit\", \"error_tolerance\": \"1e-5 m/s\"}'",
+                   "vehicle_ec");
+    char *text = (char *)slurp("vehicle_ec_b/summary.json", NULL);
+    assert_non_null(text);
+    cJSON *j = cJSON_Parse(text);
+    const cJSON *v = cJSON_GetObjectItem(cJSON_GetObjectItem(cJSON_GetObjectItem(j, "results"), "integrator_rejected_error"), "value");
+    assert_true(cJSON_IsNumber(v));
+    print_message("vehicle with error control: %.0f substeps redone for the error\n", v->valuedouble);
+    assert_true(v->valuedouble > 0.0);
+    cJSON_Delete(j);
+    free(text);
+}
+
 /* a soil bin: grains with Verlet lists and tangential histories, walls, a box as a body wall */
 static void test_resume_dem_is_bit_identical(void **state)
 {
@@ -301,6 +319,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_resume_vehicle_is_bit_identical),
+        cmocka_unit_test(test_resume_vehicle_with_error_control_is_bit_identical),
         cmocka_unit_test(test_resume_dem_is_bit_identical),
         cmocka_unit_test(test_resume_soil_with_ruts_is_bit_identical),
         cmocka_unit_test(test_resume_explicit_with_overrides_is_bit_identical),

@@ -192,22 +192,7 @@ static void test_dt_above_critical_is_refused_with_a_safe_value(void **state)
 {
     (void)state;
     td_world *w = world_new_with(1e-4, v3(0, 0, -9.81), TD_INTEGRATOR_EXPLICIT);
-    td_material_spec mat = {"glass", {2500.0, 5e6, 0.3}};
-    int mi = world_add_material(w, &mat);
-    td_hertz_params hp = {.restitution = 0.5, .friction = 0.5};
-    td_contact_spec cs = {mi, mi, law_find("hertz_mindlin"), &hp};
-    world_add_contact_law(w, &cs);
-    td_body_id floor = add_body(w, "floor", TD_BODY_FIXED, 0.0, v3_zero(), v3_zero());
-    td_shape_spec hs = td_shape_spec_default(TD_SHAPE_HALFSPACE);
-    hs.material = mi;
-    hs.u.halfspace.normal = v3(0, 0, 1);
-    world_add_shape(w, floor, &hs);
-    double R = 2.5e-3, m = 2500.0 * 4.0 / 3.0 * TD_PI * R * R * R;
-    td_body_id ball = add_body(w, "ball", TD_BODY_DYNAMIC, m, v3(1e-9, 1e-9, 1e-9), v3(0, 0, 0.01));
-    td_shape_spec ss = td_shape_spec_default(TD_SHAPE_SPHERE);
-    ss.material = mi;
-    ss.u.sphere.radius = R;
-    world_add_shape(w, ball, &ss);
+    hertz_ball_over_floor(w, 0.5, 2.5e-3, 1e-9, v3(0, 0, 0.01));
     td_error err;
     td_error_clear(&err);
     assert_int_equal(world_finalize(w, &err), TD_ERR_INPUT);

@@ -10,6 +10,7 @@
 #include "law_penalty.h"
 #include "mb/law.h"
 #include "mb/world.h"
+#include "mb/implicit.h"
 #include "mb/world_internal.h"
 #include "world_builders.h"
 
@@ -23,25 +24,8 @@ static void test_hertz_sphere_plane_contact_time_and_peak_force(void **state)
     double m = rho * 4.0 / 3.0 * TD_PI * R * R * R;
     double dt = 2e-7;
     td_world *w = world_new(dt, v3_zero());
-    td_material_spec mat = {"glass", {rho, E, nu}};
-    int mi = world_add_material(w, &mat);
-    td_hertz_params hp = {.restitution = 1.0, .friction = 0.5};
-    td_contact_spec cs = {mi, mi, law_find("hertz_mindlin"), &hp};
-    assert_true(cs.law >= 0);
-    world_add_contact_law(w, &cs);
-    td_body_id floor = add_body(w, "floor", TD_BODY_FIXED, 0.0, v3_zero(), v3_zero());
-    td_shape_spec hs = td_shape_spec_default(TD_SHAPE_HALFSPACE);
-    hs.material = mi;
-    hs.u.halfspace.normal = v3(0, 0, 1);
-    hs.u.halfspace.offset = 0.0;
-    world_add_shape(w, floor, &hs);
-    double I = 0.4 * m * R * R;
-    td_body_id ball = add_body(w, "ball", TD_BODY_DYNAMIC, m, v3(I, I, I), v3(0, 0, R + 1e-6));
+    td_body_id ball = hertz_ball_over_floor(w, 1.0, R, 0.4 * m * R * R, v3(0, 0, R + 1e-6));
     w->state[ball.index].v = v3(0, 0, -v);
-    td_shape_spec ss = td_shape_spec_default(TD_SHAPE_SPHERE);
-    ss.material = mi;
-    ss.u.sphere.radius = R;
-    world_add_shape(w, ball, &ss);
     td_error err;
     td_error_clear(&err);
     assert_int_equal(world_finalize(w, &err), TD_OK);
@@ -351,6 +335,58 @@ static void test_implicit_shoe_drop_rebound_converges_to_the_explicit_reference(
     assert_close(quarter, ref, 0.03, 0);
 }
 
+/* An elastic Hertz impact (the sphere of the test above, e = 1, no gravity) with the implicit
+   integrator at a step longer than the contact (~0.1 ms): resolved in a few coarse substeps, the
+   impact is integrated wrongly (measured: the ball leaves 1.03x as fast as it came at 200 us,
+   1.44x at 500 us, 1.62x at 1 ms: energy is made, not lost). The speed it
+   leaves with is a free-flight constant, read at any output step (a peak or an apex read at the
+   output step would measure the sampling as much as the integration). With the local error
+   control the substeps through the impact shrink until BDF2 and the trapezoid agree, and the ball
+   must leave within 1 % of the speed it came with, at dt and at dt / 4 alike. */
+static double hertz_exit_speed(double dt, double error_tolerance, td_implicit_stats *stats)
+{
+    double R = 2.5e-3, v = 0.5, m = 2500.0 * 4.0 / 3.0 * TD_PI * R * R * R;
+    td_world_spec ws = td_world_spec_default();
+    ws.dt = dt;
+    ws.gravity = v3_zero();
+    ws.integrator = TD_INTEGRATOR_IMPLICIT;
+    ws.implicit.error_tolerance = error_tolerance;
+    td_world *w = world_create(&ws);
+    td_body_id ball = hertz_ball_over_floor(w, 1.0, R, 0.4 * m * R * R, v3(0, 0, R + 1e-5));
+    w->state[ball.index].v = v3(0, 0, -v);
+    td_error err = {0};
+    assert_int_equal(world_finalize(w, &err), TD_OK);
+    /* 10 um of free flight, the impact (~0.1 ms), then 5 mm of rise */
+    int n = (int)(0.01 / dt + 0.5);
+    for (int i = 0; i < n; ++i) assert_int_equal(world_step(w, &err), TD_OK);
+    assert_true(world_body_pose(w, ball).p.z > R + 1e-3);  /* it has left the plane */
+    double out = world_body_velocity(w, ball).z / v;
+    if (stats) *stats = implicit_stats(w->implicit);
+    world_destroy(w);
+    return out;
+}
+
+static void test_error_control_keeps_an_elastic_impact_elastic_at_a_coarse_step(void **state)
+{
+    (void)state;
+    const double dt = 500e-6, tol = 1e-4;
+    td_implicit_stats plain_st, coarse_st, quarter_st;
+    double plain = hertz_exit_speed(dt, 0.0, &plain_st);
+    double coarse = hertz_exit_speed(dt, tol, &coarse_st);
+    double quarter = hertz_exit_speed(dt / 4, tol, &quarter_st);
+    print_message("elastic Hertz impact, exit / entry speed: implicit %.0f us %.4f (%lld substeps); with error control "
+                  "%.0e m/s: %.0f us %.5f (%lld substeps, %lld redone for the error), %.1f us %.5f (%lld, %lld)\n",
+                  dt * 1e6, plain, (long long)plain_st.substeps, tol, dt * 1e6, coarse, (long long)coarse_st.substeps,
+                  (long long)coarse_st.rejected_error, dt / 4 * 1e6, quarter, (long long)quarter_st.substeps,
+                  (long long)quarter_st.rejected_error);
+    assert_true(fabs(plain - 1.0) > 0.05);  /* the step alone does not resolve the impact: the checks below can fail */
+    assert_int_equal(plain_st.rejected_error, 0);
+    assert_true(coarse_st.rejected_error > 0);
+    assert_close(coarse, 1.0, 0.01, 0);
+    assert_close(quarter, 1.0, 0.01, 0);
+    assert_true(coarse_st.max_error <= tol);
+}
+
 /* A body's motion does not depend on bodies it never touches through the physics: the rate limit
    of the explicit integrator once shared its cap among every point on the floor (3.06 -> 9.00 mm
    rebound with nine more shoes), and the implicit integrator has no such coupling. It steps all
@@ -401,6 +437,7 @@ int main(void)
         cmocka_unit_test(test_shoe_drop_with_paper_damping_is_stable_under_rate_limit),
         cmocka_unit_test(test_implicit_shoe_drop_rebound_converges_to_the_explicit_reference),
         cmocka_unit_test(test_unrelated_bodies_do_not_change_a_trajectory),
+        cmocka_unit_test(test_error_control_keeps_an_elastic_impact_elastic_at_a_coarse_step),
     };
     return cmocka_run_group_tests_name("world_contact", tests, NULL, NULL);
 }

@@ -36,4 +36,28 @@ static inline td_body_id add_body(td_world *w, const char *name, td_body_kind ki
     return world_add_body(w, &b);
 }
 
+/* A glass ball of radius R (mass from 2500 kg/m^3, the given principal inertia) at x over a fixed
+   glass floor (the plane z = 0), Hertz-Mindlin with the given restitution and friction 0.5: the
+   peer material of the DEM tests (E 5 MPa, nu 0.3). Returns the ball. */
+static inline td_body_id hertz_ball_over_floor(td_world *w, double restitution, double R, double inertia, td_vec3 x)
+{
+    td_material_spec mat = {"glass", {2500.0, 5e6, 0.3}};
+    int mi = world_add_material(w, &mat);
+    td_hertz_params hp = {.restitution = restitution, .friction = 0.5};
+    td_contact_spec cs = {mi, mi, law_find("hertz_mindlin"), &hp};
+    world_add_contact_law(w, &cs);
+    td_body_id floor = add_body(w, "floor", TD_BODY_FIXED, 0.0, v3_zero(), v3_zero());
+    td_shape_spec hs = td_shape_spec_default(TD_SHAPE_HALFSPACE);
+    hs.material = mi;
+    hs.u.halfspace.normal = v3(0, 0, 1);
+    world_add_shape(w, floor, &hs);
+    double m = 2500.0 * 4.0 / 3.0 * TD_PI * R * R * R;
+    td_body_id ball = add_body(w, "ball", TD_BODY_DYNAMIC, m, v3(inertia, inertia, inertia), x);
+    td_shape_spec ss = td_shape_spec_default(TD_SHAPE_SPHERE);
+    ss.material = mi;
+    ss.u.sphere.radius = R;
+    world_add_shape(w, ball, &ss);
+    return ball;
+}
+
 #endif

@@ -47,7 +47,7 @@ typedef struct td_run_result {
 /* A soil-bin case's grains (made, or loaded from its bed file) into the built world, its body shapes
    made their walls; the bed's statistics into values (up to TD_RUN_VALUES_MAX in all). Also used by
    `trackdem bench case`. */
-enum { TD_RUN_VALUES_MAX = 24 };
+enum { TD_RUN_VALUES_MAX = 32 };
 struct td_case;
 struct td_world;
 struct td_summary_value;

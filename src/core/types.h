@@ -48,6 +48,11 @@ typedef struct td_implicit_spec {
                                    at half the size: contacts begin within a small step */
     int max_halvings;    /* 1      smallest substep dt / 2^max_halvings; below it a failed Newton
                                    solve stops the run */
+    double error_tolerance;  /* m/s  local error control, 0 = off: a substep whose estimated local
+                                   velocity error (BDF2 against the trapezoid over the same substep;
+                                   angular: the momentum error over m r_gyr) exceeds this is redone
+                                   at half the size, and substeps grow back only where it is below a
+                                   tenth of it */
 } td_implicit_spec;
 td_implicit_spec td_implicit_spec_default(void);
 

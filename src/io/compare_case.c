@@ -88,16 +88,16 @@ td_status compare_summary_load(const char *path, td_compare_summary *s, td_error
     const cJSON *dt = cJSON_GetObjectItemCaseSensitive(root, "dt");
     s->dt = cJSON_IsNumber(dt) ? dt->valuedouble : NAN;
     const cJSON *res = cJSON_GetObjectItemCaseSensitive(root, "results");
-    double found[4] = {NAN, NAN, NAN, NAN};
-    static const char *const keys[4] = {"integrator_max_correction", "integrator_substeps", "integrator_rejected_events",
-                                        "integrator_rejected_newton"};
-    for (int k = 0; k < 4; ++k) {
+    double found[5] = {NAN, NAN, NAN, NAN, 0.0};  /* no error control: none redone for it */
+    static const char *const keys[5] = {"integrator_max_correction", "integrator_substeps", "integrator_rejected_events",
+                                        "integrator_rejected_newton", "integrator_rejected_error"};
+    for (int k = 0; k < 5; ++k) {
         const cJSON *o = cJSON_GetObjectItemCaseSensitive(res, keys[k]);
         const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, "value");
         if (cJSON_IsNumber(v)) found[k] = v->valuedouble;
     }
     s->max_correction = found[0];
-    s->redone = found[1] > 0 ? (found[2] + found[3]) / found[1] : NAN;
+    s->redone = found[1] > 0 ? (found[2] + found[3] + found[4]) / found[1] : NAN;
     const cJSON *sensors = cJSON_GetObjectItemCaseSensitive(root, "sensors");
     int cap = 0;
     for (const cJSON *o = cJSON_IsObject(sensors) ? sensors->child : NULL; o; o = o->next) {

@@ -72,6 +72,13 @@ struct td_implicit {
     td_vec3 *v0, *w0;           /* per body: velocities at the step's start (sensor accelerations) */
 
     td_vec3 *xhat, *phihat, *vhat, *Lhat;  /* per block */
+    /* local error control: per block, the force over the mass and the torque at the last accepted
+       state (from the BDF2 relation, so no extra evaluation), and this substep's; whether the last
+       ones belong to the substep's start; the level the next step starts at */
+    td_vec3 *acc0, *tq0, *acc1, *tq1;
+    bool has_rates;
+    int level_carry;
+    double hb;                  /* s  the last substep's hb */
     double *V, *dV;             /* 6 nd */
 
     /* block pattern, columns in order, rows sorted in each column; sticky: it only grows */
@@ -131,6 +138,10 @@ td_implicit *implicit_create(const td_world *w)
     im->phihat = td_alloc(nd * sizeof *im->phihat);
     im->vhat = td_alloc(nd * sizeof *im->vhat);
     im->Lhat = td_alloc(nd * sizeof *im->Lhat);
+    im->acc0 = td_calloc(nd, sizeof *im->acc0);
+    im->tq0 = td_calloc(nd, sizeof *im->tq0);
+    im->acc1 = td_calloc(nd, sizeof *im->acc1);
+    im->tq1 = td_calloc(nd, sizeof *im->tq1);
     im->V = td_alloc(6 * nd * sizeof *im->V);
     im->dV = td_alloc(6 * nd * sizeof *im->dV);
     im->col_start = td_calloc(nd + 1, sizeof *im->col_start);
@@ -165,6 +176,10 @@ void implicit_destroy(td_implicit *im)
     td_free(im->phihat);
     td_free(im->vhat);
     td_free(im->Lhat);
+    td_free(im->acc0);
+    td_free(im->tq0);
+    td_free(im->acc1);
+    td_free(im->tq1);
     td_free(im->V);
     td_free(im->dV);
     td_free(im->col_start);
@@ -529,6 +544,7 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
     const td_implicit_spec *sp = &w->spec.implicit;
     double omega = im->h_prev > 0.0 ? h / im->h_prev : 0.0;
     double rho = omega * omega / (1.0 + 2.0 * omega), hb = h * (1.0 + omega) / (1.0 + 2.0 * omega);
+    im->hb = hb;
     /* predictors */
     for (int k = 0; k < im->nd; ++k) {
         int i = im->body_of[k];
@@ -725,6 +741,35 @@ static void largest_load(const td_world *w, int body, char *out, size_t size)
     }
 }
 
+/* The local error of a converged substep of size h, as a velocity (m/s): BDF2 (or backward Euler)
+   against the trapezoid over the same substep, both second order (backward Euler first), so their
+   difference is the leading error term: per block
+       e_v = v1 - v0 - h/2 (a0 + a1),   e_L = L1 - L0 - h/2 (T0 + T1),   |e_L| / (m r_gyr),
+   with a1 = F1/m = (v1 - vhat)/hb and T1 = (L1 - Lhat)/hb from the method's own relation (no extra
+   evaluation) and a0, T0 kept from the substep before. Writes a1, T1 to acc1/tq1; returns 0 when
+   there is no a0 (the first substep after a reset). */
+static double substep_error(const td_world *w, td_implicit *im, double h)
+{
+    double e = 0.0, hb = im->hb;
+    for (int k = 0; k < im->nd; ++k) {
+        int i = im->body_of[k];
+        const td_body *b = &w->bodies[i];
+        const td_body_state *s0 = &im->start[i], *s1 = &w->state[i];
+        td_vec3 L0 = m3_mul_v(world_inertia(b, s0->q), s0->w), L1 = m3_mul_v(world_inertia(b, s1->q), s1->w);
+        im->acc1[k] = v3_scale(v3_sub(s1->v, im->vhat[k]), 1.0 / hb);
+        im->tq1[k] = v3_scale(v3_sub(L1, im->Lhat[k]), 1.0 / hb);
+        if (!im->has_rates) continue;
+        td_vec3 ev = v3_sub(v3_sub(s1->v, s0->v), v3_scale(v3_add(im->acc0[k], im->acc1[k]), 0.5 * h));
+        td_vec3 eL = v3_sub(v3_sub(L1, L0), v3_scale(v3_add(im->tq0[k], im->tq1[k]), 0.5 * h));
+        double lin = fmax(fabs(ev.x), fmax(fabs(ev.y), fabs(ev.z)));
+        double ang = fmax(fabs(eL.x), fmax(fabs(eL.y), fabs(eL.z))) / (b->mass * im->r_gyr[k]);
+        double m = fmax(lin, ang);
+        if (!(m == m)) m = INFINITY;
+        if (m > e) e = m;
+    }
+    return e;
+}
+
 td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
 {
     const double H = w->spec.dt, t_begin = w->time;
@@ -736,6 +781,8 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
         contact_update(w, found);
         im->h_prev = 0.0;
         im->has_history = true;
+        im->has_rates = false;
+        im->level_carry = 0;
     }
     /* a state made non-finite from outside (or by the last step) is named before Newton sees it */
     td_status bad = body_check(w, im, err);
@@ -762,7 +809,11 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
 
     const int64_t full = (int64_t)1 << IMPLICIT_LEVELS;
     int64_t pos = 0;
-    int level = 0, max_level = sp->max_halvings < IMPLICIT_LEVELS ? sp->max_halvings : IMPLICIT_LEVELS;
+    int max_level = sp->max_halvings < IMPLICIT_LEVELS ? sp->max_halvings : IMPLICIT_LEVELS;
+    const bool control = sp->error_tolerance > 0.0 && im->nd > 0;
+    /* with error control a step starts at the substep the last one ended with (a substep that the
+       error needed halved is needed so at the next step's start too); without, at dt */
+    int level = control && im->level_carry <= max_level ? im->level_carry : 0;
     td_status st = TD_OK;
     while (pos < full) {
         double t = t_begin + H * (double)pos / (double)full;
@@ -779,7 +830,13 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
             w->profile.calls[TD_STAGE_BROADPHASE]++;
             event = level < max_level && contact_began_deep(w, found, sp->event_depth);
         }
-        if (s != TD_OK || event) {
+        double local_error = 0.0;
+        bool too_coarse = false;
+        if (s == TD_OK && !event && control) {
+            local_error = substep_error(w, im, h);
+            too_coarse = level < max_level && local_error > sp->error_tolerance;
+        }
+        if (s != TD_OK || event || too_coarse) {
             if (s != TD_OK && level >= max_level) {
                 char who[256], load[640] = "";
                 int worst = worst_bodies(w, im, who, sizeof who);
@@ -797,7 +854,8 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
                 break;
             }
             if (s != TD_OK) im->stats.rejected_newton++;
-            else im->stats.rejected_events++;
+            else if (event) im->stats.rejected_events++;
+            else im->stats.rejected_error++;
             substep_restore(w, im);
             level++;
             continue;
@@ -807,13 +865,23 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
         memcpy(im->prev, im->start, (size_t)w->body_count * sizeof *im->prev);
         im->h_prev = w->particles ? 0.0 : h;
         contact_update(w, found);
+        if (control) {
+            td_vec3 *t = im->acc0;
+            im->acc0 = im->acc1, im->acc1 = t;
+            t = im->tq0, im->tq0 = im->tq1, im->tq1 = t;
+            if (im->has_rates && local_error > im->stats.max_error) im->stats.max_error = local_error;
+            im->has_rates = true;
+        }
         /* terrain hook: the soil keeps what the accepted state did to it (its last evaluate) */
         if (w->terrain && (st = soil_commit(w->terrain, w, err)) != TD_OK) break;
         im->stats.substeps++;
         if (level > im->stats.smallest_level) im->stats.smallest_level = level;
         pos += full >> level;
-        /* grow back towards dt where the position is aligned to the larger substep */
-        if (level > 0 && (pos % (full >> (level - 1))) == 0) level--;
+        /* grow back towards dt where the position is aligned to the larger substep; under error
+           control only where the error is below a tenth of the tolerance (BDF2's error grows
+           as h^3: 8x for a doubled substep) */
+        bool may_grow = !control || local_error <= 0.1 * sp->error_tolerance;
+        if (level > 0 && may_grow && (pos % (full >> (level - 1))) == 0) level--;
         w->time = t_begin + H * (double)pos / (double)full;
         if ((st = body_check(w, im, err)) != TD_OK) break;
     }
@@ -822,6 +890,7 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
         w->load[i].alpha = v3_scale(v3_sub(w->state[i].w, w0[i]), 1.0 / H);
     }
     if (st != TD_OK) return st;
+    im->level_carry = level;
     if (w->particles) dem_world_integrate(w);
     im->history_step = w->step + 1;
     return TD_OK;
@@ -848,6 +917,11 @@ void implicit_state_write(const td_implicit *im, const td_world *w, td_state_out
     state_out_f64(out, im->factor_hb);
     state_out_array(out, im->Ax, sizeof *im->Ax, im->Ax ? im->nnz : 0);
     linsolve_state_write(im->ls, out);
+    /* error control: the last accepted rates and the level the next step starts at */
+    state_out_u32(out, im->has_rates);
+    state_out_i64(out, im->level_carry);
+    state_out_array(out, im->acc0, sizeof *im->acc0, im->nd);
+    state_out_array(out, im->tq0, sizeof *im->tq0, im->nd);
 }
 
 td_status implicit_state_read(td_implicit *im, const td_world *w, td_state_in *in, td_error *err)
@@ -899,5 +973,10 @@ td_status implicit_state_read(td_implicit *im, const td_world *w, td_state_in *i
     im->is_analysed = is_analysed && im->nd > 0;
     im->has_factor = has_factor;
     im->factor_hb = factor_hb;
+    im->has_rates = state_in_u32(in) != 0;
+    im->level_carry = (int)state_in_count(in, 0, IMPLICIT_LEVELS, "implicit.level");
+    state_in_array(in, im->acc0, sizeof *im->acc0, im->nd, "implicit.rates");
+    state_in_array(in, im->tq0, sizeof *im->tq0, im->nd, "implicit.torques");
+    if (!state_in_ok(in)) return TD_ERR_INPUT;
     return TD_OK;
 }

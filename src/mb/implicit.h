@@ -28,11 +28,13 @@ typedef struct td_implicit_stats {
     int64_t substeps;            /* accepted substeps */
     int64_t rejected_events;     /* substeps redone because a contact began too deep in them */
     int64_t rejected_newton;     /* substeps redone because Newton did not converge */
+    int64_t rejected_error;      /* substeps redone because their local error exceeded error_tolerance */
     int64_t iterations;          /* Newton iterations (each one residual and one solve) */
     int64_t jacobians;           /* Jacobian assemblies (each one numeric factorisation) */
     int64_t analyses;            /* symbolic analyses (the block pattern grew) */
     int smallest_level;          /* the deepest halving used: smallest substep dt / 2^level */
     double max_correction;       /* m/s the largest last Newton correction of an accepted substep */
+    double max_error;            /* m/s the largest local error estimate of an accepted substep (error control) */
 } td_implicit_stats;
 td_implicit_stats implicit_stats(const td_implicit *im);
 

@@ -56,6 +56,7 @@ td_implicit_spec td_implicit_spec_default(void)
     s.max_iterations = 12;
     s.event_depth = 2e-6;
     s.max_halvings = 14;
+    s.error_tolerance = 0.0;
     return s;
 }
 
@@ -499,11 +500,14 @@ td_integrator_report world_integrator_report(const td_world *w)
     r.name = w->spec.integrator == TD_INTEGRATOR_IMPLICIT ? "implicit" : "explicit";
     r.explicit_limit = TD_DT_SAFETY * w->critical_dt;
     r.tolerance = w->spec.implicit.tolerance;
+    r.error_tolerance = w->spec.implicit.error_tolerance;
     if (w->implicit) {
         td_implicit_stats s = implicit_stats(w->implicit);
         r.substeps = s.substeps;
         r.rejected_events = s.rejected_events;
         r.rejected_newton = s.rejected_newton;
+        r.rejected_error = s.rejected_error;
+        r.max_error = s.max_error;
         r.iterations = s.iterations;
         r.jacobians = s.jacobians;
         r.analyses = s.analyses;

@@ -75,12 +75,15 @@ typedef struct td_integrator_report {
     int64_t substeps;            /* implicit: accepted substeps (= steps when none was split) */
     int64_t rejected_events;     /* implicit: substeps redone because a contact began too deep */
     int64_t rejected_newton;     /* implicit: substeps redone because Newton did not converge */
+    int64_t rejected_error;      /* implicit: substeps redone because their local error was too large */
     int64_t iterations;          /* implicit: Newton iterations */
     int64_t jacobians;           /* implicit: Jacobian assemblies and factorisations */
     int64_t analyses;            /* implicit: symbolic analyses (the block pattern grew) */
     double smallest_substep;     /* s  implicit: the smallest substep taken */
     double max_correction;       /* m/s implicit: the largest final Newton correction accepted */
     double tolerance;            /* m/s implicit: Newton's tolerance */
+    double error_tolerance;      /* m/s implicit: the local error control's tolerance (0: off) */
+    double max_error;            /* m/s implicit: the largest local error estimate accepted */
     double explicit_limit;       /* s  the step an explicit run would need (20 % of the critical time) */
     bool is_implicit_active;     /* the implicit integrator steps this world (implicit, with bodies):
                                     the implicit counts above are its */
