@@ -592,10 +592,16 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
         im->is_analysed = true;
     }
 
-    /* modified Newton across substeps: the last factorisation serves while it was made for this hb
-       and on this pattern, and while the corrections shrink fast enough */
     double prev_norm = INFINITY;
-    bool want_jac = !(im->has_factor && im->factor_hb == hb);
+    /* modified Newton across substeps: the last factorisation serves while it was made for this hb
+       and on this pattern, and while the corrections shrink fast enough. Under error control the
+       substep changes size at every level change (and hb again one substep later, when the BDF2
+       ratio returns to 1), so there it also serves for an hb within a factor of 2 of its own: the
+       contraction test below refreshes it where that is not good enough (weeder g5, 3.5 s: 29 165
+       -> 11 365 factorisations, 21 % more iterations, 15 % less time) */
+    double r = im->has_factor ? hb / im->factor_hb : 0.0;
+    bool kept = im->has_factor && (im->factor_hb == hb || (sp->error_tolerance > 0.0 && r >= 0.5 && r <= 2.0));
+    bool want_jac = !kept;
     int since_jac = 0;
     for (int it = 0; it < sp->max_iterations; ++it) {
         set_trial_state(w, im, hb, planar);
