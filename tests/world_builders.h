@@ -4,6 +4,8 @@
 
 #include <stdio.h>
 
+#include "law_hertz.h"
+#include "mb/law.h"
 #include "mb/world.h"
 #include "mb/world_internal.h"
 
