@@ -22,6 +22,11 @@
  * a contact began inside the substep, which is then redone at half the size. That collide is the
  * next substep's, so an accepted substep costs one collision pass.
  *
+ * Local error control (error_tolerance > 0): a converged substep is also compared with the
+ * trapezoid over it (substep_error) and redone at half the size when they differ by more than the
+ * tolerance; substeps then grow back only where the error is well below it, and a step starts at
+ * the level the last one ended with (docs/integrator.md).
+ *
  * Determinism: the pair Jacobians are computed on threads into their own slots and added into the
  * matrix serially in element and contact order, and KLU is serial, so 1 and 2 threads give the
  * same bytes (the contact laws' chunks on threads are pure per point).
@@ -598,7 +603,7 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
        substep changes size at every level change (and hb again one substep later, when the BDF2
        ratio returns to 1), so there it also serves for an hb within a factor of 2 of its own: the
        contraction test below refreshes it where that is not good enough (weeder g5, 3.5 s: 29 165
-       -> 11 365 factorisations, 21 % more iterations, 15 % less time) */
+       -> 11 396 factorisations, 21 % more iterations, 14 % less time) */
     double r = im->has_factor ? hb / im->factor_hb : 0.0;
     bool kept = im->has_factor && (im->factor_hb == hb || (sp->error_tolerance > 0.0 && r >= 0.5 && r <= 2.0));
     bool want_jac = !kept;
