@@ -32,6 +32,9 @@
 #include "soil.h"
 
 #include <math.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -52,19 +55,27 @@ typedef struct soil_tile {
     double zp[SOIL_TILE_NODES];      /* m  plastic sinkage, row-major in (iy, ix) within the tile */
 } soil_tile;
 
-/* A node under a body at the trial state. */
+/* A node under a body at the trial state. Only the thread of the body's footprint and forces
+   reads and writes it (the serial passes read the compact copies below): a line of it read by
+   another core is a line the next evaluation's stores must take back, ~100 ns each (docs/soil.md,
+   "Two threads"). */
 typedef struct soil_hit {
     int32_t ix, iy;          /* node indices */
     int32_t shape;           /* index into soil->shapes */
-    int32_t patch;           /* union-find root (step 2), then the patch's b index */
     double z;                /* m    sinkage below the original surface */
     double zp;               /* m    committed plastic sinkage */
     double zdot;             /* m/s  sinkage rate (> 0 sinking) */
     double b;                /* m    patch size of the node's patch */
     td_vec3 X;               /* m    where the vertical line enters the shape (world) */
     td_vec3 n;               /* 1    the shape's outward normal there */
-    td_soil_node_state st;   /* the pressure state (step 4) */
 } soil_hit;
+
+/* A node the last evaluation found on Bekker's curve: what the commit yields it by, in hit order. */
+typedef struct soil_yield {
+    int32_t ix, iy;          /* node indices */
+    double z;                /* m    sinkage */
+    double p_bekker;         /* Pa   the loading curve there */
+} soil_yield;
 
 typedef struct soil_shape {
     int32_t shape;           /* world shape index */
@@ -86,7 +97,10 @@ typedef struct soil_body {
     int32_t body;                    /* world body index */
     int32_t shape_first, shape_count;/* its shapes in soil->shapes */
     soil_hit *hits;                  /* this evaluation's nodes under it */
+    int32_t *hit_xy;                 /* and their (ix, iy), for the labelling (step 2) */
     int hit_count, hit_capacity;
+    soil_yield *yields;              /* its hits on the loading curve (step 4), for the commit */
+    int yield_count, yield_capacity;
     double *wz;                      /* window scratch: lowest z per node (m) */
     int32_t *wshape;                 /* and the soil shape giving it */
     td_vec3 *wn;                     /* and that shape's normal */
@@ -120,8 +134,10 @@ struct td_terrain {
     int32_t *jac_bodies;             /* bodies with a Jacobian at the last want_jac evaluation */
     int jac_count;
 
-    /* step 2 scratch: all hits, a map of their nodes, the patches found by flood fill */
-    int32_t *hit_body, *hit_index;   /* global hit k -> body, index in it */
+    /* step 2 scratch: all hits (global hit k: the bodies' hits in body order), a map of their
+       nodes, the patches found by flood fill */
+    int32_t *hit_k0;                 /* per body: its first global hit */
+    int64_t *split_w;                /* prefix sums of the bodies' work, for body_thread */
     int32_t *hit_xy;                 /* global hit k -> its node (ix, iy), packed for the lookups */
     int32_t *first;                  /* global hit k -> the first hit at its node (a node under two
                                         bodies is one node, one patch) */
@@ -286,6 +302,8 @@ void soil_destroy(td_soil *s)
     if (!s) return;
     for (int i = 0; i < s->body_count; ++i) {
         td_free(s->bodies[i].hits);
+        td_free(s->bodies[i].hit_xy);
+        td_free(s->bodies[i].yields);
         td_free(s->bodies[i].wz);
         td_free(s->bodies[i].wshape);
         td_free(s->bodies[i].wn);
@@ -295,8 +313,8 @@ void soil_destroy(td_soil *s)
     td_free(s->jac_bodies);
     td_free(s->tiles);
     td_free(s->table);
-    td_free(s->hit_body);
-    td_free(s->hit_index);
+    td_free(s->hit_k0);
+    td_free(s->split_w);
     td_free(s->hit_xy);
     td_free(s->first);
     td_free(s->cell_of);
@@ -354,6 +372,10 @@ td_status soil_finalize(td_soil *s, td_world *w, td_error *err)
                                 "handles per body: split it or filter some with category/mask",
                                 w->bodies[s->bodies[b].body].name, s->bodies[b].shape_count);
     s->jac_bodies = td_alloc((size_t)(s->body_count > 0 ? s->body_count : 1) * sizeof *s->jac_bodies);
+    td_free(s->hit_k0);
+    s->hit_k0 = td_calloc((size_t)s->body_count + 1, sizeof *s->hit_k0);
+    td_free(s->split_w);
+    s->split_w = td_calloc((size_t)s->body_count + 1, sizeof *s->split_w);
     s->sink_bound = 0.0;
     for (int i = 0; i < s->shape_count; ++i) {
         const td_shape_spec *g = &w->shapes[s->shapes[i].shape].geom;
@@ -413,6 +435,7 @@ static inline int shape_ray(const td_shape_spec *g, td_vec3 c, td_mat3 R, double
 static void body_footprint(td_soil *s, const td_world *w, soil_body *sb)
 {
     sb->hit_count = 0;
+    sb->yield_count = 0;
     sb->is_clipped = false;
     sb->needs_patches = false;
     const double h = s->h, z0 = s->spec.surface_z, top = z0 + s->pile_max, b_given = s->spec.plate_width;
@@ -483,7 +506,12 @@ static void body_footprint(td_soil *s, const td_world *w, soil_body *sb)
                 }
             }
     }
-    TD_RESERVE(sb->hits, sb->hit_capacity, cells);  /* at most a hit per window node */
+    if (cells > sb->hit_capacity) {  /* at most a hit per window node */
+        int cap = td_grow_capacity(sb->hit_capacity, cells);
+        sb->hits = td_realloc(sb->hits, (size_t)cap * sizeof *sb->hits);
+        sb->hit_xy = td_realloc(sb->hit_xy, (size_t)cap * 2 * sizeof *sb->hit_xy);
+        sb->hit_capacity = cap;
+    }
     double nz_of_inv = 0.0, minus_inv_nz = 0.0;
     for (int iy = 0; iy < ny; ++iy) {
         int32_t gy = wy0 + iy, ty = floor_div16(gy), tile_x = INT32_MIN;
@@ -496,6 +524,7 @@ static void body_footprint(td_soil *s, const td_world *w, soil_body *sb)
             double zp = tile ? tile->zp[(gy - ty * SOIL_TILE) * SOIL_TILE + (gx - tx * SOIL_TILE)] : 0.0;
             double z = z0 - sb->wz[cell];
             if (!(z > zp)) continue;
+            sb->hit_xy[2 * sb->hit_count] = gx, sb->hit_xy[2 * sb->hit_count + 1] = gy;
             soil_hit *ht = &sb->hits[sb->hit_count++];
             ht->ix = gx, ht->iy = gy;
             ht->shape = sb->wshape[cell];
@@ -524,11 +553,6 @@ static inline uint32_t node_hash(int32_t ix, int32_t iy)
     return h ^ (h >> 16);
 }
 
-static inline const soil_hit *global_hit(const td_soil *s, int k)
-{
-    return &s->bodies[s->hit_body[k]].hits[s->hit_index[k]];
-}
-
 /* first global hit at node (ix, iy), or -1 */
 static int32_t node_lookup(const td_soil *s, int32_t ix, int32_t iy)
 {
@@ -540,8 +564,7 @@ static int32_t node_lookup(const td_soil *s, int32_t ix, int32_t iy)
     for (uint32_t k = node_hash(ix, iy) & mask;; k = (k + 1u) & mask) {
         int32_t g = s->node_table[k];
         if (g < 0) return -1;
-        const soil_hit *h = global_hit(s, g);
-        if (h->ix == ix && h->iy == iy) return g;
+        if (s->hit_xy[2 * g] == ix && s->hit_xy[2 * g + 1] == iy) return g;
     }
 }
 
@@ -572,19 +595,18 @@ static inline __attribute__((always_inline)) void flood_patches(td_soil *s, int 
 }
 
 /* The contact patches of all hits and each one's b = 2 A / P (A = nodes h^2, P = edges to nodes out
-   of contact h), by flood fill over the node map; hits whose b is set already (held over the step)
-   keep it. */
+   of contact h), by flood fill over the node map: global hit k's patch is patch_of[first[k]]
+   (body_forces reads it for the hits without a b). Reads only the bodies' hit_xy. */
 static void patches(td_soil *s)
 {
     int total = 0;
-    for (int b = 0; b < s->body_count; ++b) total += s->bodies[b].hit_count;
+    for (int b = 0; b < s->body_count; ++b) s->hit_k0[b] = total, total += s->bodies[b].hit_count;
+    s->hit_k0[s->body_count] = total;
     s->contact_nodes = total;
     s->patches = 0;
     if (total == 0) return;
     if (total > s->global_capacity) {
         int cap = td_grow_capacity(s->global_capacity, total);
-        s->hit_body = td_realloc(s->hit_body, (size_t)cap * sizeof *s->hit_body);
-        s->hit_index = td_realloc(s->hit_index, (size_t)cap * sizeof *s->hit_index);
         s->hit_xy = td_realloc(s->hit_xy, (size_t)cap * 2 * sizeof *s->hit_xy);
         s->first = td_realloc(s->first, (size_t)cap * sizeof *s->first);
         s->cell_of = td_realloc(s->cell_of, (size_t)cap * sizeof *s->cell_of);
@@ -595,16 +617,17 @@ static void patches(td_soil *s)
     }
     int k = 0;
     int32_t x0 = INT32_MAX, x1 = INT32_MIN, y0 = INT32_MAX, y1 = INT32_MIN;
-    for (int b = 0; b < s->body_count; ++b)
-        for (int i = 0; i < s->bodies[b].hit_count; ++i, ++k) {
-            const soil_hit *h = &s->bodies[b].hits[i];
-            s->hit_body[k] = b, s->hit_index[k] = i;
-            s->hit_xy[2 * k] = h->ix, s->hit_xy[2 * k + 1] = h->iy;
-            if (h->ix < x0) x0 = h->ix;
-            if (h->ix > x1) x1 = h->ix;
-            if (h->iy < y0) y0 = h->iy;
-            if (h->iy > y1) y1 = h->iy;
+    for (int b = 0; b < s->body_count; ++b) {
+        const soil_body *sb = &s->bodies[b];
+        memcpy(s->hit_xy + 2 * k, sb->hit_xy, (size_t)sb->hit_count * 2 * sizeof *s->hit_xy);
+        for (int i = 0; i < sb->hit_count; ++i, ++k) {
+            int32_t ix = sb->hit_xy[2 * i], iy = sb->hit_xy[2 * i + 1];
+            if (ix < x0) x0 = ix;
+            if (ix > x1) x1 = ix;
+            if (iy < y0) y0 = iy;
+            if (iy > y1) y1 = iy;
         }
+    }
     /* the node map: the hits' bounding box (one row and column more each side) as a dense grid when
        it is at most a few times the hits (a vehicle's tracks), else the hash (bodies far apart) */
     double cells = (double)(x1 - x0 + 3) * (double)(y1 - y0 + 3);
@@ -636,17 +659,16 @@ static void patches(td_soil *s)
         for (int i = 0; i < s->node_table_size; ++i) s->node_table[i] = -1;
         uint32_t mask = (uint32_t)s->node_table_size - 1u;
         for (k = 0; k < total; ++k) {
-            const soil_hit *h = global_hit(s, k);
+            int32_t ix = s->hit_xy[2 * k], iy = s->hit_xy[2 * k + 1];
             s->first[k] = k;
-            uint32_t slot = node_hash(h->ix, h->iy) & mask;
+            uint32_t slot = node_hash(ix, iy) & mask;
             for (;; slot = (slot + 1u) & mask) {
                 int32_t g = s->node_table[slot];
                 if (g < 0) {
                     s->node_table[slot] = k;
                     break;
                 }
-                const soil_hit *o = global_hit(s, g);
-                if (o->ix == h->ix && o->iy == h->iy) {
+                if (s->hit_xy[2 * g] == ix && s->hit_xy[2 * g + 1] == iy) {
                     s->first[k] = g;
                     break;
                 }
@@ -656,12 +678,6 @@ static void patches(td_soil *s)
     for (k = 0; k < total; ++k) s->patch_of[k] = -1;
     if (s->dnx > 0) flood_patches(s, total, true);
     else flood_patches(s, total, false);
-    k = 0;
-    for (int b = 0; b < s->body_count; ++b)
-        for (int i = 0; i < s->bodies[b].hit_count; ++i, ++k) {
-            soil_hit *h = &s->bodies[b].hits[i];
-            if (h->b == 0.0) h->b = s->patch_b[s->patch_of[s->first[k]]];
-        }
 }
 
 /* ---- step 4: forces ------------------------------------------------------------------------------- */
@@ -686,13 +702,18 @@ static void body_forces(td_soil *s, const td_world *w, soil_body *sb, bool want_
     /* the divisions for Bekker's modulus and the normal's vertical part repeat along a shape's
        nodes (one b, one face): made when they change */
     double b_of_k = -1.0, k = 0.0, nz_of_inv = 0.0, inv_nz = 0.0;
+    TD_RESERVE(sb->yields, sb->yield_capacity, sb->hit_count);
+    sb->yield_count = 0;
+    const int32_t k0 = s->hit_k0[sb - s->bodies];  /* its first global hit, when it was labelled */
     for (int i = 0; i < sb->hit_count; ++i) {
         soil_hit *ht = &sb->hits[i];
         soil_shape *ss = &s->shapes[ht->shape];
+        if (ht->b == 0.0) ht->b = s->patch_b[s->patch_of[s->first[k0 + i]]];  /* labelled (step 2) */
         if (ss->b_last == 0.0) ss->b_last = ht->b;  /* the b of the shape's first hit (its own body's) */
         if (ht->b != b_of_k) b_of_k = ht->b, k = soil_bekker_modulus(p, ht->b);
-        ht->st = soil_node_pressure(p, &s->pw, k, ht->z, ht->zp, ht->zdot, sb->has_jac);
-        double pr = ht->st.p;
+        const td_soil_node_state st = soil_node_pressure(p, &s->pw, k, ht->z, ht->zp, ht->zdot, sb->has_jac);
+        if (st.is_plastic) sb->yields[sb->yield_count++] = (soil_yield){ht->ix, ht->iy, ht->z, st.p_bekker};
+        double pr = st.p;
         if (!(pr > 0.0)) continue;
         td_vec3 n = ht->n;
         const double nz = soil_face_nz(n.z);
@@ -729,7 +750,7 @@ static void body_forces(td_soil *s, const td_world *w, soil_body *sb, bool want_
             dzd[6 + k] = -v3_comp(n, k) / nz;
             dzd[9 + k] = -v3_comp(rn, k) / nz;
         }
-        for (int k = 0; k < 12; ++k) dp[k] = ht->st.dp_dz * dz[k] + ht->st.dp_dzdot * dzd[k];
+        for (int k = 0; k < 12; ++k) dp[k] = st.dp_dz * dz[k] + st.dp_dzdot * dzd[k];
         /* dm/dtheta for a body-fixed normal: (I - m e_z^T)(-[n]x)/n_z (steep: n_z held) */
         td_mat3 P = is_steep ? m3_identity() : m3_sub(m3_identity(), m3_outer(m, v3(0.0, 0.0, 1.0)));
         td_mat3 dm = m3_scale(m3_mul(P, m3_skew(n)), -1.0 / nz);
@@ -802,42 +823,77 @@ static void body_shear(td_soil *s, const td_world *w, const soil_body *sb, doubl
     }
 }
 
+/* Step 1 and, once the body's hits have their b, 3 and 4 and the b held for the step's iterates
+   (each shape's b_hold, written by the thread that owns the body, as its other fields). */
+static void body_finish(td_soil *s, const td_world *w, soil_body *sb, double h, bool want_jac)
+{
+    body_shear(s, w, sb, h);
+    body_forces(s, w, sb, want_jac);
+    for (int k = 0; k < sb->shape_count; ++k) {
+        soil_shape *ss = &s->shapes[sb->shape_first + k];
+        if (s->is_fresh || ss->b_hold == 0.0) ss->b_hold = ss->b_last;
+    }
+}
+
+/* The thread of body b among nt: the bodies split into contiguous runs of about equal work (its
+   hits at the last evaluation plus a share for its window: split_w is their prefix sum), the same
+   run for the footprints and the forces and, as the hits change little between evaluations, from
+   one evaluation to the next. So a body's hits are written and read by one core: a line of them
+   the other core has read costs the writer ~100 ns to take back (docs/soil.md, "Two threads"),
+   which dynamic scheduling paid on every body that changed threads. */
+static inline int body_thread(const td_soil *s, int b, int nt)
+{
+    int64_t total = s->split_w[s->body_count], mid2 = s->split_w[b] + s->split_w[b + 1];  /* twice its middle */
+    int t = total > 0 ? (int)(mid2 * nt / (2 * total)) : 0;
+    return t < nt ? t : nt - 1;
+}
+
 void soil_evaluate(td_soil *s, td_world *w, double h, bool want_jac)
 {
     s->h_step = h;
-    /* 1. footprints, per body on threads (each writes only its own hits and shapes; tiles are only
-       read); a body whose hits all have their b (given, or held over the step) goes on at once to
-       its shear (3) and forces (4), while its hits are in the cache: the same sums in the same
-       order as when they come after step 2 */
-#pragma omp parallel for schedule(dynamic, 4) if (s->body_count >= 8 && s->contact_nodes >= SOIL_PARALLEL_NODES)
-    for (int b = 0; b < s->body_count; ++b) {
-        soil_body *sb = &s->bodies[b];
-        body_footprint(s, w, sb);
-        if (sb->needs_patches) continue;
-        body_shear(s, w, sb, h);
-        body_forces(s, w, sb, want_jac);
-    }
-    /* 2. patches and their b; within a step (between commits) a shape keeps the b it had first, so
-       the labelling is needed only when a shape without one touches the soil (the footprint set the
-       b of every hit that has one); with Bekker's b given there are no patches to label
-       (bulldozing labels them itself when on) */
+    for (int b = 0; b < s->body_count; ++b) s->split_w[b + 1] = s->split_w[b] + s->bodies[b].hit_count + 32;
     bool need = false;
-    int total = 0;
-    for (int b = 0; b < s->body_count; ++b) total += s->bodies[b].hit_count, need |= s->bodies[b].needs_patches;
-    if (s->spec.plate_width > 0.0) s->patches = 0;
-    else if (s->is_fresh && total == 0) need = true;  /* (no hits: no patches, counted so) */
-    if (need) patches(s);
-    else s->contact_nodes = total;
-    s->is_map_stale = !need;
-    /* 3. and 4. for the bodies that waited for their b, per body on threads */
-    if (need) {
-#pragma omp parallel for schedule(dynamic, 4) if (s->body_count >= 8 && s->contact_nodes >= SOIL_PARALLEL_NODES)
+    /* One parallel region (a fork and join of the team costs a few us, the labelling between the
+       passes is a barrier instead); each body on its thread (body_thread). */
+#pragma omp parallel if (s->body_count >= 8 && s->contact_nodes >= SOIL_PARALLEL_NODES)
+    {
+#ifdef _OPENMP
+        const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+#else
+        const int t = 0, nt = 1;
+#endif
+        /* 1. footprints (each thread writes only its bodies' hits and shapes; tiles are only read);
+           a body whose hits all have their b (given, or held over the step) goes on at once to
+           its shear (3) and forces (4), while its hits are in the cache: the same sums in the same
+           order as when they come after step 2 */
         for (int b = 0; b < s->body_count; ++b) {
+            if (body_thread(s, b, nt) != t) continue;
             soil_body *sb = &s->bodies[b];
-            if (!sb->needs_patches) continue;
-            body_shear(s, w, sb, h);
-            body_forces(s, w, sb, want_jac);
+            body_footprint(s, w, sb);
+            if (!sb->needs_patches) body_finish(s, w, sb, h, want_jac);
         }
+#pragma omp barrier
+        /* 2. patches and their b; within a step (between commits) a shape keeps the b it had
+           first, so the labelling is needed only when a shape without one touches the soil (the
+           footprint set the b of every hit that has one); with Bekker's b given there are no
+           patches to label (bulldozing labels them itself when on) */
+#pragma omp single
+        {
+            int total = 0;
+            for (int b = 0; b < s->body_count; ++b) total += s->bodies[b].hit_count, need |= s->bodies[b].needs_patches;
+            if (s->spec.plate_width > 0.0) s->patches = 0;
+            else if (s->is_fresh && total == 0) need = true;  /* (no hits: no patches, counted so) */
+            if (need) patches(s);
+            else s->contact_nodes = total;
+            s->is_map_stale = !need;
+        }
+        /* 3. and 4. for the bodies that waited for their b */
+        if (need)
+            for (int b = 0; b < s->body_count; ++b) {
+                if (body_thread(s, b, nt) != t) continue;
+                soil_body *sb = &s->bodies[b];
+                if (sb->needs_patches) body_finish(s, w, sb, h, want_jac);
+            }
     }
     /* 5. onto the bodies, in body order */
     s->jac_count = 0;
@@ -850,8 +906,6 @@ void soil_evaluate(td_soil *s, td_world *w, double h, bool want_jac)
         l->contact_force = v3_add(l->contact_force, sb->force);
         if (sb->has_jac && w->bodies[sb->body].kind == TD_BODY_DYNAMIC) s->jac_bodies[s->jac_count++] = b;
     }
-    for (int i = 0; i < s->shape_count; ++i)
-        if (s->is_fresh || s->shapes[i].b_hold == 0.0) s->shapes[i].b_hold = s->shapes[i].b_last;
     s->is_fresh = false;
     s->has_evaluation = true;
 }
@@ -887,9 +941,10 @@ static void bulldoze(td_soil *s, const soil_body *sb, double volume)
 }
 
 /* A node sunk past sink_bound (or to NaN): named with its indices, coordinates and the body. */
-static td_status soil_fault(const td_soil *s, const td_world *w, const soil_hit *ht, double zp, td_error *err)
+static td_status soil_fault(const td_soil *s, const td_world *w, const soil_body *sb, const soil_yield *ht, double zp,
+                            td_error *err)
 {
-    const char *body = w->bodies[s->shapes[ht->shape].body].name;
+    const char *body = w->bodies[sb->body].name;
     if (!isfinite(zp))
         return td_error_set(err, TD_ERR_RUNTIME,
                             "soil node (%d, %d) at (%.4g, %.4g) m under body '%s' got a non-finite sinkage (%g) at "
@@ -920,14 +975,13 @@ td_status soil_commit(td_soil *s, td_world *w, td_error *err)
     for (int b = 0; b < s->body_count; ++b) {
         soil_body *sb = &s->bodies[b];
         double volume = 0.0;
-        for (int i = 0; i < sb->hit_count; ++i) {
-            const soil_hit *ht = &sb->hits[i];
-            if (!ht->st.is_plastic) continue;
-            double zp = soil_plastic_sinkage(&s->spec.params, ht->z, ht->st.p_bekker);
-            if (!(zp <= s->sink_bound)) return soil_fault(s, w, ht, zp, err);
-            int32_t tx = floor_div16(ht->ix), ty = floor_div16(ht->iy);
+        for (int i = 0; i < sb->yield_count; ++i) {  /* the compact list, not the hits (soil_hit) */
+            const soil_yield *y = &sb->yields[i];
+            double zp = soil_plastic_sinkage(&s->spec.params, y->z, y->p_bekker);
+            if (!(zp <= s->sink_bound)) return soil_fault(s, w, sb, y, zp, err);
+            int32_t tx = floor_div16(y->ix), ty = floor_div16(y->iy);
             if (tx != tile_x || ty != tile_y) tile = (int32_t)(tile_get(s, tx, ty) - s->tiles), tile_x = tx, tile_y = ty;
-            double *slot = &s->tiles[tile].zp[(ht->iy - ty * SOIL_TILE) * SOIL_TILE + (ht->ix - tx * SOIL_TILE)];
+            double *slot = &s->tiles[tile].zp[(y->iy - ty * SOIL_TILE) * SOIL_TILE + (y->ix - tx * SOIL_TILE)];
             if (zp > *slot) {
                 volume += (zp - *slot) * A;
                 *slot = zp;
