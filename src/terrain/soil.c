@@ -62,12 +62,14 @@ typedef struct soil_tile {
 typedef struct soil_hit {
     int32_t ix, iy;          /* node indices */
     int32_t shape;           /* index into soil->shapes */
+    int32_t is_plastic;      /* 1: on the loading curve at the last evaluation (step 4) */
     double z;                /* m    sinkage below the original surface */
     double zp;               /* m    committed plastic sinkage */
     double zdot;             /* m/s  sinkage rate (> 0 sinking) */
     double b;                /* m    patch size of the node's patch */
     td_vec3 X;               /* m    where the vertical line enters the shape (world) */
     td_vec3 n;               /* 1    the shape's outward normal there */
+    double p_bekker;         /* Pa   the loading curve at z (step 4, for the commit) */
 } soil_hit;
 
 /* A node the last evaluation found on Bekker's curve: what the commit yields it by, in hit order. */
@@ -98,6 +100,7 @@ typedef struct soil_body {
     int32_t shape_first, shape_count;/* its shapes in soil->shapes */
     soil_hit *hits;                  /* this evaluation's nodes under it */
     int32_t *hit_xy;                 /* and their (ix, iy), for the labelling (step 2) */
+    int32_t hit_box[4];              /* their x min, x max, y min, y max (with hits) */
     int hit_count, hit_capacity;
     soil_yield *yields;              /* its hits on the loading curve (step 4), for the commit */
     int yield_count, yield_capacity;
@@ -139,10 +142,11 @@ struct td_terrain {
     int32_t *hit_k0;                 /* per body: its first global hit */
     int64_t *split_w;                /* prefix sums of the bodies' work, for body_thread */
     int32_t *hit_xy;                 /* global hit k -> its node (ix, iy), packed for the lookups */
-    int32_t *first;                  /* global hit k -> the first hit at its node (a node under two
-                                        bodies is one node, one patch) */
-    int32_t *cell_of;                /* global hit k -> its cell of the dense map */
-    int32_t *patch_of;               /* first hit k -> its patch (-1: not reached yet) */
+    int32_t *first;                  /* hash map: global hit k -> the first hit at its node (a node
+                                        under two bodies is one node, one patch) */
+    int32_t *cell_of;                /* dense map: global hit k -> its cell */
+    int32_t *patch_of;               /* hash map: first hit k -> its patch (-1: not reached yet) */
+    int32_t *hit_patch;              /* global hit k -> its patch: what the bodies' threads read */
     int32_t *stack;                  /* the flood fill's */
     double *patch_b;                 /* m  per patch: 2 A / P */
     int32_t *node_table;             /* hash of node keys -> first global hit, size node_table_size */
@@ -319,6 +323,7 @@ void soil_destroy(td_soil *s)
     td_free(s->first);
     td_free(s->cell_of);
     td_free(s->patch_of);
+    td_free(s->hit_patch);
     td_free(s->stack);
     td_free(s->patch_b);
     td_free(s->node_table);
@@ -524,7 +529,6 @@ static void body_footprint(td_soil *s, const td_world *w, soil_body *sb)
             double zp = tile ? tile->zp[(gy - ty * SOIL_TILE) * SOIL_TILE + (gx - tx * SOIL_TILE)] : 0.0;
             double z = z0 - sb->wz[cell];
             if (!(z > zp)) continue;
-            sb->hit_xy[2 * sb->hit_count] = gx, sb->hit_xy[2 * sb->hit_count + 1] = gy;
             soil_hit *ht = &sb->hits[sb->hit_count++];
             ht->ix = gx, ht->iy = gy;
             ht->shape = sb->wshape[cell];
@@ -543,6 +547,17 @@ static void body_footprint(td_soil *s, const td_world *w, soil_body *sb)
             s->shapes[ht->shape].contact_count++;
         }
     }
+    /* the labelling's copy, in a loop of its own: its lines were read by the labelling's thread, and
+       a store to such a line waits ~100 ns for it to come back; a store among the hits' would hold
+       up all the stores behind it, in a tight loop many are in flight at once */
+    int32_t bx0 = INT32_MAX, bx1 = INT32_MIN;
+    for (int i = 0; i < sb->hit_count; ++i) {
+        int32_t ix = sb->hits[i].ix;
+        sb->hit_xy[2 * i] = ix, sb->hit_xy[2 * i + 1] = sb->hits[i].iy;
+        bx0 = ix < bx0 ? ix : bx0, bx1 = ix > bx1 ? ix : bx1;
+    }
+    if (sb->hit_count > 0)  /* hits run along rows of increasing y */
+        sb->hit_box[0] = bx0, sb->hit_box[1] = bx1, sb->hit_box[2] = sb->hits[0].iy, sb->hit_box[3] = sb->hits[sb->hit_count - 1].iy;
 }
 
 /* ---- step 2: patches ------------------------------------------------------------------------------ */
@@ -553,13 +568,9 @@ static inline uint32_t node_hash(int32_t ix, int32_t iy)
     return h ^ (h >> 16);
 }
 
-/* first global hit at node (ix, iy), or -1 */
-static int32_t node_lookup(const td_soil *s, int32_t ix, int32_t iy)
+/* The hash map (bodies far apart): the first global hit at node (ix, iy), or -1 */
+static int32_t hash_lookup(const td_soil *s, int32_t ix, int32_t iy)
 {
-    if (s->dnx > 0) {
-        uint32_t x = (uint32_t)(ix - s->dx0), y = (uint32_t)(iy - s->dy0);
-        return x < (uint32_t)s->dnx && y < (uint32_t)s->dny ? s->dense[(size_t)y * s->dnx + x] : -1;
-    }
     uint32_t mask = (uint32_t)s->node_table_size - 1u;
     for (uint32_t k = node_hash(ix, iy) & mask;; k = (k + 1u) & mask) {
         int32_t g = s->node_table[k];
@@ -568,13 +579,49 @@ static int32_t node_lookup(const td_soil *s, int32_t ix, int32_t iy)
     }
 }
 
-/* The flood fill of patches(): from each first hit not yet reached, the nodes 4-connected to it
-   through the map (dense: a constant at each call, so that the neighbour lookup is the grid's
-   index arithmetic), counting A (nodes) and P (edges to nodes out of contact). */
-static inline __attribute__((always_inline)) void flood_patches(td_soil *s, int total, const bool dense)
+/* Whether node (ix, iy) is under a body at the last labelling (either map) */
+static bool node_in_contact(const td_soil *s, int32_t ix, int32_t iy)
+{
+    if (s->dnx > 0) {
+        uint32_t x = (uint32_t)(ix - s->dx0), y = (uint32_t)(iy - s->dy0);
+        return x < (uint32_t)s->dnx && y < (uint32_t)s->dny && s->dense[(size_t)y * s->dnx + x] != -1;
+    }
+    return hash_lookup(s, ix, iy) >= 0;
+}
+
+/* The flood fill over the dense map, by cells: a cell holds -1 (no contact node), a hit >= 0 (a
+   contact node not reached yet) or -2 - patch (reached), so a node under two bodies is one node
+   and no other array is looked up per neighbour. From each hit's cell not reached yet, in hit
+   order, the cells 4-connected to it, counting A (cells) and P (edges to cells out of contact). */
+static void flood_dense(td_soil *s, int total)
+{
+    int32_t *d = s->dense, *stack = s->stack;
+    const int32_t step[4] = {1, -1, s->dnx, -s->dnx};
+    for (int k = 0; k < total; ++k) {
+        int32_t c0 = s->cell_of[k];
+        if (d[c0] < 0) continue;
+        int32_t patch = s->patches++, code = -2 - patch, top = 0, area = 0, edges = 0;
+        d[c0] = code;
+        stack[top++] = c0;
+        while (top > 0) {
+            int32_t c = stack[--top];
+            ++area;
+            for (int q = 0; q < 4; ++q) {
+                int32_t o = c + step[q], v = d[o];
+                if (v == -1) ++edges;
+                else if (v >= 0) d[o] = code, stack[top++] = o;
+            }
+        }
+        s->patch_b[patch] = edges > 0 ? 2.0 * area * s->h / edges : s->h;
+    }
+    for (int k = 0; k < total; ++k) s->hit_patch[k] = -2 - d[s->cell_of[k]];
+}
+
+/* The same over the hash map, by first hits (first[k]: the first hit at k's node) */
+static void flood_hash(td_soil *s, int total)
 {
     static const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
-    const int32_t step[4] = {1, -1, s->dnx, -s->dnx};
+    for (int k = 0; k < total; ++k) s->patch_of[k] = -1;
     for (int k = 0; k < total; ++k) {
         if (s->first[k] != k || s->patch_of[k] >= 0) continue;
         int32_t patch = s->patches++, top = 0, area = 0, edges = 0;
@@ -583,55 +630,53 @@ static inline __attribute__((always_inline)) void flood_patches(td_soil *s, int 
         while (top > 0) {
             int32_t g = s->stack[--top];
             ++area;
-            for (int d = 0; d < 4; ++d) {
-                int32_t o = dense ? s->dense[s->cell_of[g] + step[d]]
-                                  : node_lookup(s, s->hit_xy[2 * g] + dx[d], s->hit_xy[2 * g + 1] + dy[d]);
+            for (int q = 0; q < 4; ++q) {
+                int32_t o = hash_lookup(s, s->hit_xy[2 * g] + dx[q], s->hit_xy[2 * g + 1] + dy[q]);
                 if (o < 0) ++edges;
                 else if (s->patch_of[o] < 0) s->patch_of[o] = patch, s->stack[top++] = o;
             }
         }
         s->patch_b[patch] = edges > 0 ? 2.0 * area * s->h / edges : s->h;
     }
+    for (int k = 0; k < total; ++k) s->hit_patch[k] = s->patch_of[s->first[k]];
 }
 
 /* The contact patches of all hits and each one's b = 2 A / P (A = nodes h^2, P = edges to nodes out
-   of contact h), by flood fill over the node map: global hit k's patch is patch_of[first[k]]
-   (body_forces reads it for the hits without a b). Reads only the bodies' hit_xy. */
+   of contact h): global hit k's patch is hit_patch[k] (body_forces reads it for the hits without
+   a b). Reads only the bodies' hit_xy and hit boxes; what the bodies' threads read of it
+   (hit_patch, patch_b) is written in tight loops, the rest is the labelling thread's own. */
 static void patches(td_soil *s)
 {
     int total = 0;
-    for (int b = 0; b < s->body_count; ++b) s->hit_k0[b] = total, total += s->bodies[b].hit_count;
+    int32_t x0 = INT32_MAX, x1 = INT32_MIN, y0 = INT32_MAX, y1 = INT32_MIN;
+    for (int b = 0; b < s->body_count; ++b) {
+        const soil_body *sb = &s->bodies[b];
+        s->hit_k0[b] = total, total += sb->hit_count;
+        if (sb->hit_count == 0) continue;
+        if (sb->hit_box[0] < x0) x0 = sb->hit_box[0];
+        if (sb->hit_box[1] > x1) x1 = sb->hit_box[1];
+        if (sb->hit_box[2] < y0) y0 = sb->hit_box[2];
+        if (sb->hit_box[3] > y1) y1 = sb->hit_box[3];
+    }
     s->hit_k0[s->body_count] = total;
     s->contact_nodes = total;
     s->patches = 0;
     if (total == 0) return;
+    s->dnx = 0;
     if (total > s->global_capacity) {
         int cap = td_grow_capacity(s->global_capacity, total);
         s->hit_xy = td_realloc(s->hit_xy, (size_t)cap * 2 * sizeof *s->hit_xy);
         s->first = td_realloc(s->first, (size_t)cap * sizeof *s->first);
         s->cell_of = td_realloc(s->cell_of, (size_t)cap * sizeof *s->cell_of);
         s->patch_of = td_realloc(s->patch_of, (size_t)cap * sizeof *s->patch_of);
+        s->hit_patch = td_realloc(s->hit_patch, (size_t)cap * sizeof *s->hit_patch);
         s->stack = td_realloc(s->stack, (size_t)cap * sizeof *s->stack);
         s->patch_b = td_realloc(s->patch_b, (size_t)cap * sizeof *s->patch_b);
         s->global_capacity = cap;
     }
-    int k = 0;
-    int32_t x0 = INT32_MAX, x1 = INT32_MIN, y0 = INT32_MAX, y1 = INT32_MIN;
-    for (int b = 0; b < s->body_count; ++b) {
-        const soil_body *sb = &s->bodies[b];
-        memcpy(s->hit_xy + 2 * k, sb->hit_xy, (size_t)sb->hit_count * 2 * sizeof *s->hit_xy);
-        for (int i = 0; i < sb->hit_count; ++i, ++k) {
-            int32_t ix = sb->hit_xy[2 * i], iy = sb->hit_xy[2 * i + 1];
-            if (ix < x0) x0 = ix;
-            if (ix > x1) x1 = ix;
-            if (iy < y0) y0 = iy;
-            if (iy > y1) y1 = iy;
-        }
-    }
     /* the node map: the hits' bounding box (one row and column more each side) as a dense grid when
        it is at most a few times the hits (a vehicle's tracks), else the hash (bodies far apart) */
     double cells = (double)(x1 - x0 + 3) * (double)(y1 - y0 + 3);
-    s->dnx = 0;
     if (cells <= 8.0 * total + 65536.0) {
         s->dx0 = x0 - 1, s->dy0 = y0 - 1;
         s->dnx = x1 - x0 + 3, s->dny = y1 - y0 + 3;
@@ -642,42 +687,50 @@ static void patches(td_soil *s)
             s->dense_capacity = n;
         }
         for (int i = 0; i < n; ++i) s->dense[i] = -1;
-        for (k = 0; k < total; ++k) {
-            int32_t cell = (s->hit_xy[2 * k + 1] - s->dy0) * s->dnx + (s->hit_xy[2 * k] - s->dx0);
-            if (s->dense[cell] < 0) s->dense[cell] = k;
-            s->first[k] = s->dense[cell];
-            s->cell_of[k] = cell;
+        int k = 0;
+        for (int b = 0; b < s->body_count; ++b) {
+            const soil_body *sb = &s->bodies[b];
+            for (int i = 0; i < sb->hit_count; ++i, ++k) {
+                int32_t cell = (sb->hit_xy[2 * i + 1] - s->dy0) * s->dnx + (sb->hit_xy[2 * i] - s->dx0);
+                s->dense[cell] = k;
+                s->cell_of[k] = cell;
+            }
         }
-    } else {
-        int size = 64;
-        while (size < 2 * total) size *= 2;
-        if (size > s->node_table_size) {
-            td_free(s->node_table);
-            s->node_table = td_alloc((size_t)size * sizeof *s->node_table);
-            s->node_table_size = size;
-        }
-        for (int i = 0; i < s->node_table_size; ++i) s->node_table[i] = -1;
-        uint32_t mask = (uint32_t)s->node_table_size - 1u;
-        for (k = 0; k < total; ++k) {
-            int32_t ix = s->hit_xy[2 * k], iy = s->hit_xy[2 * k + 1];
-            s->first[k] = k;
-            uint32_t slot = node_hash(ix, iy) & mask;
-            for (;; slot = (slot + 1u) & mask) {
-                int32_t g = s->node_table[slot];
-                if (g < 0) {
-                    s->node_table[slot] = k;
-                    break;
-                }
-                if (s->hit_xy[2 * g] == ix && s->hit_xy[2 * g + 1] == iy) {
-                    s->first[k] = g;
-                    break;
-                }
+        flood_dense(s, total);
+        return;
+    }
+    int k = 0;
+    for (int b = 0; b < s->body_count; ++b) {
+        const soil_body *sb = &s->bodies[b];
+        memcpy(s->hit_xy + 2 * k, sb->hit_xy, (size_t)sb->hit_count * 2 * sizeof *s->hit_xy);
+        k += sb->hit_count;
+    }
+    int size = 64;
+    while (size < 2 * total) size *= 2;
+    if (size > s->node_table_size) {
+        td_free(s->node_table);
+        s->node_table = td_alloc((size_t)size * sizeof *s->node_table);
+        s->node_table_size = size;
+    }
+    for (int i = 0; i < s->node_table_size; ++i) s->node_table[i] = -1;
+    uint32_t mask = (uint32_t)s->node_table_size - 1u;
+    for (k = 0; k < total; ++k) {
+        int32_t ix = s->hit_xy[2 * k], iy = s->hit_xy[2 * k + 1];
+        s->first[k] = k;
+        uint32_t slot = node_hash(ix, iy) & mask;
+        for (;; slot = (slot + 1u) & mask) {
+            int32_t g = s->node_table[slot];
+            if (g < 0) {
+                s->node_table[slot] = k;
+                break;
+            }
+            if (s->hit_xy[2 * g] == ix && s->hit_xy[2 * g + 1] == iy) {
+                s->first[k] = g;
+                break;
             }
         }
     }
-    for (k = 0; k < total; ++k) s->patch_of[k] = -1;
-    if (s->dnx > 0) flood_patches(s, total, true);
-    else flood_patches(s, total, false);
+    flood_hash(s, total);
 }
 
 /* ---- step 4: forces ------------------------------------------------------------------------------- */
@@ -702,17 +755,15 @@ static void body_forces(td_soil *s, const td_world *w, soil_body *sb, bool want_
     /* the divisions for Bekker's modulus and the normal's vertical part repeat along a shape's
        nodes (one b, one face): made when they change */
     double b_of_k = -1.0, k = 0.0, nz_of_inv = 0.0, inv_nz = 0.0;
-    TD_RESERVE(sb->yields, sb->yield_capacity, sb->hit_count);
-    sb->yield_count = 0;
     const int32_t k0 = s->hit_k0[sb - s->bodies];  /* its first global hit, when it was labelled */
     for (int i = 0; i < sb->hit_count; ++i) {
         soil_hit *ht = &sb->hits[i];
         soil_shape *ss = &s->shapes[ht->shape];
-        if (ht->b == 0.0) ht->b = s->patch_b[s->patch_of[s->first[k0 + i]]];  /* labelled (step 2) */
+        if (ht->b == 0.0) ht->b = s->patch_b[s->hit_patch[k0 + i]];  /* labelled (step 2) */
         if (ss->b_last == 0.0) ss->b_last = ht->b;  /* the b of the shape's first hit (its own body's) */
         if (ht->b != b_of_k) b_of_k = ht->b, k = soil_bekker_modulus(p, ht->b);
         const td_soil_node_state st = soil_node_pressure(p, &s->pw, k, ht->z, ht->zp, ht->zdot, sb->has_jac);
-        if (st.is_plastic) sb->yields[sb->yield_count++] = (soil_yield){ht->ix, ht->iy, ht->z, st.p_bekker};
+        ht->is_plastic = st.is_plastic, ht->p_bekker = st.p_bekker;
         double pr = st.p;
         if (!(pr > 0.0)) continue;
         td_vec3 n = ht->n;
@@ -807,6 +858,14 @@ static void body_forces(td_soil *s, const td_world *w, soil_body *sb, bool want_
     }
     sb->force = F;
     sb->torque = T;
+    /* the commit's list, in a loop of its own (the commit's thread read its lines: as hit_xy) */
+    TD_RESERVE(sb->yields, sb->yield_capacity, sb->hit_count);
+    int ny = 0;
+    for (int i = 0; i < sb->hit_count; ++i) {
+        const soil_hit *ht = &sb->hits[i];
+        if (ht->is_plastic) sb->yields[ny++] = (soil_yield){ht->ix, ht->iy, ht->z, ht->p_bekker};
+    }
+    sb->yield_count = ny;
 }
 
 /* Step 3 for one body's shapes: the trial shear, the slip increment h v_c (v_c the shape centre's
@@ -877,7 +936,7 @@ void soil_evaluate(td_soil *s, td_world *w, double h, bool want_jac)
            first, so the labelling is needed only when a shape without one touches the soil (the
            footprint set the b of every hit that has one); with Bekker's b given there are no
            patches to label (bulldozing labels them itself when on) */
-#pragma omp single
+#pragma omp master
         {
             int total = 0;
             for (int b = 0; b < s->body_count; ++b) total += s->bodies[b].hit_count, need |= s->bodies[b].needs_patches;
@@ -887,6 +946,7 @@ void soil_evaluate(td_soil *s, td_world *w, double h, bool want_jac)
             else s->contact_nodes = total;
             s->is_map_stale = !need;
         }
+#pragma omp barrier
         /* 3. and 4. for the bodies that waited for their b */
         if (need)
             for (int b = 0; b < s->body_count; ++b) {
@@ -926,7 +986,7 @@ static void bulldoze(td_soil *s, const soil_body *sb, double volume)
             for (int d = 0; d < 4; ++d) {
                 int32_t x = ht->ix + dx[d], y = ht->iy + dy[d];
                 if (x < s->ix_min || x > s->ix_max || y < s->iy_min || y > s->iy_max) continue;
-                if (node_lookup(s, x, y) >= 0) continue;
+                if (node_in_contact(s, x, y)) continue;
                 /* a ring node next to several contact nodes takes a share per neighbour */
                 if (pass == 0) ++ring;
                 else {
