@@ -62,7 +62,6 @@ typedef struct soil_tile {
 typedef struct soil_hit {
     int32_t ix, iy;          /* node indices */
     int32_t shape;           /* index into soil->shapes */
-    int32_t is_plastic;      /* 1: on the loading curve at the last evaluation (step 4) */
     double z;                /* m    sinkage below the original surface */
     double zp;               /* m    committed plastic sinkage */
     double zdot;             /* m/s  sinkage rate (> 0 sinking) */
@@ -72,11 +71,10 @@ typedef struct soil_hit {
     double p_bekker;         /* Pa   the loading curve at z (step 4, for the commit) */
 } soil_hit;
 
-/* A node the last evaluation found on Bekker's curve: what the commit yields it by, in hit order. */
+/* A node the last evaluation found on Bekker's curve: the plastic sinkage the commit gives it. */
 typedef struct soil_yield {
     int32_t ix, iy;          /* node indices */
-    double z;                /* m    sinkage */
-    double p_bekker;         /* Pa   the loading curve there */
+    double zp;               /* m    soil_plastic_sinkage at the evaluation's z */
 } soil_yield;
 
 typedef struct soil_shape {
@@ -102,7 +100,8 @@ typedef struct soil_body {
     int32_t *hit_xy;                 /* and their (ix, iy), for the labelling (step 2) */
     int32_t hit_box[4];              /* their x min, x max, y min, y max (with hits) */
     int hit_count, hit_capacity;
-    soil_yield *yields;              /* its hits on the loading curve (step 4), for the commit */
+    int32_t *plastic;                /* this evaluation's hits on the loading curve (step 4) */
+    soil_yield *yields;              /* and the commit's copy of them, in hit order */
     int yield_count, yield_capacity;
     double *wz;                      /* window scratch: lowest z per node (m) */
     int32_t *wshape;                 /* and the soil shape giving it */
@@ -308,6 +307,7 @@ void soil_destroy(td_soil *s)
         td_free(s->bodies[i].hits);
         td_free(s->bodies[i].hit_xy);
         td_free(s->bodies[i].yields);
+        td_free(s->bodies[i].plastic);
         td_free(s->bodies[i].wz);
         td_free(s->bodies[i].wshape);
         td_free(s->bodies[i].wn);
@@ -515,6 +515,7 @@ static void body_footprint(td_soil *s, const td_world *w, soil_body *sb)
         int cap = td_grow_capacity(sb->hit_capacity, cells);
         sb->hits = td_realloc(sb->hits, (size_t)cap * sizeof *sb->hits);
         sb->hit_xy = td_realloc(sb->hit_xy, (size_t)cap * 2 * sizeof *sb->hit_xy);
+        sb->plastic = td_realloc(sb->plastic, (size_t)cap * sizeof *sb->plastic);
         sb->hit_capacity = cap;
     }
     double nz_of_inv = 0.0, minus_inv_nz = 0.0;
@@ -550,6 +551,7 @@ static void body_footprint(td_soil *s, const td_world *w, soil_body *sb)
     /* the labelling's copy, in a loop of its own: its lines were read by the labelling's thread, and
        a store to such a line waits ~100 ns for it to come back; a store among the hits' would hold
        up all the stores behind it, in a tight loop many are in flight at once */
+    if (s->spec.plate_width > 0.0 && !(s->spec.bulldozing > 0.0)) return;  /* no labelling: b given, no ring */
     int32_t bx0 = INT32_MAX, bx1 = INT32_MIN;
     for (int i = 0; i < sb->hit_count; ++i) {
         int32_t ix = sb->hits[i].ix;
@@ -756,6 +758,7 @@ static void body_forces(td_soil *s, const td_world *w, soil_body *sb, bool want_
        nodes (one b, one face): made when they change */
     double b_of_k = -1.0, k = 0.0, nz_of_inv = 0.0, inv_nz = 0.0;
     const int32_t k0 = s->hit_k0[sb - s->bodies];  /* its first global hit, when it was labelled */
+    int n_plastic = 0;
     for (int i = 0; i < sb->hit_count; ++i) {
         soil_hit *ht = &sb->hits[i];
         soil_shape *ss = &s->shapes[ht->shape];
@@ -763,7 +766,8 @@ static void body_forces(td_soil *s, const td_world *w, soil_body *sb, bool want_
         if (ss->b_last == 0.0) ss->b_last = ht->b;  /* the b of the shape's first hit (its own body's) */
         if (ht->b != b_of_k) b_of_k = ht->b, k = soil_bekker_modulus(p, ht->b);
         const td_soil_node_state st = soil_node_pressure(p, &s->pw, k, ht->z, ht->zp, ht->zdot, sb->has_jac);
-        ht->is_plastic = st.is_plastic, ht->p_bekker = st.p_bekker;
+        ht->p_bekker = st.p_bekker;
+        sb->plastic[n_plastic] = i, n_plastic += st.is_plastic;
         double pr = st.p;
         if (!(pr > 0.0)) continue;
         td_vec3 n = ht->n;
@@ -859,13 +863,12 @@ static void body_forces(td_soil *s, const td_world *w, soil_body *sb, bool want_
     sb->force = F;
     sb->torque = T;
     /* the commit's list, in a loop of its own (the commit's thread read its lines: as hit_xy) */
-    TD_RESERVE(sb->yields, sb->yield_capacity, sb->hit_count);
-    int ny = 0;
-    for (int i = 0; i < sb->hit_count; ++i) {
-        const soil_hit *ht = &sb->hits[i];
-        if (ht->is_plastic) sb->yields[ny++] = (soil_yield){ht->ix, ht->iy, ht->z, ht->p_bekker};
+    TD_RESERVE(sb->yields, sb->yield_capacity, n_plastic);
+    for (int j = 0; j < n_plastic; ++j) {
+        const soil_hit *ht = &sb->hits[sb->plastic[j]];
+        sb->yields[j] = (soil_yield){ht->ix, ht->iy, soil_plastic_sinkage(p, ht->z, ht->p_bekker)};
     }
-    sb->yield_count = ny;
+    sb->yield_count = n_plastic;
 }
 
 /* Step 3 for one body's shapes: the trial shear, the slip increment h v_c (v_c the shape centre's
@@ -1037,7 +1040,7 @@ td_status soil_commit(td_soil *s, td_world *w, td_error *err)
         double volume = 0.0;
         for (int i = 0; i < sb->yield_count; ++i) {  /* the compact list, not the hits (soil_hit) */
             const soil_yield *y = &sb->yields[i];
-            double zp = soil_plastic_sinkage(&s->spec.params, y->z, y->p_bekker);
+            double zp = y->zp;
             if (!(zp <= s->sink_bound)) return soil_fault(s, w, sb, y, zp, err);
             int32_t tx = floor_div16(y->ix), ty = floor_div16(y->iy);
             if (tx != tile_x || ty != tile_y) tile = (int32_t)(tile_get(s, tx, ty) - s->tiles), tile_x = tx, tile_y = ty;
