@@ -101,7 +101,9 @@ typedef struct soil_body {
     int32_t hit_box[4];              /* their x min, x max, y min, y max (with hits) */
     int hit_count, hit_capacity;
     int32_t *plastic;                /* this evaluation's hits on the loading curve (step 4) */
-    soil_yield *yields;              /* and the commit's copy of them, in hit order */
+    soil_yield *yields;              /* and the commit's copy of them, in hit order (is_compact) */
+    bool is_compact;                 /* yields made: on a team of threads; on one, the commit reads
+                                        the hits through plastic instead (no copy per evaluation) */
     int yield_count, yield_capacity;
     double *wz;                      /* window scratch: lowest z per node (m) */
     int32_t *wshape;                 /* and the soil shape giving it */
@@ -740,7 +742,12 @@ static void patches(td_soil *s)
 /* r x v for the rows: out = r x a */
 static inline td_vec3 cross(td_vec3 a, td_vec3 b) { return v3_cross(a, b); }
 
-static void body_forces(td_soil *s, const td_world *w, soil_body *sb, bool want_jac)
+static inline soil_yield hit_yield(const td_soil_params *p, const soil_hit *ht)
+{
+    return (soil_yield){ht->ix, ht->iy, soil_plastic_sinkage(p, ht->z, ht->p_bekker)};
+}
+
+static void body_forces(td_soil *s, const td_world *w, soil_body *sb, bool want_jac, bool compact)
 {
     const td_soil_params *p = &s->spec.params;
     const double A = s->h * s->h, tphi = tan(p->phi);
@@ -862,13 +869,13 @@ static void body_forces(td_soil *s, const td_world *w, soil_body *sb, bool want_
     }
     sb->force = F;
     sb->torque = T;
-    /* the commit's list, in a loop of its own (the commit's thread read its lines: as hit_xy) */
-    TD_RESERVE(sb->yields, sb->yield_capacity, n_plastic);
-    for (int j = 0; j < n_plastic; ++j) {
-        const soil_hit *ht = &sb->hits[sb->plastic[j]];
-        sb->yields[j] = (soil_yield){ht->ix, ht->iy, soil_plastic_sinkage(p, ht->z, ht->p_bekker)};
-    }
+    /* the commit's list, in a loop of its own (the commit's thread read its lines: as hit_xy); on one
+       thread nothing is shared and the commit reads the hits themselves */
     sb->yield_count = n_plastic;
+    sb->is_compact = compact;
+    if (!compact) return;
+    TD_RESERVE(sb->yields, sb->yield_capacity, n_plastic);
+    for (int j = 0; j < n_plastic; ++j) sb->yields[j] = hit_yield(p, &sb->hits[sb->plastic[j]]);
 }
 
 /* Step 3 for one body's shapes: the trial shear, the slip increment h v_c (v_c the shape centre's
@@ -887,10 +894,10 @@ static void body_shear(td_soil *s, const td_world *w, const soil_body *sb, doubl
 
 /* Step 1 and, once the body's hits have their b, 3 and 4 and the b held for the step's iterates
    (each shape's b_hold, written by the thread that owns the body, as its other fields). */
-static void body_finish(td_soil *s, const td_world *w, soil_body *sb, double h, bool want_jac)
+static void body_finish(td_soil *s, const td_world *w, soil_body *sb, double h, bool want_jac, bool compact)
 {
     body_shear(s, w, sb, h);
-    body_forces(s, w, sb, want_jac);
+    body_forces(s, w, sb, want_jac, compact);
     for (int k = 0; k < sb->shape_count; ++k) {
         soil_shape *ss = &s->shapes[sb->shape_first + k];
         if (s->is_fresh || ss->b_hold == 0.0) ss->b_hold = ss->b_last;
@@ -932,7 +939,7 @@ void soil_evaluate(td_soil *s, td_world *w, double h, bool want_jac)
             if (body_thread(s, b, nt) != t) continue;
             soil_body *sb = &s->bodies[b];
             body_footprint(s, w, sb);
-            if (!sb->needs_patches) body_finish(s, w, sb, h, want_jac);
+            if (!sb->needs_patches) body_finish(s, w, sb, h, want_jac, nt > 1);
         }
 #pragma omp barrier
         /* 2. patches and their b; within a step (between commits) a shape keeps the b it had
@@ -955,7 +962,7 @@ void soil_evaluate(td_soil *s, td_world *w, double h, bool want_jac)
             for (int b = 0; b < s->body_count; ++b) {
                 if (body_thread(s, b, nt) != t) continue;
                 soil_body *sb = &s->bodies[b];
-                if (sb->needs_patches) body_finish(s, w, sb, h, want_jac);
+                if (sb->needs_patches) body_finish(s, w, sb, h, want_jac, nt > 1);
             }
     }
     /* 5. onto the bodies, in body order */
@@ -1038,8 +1045,9 @@ td_status soil_commit(td_soil *s, td_world *w, td_error *err)
     for (int b = 0; b < s->body_count; ++b) {
         soil_body *sb = &s->bodies[b];
         double volume = 0.0;
-        for (int i = 0; i < sb->yield_count; ++i) {  /* the compact list, not the hits (soil_hit) */
-            const soil_yield *y = &sb->yields[i];
+        for (int i = 0; i < sb->yield_count; ++i) {  /* the compact list, or the hits on one thread */
+            const soil_yield yv = sb->is_compact ? sb->yields[i] : hit_yield(&s->spec.params, &sb->hits[sb->plastic[i]]);
+            const soil_yield *y = &yv;
             double zp = y->zp;
             if (!(zp <= s->sink_bound)) return soil_fault(s, w, sb, y, zp, err);
             int32_t tx = floor_div16(y->ix), ty = floor_div16(y->iy);
