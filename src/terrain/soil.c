@@ -32,6 +32,9 @@
 #include "soil.h"
 
 #include <math.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -52,19 +55,27 @@ typedef struct soil_tile {
     double zp[SOIL_TILE_NODES];      /* m  plastic sinkage, row-major in (iy, ix) within the tile */
 } soil_tile;
 
-/* A node under a body at the trial state. */
+/* A node under a body at the trial state. Only the thread of the body's footprint and forces
+   reads and writes it (the serial passes read the compact copies below): a line of it read by
+   another core is a line the next evaluation's stores must take back, ~100 ns each (docs/soil.md,
+   "Two threads"). */
 typedef struct soil_hit {
     int32_t ix, iy;          /* node indices */
     int32_t shape;           /* index into soil->shapes */
-    int32_t patch;           /* union-find root (step 2), then the patch's b index */
     double z;                /* m    sinkage below the original surface */
     double zp;               /* m    committed plastic sinkage */
     double zdot;             /* m/s  sinkage rate (> 0 sinking) */
     double b;                /* m    patch size of the node's patch */
     td_vec3 X;               /* m    where the vertical line enters the shape (world) */
     td_vec3 n;               /* 1    the shape's outward normal there */
-    td_soil_node_state st;   /* the pressure state (step 4) */
+    double p_bekker;         /* Pa   the loading curve at z (step 4, for the commit) */
 } soil_hit;
+
+/* A node the last evaluation found on Bekker's curve: the plastic sinkage the commit gives it. */
+typedef struct soil_yield {
+    int32_t ix, iy;          /* node indices */
+    double zp;               /* m    soil_plastic_sinkage at the evaluation's z */
+} soil_yield;
 
 typedef struct soil_shape {
     int32_t shape;           /* world shape index */
@@ -86,7 +97,14 @@ typedef struct soil_body {
     int32_t body;                    /* world body index */
     int32_t shape_first, shape_count;/* its shapes in soil->shapes */
     soil_hit *hits;                  /* this evaluation's nodes under it */
+    int32_t *hit_xy;                 /* and their (ix, iy), for the labelling (step 2) */
+    int32_t hit_box[4];              /* their x min, x max, y min, y max (with hits) */
     int hit_count, hit_capacity;
+    int32_t *plastic;                /* this evaluation's hits on the loading curve (step 4) */
+    soil_yield *yields;              /* and the commit's copy of them, in hit order (is_compact) */
+    bool is_compact;                 /* yields made: on a team of threads; on one, the commit reads
+                                        the hits through plastic instead (no copy per evaluation) */
+    int yield_count, yield_capacity;
     double *wz;                      /* window scratch: lowest z per node (m) */
     int32_t *wshape;                 /* and the soil shape giving it */
     td_vec3 *wn;                     /* and that shape's normal */
@@ -120,13 +138,16 @@ struct td_terrain {
     int32_t *jac_bodies;             /* bodies with a Jacobian at the last want_jac evaluation */
     int jac_count;
 
-    /* step 2 scratch: all hits, a map of their nodes, the patches found by flood fill */
-    int32_t *hit_body, *hit_index;   /* global hit k -> body, index in it */
+    /* step 2 scratch: all hits (global hit k: the bodies' hits in body order), a map of their
+       nodes, the patches found by flood fill */
+    int32_t *hit_k0;                 /* per body: its first global hit */
+    int64_t *split_w;                /* prefix sums of the bodies' work, for body_thread */
     int32_t *hit_xy;                 /* global hit k -> its node (ix, iy), packed for the lookups */
-    int32_t *first;                  /* global hit k -> the first hit at its node (a node under two
-                                        bodies is one node, one patch) */
-    int32_t *cell_of;                /* global hit k -> its cell of the dense map */
-    int32_t *patch_of;               /* first hit k -> its patch (-1: not reached yet) */
+    int32_t *first;                  /* hash map: global hit k -> the first hit at its node (a node
+                                        under two bodies is one node, one patch) */
+    int32_t *cell_of;                /* dense map: global hit k -> its cell */
+    int32_t *patch_of;               /* hash map: first hit k -> its patch (-1: not reached yet) */
+    int32_t *hit_patch;              /* global hit k -> its patch: what the bodies' threads read */
     int32_t *stack;                  /* the flood fill's */
     double *patch_b;                 /* m  per patch: 2 A / P */
     int32_t *node_table;             /* hash of node keys -> first global hit, size node_table_size */
@@ -286,6 +307,9 @@ void soil_destroy(td_soil *s)
     if (!s) return;
     for (int i = 0; i < s->body_count; ++i) {
         td_free(s->bodies[i].hits);
+        td_free(s->bodies[i].hit_xy);
+        td_free(s->bodies[i].yields);
+        td_free(s->bodies[i].plastic);
         td_free(s->bodies[i].wz);
         td_free(s->bodies[i].wshape);
         td_free(s->bodies[i].wn);
@@ -295,12 +319,13 @@ void soil_destroy(td_soil *s)
     td_free(s->jac_bodies);
     td_free(s->tiles);
     td_free(s->table);
-    td_free(s->hit_body);
-    td_free(s->hit_index);
+    td_free(s->hit_k0);
+    td_free(s->split_w);
     td_free(s->hit_xy);
     td_free(s->first);
     td_free(s->cell_of);
     td_free(s->patch_of);
+    td_free(s->hit_patch);
     td_free(s->stack);
     td_free(s->patch_b);
     td_free(s->node_table);
@@ -354,6 +379,10 @@ td_status soil_finalize(td_soil *s, td_world *w, td_error *err)
                                 "handles per body: split it or filter some with category/mask",
                                 w->bodies[s->bodies[b].body].name, s->bodies[b].shape_count);
     s->jac_bodies = td_alloc((size_t)(s->body_count > 0 ? s->body_count : 1) * sizeof *s->jac_bodies);
+    td_free(s->hit_k0);
+    s->hit_k0 = td_calloc((size_t)s->body_count + 1, sizeof *s->hit_k0);
+    td_free(s->split_w);
+    s->split_w = td_calloc((size_t)s->body_count + 1, sizeof *s->split_w);
     s->sink_bound = 0.0;
     for (int i = 0; i < s->shape_count; ++i) {
         const td_shape_spec *g = &w->shapes[s->shapes[i].shape].geom;
@@ -413,6 +442,7 @@ static inline int shape_ray(const td_shape_spec *g, td_vec3 c, td_mat3 R, double
 static void body_footprint(td_soil *s, const td_world *w, soil_body *sb)
 {
     sb->hit_count = 0;
+    sb->yield_count = 0;
     sb->is_clipped = false;
     sb->needs_patches = false;
     const double h = s->h, z0 = s->spec.surface_z, top = z0 + s->pile_max, b_given = s->spec.plate_width;
@@ -483,7 +513,13 @@ static void body_footprint(td_soil *s, const td_world *w, soil_body *sb)
                 }
             }
     }
-    TD_RESERVE(sb->hits, sb->hit_capacity, cells);  /* at most a hit per window node */
+    if (cells > sb->hit_capacity) {  /* at most a hit per window node */
+        int cap = td_grow_capacity(sb->hit_capacity, cells);
+        sb->hits = td_realloc(sb->hits, (size_t)cap * sizeof *sb->hits);
+        sb->hit_xy = td_realloc(sb->hit_xy, (size_t)cap * 2 * sizeof *sb->hit_xy);
+        sb->plastic = td_realloc(sb->plastic, (size_t)cap * sizeof *sb->plastic);
+        sb->hit_capacity = cap;
+    }
     double nz_of_inv = 0.0, minus_inv_nz = 0.0;
     for (int iy = 0; iy < ny; ++iy) {
         int32_t gy = wy0 + iy, ty = floor_div16(gy), tile_x = INT32_MIN;
@@ -514,6 +550,18 @@ static void body_footprint(td_soil *s, const td_world *w, soil_body *sb)
             s->shapes[ht->shape].contact_count++;
         }
     }
+    /* the labelling's copy, in a loop of its own: its lines were read by the labelling's thread, and
+       a store to such a line waits ~100 ns for it to come back; a store among the hits' would hold
+       up all the stores behind it, in a tight loop many are in flight at once */
+    if (s->spec.plate_width > 0.0 && !(s->spec.bulldozing > 0.0)) return;  /* no labelling: b given, no ring */
+    int32_t bx0 = INT32_MAX, bx1 = INT32_MIN;
+    for (int i = 0; i < sb->hit_count; ++i) {
+        int32_t ix = sb->hits[i].ix;
+        sb->hit_xy[2 * i] = ix, sb->hit_xy[2 * i + 1] = sb->hits[i].iy;
+        bx0 = ix < bx0 ? ix : bx0, bx1 = ix > bx1 ? ix : bx1;
+    }
+    if (sb->hit_count > 0)  /* hits run along rows of increasing y */
+        sb->hit_box[0] = bx0, sb->hit_box[1] = bx1, sb->hit_box[2] = sb->hits[0].iy, sb->hit_box[3] = sb->hits[sb->hit_count - 1].iy;
 }
 
 /* ---- step 2: patches ------------------------------------------------------------------------------ */
@@ -524,34 +572,60 @@ static inline uint32_t node_hash(int32_t ix, int32_t iy)
     return h ^ (h >> 16);
 }
 
-static inline const soil_hit *global_hit(const td_soil *s, int k)
+/* The hash map (bodies far apart): the first global hit at node (ix, iy), or -1 */
+static int32_t hash_lookup(const td_soil *s, int32_t ix, int32_t iy)
 {
-    return &s->bodies[s->hit_body[k]].hits[s->hit_index[k]];
-}
-
-/* first global hit at node (ix, iy), or -1 */
-static int32_t node_lookup(const td_soil *s, int32_t ix, int32_t iy)
-{
-    if (s->dnx > 0) {
-        uint32_t x = (uint32_t)(ix - s->dx0), y = (uint32_t)(iy - s->dy0);
-        return x < (uint32_t)s->dnx && y < (uint32_t)s->dny ? s->dense[(size_t)y * s->dnx + x] : -1;
-    }
     uint32_t mask = (uint32_t)s->node_table_size - 1u;
     for (uint32_t k = node_hash(ix, iy) & mask;; k = (k + 1u) & mask) {
         int32_t g = s->node_table[k];
         if (g < 0) return -1;
-        const soil_hit *h = global_hit(s, g);
-        if (h->ix == ix && h->iy == iy) return g;
+        if (s->hit_xy[2 * g] == ix && s->hit_xy[2 * g + 1] == iy) return g;
     }
 }
 
-/* The flood fill of patches(): from each first hit not yet reached, the nodes 4-connected to it
-   through the map (dense: a constant at each call, so that the neighbour lookup is the grid's
-   index arithmetic), counting A (nodes) and P (edges to nodes out of contact). */
-static inline __attribute__((always_inline)) void flood_patches(td_soil *s, int total, const bool dense)
+/* Whether node (ix, iy) is under a body at the last labelling (either map) */
+static bool node_in_contact(const td_soil *s, int32_t ix, int32_t iy)
+{
+    if (s->dnx > 0) {
+        uint32_t x = (uint32_t)(ix - s->dx0), y = (uint32_t)(iy - s->dy0);
+        return x < (uint32_t)s->dnx && y < (uint32_t)s->dny && s->dense[(size_t)y * s->dnx + x] != -1;
+    }
+    return hash_lookup(s, ix, iy) >= 0;
+}
+
+/* The flood fill over the dense map, by cells: a cell holds -1 (no contact node), a hit >= 0 (a
+   contact node not reached yet) or -2 - patch (reached), so a node under two bodies is one node
+   and no other array is looked up per neighbour. From each hit's cell not reached yet, in hit
+   order, the cells 4-connected to it, counting A (cells) and P (edges to cells out of contact). */
+static void flood_dense(td_soil *s, int total)
+{
+    int32_t *d = s->dense, *stack = s->stack;
+    const int32_t step[4] = {1, -1, s->dnx, -s->dnx};
+    for (int k = 0; k < total; ++k) {
+        int32_t c0 = s->cell_of[k];
+        if (d[c0] < 0) continue;
+        int32_t patch = s->patches++, code = -2 - patch, top = 0, area = 0, edges = 0;
+        d[c0] = code;
+        stack[top++] = c0;
+        while (top > 0) {
+            int32_t c = stack[--top];
+            ++area;
+            for (int q = 0; q < 4; ++q) {
+                int32_t o = c + step[q], v = d[o];
+                if (v == -1) ++edges;
+                else if (v >= 0) d[o] = code, stack[top++] = o;
+            }
+        }
+        s->patch_b[patch] = edges > 0 ? 2.0 * area * s->h / edges : s->h;
+    }
+    for (int k = 0; k < total; ++k) s->hit_patch[k] = -2 - d[s->cell_of[k]];
+}
+
+/* The same over the hash map, by first hits (first[k]: the first hit at k's node) */
+static void flood_hash(td_soil *s, int total)
 {
     static const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
-    const int32_t step[4] = {1, -1, s->dnx, -s->dnx};
+    for (int k = 0; k < total; ++k) s->patch_of[k] = -1;
     for (int k = 0; k < total; ++k) {
         if (s->first[k] != k || s->patch_of[k] >= 0) continue;
         int32_t patch = s->patches++, top = 0, area = 0, edges = 0;
@@ -560,55 +634,53 @@ static inline __attribute__((always_inline)) void flood_patches(td_soil *s, int 
         while (top > 0) {
             int32_t g = s->stack[--top];
             ++area;
-            for (int d = 0; d < 4; ++d) {
-                int32_t o = dense ? s->dense[s->cell_of[g] + step[d]]
-                                  : node_lookup(s, s->hit_xy[2 * g] + dx[d], s->hit_xy[2 * g + 1] + dy[d]);
+            for (int q = 0; q < 4; ++q) {
+                int32_t o = hash_lookup(s, s->hit_xy[2 * g] + dx[q], s->hit_xy[2 * g + 1] + dy[q]);
                 if (o < 0) ++edges;
                 else if (s->patch_of[o] < 0) s->patch_of[o] = patch, s->stack[top++] = o;
             }
         }
         s->patch_b[patch] = edges > 0 ? 2.0 * area * s->h / edges : s->h;
     }
+    for (int k = 0; k < total; ++k) s->hit_patch[k] = s->patch_of[s->first[k]];
 }
 
 /* The contact patches of all hits and each one's b = 2 A / P (A = nodes h^2, P = edges to nodes out
-   of contact h), by flood fill over the node map; hits whose b is set already (held over the step)
-   keep it. */
+   of contact h): global hit k's patch is hit_patch[k] (body_forces reads it for the hits without
+   a b). Reads only the bodies' hit_xy and hit boxes; what the bodies' threads read of it
+   (hit_patch, patch_b) is written in tight loops, the rest is the labelling thread's own. */
 static void patches(td_soil *s)
 {
     int total = 0;
-    for (int b = 0; b < s->body_count; ++b) total += s->bodies[b].hit_count;
+    int32_t x0 = INT32_MAX, x1 = INT32_MIN, y0 = INT32_MAX, y1 = INT32_MIN;
+    for (int b = 0; b < s->body_count; ++b) {
+        const soil_body *sb = &s->bodies[b];
+        s->hit_k0[b] = total, total += sb->hit_count;
+        if (sb->hit_count == 0) continue;
+        if (sb->hit_box[0] < x0) x0 = sb->hit_box[0];
+        if (sb->hit_box[1] > x1) x1 = sb->hit_box[1];
+        if (sb->hit_box[2] < y0) y0 = sb->hit_box[2];
+        if (sb->hit_box[3] > y1) y1 = sb->hit_box[3];
+    }
+    s->hit_k0[s->body_count] = total;
     s->contact_nodes = total;
     s->patches = 0;
     if (total == 0) return;
+    s->dnx = 0;
     if (total > s->global_capacity) {
         int cap = td_grow_capacity(s->global_capacity, total);
-        s->hit_body = td_realloc(s->hit_body, (size_t)cap * sizeof *s->hit_body);
-        s->hit_index = td_realloc(s->hit_index, (size_t)cap * sizeof *s->hit_index);
         s->hit_xy = td_realloc(s->hit_xy, (size_t)cap * 2 * sizeof *s->hit_xy);
         s->first = td_realloc(s->first, (size_t)cap * sizeof *s->first);
         s->cell_of = td_realloc(s->cell_of, (size_t)cap * sizeof *s->cell_of);
         s->patch_of = td_realloc(s->patch_of, (size_t)cap * sizeof *s->patch_of);
+        s->hit_patch = td_realloc(s->hit_patch, (size_t)cap * sizeof *s->hit_patch);
         s->stack = td_realloc(s->stack, (size_t)cap * sizeof *s->stack);
         s->patch_b = td_realloc(s->patch_b, (size_t)cap * sizeof *s->patch_b);
         s->global_capacity = cap;
     }
-    int k = 0;
-    int32_t x0 = INT32_MAX, x1 = INT32_MIN, y0 = INT32_MAX, y1 = INT32_MIN;
-    for (int b = 0; b < s->body_count; ++b)
-        for (int i = 0; i < s->bodies[b].hit_count; ++i, ++k) {
-            const soil_hit *h = &s->bodies[b].hits[i];
-            s->hit_body[k] = b, s->hit_index[k] = i;
-            s->hit_xy[2 * k] = h->ix, s->hit_xy[2 * k + 1] = h->iy;
-            if (h->ix < x0) x0 = h->ix;
-            if (h->ix > x1) x1 = h->ix;
-            if (h->iy < y0) y0 = h->iy;
-            if (h->iy > y1) y1 = h->iy;
-        }
     /* the node map: the hits' bounding box (one row and column more each side) as a dense grid when
        it is at most a few times the hits (a vehicle's tracks), else the hash (bodies far apart) */
     double cells = (double)(x1 - x0 + 3) * (double)(y1 - y0 + 3);
-    s->dnx = 0;
     if (cells <= 8.0 * total + 65536.0) {
         s->dx0 = x0 - 1, s->dy0 = y0 - 1;
         s->dnx = x1 - x0 + 3, s->dny = y1 - y0 + 3;
@@ -619,49 +691,50 @@ static void patches(td_soil *s)
             s->dense_capacity = n;
         }
         for (int i = 0; i < n; ++i) s->dense[i] = -1;
-        for (k = 0; k < total; ++k) {
-            int32_t cell = (s->hit_xy[2 * k + 1] - s->dy0) * s->dnx + (s->hit_xy[2 * k] - s->dx0);
-            if (s->dense[cell] < 0) s->dense[cell] = k;
-            s->first[k] = s->dense[cell];
-            s->cell_of[k] = cell;
+        int k = 0;
+        for (int b = 0; b < s->body_count; ++b) {
+            const soil_body *sb = &s->bodies[b];
+            for (int i = 0; i < sb->hit_count; ++i, ++k) {
+                int32_t cell = (sb->hit_xy[2 * i + 1] - s->dy0) * s->dnx + (sb->hit_xy[2 * i] - s->dx0);
+                s->dense[cell] = k;
+                s->cell_of[k] = cell;
+            }
         }
-    } else {
-        int size = 64;
-        while (size < 2 * total) size *= 2;
-        if (size > s->node_table_size) {
-            td_free(s->node_table);
-            s->node_table = td_alloc((size_t)size * sizeof *s->node_table);
-            s->node_table_size = size;
-        }
-        for (int i = 0; i < s->node_table_size; ++i) s->node_table[i] = -1;
-        uint32_t mask = (uint32_t)s->node_table_size - 1u;
-        for (k = 0; k < total; ++k) {
-            const soil_hit *h = global_hit(s, k);
-            s->first[k] = k;
-            uint32_t slot = node_hash(h->ix, h->iy) & mask;
-            for (;; slot = (slot + 1u) & mask) {
-                int32_t g = s->node_table[slot];
-                if (g < 0) {
-                    s->node_table[slot] = k;
-                    break;
-                }
-                const soil_hit *o = global_hit(s, g);
-                if (o->ix == h->ix && o->iy == h->iy) {
-                    s->first[k] = g;
-                    break;
-                }
+        flood_dense(s, total);
+        return;
+    }
+    int k = 0;
+    for (int b = 0; b < s->body_count; ++b) {
+        const soil_body *sb = &s->bodies[b];
+        memcpy(s->hit_xy + 2 * k, sb->hit_xy, (size_t)sb->hit_count * 2 * sizeof *s->hit_xy);
+        k += sb->hit_count;
+    }
+    int size = 64;
+    while (size < 2 * total) size *= 2;
+    if (size > s->node_table_size) {
+        td_free(s->node_table);
+        s->node_table = td_alloc((size_t)size * sizeof *s->node_table);
+        s->node_table_size = size;
+    }
+    for (int i = 0; i < s->node_table_size; ++i) s->node_table[i] = -1;
+    uint32_t mask = (uint32_t)s->node_table_size - 1u;
+    for (k = 0; k < total; ++k) {
+        int32_t ix = s->hit_xy[2 * k], iy = s->hit_xy[2 * k + 1];
+        s->first[k] = k;
+        uint32_t slot = node_hash(ix, iy) & mask;
+        for (;; slot = (slot + 1u) & mask) {
+            int32_t g = s->node_table[slot];
+            if (g < 0) {
+                s->node_table[slot] = k;
+                break;
+            }
+            if (s->hit_xy[2 * g] == ix && s->hit_xy[2 * g + 1] == iy) {
+                s->first[k] = g;
+                break;
             }
         }
     }
-    for (k = 0; k < total; ++k) s->patch_of[k] = -1;
-    if (s->dnx > 0) flood_patches(s, total, true);
-    else flood_patches(s, total, false);
-    k = 0;
-    for (int b = 0; b < s->body_count; ++b)
-        for (int i = 0; i < s->bodies[b].hit_count; ++i, ++k) {
-            soil_hit *h = &s->bodies[b].hits[i];
-            if (h->b == 0.0) h->b = s->patch_b[s->patch_of[s->first[k]]];
-        }
+    flood_hash(s, total);
 }
 
 /* ---- step 4: forces ------------------------------------------------------------------------------- */
@@ -669,7 +742,12 @@ static void patches(td_soil *s)
 /* r x v for the rows: out = r x a */
 static inline td_vec3 cross(td_vec3 a, td_vec3 b) { return v3_cross(a, b); }
 
-static void body_forces(td_soil *s, const td_world *w, soil_body *sb, bool want_jac)
+static inline soil_yield hit_yield(const td_soil_params *p, const soil_hit *ht)
+{
+    return (soil_yield){ht->ix, ht->iy, soil_plastic_sinkage(p, ht->z, ht->p_bekker)};
+}
+
+static void body_forces(td_soil *s, const td_world *w, soil_body *sb, bool want_jac, bool compact)
 {
     const td_soil_params *p = &s->spec.params;
     const double A = s->h * s->h, tphi = tan(p->phi);
@@ -686,13 +764,18 @@ static void body_forces(td_soil *s, const td_world *w, soil_body *sb, bool want_
     /* the divisions for Bekker's modulus and the normal's vertical part repeat along a shape's
        nodes (one b, one face): made when they change */
     double b_of_k = -1.0, k = 0.0, nz_of_inv = 0.0, inv_nz = 0.0;
+    const int32_t k0 = s->hit_k0[sb - s->bodies];  /* its first global hit, when it was labelled */
+    int n_plastic = 0;
     for (int i = 0; i < sb->hit_count; ++i) {
         soil_hit *ht = &sb->hits[i];
         soil_shape *ss = &s->shapes[ht->shape];
+        if (ht->b == 0.0) ht->b = s->patch_b[s->hit_patch[k0 + i]];  /* labelled (step 2) */
         if (ss->b_last == 0.0) ss->b_last = ht->b;  /* the b of the shape's first hit (its own body's) */
         if (ht->b != b_of_k) b_of_k = ht->b, k = soil_bekker_modulus(p, ht->b);
-        ht->st = soil_node_pressure(p, &s->pw, k, ht->z, ht->zp, ht->zdot, sb->has_jac);
-        double pr = ht->st.p;
+        const td_soil_node_state st = soil_node_pressure(p, &s->pw, k, ht->z, ht->zp, ht->zdot, sb->has_jac);
+        ht->p_bekker = st.p_bekker;
+        sb->plastic[n_plastic] = i, n_plastic += st.is_plastic;
+        double pr = st.p;
         if (!(pr > 0.0)) continue;
         td_vec3 n = ht->n;
         const double nz = soil_face_nz(n.z);
@@ -729,7 +812,7 @@ static void body_forces(td_soil *s, const td_world *w, soil_body *sb, bool want_
             dzd[6 + k] = -v3_comp(n, k) / nz;
             dzd[9 + k] = -v3_comp(rn, k) / nz;
         }
-        for (int k = 0; k < 12; ++k) dp[k] = ht->st.dp_dz * dz[k] + ht->st.dp_dzdot * dzd[k];
+        for (int k = 0; k < 12; ++k) dp[k] = st.dp_dz * dz[k] + st.dp_dzdot * dzd[k];
         /* dm/dtheta for a body-fixed normal: (I - m e_z^T)(-[n]x)/n_z (steep: n_z held) */
         td_mat3 P = is_steep ? m3_identity() : m3_sub(m3_identity(), m3_outer(m, v3(0.0, 0.0, 1.0)));
         td_mat3 dm = m3_scale(m3_mul(P, m3_skew(n)), -1.0 / nz);
@@ -786,6 +869,13 @@ static void body_forces(td_soil *s, const td_world *w, soil_body *sb, bool want_
     }
     sb->force = F;
     sb->torque = T;
+    /* the commit's list, in a loop of its own (the commit's thread read its lines: as hit_xy); on one
+       thread nothing is shared and the commit reads the hits themselves */
+    sb->yield_count = n_plastic;
+    sb->is_compact = compact;
+    if (!compact) return;
+    TD_RESERVE(sb->yields, sb->yield_capacity, n_plastic);
+    for (int j = 0; j < n_plastic; ++j) sb->yields[j] = hit_yield(p, &sb->hits[sb->plastic[j]]);
 }
 
 /* Step 3 for one body's shapes: the trial shear, the slip increment h v_c (v_c the shape centre's
@@ -802,42 +892,78 @@ static void body_shear(td_soil *s, const td_world *w, const soil_body *sb, doubl
     }
 }
 
+/* Step 1 and, once the body's hits have their b, 3 and 4 and the b held for the step's iterates
+   (each shape's b_hold, written by the thread that owns the body, as its other fields). */
+static void body_finish(td_soil *s, const td_world *w, soil_body *sb, double h, bool want_jac, bool compact)
+{
+    body_shear(s, w, sb, h);
+    body_forces(s, w, sb, want_jac, compact);
+    for (int k = 0; k < sb->shape_count; ++k) {
+        soil_shape *ss = &s->shapes[sb->shape_first + k];
+        if (s->is_fresh || ss->b_hold == 0.0) ss->b_hold = ss->b_last;
+    }
+}
+
+/* The thread of body b among nt: the bodies split into contiguous runs of about equal work (its
+   hits at the last evaluation plus a share for its window: split_w is their prefix sum), the same
+   run for the footprints and the forces and, as the hits change little between evaluations, from
+   one evaluation to the next. So a body's hits are written and read by one core: a line of them
+   the other core has read costs the writer ~100 ns to take back (docs/soil.md, "Two threads"),
+   which dynamic scheduling paid on every body that changed threads. */
+static inline int body_thread(const td_soil *s, int b, int nt)
+{
+    int64_t total = s->split_w[s->body_count], mid2 = s->split_w[b] + s->split_w[b + 1];  /* twice its middle */
+    int t = total > 0 ? (int)(mid2 * nt / (2 * total)) : 0;
+    return t < nt ? t : nt - 1;
+}
+
 void soil_evaluate(td_soil *s, td_world *w, double h, bool want_jac)
 {
     s->h_step = h;
-    /* 1. footprints, per body on threads (each writes only its own hits and shapes; tiles are only
-       read); a body whose hits all have their b (given, or held over the step) goes on at once to
-       its shear (3) and forces (4), while its hits are in the cache: the same sums in the same
-       order as when they come after step 2 */
-#pragma omp parallel for schedule(dynamic, 4) if (s->body_count >= 8 && s->contact_nodes >= SOIL_PARALLEL_NODES)
-    for (int b = 0; b < s->body_count; ++b) {
-        soil_body *sb = &s->bodies[b];
-        body_footprint(s, w, sb);
-        if (sb->needs_patches) continue;
-        body_shear(s, w, sb, h);
-        body_forces(s, w, sb, want_jac);
-    }
-    /* 2. patches and their b; within a step (between commits) a shape keeps the b it had first, so
-       the labelling is needed only when a shape without one touches the soil (the footprint set the
-       b of every hit that has one); with Bekker's b given there are no patches to label
-       (bulldozing labels them itself when on) */
+    for (int b = 0; b < s->body_count; ++b) s->split_w[b + 1] = s->split_w[b] + s->bodies[b].hit_count + 32;
     bool need = false;
-    int total = 0;
-    for (int b = 0; b < s->body_count; ++b) total += s->bodies[b].hit_count, need |= s->bodies[b].needs_patches;
-    if (s->spec.plate_width > 0.0) s->patches = 0;
-    else if (s->is_fresh && total == 0) need = true;  /* (no hits: no patches, counted so) */
-    if (need) patches(s);
-    else s->contact_nodes = total;
-    s->is_map_stale = !need;
-    /* 3. and 4. for the bodies that waited for their b, per body on threads */
-    if (need) {
-#pragma omp parallel for schedule(dynamic, 4) if (s->body_count >= 8 && s->contact_nodes >= SOIL_PARALLEL_NODES)
+    /* One parallel region (a fork and join of the team costs a few us, the labelling between the
+       passes is a barrier instead); each body on its thread (body_thread). */
+#pragma omp parallel if (s->body_count >= 8 && s->contact_nodes >= SOIL_PARALLEL_NODES)
+    {
+#ifdef _OPENMP
+        const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+#else
+        const int t = 0, nt = 1;
+#endif
+        /* 1. footprints (each thread writes only its bodies' hits and shapes; tiles are only read);
+           a body whose hits all have their b (given, or held over the step) goes on at once to
+           its shear (3) and forces (4), while its hits are in the cache: the same sums in the same
+           order as when they come after step 2 */
         for (int b = 0; b < s->body_count; ++b) {
+            if (body_thread(s, b, nt) != t) continue;
             soil_body *sb = &s->bodies[b];
-            if (!sb->needs_patches) continue;
-            body_shear(s, w, sb, h);
-            body_forces(s, w, sb, want_jac);
+            body_footprint(s, w, sb);
+            if (!sb->needs_patches) body_finish(s, w, sb, h, want_jac, nt > 1);
         }
+#pragma omp barrier
+        /* 2. patches and their b; within a step (between commits) a shape keeps the b it had
+           first, so the labelling is needed only when a shape without one touches the soil (the
+           footprint set the b of every hit that has one); with Bekker's b given there are no
+           patches to label (bulldozing labels them itself when on) */
+#pragma omp master
+        {
+            int total = 0;
+            for (int b = 0; b < s->body_count; ++b) total += s->bodies[b].hit_count, need |= s->bodies[b].needs_patches;
+            if (s->spec.plate_width > 0.0) s->patches = 0;
+            else if (s->is_fresh && total == 0) need = true;  /* (no hits: no patches, counted so) */
+            if (need) patches(s);
+            else s->contact_nodes = total;
+            s->is_map_stale = !need;
+        }
+#pragma omp barrier
+        /* 3. and 4. for the bodies that waited for their b */
+        if (need)
+            for (int b = 0; b < s->body_count; ++b) {
+                if (body_thread(s, b, nt) != t) continue;
+                soil_body *sb = &s->bodies[b];
+                if (sb->needs_patches) body_finish(s, w, sb, h, want_jac, nt > 1);
+            }
     }
     /* 5. onto the bodies, in body order */
     s->jac_count = 0;
@@ -850,8 +976,6 @@ void soil_evaluate(td_soil *s, td_world *w, double h, bool want_jac)
         l->contact_force = v3_add(l->contact_force, sb->force);
         if (sb->has_jac && w->bodies[sb->body].kind == TD_BODY_DYNAMIC) s->jac_bodies[s->jac_count++] = b;
     }
-    for (int i = 0; i < s->shape_count; ++i)
-        if (s->is_fresh || s->shapes[i].b_hold == 0.0) s->shapes[i].b_hold = s->shapes[i].b_last;
     s->is_fresh = false;
     s->has_evaluation = true;
 }
@@ -872,7 +996,7 @@ static void bulldoze(td_soil *s, const soil_body *sb, double volume)
             for (int d = 0; d < 4; ++d) {
                 int32_t x = ht->ix + dx[d], y = ht->iy + dy[d];
                 if (x < s->ix_min || x > s->ix_max || y < s->iy_min || y > s->iy_max) continue;
-                if (node_lookup(s, x, y) >= 0) continue;
+                if (node_in_contact(s, x, y)) continue;
                 /* a ring node next to several contact nodes takes a share per neighbour */
                 if (pass == 0) ++ring;
                 else {
@@ -887,9 +1011,10 @@ static void bulldoze(td_soil *s, const soil_body *sb, double volume)
 }
 
 /* A node sunk past sink_bound (or to NaN): named with its indices, coordinates and the body. */
-static td_status soil_fault(const td_soil *s, const td_world *w, const soil_hit *ht, double zp, td_error *err)
+static td_status soil_fault(const td_soil *s, const td_world *w, const soil_body *sb, const soil_yield *ht, double zp,
+                            td_error *err)
 {
-    const char *body = w->bodies[s->shapes[ht->shape].body].name;
+    const char *body = w->bodies[sb->body].name;
     if (!isfinite(zp))
         return td_error_set(err, TD_ERR_RUNTIME,
                             "soil node (%d, %d) at (%.4g, %.4g) m under body '%s' got a non-finite sinkage (%g) at "
@@ -920,14 +1045,14 @@ td_status soil_commit(td_soil *s, td_world *w, td_error *err)
     for (int b = 0; b < s->body_count; ++b) {
         soil_body *sb = &s->bodies[b];
         double volume = 0.0;
-        for (int i = 0; i < sb->hit_count; ++i) {
-            const soil_hit *ht = &sb->hits[i];
-            if (!ht->st.is_plastic) continue;
-            double zp = soil_plastic_sinkage(&s->spec.params, ht->z, ht->st.p_bekker);
-            if (!(zp <= s->sink_bound)) return soil_fault(s, w, ht, zp, err);
-            int32_t tx = floor_div16(ht->ix), ty = floor_div16(ht->iy);
+        for (int i = 0; i < sb->yield_count; ++i) {  /* the compact list, or the hits on one thread */
+            const soil_yield yv = sb->is_compact ? sb->yields[i] : hit_yield(&s->spec.params, &sb->hits[sb->plastic[i]]);
+            const soil_yield *y = &yv;
+            double zp = y->zp;
+            if (!(zp <= s->sink_bound)) return soil_fault(s, w, sb, y, zp, err);
+            int32_t tx = floor_div16(y->ix), ty = floor_div16(y->iy);
             if (tx != tile_x || ty != tile_y) tile = (int32_t)(tile_get(s, tx, ty) - s->tiles), tile_x = tx, tile_y = ty;
-            double *slot = &s->tiles[tile].zp[(ht->iy - ty * SOIL_TILE) * SOIL_TILE + (ht->ix - tx * SOIL_TILE)];
+            double *slot = &s->tiles[tile].zp[(y->iy - ty * SOIL_TILE) * SOIL_TILE + (y->ix - tx * SOIL_TILE)];
             if (zp > *slot) {
                 volume += (zp - *slot) * A;
                 *slot = zp;
