@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "mb/element.h"
+#include "mb/implicit.h"
 #include "mb/world.h"
 #include "mb/world_internal.h"
 #include "world_builders.h"
@@ -33,6 +34,26 @@ typedef struct pendulum {
     double m, L, I_cm, g;
 } pendulum;
 
+/* An element of kind between a and b with its anchors and one axis for both bodies; frees params
+   (element_params' allocation) once the world has copied them. */
+static void add_element(td_world *w, const char *name, int kind, td_body_id a, td_body_id b, td_vec3 anchor_a,
+                        td_vec3 anchor_b, td_vec3 axis, void *params)
+{
+    td_element_spec e;
+    memset(&e, 0, sizeof e);
+    snprintf(e.name, sizeof e.name, "%s", name);
+    e.kind = kind;
+    e.a = a;
+    e.b = b;
+    e.anchor_a = anchor_a;
+    e.anchor_b = anchor_b;
+    e.axis_a = axis;
+    e.axis_b = axis;
+    e.params = params;
+    world_add_element(w, &e);
+    free(params);
+}
+
 /* A compact bob (solid sphere r = 0.05 m, m = 1 kg) on a massless arm of L = 0.5 m, pinned to the
    ground at the origin by a revolute (a stiff bushing that frees rotation about y), released
    from theta0 without damping. */
@@ -58,19 +79,7 @@ static pendulum pendulum_make_in(double theta0, double dt, td_planar planar)
     const char *names[] = {"damping", "bending_damping"};
     const double values[] = {0.0, 0.0};
     void *params = element_params(kind, names, values, 2);
-    td_element_spec e;
-    memset(&e, 0, sizeof e);
-    snprintf(e.name, sizeof e.name, "pin");
-    e.kind = kind;
-    e.a = s.bob;
-    e.b = td_body_null();
-    e.anchor_a = v3(0, 0, s.L);
-    e.anchor_b = v3_zero();
-    e.axis_a = v3(0, 1, 0);
-    e.axis_b = v3(0, 1, 0);
-    e.params = params;
-    world_add_element(s.w, &e);
-    free(params);
+    add_element(s.w, "pin", kind, s.bob, td_body_null(), v3(0, 0, s.L), v3_zero(), v3(0, 1, 0), params);
     td_error err;
     td_error_clear(&err);
     td_status st = world_finalize(s.w, &err);
@@ -137,6 +146,53 @@ static void test_pendulum_on_revolute_keeps_energy_and_period(void **state)
     world_destroy(s.w);
 }
 
+/* The local error estimate (implicit.c, substep_error) is BDF2 against the trapezoid over the
+   same substep, whose difference is BDF2's leading error term: on smooth motion it must fall as
+   h^3, 8x for a halved step. A 1 kg mass on a 400 N/m spring to the world (20 rad/s), let go 10 mm
+   from its rest by the spring's 4 N preload, no gravity, 1 s, with the control on but a tolerance
+   no substep reaches (so each run takes one substep per step): the largest estimate at dt over the
+   largest at dt/2. */
+static double oscillator_largest_error(double dt)
+{
+    td_world_spec ws = td_world_spec_default();
+    ws.dt = dt;
+    ws.gravity = v3_zero();
+    ws.implicit.error_tolerance = 1e9;
+    td_world *w = world_create(&ws);
+    td_body_id mass = add_body(w, "mass", TD_BODY_DYNAMIC, 1.0, v3(0.01, 0.01, 0.01), v3_zero());
+    int kind = element_find("spring");
+    assert_true(kind >= 0);
+    const char *names[] = {"stiffness", "preload"};
+    const double values[] = {400.0, 4.0};
+    void *params = element_params(kind, names, values, 2);
+    add_element(w, "spring", kind, td_body_null(), mass, v3_zero(), v3_zero(), v3(0, 0, 1), params);
+    td_error err = {0};
+    assert_int_equal(world_finalize(w, &err), TD_OK);
+    int n = (int)(1.0 / dt + 0.5);
+    double zmax = 0.0;
+    for (int i = 0; i < n; ++i) {
+        assert_int_equal(world_step(w, &err), TD_OK);
+        zmax = fmax(zmax, world_body_pose(w, mass).p.z);
+    }
+    assert_close(zmax, 0.02, 0.01, 0);  /* it swings 2 x 4 N / 400 N/m */
+    td_implicit_stats st = implicit_stats(w->implicit);
+    assert_int_equal(st.rejected_error, 0);
+    assert_int_equal(st.substeps, n);
+    world_destroy(w);
+    return st.max_error;
+}
+
+static void test_error_estimate_falls_as_the_cube_of_the_step(void **state)
+{
+    (void)state;
+    double e1 = oscillator_largest_error(2e-3), e2 = oscillator_largest_error(1e-3), e4 = oscillator_largest_error(5e-4);
+    print_message("oscillator: largest local error estimate %.3g / %.3g / %.3g m/s at 2 / 1 / 0.5 ms: ratios %.2f, %.2f "
+                  "(h^3: 8)\n", e1, e2, e4, e1 / e2, e2 / e4);
+    assert_true(e1 > 0.0 && e2 > 0.0 && e4 > 0.0);
+    assert_close(e1 / e2, 8.0, 0.15, 0);
+    assert_close(e2 / e4, 8.0, 0.15, 0);
+}
+
 /* The planar lock solves for v_x, v_z and w_y only (src/mb/implicit.c drops the locked rows and
    columns before KLU). A pendulum swinging in x-z about y has no out-of-plane load, so the 3-D
    run stays in the plane by symmetry and must follow the same trajectory: the two runs solve the
@@ -168,6 +224,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_pendulum_on_revolute_keeps_energy_and_period),
         cmocka_unit_test(test_planar_lock_solves_the_same_system),
+        cmocka_unit_test(test_error_estimate_falls_as_the_cube_of_the_step),
     };
     return cmocka_run_group_tests_name("world_elements", tests, NULL, NULL);
 }
