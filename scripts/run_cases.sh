@@ -1,8 +1,9 @@
 #!/bin/sh
 # scripts/run_cases.sh [THREADS]: runs every shipped case in cases/*.json in full, as a user would
 # (`trackdem run CASE --out DIR`), and prints each one's status, wall time and real-time factor;
-# exit 1 if any run fails. Sweep files (a "factors" key) are left to `trackdem sweep`. About 15
-# minutes on 2 threads of a quiet machine: a check before a release, not part of `make test` (a
+# exit 1 if any run fails. Sweep files (a "factors" key) are left to `trackdem sweep`. 14.5
+# minutes on 2 threads of a quiet machine in session 8; the weeder's error control (session 9)
+# about doubles its rows, so expect ~25. A check before a release, not part of `make test` (a
 # shipped case that stopped at 0.149 s went unseen for a session because no test runs it whole).
 set -u
 threads=${1:-2}
