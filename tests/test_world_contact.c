@@ -361,7 +361,7 @@ static double hertz_exit_speed(double dt, double error_tolerance, td_implicit_st
     for (int i = 0; i < n; ++i) assert_int_equal(world_step(w, &err), TD_OK);
     assert_true(world_body_pose(w, ball).p.z > R + 1e-3);  /* it has left the plane */
     double out = world_body_velocity(w, ball).z / v;
-    if (stats) *stats = implicit_stats(w->implicit);
+    *stats = implicit_stats(w->implicit);
     world_destroy(w);
     return out;
 }

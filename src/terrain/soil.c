@@ -1011,10 +1011,10 @@ static void bulldoze(td_soil *s, const soil_body *sb, double volume)
 }
 
 /* A node sunk past sink_bound (or to NaN): named with its indices, coordinates and the body. */
-static td_status soil_fault(const td_soil *s, const td_world *w, const soil_body *sb, const soil_yield *ht, double zp,
-                            td_error *err)
+static td_status soil_fault(const td_soil *s, const td_world *w, const soil_body *sb, const soil_yield *ht, td_error *err)
 {
     const char *body = w->bodies[sb->body].name;
+    const double zp = ht->zp;
     if (!isfinite(zp))
         return td_error_set(err, TD_ERR_RUNTIME,
                             "soil node (%d, %d) at (%.4g, %.4g) m under body '%s' got a non-finite sinkage (%g) at "
@@ -1046,16 +1046,14 @@ td_status soil_commit(td_soil *s, td_world *w, td_error *err)
         soil_body *sb = &s->bodies[b];
         double volume = 0.0;
         for (int i = 0; i < sb->yield_count; ++i) {  /* the compact list, or the hits on one thread */
-            const soil_yield yv = sb->is_compact ? sb->yields[i] : hit_yield(&s->spec.params, &sb->hits[sb->plastic[i]]);
-            const soil_yield *y = &yv;
-            double zp = y->zp;
-            if (!(zp <= s->sink_bound)) return soil_fault(s, w, sb, y, zp, err);
-            int32_t tx = floor_div16(y->ix), ty = floor_div16(y->iy);
+            const soil_yield y = sb->is_compact ? sb->yields[i] : hit_yield(&s->spec.params, &sb->hits[sb->plastic[i]]);
+            if (!(y.zp <= s->sink_bound)) return soil_fault(s, w, sb, &y, err);
+            int32_t tx = floor_div16(y.ix), ty = floor_div16(y.iy);
             if (tx != tile_x || ty != tile_y) tile = (int32_t)(tile_get(s, tx, ty) - s->tiles), tile_x = tx, tile_y = ty;
-            double *slot = &s->tiles[tile].zp[(y->iy - ty * SOIL_TILE) * SOIL_TILE + (y->ix - tx * SOIL_TILE)];
-            if (zp > *slot) {
-                volume += (zp - *slot) * A;
-                *slot = zp;
+            double *slot = &s->tiles[tile].zp[(y.iy - ty * SOIL_TILE) * SOIL_TILE + (y.ix - tx * SOIL_TILE)];
+            if (y.zp > *slot) {
+                volume += (y.zp - *slot) * A;
+                *slot = y.zp;
             }
         }
         if (s->spec.bulldozing > 0.0 && sb->hit_count > 0) bulldoze(s, sb, s->spec.bulldozing * volume);
