@@ -38,7 +38,8 @@ static td_body_id add_box(td_world *w, const char *name, td_body_kind kind, doub
     return b;
 }
 
-static td_world *soil_world(td_integrator integrator, double dt, const td_soil_params *p)
+/* b: Bekker's plate width for every node (m), or 0: each patch's 2A/P */
+static td_world *soil_world_b(td_integrator integrator, double dt, const td_soil_params *p, double b)
 {
     td_world *w = world_new_with(dt, v3(0.0, 0.0, -9.81), integrator);
     td_material_spec m = {.name = "steel", .m = {.density = 7800.0, .youngs_modulus = 2e11, .poisson = 0.3}};
@@ -49,9 +50,15 @@ static td_world *soil_world(td_integrator integrator, double dt, const td_soil_p
     world_add_body(w, &g);
     td_soil_spec s = td_soil_spec_default(p);
     s.x_min = -5.0, s.x_max = 10.0, s.y_min = -2.0, s.y_max = 2.0;
+    s.plate_width = b;
     td_error err = {0};
     assert_int_equal(soil_attach(w, &s, &err), TD_OK);
     return w;
+}
+
+static td_world *soil_world(td_integrator integrator, double dt, const td_soil_params *p)
+{
+    return soil_world_b(integrator, dt, p, 0.0);
 }
 
 static void finalize(td_world *w)
@@ -481,6 +488,18 @@ static void test_soil_jacobian_matches_central_differences(void **state)
 
 /* ---- threads ---------------------------------------------------------------------------------------- */
 
+/* a dynamic box that touches only the soil (not the other boxes), tilted by tilt (rad) about a
+   fixed skew axis, moving at v and turning at wz (rad/s) about the vertical */
+static void add_moving_box(td_world *w, const char *name, double m, td_vec3 half, td_vec3 x, double tilt, td_vec3 v, double wz)
+{
+    td_body_id b = add_box(w, name, TD_BODY_DYNAMIC, m, half, x);
+    w->shapes[w->shape_count - 1].geom.category = TD_CAT_SHOE;
+    w->shapes[w->shape_count - 1].geom.mask = TD_CAT_GROUND;
+    w->state[b.index].q = quat_from_axis_angle(v3(0.2, 1.0, 0.3), tilt);
+    w->state[b.index].v = v;
+    w->state[b.index].w = v3(0.0, 0.0, wz);
+}
+
 static void run_boxes(int threads, td_body_state *out, int *count, int *contact)
 {
     omp_set_num_threads(threads);
@@ -490,13 +509,8 @@ static void run_boxes(int threads, td_body_state *out, int *count, int *contact)
         char name[32];
         snprintf(name, sizeof name, "box_%d", i);
         /* 300-460 nodes each: ~4500 in contact, above SOIL_PARALLEL_NODES, so the threads run */
-        td_body_id b = add_box(w, name, TD_BODY_DYNAMIC, 80.0 + i, v3(0.2 + 0.01 * i, 0.15, 0.03),
-                               v3(0.8 * (i % 4), 0.5 * (i / 4), 0.03 - 0.0002 * i));
-        w->shapes[w->shape_count - 1].geom.category = TD_CAT_SHOE;  /* the soil only, not each other */
-        w->shapes[w->shape_count - 1].geom.mask = TD_CAT_GROUND;
-        w->state[b.index].q = quat_from_axis_angle(v3(0.2, 1.0, 0.3), 0.002 * i);
-        w->state[b.index].v = v3(0.1 * (i % 3), -0.05 * (i % 2), 0.0);
-        w->state[b.index].w = v3(0.0, 0.0, 0.3 * (i % 5));
+        add_moving_box(w, name, 80.0 + i, v3(0.2 + 0.01 * i, 0.15, 0.03), v3(0.8 * (i % 4), 0.5 * (i / 4), 0.03 - 0.0002 * i),
+                       0.002 * i, v3(0.1 * (i % 3), -0.05 * (i % 2), 0.0), 0.3 * (i % 5));
     }
     finalize(w);
     step(w, 200);
@@ -520,6 +534,74 @@ static void test_soil_one_and_two_threads_same_bits(void **state)
     assert_true(ca >= 2048 && ca == cb);
     assert_true(a[1].x.z < 0.03);  /* it sank */
     assert_memory_equal(a, b, (size_t)na * sizeof *a);
+}
+
+/* ---- Newton with the soil linearised ---------------------------------------------------------------- */
+
+/* Newton's soil evaluated at every iteration or linearised between evaluations (soil_update): both
+   accept a substep only where a correction with the soil's true loads is within the tolerance, so
+   they solve the same equations and part by the tolerance's order, where the equations have one
+   solution and are the same. Two things would make them differ whatever the tolerance, so these
+   plates avoid them:
+   - a node entering or leaving a footprint is a jump in the loads, and the discrete equations can
+     then have a root on either side (12 boxes sliding over nodes parted by 2e-6 m/s at one step at
+     any tolerance): these plates keep their nodes, with edges half a cell from the node lines and
+     slow enough to stay within that half cell over the run;
+   - a labelled b (2A/P of the patch) is held over a step from the step's first evaluation, which
+     the linearised iterations make at a later iterate: b is given here.
+   They sink (nodes yield), rock (some unload along K_e), slide and turn (the Janosi shear). */
+static void run_plates(int mode, double tol, td_body_state *out, int *count, td_integrator_report *report)
+{
+    omp_set_num_threads(1);
+    td_soil_params sp = preset("sandy_loam");
+    td_world *w = soil_world_b(TD_INTEGRATOR_IMPLICIT, 1e-3, &sp, 0.2);
+    w->spec.implicit.tolerance = tol;
+    w->spec.implicit.soil_update = mode;
+    const double h = 0.02;  /* the soil's cell */
+    for (int i = 0; i < 8; ++i) {
+        char name[32];
+        snprintf(name, sizeof name, "plate_%d", i);
+        int nx = 11 + 2 * (i % 3), ny = 7 + 2 * (i % 2);
+        /* at most 8 mm in 0.2 s, and 2 mm at the far corner from turning: within the half cell */
+        add_moving_box(w, name, 20.0 + 3.0 * i, v3(0.5 * nx * h, 0.5 * ny * h, 0.03),
+                       v3(40 * h * (i % 4), 25 * h * (i / 4), 0.03 - 0.0002 * i), 0.002 * i,
+                       v3(0.02 * (i % 3), -0.01 * (i % 2), 0.0), 0.02 * (i % 3));
+    }
+    finalize(w);
+    step(w, 200);
+    *report = world_integrator_report(w);
+    *count = w->body_count;
+    memcpy(out, w->state, (size_t)w->body_count * sizeof *out);
+    world_destroy(w);
+}
+
+static void test_soil_linearised_between_evaluations_solves_the_same_steps(void **state)
+{
+    (void)state;
+    const double tol = 1e-9;
+    td_body_state a[16], b[16];
+    int na, nb;
+    td_integrator_report ra, rb;
+    run_plates(TD_SOIL_UPDATE_EVERY, tol, a, &na, &ra);
+    run_plates(TD_SOIL_UPDATE_CONVERGED, tol, b, &nb, &rb);
+    assert_int_equal(na, nb);
+    double dx = 0.0, dv = 0.0, sink = 0.0;
+    for (int i = 1; i < na; ++i) {
+        dx = fmax(dx, v3_len(v3_sub(a[i].x, b[i].x)));
+        dv = fmax(dv, v3_len(v3_sub(a[i].v, b[i].v)));
+        sink = fmax(sink, 0.03 - a[i].x.z);
+    }
+    print_message("8 plates, 200 steps at %g m/s: every iteration %lld soil evaluations in %lld iterations, linearised "
+                  "%lld in %lld; deepest %.3f mm; the runs part by %.3g m and %.3g m/s\n",
+                  tol, (long long)ra.soil_evaluations, (long long)ra.iterations, (long long)rb.soil_evaluations,
+                  (long long)rb.iterations, sink * 1e3, dx, dv);
+    assert_true(sink > 1e-3);  /* they sank into the soil */
+    assert_int_equal(ra.substeps, rb.substeps);
+    /* each step's solution within a tolerance or so of the other's, the differences carried on:
+       200 steps of tol in velocity, and that over the run's 0.2 s in position */
+    assert_true(dv <= 200 * tol);
+    assert_true(dx <= 200 * tol * 0.2);
+    assert_true(rb.soil_evaluations < ra.soil_evaluations);
 }
 
 /* ---- input ------------------------------------------------------------------------------------------ */
@@ -671,6 +753,7 @@ int main(void)
         cmocka_unit_test(test_soil_bulldozing_piles_the_displaced_volume),
         cmocka_unit_test(test_soil_jacobian_matches_central_differences),
         cmocka_unit_test(test_soil_one_and_two_threads_same_bits),
+        cmocka_unit_test(test_soil_linearised_between_evaluations_solves_the_same_steps),
         cmocka_unit_test(test_soil_check_refuses_bad_parameters),
         cmocka_unit_test(test_soil_presets_hold_the_published_values),
         cmocka_unit_test(test_soil_pow_matches_libm),

@@ -486,7 +486,7 @@ td_status run_case(const td_run_options *opt, td_run_result *result, td_error *e
                                                        (double)cs.friction_limited / n};
         }
         td_integrator_report ir = world_integrator_report(w);
-        if (ir.is_implicit_active && value_count + 12 <= TD_RUN_VALUES_MAX) {
+        if (ir.is_implicit_active && value_count + 13 <= TD_RUN_VALUES_MAX) {
             values[value_count++] = (td_summary_value){"integrator_substeps", "1", (double)ir.substeps};
             values[value_count++] = (td_summary_value){"integrator_rejected_events", "1", (double)ir.rejected_events};
             values[value_count++] = (td_summary_value){"integrator_rejected_newton", "1", (double)ir.rejected_newton};
@@ -500,6 +500,8 @@ td_status run_case(const td_run_options *opt, td_run_result *result, td_error *e
                 values[value_count++] = (td_summary_value){"integrator_rejected_error", "1", (double)ir.rejected_error};
                 values[value_count++] = (td_summary_value){"integrator_max_error", "m/s", ir.max_error};
             }
+            if (ir.soil_evaluations > 0)
+                values[value_count++] = (td_summary_value){"integrator_soil_evaluations", "1", (double)ir.soil_evaluations};
             if (isfinite(ir.explicit_limit))
                 values[value_count++] = (td_summary_value){"explicit_step_limit", "s", ir.explicit_limit};
         }

@@ -38,6 +38,15 @@ typedef enum td_integrator {
     TD_INTEGRATOR_EXPLICIT,      /* symplectic Euler at dt (DEM grains always use it) */
 } td_integrator;
 
+/* When the implicit integrator's Newton iterations evaluate the continuum soil (docs/integrator.md). */
+typedef enum td_soil_update {
+    TD_SOIL_UPDATE_CONVERGED = 0,  /* between evaluations the soil's loads are its last evaluation's,
+                                      linearised by its Jacobian; it is evaluated again where the
+                                      iterations have converged so, and a substep is accepted only
+                                      when a correction with a fresh evaluation is within the tolerance */
+    TD_SOIL_UPDATE_EVERY,          /* at every iteration */
+} td_soil_update;
+
 typedef struct td_implicit_spec {
     double tolerance;    /* m/s    Newton converges when the last correction of every body's
                                    velocity is below this (angular: this over the body's radius of
@@ -53,6 +62,7 @@ typedef struct td_implicit_spec {
                                    angular: the momentum error over m r_gyr) exceeds this is redone
                                    at half the size, and substeps grow back only where it is below a
                                    tenth of it */
+    int soil_update;     /* TD_SOIL_UPDATE_*: when Newton re-evaluates the continuum soil */
 } td_implicit_spec;
 td_implicit_spec td_implicit_spec_default(void);
 

@@ -52,7 +52,7 @@ static bool read_dt(case_reader *r, const cJSON *v, const char *path)
 }
 
 /* "integrator": "implicit" | "explicit", or {"type": ..., "tolerance", "max_iterations", "event_depth",
-   "max_halvings", "error_tolerance"} (docs/integrator.md). */
+   "max_halvings", "error_tolerance", "soil_update"} (docs/integrator.md). */
 static bool read_integrator(case_reader *r, const cJSON *v, const char *path)
 {
     static const char *const kinds[] = {"implicit", "explicit"};
@@ -69,17 +69,20 @@ static bool read_integrator(case_reader *r, const cJSON *v, const char *path)
         return case_fail(r, path, "expected \"implicit\" or \"explicit\", got %s", got);
     }
     static const char *const keys[] = {"type", "tolerance", "max_iterations", "event_depth", "max_halvings",
-                                        "error_tolerance"};
+                                        "error_tolerance", "soil_update"};
+    static const char *const soil_updates[] = {"converged", "every_iteration"};
     if (!case_expect_object(r, path, v) || !case_check_keys(r, path, v, keys, TD_COUNT(keys))) return false;
-    int kind = (int)w->integrator;
+    int kind = (int)w->integrator, soil_update = w->implicit.soil_update;
     double iters = w->implicit.max_iterations, halvings = w->implicit.max_halvings;
     if (!case_choice(r, path, v, "type", kinds, TD_COUNT(kinds), &kind) ||
         !case_opt_number(r, path, v, "tolerance", TD_Q_SPEED, TD_POSITIVE, &w->implicit.tolerance) ||
         !case_opt_int(r, path, v, "max_iterations", 1, 1000, &iters) ||
         !case_opt_number(r, path, v, "event_depth", TD_Q_LENGTH, TD_POSITIVE, &w->implicit.event_depth) ||
         !case_opt_int(r, path, v, "max_halvings", 0, 20, &halvings) ||
-        !case_opt_number(r, path, v, "error_tolerance", TD_Q_SPEED, TD_NONNEG, &w->implicit.error_tolerance))
+        !case_opt_number(r, path, v, "error_tolerance", TD_Q_SPEED, TD_NONNEG, &w->implicit.error_tolerance) ||
+        !case_choice(r, path, v, "soil_update", soil_updates, TD_COUNT(soil_updates), &soil_update))
         return false;
+    w->implicit.soil_update = soil_update;
     w->integrator = (td_integrator)kind;
     w->implicit.max_iterations = (int)iters;
     w->implicit.max_halvings = (int)halvings;

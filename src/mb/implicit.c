@@ -47,6 +47,20 @@
 #include "terrain/soil.h"  /* the soil hooks in evaluate() and at acceptance */
 
 enum { IMPLICIT_LEVELS = 24 };
+
+/* The continuum soil's loads on one body, linearised about its last evaluation (soil_update
+   "converged"): evaluating the soil costs more than the rest of a miner's iteration together
+   (its footprints over ~6500 nodes, ~60 % of the run), while its loads change smoothly with the
+   few-um moves of Newton's corrections, so the iterations run on this and the soil is evaluated
+   again only where they have converged on it. */
+typedef struct soil_lin {
+    td_vec3 force, torque;      /* N, N*m  the soil's loads at the last evaluation */
+    td_vec3 x, v, w;            /* the body's state there */
+    td_quat q;
+    double K[6][6], D[6][6];    /* d(force, torque) / d(x, theta) and / d(v, w), from the last
+                                   evaluation that made Jacobians (the factorisation's) */
+    bool is_on;                 /* loads or a Jacobian: the linearisation is not zero */
+} soil_lin;
 /* from this many elements and contact points the pair Jacobians are computed on threads (each is
    a few microseconds: the weeder's ~150 take ~0.6 ms, well above a thread team's fork and join) */
 enum { IMPLICIT_PARALLEL_PAIRS = 32 };  /* substep positions are counted in units of dt / 2^IMPLICIT_LEVELS */
@@ -75,6 +89,8 @@ struct td_implicit {
     td_vec3 *ext_force, *ext_torque;  /* per body: loads held over the step (DEM grains) */
     td_body_load *load0;        /* per body: scratch for the grains' share of the loads */
     td_vec3 *v0, *w0;           /* per body: velocities at the step's start (sensor accelerations) */
+    soil_lin *soil_lin;         /* per body (with a terrain) */
+    bool has_soil_base;         /* soil_lin holds an evaluation */
 
     td_vec3 *xhat, *phihat, *vhat, *Lhat;  /* per block */
     /* local error control: per block, the force over the mass and the torque at the last accepted
@@ -139,6 +155,7 @@ td_implicit *implicit_create(const td_world *w)
     im->load0 = td_alloc(nb * sizeof *im->load0);
     im->v0 = td_alloc(nb * sizeof *im->v0);
     im->w0 = td_alloc(nb * sizeof *im->w0);
+    im->soil_lin = td_calloc(nb, sizeof *im->soil_lin);  /* zeroed: checkpoints write it whole */
     im->xhat = td_alloc(nd * sizeof *im->xhat);
     im->phihat = td_alloc(nd * sizeof *im->phihat);
     im->vhat = td_alloc(nd * sizeof *im->vhat);
@@ -177,6 +194,7 @@ void implicit_destroy(td_implicit *im)
     td_free(im->load0);
     td_free(im->v0);
     td_free(im->w0);
+    td_free(im->soil_lin);
     td_free(im->xhat);
     td_free(im->phihat);
     td_free(im->vhat);
@@ -398,9 +416,63 @@ static void set_trial_state(td_world *w, td_implicit *im, double hb, bool planar
     }
 }
 
-/* Loads at the trial state: gravity, contacts, elements and the held loads; with want_jac also
-   the Jacobian A into im->Ax. */
-static void evaluate(td_world *w, td_implicit *im, double t1, double h, double hb, bool want_jac)
+/* The soil evaluated at the trial state, kept as the base of its linearisation (soil_lin). */
+static void soil_full(td_world *w, td_implicit *im, double h, bool want_jac)
+{
+    td_soil *soil = w->terrain;
+    soil_evaluate(soil, w, h, want_jac);
+    im->stats.soil_evaluations++;
+    for (int k = 0; k < soil_load_count(soil); ++k) {
+        td_vec3 f, t;
+        int i = soil_load(soil, k, &f, &t);
+        soil_lin *l = &im->soil_lin[i];
+        const td_body_state *s = &w->state[i];
+        l->force = f, l->torque = t;
+        l->x = s->x, l->v = s->v, l->w = s->w, l->q = s->q;
+        if (want_jac) memset(l->K, 0, sizeof l->K), memset(l->D, 0, sizeof l->D);
+        l->is_on = !(f.x == 0.0 && f.y == 0.0 && f.z == 0.0 && t.x == 0.0 && t.y == 0.0 && t.z == 0.0);
+    }
+    if (want_jac)
+        for (int k = 0; k < soil_jacobian_count(soil); ++k) {
+            const td_pair_jacobian *J = soil_jacobian(soil, k);
+            soil_lin *l = &im->soil_lin[soil_jacobian_body(soil, k)];
+            for (int r = 0; r < 6; ++r)
+                for (int c = 0; c < 6; ++c) l->K[r][c] = J->K[r][c], l->D[r][c] = J->D[r][c];
+        }
+    for (int i = 0; i < w->body_count; ++i) {
+        const soil_lin *l = &im->soil_lin[i];
+        bool has_jac = false;
+        for (int r = 0; r < 6 && !has_jac; ++r)
+            for (int c = 0; c < 6; ++c) has_jac |= l->K[r][c] != 0.0 || l->D[r][c] != 0.0;
+        im->soil_lin[i].is_on |= has_jac;
+    }
+    im->has_soil_base = true;
+}
+
+/* The soil's loads at the trial state from its linearisation about the last evaluation. */
+static void soil_linear(td_world *w, const td_implicit *im)
+{
+    for (int i = 0; i < w->body_count; ++i) {
+        const soil_lin *l = &im->soil_lin[i];
+        if (!l->is_on) continue;
+        const td_body_state *s = &w->state[i];
+        td_vec3 dx = v3_sub(s->x, l->x), dth = quat_log_vec(quat_mul(s->q, quat_conj(l->q)));
+        td_vec3 dv = v3_sub(s->v, l->v), dw = v3_sub(s->w, l->w);
+        const double u[6] = {dx.x, dx.y, dx.z, dth.x, dth.y, dth.z}, ud[6] = {dv.x, dv.y, dv.z, dw.x, dw.y, dw.z};
+        double f[6] = {l->force.x, l->force.y, l->force.z, l->torque.x, l->torque.y, l->torque.z};
+        for (int r = 0; r < 6; ++r)
+            for (int c = 0; c < 6; ++c) f[r] += l->K[r][c] * u[c] + l->D[r][c] * ud[c];
+        td_body_load *ld = &w->load[i];
+        td_vec3 F = v3(f[0], f[1], f[2]);
+        ld->force = v3_add(ld->force, F);
+        ld->torque = v3_add(ld->torque, v3(f[3], f[4], f[5]));
+        ld->contact_force = v3_add(ld->contact_force, F);
+    }
+}
+
+/* Loads at the trial state: gravity, contacts, elements, the soil (evaluated when soil_full, else
+   linearised) and the held loads; with want_jac also the Jacobian A into im->Ax. */
+static void evaluate(td_world *w, td_implicit *im, double t1, double h, double hb, bool want_jac, bool soil_full_now)
 {
     body_clear_loads(w);
     for (int e = 0; e < w->element_count; ++e)
@@ -413,7 +485,8 @@ static void evaluate(td_world *w, td_implicit *im, double t1, double h, double h
     /* terrain hook: the soil's loads (and per-body Jacobians) at the trial state, from the soil
        state committed at the last accepted substep */
     if (w->terrain) {
-        soil_evaluate(w->terrain, w, h, want_jac);
+        if (soil_full_now || want_jac || !im->has_soil_base) soil_full(w, im, h, want_jac);
+        else soil_linear(w, im);
         w->profile.seconds[TD_STAGE_TERRAIN] += td_wall_time() - t2w;
         w->profile.calls[TD_STAGE_TERRAIN]++;
     }
@@ -608,9 +681,14 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
     bool kept = im->has_factor && (im->factor_hb == hb || (sp->error_tolerance > 0.0 && r >= 0.5 && r <= 2.0));
     bool want_jac = !kept;
     int since_jac = 0;
+    /* the soil linearised (soil_lin): the iterations start from the last evaluation's loads, and
+       a substep is accepted only at an iterate where the soil was evaluated afresh */
+    const bool lag = w->terrain && sp->soil_update == TD_SOIL_UPDATE_CONVERGED;
+    bool soil_now = !lag;
     for (int it = 0; it < sp->max_iterations; ++it) {
         set_trial_state(w, im, hb, planar);
-        evaluate(w, im, t + h, h, hb, want_jac && im->nd > 0);
+        const bool soil_fresh = !lag || soil_now || (want_jac && im->nd > 0) || !im->has_soil_base;
+        evaluate(w, im, t + h, h, hb, want_jac && im->nd > 0, soil_now);
         if (im->nd == 0) return TD_OK;
         if (want_jac) {
             double tf = td_wall_time();
@@ -644,6 +722,16 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
             }
         }
         if (!isfinite(norm)) break;
+        if (norm <= sp->tolerance && !soil_fresh) {
+            /* converged on the linearised soil: evaluate it at the next iterate, and accept there
+               if the correction with its true loads is within the tolerance too (the contraction
+               test starts afresh: the loads just changed by the linearisation's error) */
+            for (int j = 0; j < 6 * im->nd; ++j) im->V[j] += im->dV[j];
+            soil_now = true;
+            prev_norm = INFINITY;
+            --it;  /* not counted against max_iterations: every round of these counts a lagged one */
+            continue;
+        }
         if (norm <= sp->tolerance) {
             if (norm > im->stats.max_correction) im->stats.max_correction = norm;
             /* take the last correction too and evaluate there, so that loads, reports and histories
@@ -653,7 +741,9 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
                body's momentum drifted by 3e-3 in 1e5 steps instead of 1e-7) */
             for (int j = 0; j < 6 * im->nd; ++j) im->V[j] += im->dV[j];
             set_trial_state(w, im, hb, planar);
-            evaluate(w, im, t + h, h, hb, false);
+            /* the soil linearised about this iterate's evaluation, which is also what the soil
+               commits: the last correction moves a node by hb |dV| (nm) */
+            evaluate(w, im, t + h, h, hb, false, !lag);
             return TD_OK;
         }
         for (int j = 0; j < 6 * im->nd; ++j) im->V[j] += im->dV[j];
@@ -663,6 +753,7 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
         ++since_jac;
         want_jac = norm > 0.5 * prev_norm || since_jac >= 8;
         prev_norm = norm;
+        soil_now = !lag;
     }
     im->has_factor = false;  /* a failed substep is retried with a fresh Jacobian */
     return td_error_set(err, TD_ERR_RUNTIME, "Newton did not converge in %d iterations (last correction %.3g m/s, "
@@ -933,6 +1024,9 @@ void implicit_state_write(const td_implicit *im, const td_world *w, td_state_out
     state_out_i64(out, im->level_carry);
     state_out_array(out, im->acc0, sizeof *im->acc0, im->nd);
     state_out_array(out, im->tq0, sizeof *im->tq0, im->nd);
+    /* the soil's linearisation: the next substep's first iterations run on it */
+    state_out_u32(out, im->has_soil_base);
+    state_out_array(out, im->soil_lin, sizeof *im->soil_lin, w->body_count);
 }
 
 td_status implicit_state_read(td_implicit *im, const td_world *w, td_state_in *in, td_error *err)
@@ -988,6 +1082,8 @@ td_status implicit_state_read(td_implicit *im, const td_world *w, td_state_in *i
     im->level_carry = (int)state_in_count(in, 0, IMPLICIT_LEVELS, "implicit.level");
     state_in_array(in, im->acc0, sizeof *im->acc0, im->nd, "implicit.rates");
     state_in_array(in, im->tq0, sizeof *im->tq0, im->nd, "implicit.torques");
+    im->has_soil_base = state_in_u32(in) != 0;
+    state_in_array(in, im->soil_lin, sizeof *im->soil_lin, w->body_count, "implicit.soil_linearisation");
     if (!state_in_ok(in)) return TD_ERR_INPUT;
     return TD_OK;
 }

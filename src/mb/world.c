@@ -57,6 +57,7 @@ td_implicit_spec td_implicit_spec_default(void)
     s.event_depth = 2e-6;
     s.max_halvings = 14;
     s.error_tolerance = 0.0;
+    s.soil_update = TD_SOIL_UPDATE_CONVERGED;
     return s;
 }
 
@@ -511,6 +512,7 @@ td_integrator_report world_integrator_report(const td_world *w)
         r.iterations = s.iterations;
         r.jacobians = s.jacobians;
         r.analyses = s.analyses;
+        r.soil_evaluations = s.soil_evaluations;
         r.smallest_substep = w->spec.dt / (double)((int64_t)1 << s.smallest_level);
         r.max_correction = s.max_correction;
         r.is_implicit_active = true;

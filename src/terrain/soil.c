@@ -1072,6 +1072,17 @@ int soil_jacobian_count(const td_soil *s) { return s->jac_count; }
 int soil_jacobian_body(const td_soil *s, int k) { return s->bodies[s->jac_bodies[k]].body; }
 const td_pair_jacobian *soil_jacobian(const td_soil *s, int k) { return &s->bodies[s->jac_bodies[k]].jac; }
 
+int soil_load_count(const td_soil *s) { return s->body_count; }
+
+int soil_load(const td_soil *s, int k, td_vec3 *force, td_vec3 *torque)
+{
+    const soil_body *sb = &s->bodies[k];
+    bool on = sb->hit_count > 0;  /* as step 5 of soil_evaluate applies them */
+    *force = on ? sb->force : v3_zero();
+    *torque = on ? sb->torque : v3_zero();
+    return sb->body;
+}
+
 td_soil_stats soil_stats(const td_soil *s)
 {
     td_soil_stats st;

@@ -72,6 +72,11 @@ int soil_jacobian_count(const td_soil *soil);
 int soil_jacobian_body(const td_soil *soil, int k);
 const td_pair_jacobian *soil_jacobian(const td_soil *soil, int k);
 
+/* The loads of the last evaluate on the bodies it knows: count, and the k-th one's body, with its
+   force (N) and torque about its centre of mass (N*m) in *force and *torque (zero off the soil). */
+int soil_load_count(const td_soil *soil);
+int soil_load(const td_soil *soil, int k, td_vec3 *force, td_vec3 *torque);
+
 void soil_destroy(td_soil *soil);
 
 /* Checkpoints (docs/checkpoints.md): the tiles with their plastic sinkage, the per-shape Janosi
