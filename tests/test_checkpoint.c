@@ -181,6 +181,37 @@ static void test_resume_vehicle_with_error_control_is_bit_identical(void **state
     free(text);
 }
 
+/* summary.json's results.<key>.value of scratch/dir */
+static double summary_result(const char *dir, const char *key)
+{
+    char name[512];
+    snprintf(name, sizeof name, "%s/summary.json", dir);
+    char *text = (char *)slurp(name, NULL);
+    assert_non_null(text);
+    cJSON *j = cJSON_Parse(text);
+    const cJSON *v = cJSON_GetObjectItem(cJSON_GetObjectItem(cJSON_GetObjectItem(j, "results"), key), "value");
+    assert_true(cJSON_IsNumber(v));
+    double x = v->valuedouble;
+    cJSON_Delete(j);
+    free(text);
+    return x;
+}
+
+/* the implicit integrator's block pattern, with the substep each block was last needed at: a
+   pattern rebuilt between the checkpoint and the end (the test checks that it was, and not before)
+   must be rebuilt alike after the resume */
+static void test_resume_across_a_pattern_shrink_is_bit_identical(void **state)
+{
+    (void)state;
+    resume_matches("tests/ckpt/pattern.json", "", "pattern");
+    char args[1024];
+    snprintf(args, sizeof args, "run tests/ckpt/pattern.json --set duration=\"10 ms\" --out '%s/pattern_10ms' --quiet", scratch);
+    assert_int_equal(scratch_trackdem(args), 0);
+    double before = summary_result("pattern_10ms", "integrator_pattern_shrinks"), after = summary_result("pattern_b", "integrator_pattern_shrinks");
+    print_message("pattern shrinks: %.0f by the checkpoint at 10 ms, %.0f by the end\n", before, after);
+    assert_true(before == 0.0 && after >= 1.0);
+}
+
 /* a soil bin: grains with Verlet lists and tangential histories, walls, a box as a body wall */
 static void test_resume_dem_is_bit_identical(void **state)
 {
@@ -322,6 +353,7 @@ int main(void)
         cmocka_unit_test(test_resume_vehicle_with_error_control_is_bit_identical),
         cmocka_unit_test(test_resume_dem_is_bit_identical),
         cmocka_unit_test(test_resume_soil_with_ruts_is_bit_identical),
+        cmocka_unit_test(test_resume_across_a_pattern_shrink_is_bit_identical),
         cmocka_unit_test(test_resume_explicit_with_overrides_is_bit_identical),
         cmocka_unit_test(test_resume_refuses_another_case),
         cmocka_unit_test(test_resume_refuses_another_build),

@@ -486,12 +486,13 @@ td_status run_case(const td_run_options *opt, td_run_result *result, td_error *e
                                                        (double)cs.friction_limited / n};
         }
         td_integrator_report ir = world_integrator_report(w);
-        if (ir.is_implicit_active && value_count + 13 <= TD_RUN_VALUES_MAX) {
+        if (ir.is_implicit_active && value_count + 14 <= TD_RUN_VALUES_MAX) {
             values[value_count++] = (td_summary_value){"integrator_substeps", "1", (double)ir.substeps};
             values[value_count++] = (td_summary_value){"integrator_rejected_events", "1", (double)ir.rejected_events};
             values[value_count++] = (td_summary_value){"integrator_rejected_newton", "1", (double)ir.rejected_newton};
             values[value_count++] = (td_summary_value){"integrator_iterations", "1", (double)ir.iterations};
             values[value_count++] = (td_summary_value){"integrator_jacobians", "1", (double)ir.jacobians};
+            values[value_count++] = (td_summary_value){"integrator_pattern_shrinks", "1", (double)ir.pattern_shrinks};
             values[value_count++] = (td_summary_value){"integrator_smallest_substep", "s", ir.smallest_substep};
             values[value_count++] = (td_summary_value){"integrator_max_correction", "m/s", ir.max_correction};
             values[value_count++] = (td_summary_value){"integrator_tolerance", "m/s", ir.tolerance};

@@ -157,10 +157,22 @@ void series_close(td_series *s)
 
 /* ---- summary.json ------------------------------------------------------------------------- */
 
+/* A double as JSON text that reads back as the same double: the shortest of 15, 16 and 17
+   significant digits that does. cJSON's own printing tries 15 digits and keeps them when they read
+   back within a relative DBL_EPSILON, which can be an ulp off: a sweep resumed from its finished
+   runs' summary.json then wrote a mean one ulp from the one an uninterrupted sweep wrote. */
 static void add_number(cJSON *obj, const char *key, double v)
 {
-    if (isfinite(v)) cJSON_AddNumberToObject(obj, key, v);
-    else cJSON_AddNullToObject(obj, key);
+    if (!isfinite(v)) {
+        cJSON_AddNullToObject(obj, key);
+        return;
+    }
+    char text[40];
+    for (int digits = 15; digits <= 17; ++digits) {
+        snprintf(text, sizeof text, "%.*g", digits, v);
+        if (strtod(text, NULL) == v) break;
+    }
+    cJSON_AddRawToObject(obj, key, text);
 }
 
 static cJSON *summary_tree(const td_summary *s)

@@ -105,7 +105,9 @@ struct td_implicit {
     /* block pattern, columns in order, rows sorted in each column; sticky: it only grows */
     int32_t *col_start;         /* nd + 1 */
     int32_t *blk_row;
+    int64_t *blk_used;          /* per block: the pattern_clock it was last needed at */
     int blk_count, blk_capacity;
+    int64_t pattern_clock;      /* substeps solved (pattern_update calls) */
     int32_t *need;              /* scratch: (row, col) block pairs wanted this substep */
     int need_count, need_capacity;
     int *Ap, *Ai;
@@ -207,6 +209,7 @@ void implicit_destroy(td_implicit *im)
     td_free(im->dV);
     td_free(im->col_start);
     td_free(im->blk_row);
+    td_free(im->blk_used);
     td_free(im->need);
     td_free(im->Ap);
     td_free(im->Ai);
@@ -251,39 +254,71 @@ static int block_find(const td_implicit *im, int r, int c)
     return -1;
 }
 
-static int pair_cmp(const void *a, const void *b)
-{
-    const int32_t *x = a, *y = b;
-    if (x[1] != y[1]) return x[1] < y[1] ? -1 : 1;
-    return x[0] < y[0] ? -1 : (x[0] > y[0]);
-}
-
 static void pattern_scalar(td_implicit *im);
 
-/* Makes the pattern hold every needed block (the old ones stay: a contact that comes back finds
-   its block, and the ordering is redone only when the pattern grows). */
+/* Pattern blocks not needed for this many substeps are dropped when they are most of the pattern. */
+enum { PATTERN_AGE = 512, PATTERN_CHECK_EVERY = 64 };
+
+typedef struct pattern_entry {
+    int32_t row, col;
+    int64_t used;
+} pattern_entry;
+
+static int entry_cmp(const void *a, const void *b)
+{
+    const pattern_entry *x = a, *y = b;
+    if (x->col != y->col) return x->col < y->col ? -1 : 1;
+    if (x->row != y->row) return x->row < y->row ? -1 : 1;
+    return x->used > y->used ? -1 : (x->used < y->used);  /* the latest use first: duplicates keep it */
+}
+
+/* Makes the pattern hold every needed block. The pattern is sticky, so that a contact that comes
+   back finds its block and the ordering (klu_analyze) is redone only when the pattern grows; but
+   not for ever: over the miner's 4 s every shoe meets every wheel of its track, and the pattern
+   grew from 400 to 1200 blocks while a substep needs ~400, which doubled a factorisation's cost
+   (KLU factors the pattern's explicit zeros too). So each block remembers the substep it was last
+   needed at, and when more than half of the pattern has not been needed for PATTERN_AGE substeps
+   it is rebuilt from the blocks needed since. */
 static void pattern_update(td_implicit *im)
 {
+    const int64_t clock = ++im->pattern_clock;
     int missing = 0;
-    for (int k = 0; k < im->need_count; ++k)
-        if (!im->is_analysed || block_find(im, im->need[2 * k], im->need[2 * k + 1]) < 0) ++missing;
-    if (missing == 0 && im->is_analysed) return;
-    /* old blocks plus the needed ones, sorted by (column, row), duplicates dropped */
+    for (int k = 0; k < im->need_count; ++k) {
+        int pos = im->is_analysed ? block_find(im, im->need[2 * k], im->need[2 * k + 1]) : -1;
+        if (pos < 0) ++missing;
+        else im->blk_used[pos] = clock;
+    }
+    bool shrink = false;
+    if (missing == 0 && im->is_analysed) {
+        if (clock % PATTERN_CHECK_EVERY != 0) return;
+        int stale = 0;
+        for (int k = 0; k < im->blk_count; ++k) stale += clock - im->blk_used[k] > PATTERN_AGE;
+        if (2 * stale <= im->blk_count) return;
+        shrink = true;
+        im->stats.pattern_shrinks++;
+    }
+    /* kept blocks plus the needed ones plus the diagonal, sorted by (column, row), duplicates dropped */
     int total = im->blk_count + im->need_count + im->nd;
-    int32_t *all = td_alloc((size_t)(2 * total) * sizeof *all);
+    pattern_entry *all = td_alloc((size_t)(total > 0 ? total : 1) * sizeof *all);
     int m = 0;
     for (int c = 0; c < im->nd; ++c)
-        for (int k = im->col_start[c]; k < im->col_start[c + 1]; ++k) all[2 * m] = im->blk_row[k], all[2 * m + 1] = c, ++m;
-    for (int k = 0; k < im->need_count; ++k) all[2 * m] = im->need[2 * k], all[2 * m + 1] = im->need[2 * k + 1], ++m;
-    for (int c = 0; c < im->nd; ++c) all[2 * m] = c, all[2 * m + 1] = c, ++m;
-    qsort(all, (size_t)m, 2 * sizeof *all, pair_cmp);
-    TD_RESERVE(im->blk_row, im->blk_capacity, m);
+        for (int k = im->col_start[c]; k < im->col_start[c + 1]; ++k)
+            if (!shrink || clock - im->blk_used[k] <= PATTERN_AGE) all[m++] = (pattern_entry){im->blk_row[k], c, im->blk_used[k]};
+    for (int k = 0; k < im->need_count; ++k) all[m++] = (pattern_entry){im->need[2 * k], im->need[2 * k + 1], clock};
+    for (int c = 0; c < im->nd; ++c) all[m++] = (pattern_entry){c, c, clock};
+    qsort(all, (size_t)m, sizeof *all, entry_cmp);
+    if (m > im->blk_capacity) {
+        im->blk_capacity = td_grow_capacity(im->blk_capacity, m);
+        im->blk_row = td_realloc(im->blk_row, (size_t)im->blk_capacity * sizeof *im->blk_row);
+        im->blk_used = td_realloc(im->blk_used, (size_t)im->blk_capacity * sizeof *im->blk_used);
+    }
     int u = 0;
     for (int c = 0; c <= im->nd; ++c) im->col_start[c] = 0;
     for (int k = 0; k < m; ++k) {
-        if (k > 0 && all[2 * k] == all[2 * k - 2] && all[2 * k + 1] == all[2 * k - 1]) continue;
-        im->blk_row[u++] = all[2 * k];
-        im->col_start[all[2 * k + 1] + 1]++;
+        if (k > 0 && all[k].row == all[k - 1].row && all[k].col == all[k - 1].col) continue;
+        im->blk_row[u] = all[k].row;
+        im->blk_used[u++] = all[k].used;
+        im->col_start[all[k].col + 1]++;
     }
     for (int c = 0; c < im->nd; ++c) im->col_start[c + 1] += im->col_start[c];
     im->blk_count = u;
@@ -1014,6 +1049,8 @@ void implicit_state_write(const td_implicit *im, const td_world *w, td_state_out
     state_out_bytes(out, &im->stats, sizeof im->stats);
     state_out_array(out, im->col_start, sizeof *im->col_start, im->nd + 1);
     state_out_array(out, im->blk_row, sizeof *im->blk_row, im->blk_count);
+    state_out_array(out, im->blk_used, sizeof *im->blk_used, im->blk_count);
+    state_out_i64(out, im->pattern_clock);
     state_out_u32(out, im->is_analysed);
     state_out_u32(out, im->has_factor);
     state_out_f64(out, im->factor_hb);
@@ -1041,11 +1078,14 @@ td_status implicit_state_read(td_implicit *im, const td_world *w, td_state_in *i
     state_in_array(in, im->col_start, sizeof *im->col_start, im->nd + 1, "implicit.pattern_columns");
     int64_t blocks = 0;
     int32_t *rows = state_in_array_alloc(in, sizeof(int32_t), (int64_t)im->nd * im->nd, &blocks, "implicit.pattern_rows");
+    int64_t used_count = 0;
+    int64_t *used = state_in_array_alloc(in, sizeof(int64_t), (int64_t)im->nd * im->nd, &used_count, "implicit.pattern_used");
+    int64_t clock = state_in_i64(in);
     bool is_analysed = state_in_u32(in) != 0;
     bool has_factor = state_in_u32(in) != 0;
     double factor_hb = state_in_f64(in);
     /* the pattern must be a CSC of nd block columns with rows in [0, nd), sorted in each column */
-    bool ok = state_in_ok(in) && im->col_start[0] == 0 && im->col_start[im->nd] == blocks;
+    bool ok = state_in_ok(in) && im->col_start[0] == 0 && im->col_start[im->nd] == blocks && used_count == blocks;
     for (int c = 0; ok && c < im->nd; ++c)  /* every column's range within the rows, before any is read */
         if (im->col_start[c + 1] < im->col_start[c] || im->col_start[c + 1] > blocks) ok = false;
     for (int c = 0; ok && c < im->nd; ++c) {
@@ -1054,12 +1094,16 @@ td_status implicit_state_read(td_implicit *im, const td_world *w, td_state_in *i
     }
     if (!ok) {
         td_free(rows);
+        td_free(used);
         memset(im->col_start, 0, (size_t)(im->nd + 1) * sizeof *im->col_start);
         if (state_in_ok(in)) state_in_fail(in, "implicit: the Jacobian's block pattern is not a valid one");
         return TD_ERR_INPUT;
     }
     td_free(im->blk_row);
+    td_free(im->blk_used);
     im->blk_row = rows;
+    im->blk_used = used;
+    im->pattern_clock = clock;
     im->blk_count = im->blk_capacity = (int)blocks;
     pattern_scalar(im);
     int64_t nnz = 0;

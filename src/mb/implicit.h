@@ -33,6 +33,7 @@ typedef struct td_implicit_stats {
     int64_t jacobians;           /* Jacobian assemblies (each one numeric factorisation) */
     int64_t analyses;            /* symbolic analyses (the block pattern grew) */
     int64_t soil_evaluations;    /* evaluations of the continuum soil (the others are its linearisation) */
+    int64_t pattern_shrinks;     /* block pattern rebuilt without the blocks long unneeded */
     int smallest_level;          /* the deepest halving used: smallest substep dt / 2^level */
     double max_correction;       /* m/s the largest last Newton correction of an accepted substep */
     double max_error;            /* m/s the largest local error estimate of an accepted substep (error control) */

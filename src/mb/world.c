@@ -513,6 +513,7 @@ td_integrator_report world_integrator_report(const td_world *w)
         r.jacobians = s.jacobians;
         r.analyses = s.analyses;
         r.soil_evaluations = s.soil_evaluations;
+        r.pattern_shrinks = s.pattern_shrinks;
         r.smallest_substep = w->spec.dt / (double)((int64_t)1 << s.smallest_level);
         r.max_correction = s.max_correction;
         r.is_implicit_active = true;
