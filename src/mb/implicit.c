@@ -832,20 +832,22 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
         substep_save(w, im);
         td_error sub_err = {0};
         td_status s = substep_solve(w, im, t, h, &sub_err);
+        /* the error first: a substep it rejects needs no collision pass (g5: 67 us a pass, a
+           quarter of a substep's cost) */
+        double local_error = 0.0;
+        bool too_coarse = false;
+        if (s == TD_OK && control) {
+            local_error = substep_error(w, im, h);
+            too_coarse = level < max_level && local_error > sp->error_tolerance;
+        }
         int found = 0;
         bool event = false;
-        if (s == TD_OK) {
+        if (s == TD_OK && !too_coarse) {
             double tc = td_wall_time();
             found = collide_find(w->collide, w, &w->found, &w->found_capacity);
             w->profile.seconds[TD_STAGE_BROADPHASE] += td_wall_time() - tc;
             w->profile.calls[TD_STAGE_BROADPHASE]++;
             event = level < max_level && contact_began_deep(w, found, sp->event_depth);
-        }
-        double local_error = 0.0;
-        bool too_coarse = false;
-        if (s == TD_OK && !event && control) {
-            local_error = substep_error(w, im, h);
-            too_coarse = level < max_level && local_error > sp->error_tolerance;
         }
         if (s != TD_OK || event || too_coarse) {
             if (s != TD_OK && level >= max_level) {
@@ -865,8 +867,8 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
                 break;
             }
             if (s != TD_OK) im->stats.rejected_newton++;
-            else if (event) im->stats.rejected_events++;
-            else im->stats.rejected_error++;
+            else if (too_coarse) im->stats.rejected_error++;
+            else im->stats.rejected_events++;
             substep_restore(w, im);
             level++;
             continue;
