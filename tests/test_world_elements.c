@@ -149,15 +149,14 @@ static void test_pendulum_on_revolute_keeps_energy_and_period(void **state)
 /* The local error estimate (implicit.c, substep_error) is BDF2 against the trapezoid over the
    same substep, whose difference is BDF2's leading error term: on smooth motion it must fall as
    h^3, 8x for a halved step. A 1 kg mass on a 400 N/m spring to the world (20 rad/s), let go 10 mm
-   from its rest by the spring's 4 N preload, no gravity, 1 s, with the control on but a tolerance
-   no substep reaches (so each run takes one substep per step): the largest estimate at dt over the
-   largest at dt/2. */
-static double oscillator_largest_error(double dt)
+   from its rest by the spring's 4 N preload, no gravity, 1 s: z(t) = 0.01 (1 - cos 20 t) m. Run at
+   dt with error_tolerance tol; returns the stats, the largest |z - z(t)| over the steps. */
+static td_implicit_stats oscillator_run(double dt, double tol, double *z_error)
 {
     td_world_spec ws = td_world_spec_default();
     ws.dt = dt;
     ws.gravity = v3_zero();
-    ws.implicit.error_tolerance = 1e9;
+    ws.implicit.error_tolerance = tol;
     td_world *w = world_create(&ws);
     td_body_id mass = add_body(w, "mass", TD_BODY_DYNAMIC, 1.0, v3(0.01, 0.01, 0.01), v3_zero());
     int kind = element_find("spring");
@@ -169,16 +168,28 @@ static double oscillator_largest_error(double dt)
     td_error err = {0};
     assert_int_equal(world_finalize(w, &err), TD_OK);
     int n = (int)(1.0 / dt + 0.5);
-    double zmax = 0.0;
+    double zmax = 0.0, worst = 0.0;
     for (int i = 0; i < n; ++i) {
         assert_int_equal(world_step(w, &err), TD_OK);
-        zmax = fmax(zmax, world_body_pose(w, mass).p.z);
+        double z = world_body_pose(w, mass).p.z;
+        zmax = fmax(zmax, z);
+        worst = fmax(worst, fabs(z - 0.01 * (1.0 - cos(20.0 * world_time(w)))));
     }
     assert_close(zmax, 0.02, 0.01, 0);  /* it swings 2 x 4 N / 400 N/m */
     td_implicit_stats st = implicit_stats(w->implicit);
-    assert_int_equal(st.rejected_error, 0);
-    assert_int_equal(st.substeps, n);
     world_destroy(w);
+    *z_error = worst;
+    return st;
+}
+
+/* with the control on but a tolerance no substep reaches (so each run takes one substep per step):
+   the largest estimate */
+static double oscillator_largest_error(double dt)
+{
+    double z_error;
+    td_implicit_stats st = oscillator_run(dt, 1e9, &z_error);
+    assert_int_equal(st.rejected_error, 0);
+    assert_int_equal(st.substeps, (int64_t)(1.0 / dt + 0.5));
     return st.max_error;
 }
 
@@ -191,6 +202,58 @@ static void test_error_estimate_falls_as_the_cube_of_the_step(void **state)
     assert_true(e1 > 0.0 && e2 > 0.0 && e4 > 0.0);
     assert_close(e1 / e2, 8.0, 0.15, 0);
     assert_close(e2 / e4, 8.0, 0.15, 0);
+}
+
+/* The jump a rejection makes (implicit_error_jump) on an error that falls as h^p exactly, from
+   ratio r = error / tolerance: for p = 1 (a kink) the first jump must land on the level r asks for,
+   ceil(log2 r), neither short nor beyond; for any p in [1/2, 3] the substep must be accepted after
+   at most two rejections (the second jump uses the order the first showed), and never more than
+   one level below the level p and r ask for, where the first jump did not overshoot it already. */
+static void test_error_jump_reaches_the_tolerance_in_two_tries(void **state)
+{
+    (void)state;
+    const double orders[] = {0.5, 0.75, 1.0, 2.0, 3.0};
+    const double ratios[] = {1.001, 1.5, 2.0, 3.0, 7.9, 10.0, 100.0, 255.0};
+    for (size_t a = 0; a < TD_COUNT(orders); ++a)
+        for (size_t b = 0; b < TD_COUNT(ratios); ++b) {
+            double p = orders[a], r = ratios[b], e = r, last = 0.0;
+            int level = 0, tries = 0, last_jump = 1, first = 0;
+            while (e > 1.0) {
+                int k = implicit_error_jump(e, last, last_jump);
+                assert_true(k >= 1 && k <= 8);
+                if (tries == 0) first = k;
+                last = e, last_jump = k, level += k, ++tries;
+                e = r * pow(2.0, -p * level);
+            }
+            int need = (int)ceil(log2(r) / p);  /* the fewest levels that bring it to the tolerance */
+            assert_true(tries <= 2);
+            assert_true(level >= need);
+            assert_true(level <= (first >= need ? first : need + 1));
+            if (p == 1.0) assert_int_equal(first, need > 8 ? 8 : need);
+        }
+}
+
+/* The oscillator above with a tolerance a 64th of its largest estimate at 2 ms: BDF2's h^3 asks
+   for substeps of dt/4 where the motion is fastest. The control (jumping on rejections) must keep
+   every accepted estimate under the tolerance, follow the closed form at least 5x closer than the
+   plain 2 ms step does (measured 8.4x; dt/4 all through, BDF2 being second order, would give 16x,
+   but the control takes larger substeps where the motion is slow), and cost no more than dt/4 all
+   through would (500 steps of 4 substeps, rejected ones included). */
+static void test_error_control_follows_the_closed_form_at_its_cost(void **state)
+{
+    (void)state;
+    const double dt = 2e-3;
+    double plain_error, controlled_error;
+    td_implicit_stats plain = oscillator_run(dt, 1e9, &plain_error);
+    double tol = plain.max_error / 64.0;
+    td_implicit_stats st = oscillator_run(dt, tol, &controlled_error);
+    print_message("oscillator at 2 ms: |z - closed form| %.3g m plain, %.3g m with error control at %.3g m/s (%lld "
+                  "substeps, %lld redone for the error, largest estimate %.3g m/s)\n",
+                  plain_error, controlled_error, tol, (long long)st.substeps, (long long)st.rejected_error, st.max_error);
+    assert_true(st.rejected_error > 0);
+    assert_true(st.max_error <= tol);
+    assert_true(controlled_error < plain_error / 5.0);
+    assert_true(st.substeps + st.rejected_error <= 4 * 500);
 }
 
 /* The planar lock solves for v_x, v_z and w_y only (src/mb/implicit.c drops the locked rows and
@@ -225,6 +288,8 @@ int main(void)
         cmocka_unit_test(test_pendulum_on_revolute_keeps_energy_and_period),
         cmocka_unit_test(test_planar_lock_solves_the_same_system),
         cmocka_unit_test(test_error_estimate_falls_as_the_cube_of_the_step),
+        cmocka_unit_test(test_error_jump_reaches_the_tolerance_in_two_tries),
+        cmocka_unit_test(test_error_control_follows_the_closed_form_at_its_cost),
     };
     return cmocka_run_group_tests_name("world_elements", tests, NULL, NULL);
 }

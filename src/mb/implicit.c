@@ -23,9 +23,10 @@
  * next substep's, so an accepted substep costs one collision pass.
  *
  * Local error control (error_tolerance > 0): a converged substep is also compared with the
- * trapezoid over it (substep_error) and redone at half the size when they differ by more than the
- * tolerance; substeps then grow back only where the error is well below it, and a step starts at
- * the level the last one ended with (docs/integrator.md).
+ * trapezoid over it (substep_error) and redone smaller when they differ by more than the
+ * tolerance, by as many halvings as the error asks for (implicit_error_jump); substeps then grow
+ * back only where the error is well below it, and a step starts at the level the last one ended
+ * with (docs/integrator.md).
  *
  * Determinism: the pair Jacobians are computed on threads into their own slots and added into the
  * matrix serially in element and contact order, and KLU is serial, so 1 and 2 threads give the
@@ -50,6 +51,8 @@ enum { IMPLICIT_LEVELS = 24 };
 /* from this many elements and contact points the pair Jacobians are computed on threads (each is
    a few microseconds: the weeder's ~150 take ~0.6 ms, well above a thread team's fork and join) */
 enum { IMPLICIT_PARALLEL_PAIRS = 32 };  /* substep positions are counted in units of dt / 2^IMPLICIT_LEVELS */
+/* the most levels one error rejection skips (implicit_error_jump) */
+enum { IMPLICIT_MAX_JUMP = 8 };
 
 struct td_implicit {
     int nd;                     /* dynamic bodies = 6x6 diagonal blocks */
@@ -781,6 +784,28 @@ static double substep_error(const td_world *w, td_implicit *im, double h)
     return e;
 }
 
+/* How many levels to halve a substep whose local error is ratio times the tolerance. BDF2's error
+   falls as h^3 on smooth motion but as h at a kink (a contact beginning or ending, friction
+   switching inside the substep), and the weeder's rejections are mostly kinks: where a halved
+   substep was rejected again (g5, 3 s), the halving had cut the error by less than 2x in 2552 of
+   3187 cases (it grew in 639) and by 4x or more in 22. So the first jump assumes order 1, which
+   does not undershoot a kink; on smooth motion it overshoots (by one level at a ratio of 4, by
+   four at 64), and that is won back as the substep grows back. A second rejection of the same
+   substep takes the order its last jump showed, but no less than 1/2 (an error a halving hardly
+   moved skips two levels). last_ratio 0: no earlier rejection of this substep. (g5, 2.9 s: 5308
+   -> 3689 substeps redone for the error, 2.2 % fewer Newton iterations; assuming h^3 for the
+   first jump saved about half as much.) */
+int implicit_error_jump(double ratio, double last_ratio, int last_jump)
+{
+    double order = 1.0;
+    if (last_ratio > 0.0) {
+        order = log2(last_ratio / ratio) / (double)last_jump;
+        if (!(order >= 0.5)) order = 0.5;
+    }
+    double k = ceil(log2(ratio) / order);
+    return k < 1.0 ? 1 : k > IMPLICIT_MAX_JUMP ? IMPLICIT_MAX_JUMP : (int)k;
+}
+
 td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
 {
     const double H = w->spec.dt, t_begin = w->time;
@@ -825,6 +850,9 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
     /* with error control a step starts at the substep the last one ended with (a substep that the
        error needed halved is needed so at the next step's start too); without, at dt */
     int level = control && im->level_carry <= max_level ? im->level_carry : 0;
+    /* the last error rejection of the substep being retried: its error and its level (0: none) */
+    double rejected_error = 0.0;
+    int rejected_level = 0;
     td_status st = TD_OK;
     while (pos < full) {
         double t = t_begin + H * (double)pos / (double)full;
@@ -870,7 +898,13 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
             else if (too_coarse) im->stats.rejected_error++;
             else im->stats.rejected_events++;
             substep_restore(w, im);
-            level++;
+            int jump = 1;
+            if (too_coarse) {
+                jump = implicit_error_jump(local_error / sp->error_tolerance, rejected_error / sp->error_tolerance,
+                                  level - rejected_level);
+                rejected_error = local_error, rejected_level = level;
+            }
+            level = level + jump < max_level ? level + jump : max_level;
             continue;
         }
         /* accepted. With grains the bodies stay on backward Euler (no history): the impulse the
@@ -878,6 +912,7 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
         memcpy(im->prev, im->start, (size_t)w->body_count * sizeof *im->prev);
         im->h_prev = w->particles ? 0.0 : h;
         contact_update(w, found);
+        rejected_error = 0.0;
         if (control) {
             td_vec3 *t = im->acc0;
             im->acc0 = im->acc1, im->acc1 = t;
