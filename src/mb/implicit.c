@@ -785,19 +785,19 @@ static double substep_error(const td_world *w, td_implicit *im, double h)
 }
 
 /* How many levels to halve a substep whose local error is ratio times the tolerance. BDF2's error
-   falls as h^3 on smooth motion but as h at a kink (a contact beginning or ending, friction
-   switching inside the substep), and the weeder's rejections are mostly kinks: where a halved
-   substep was rejected again (g5, 3 s), the halving had cut the error by less than 2x in 2552 of
-   3187 cases (it grew in 639) and by 4x or more in 22. So the first jump assumes order 1, which
-   does not undershoot a kink; on smooth motion it overshoots (by one level at a ratio of 4, by
-   four at 64), and that is won back as the substep grows back. A second rejection of the same
-   substep takes the order its last jump showed, but no less than 1/2 (an error a halving hardly
-   moved skips two levels). last_ratio 0: no earlier rejection of this substep. (g5, 2.9 s: 5308
-   -> 3689 substeps redone for the error, 2.2 % fewer Newton iterations; assuming h^3 for the
-   first jump saved about half as much.) */
+   falls as h^3 on smooth motion, so the first jump takes that order: ceil(log2(ratio) / 3)
+   levels, one below a ratio of 8. At a kink (a contact beginning or ending, friction switching
+   inside the substep) the error falls as h only, and where a halved substep of g5 was rejected
+   again (3 s) the halving had cut the error by less than 2x in 2552 of 3187 cases (it grew in
+   639), by 4x or more in 22: so a second rejection of the same substep takes the order its last
+   jump showed, but no less than 1/2 (an error a halving hardly moved then skips two levels).
+   Assuming order 1 for the first jump instead saved about as much more (g5, 2.9 s: 3689 against
+   4077 error rejections) but moved g5's trajectory over 2.5-2.9 s three to six times further from
+   the 12.5 us run than main's is, where order 3 follows main's to within rounding of those
+   differences. last_ratio 0: no earlier rejection of this substep. */
 int implicit_error_jump(double ratio, double last_ratio, int last_jump)
 {
-    double order = 1.0;
+    double order = 3.0;
     if (last_ratio > 0.0) {
         order = log2(last_ratio / ratio) / (double)last_jump;
         if (!(order >= 0.5)) order = 0.5;
