@@ -210,7 +210,7 @@ static void test_error_estimate_falls_as_the_cube_of_the_step(void **state)
    the substep must land on need or one level below it, and be accepted after at most two
    rejections (three for p = 1/2), where halving one level at a time takes need rejections
    (8 for a kink, p = 1, at r = 255). */
-static void test_error_jump_reaches_the_tolerance_in_two_tries(void **state)
+static void test_error_jump_lands_on_the_level_the_error_asks_for(void **state)
 {
     (void)state;
     const double orders[] = {0.5, 0.75, 1.0, 2.0, 3.0};
@@ -287,7 +287,7 @@ int main(void)
         cmocka_unit_test(test_pendulum_on_revolute_keeps_energy_and_period),
         cmocka_unit_test(test_planar_lock_solves_the_same_system),
         cmocka_unit_test(test_error_estimate_falls_as_the_cube_of_the_step),
-        cmocka_unit_test(test_error_jump_reaches_the_tolerance_in_two_tries),
+        cmocka_unit_test(test_error_jump_lands_on_the_level_the_error_asks_for),
         cmocka_unit_test(test_error_control_follows_the_closed_form_at_its_cost),
     };
     return cmocka_run_group_tests_name("world_elements", tests, NULL, NULL);
