@@ -65,6 +65,10 @@ typedef struct soil_lin {
 /* from this many elements and contact points the pair Jacobians are computed on threads (each is
    a few microseconds: the weeder's ~150 take ~0.6 ms, well above a thread team's fork and join) */
 enum { IMPLICIT_PARALLEL_PAIRS = 32 };  /* substep positions are counted in units of dt / 2^IMPLICIT_LEVELS */
+/* from this level down a substep may also grow where its error estimate is within this many Newton
+   tolerances (implicit_step) */
+enum { IMPLICIT_NOISE_LEVEL = 6 };
+static const double IMPLICIT_NOISE_FLOOR = 3.0;
 /* the most levels one error rejection skips (implicit_error_jump) */
 enum { IMPLICIT_MAX_JUMP = 8 };
 
@@ -1053,8 +1057,15 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
         pos += full >> level;
         /* grow back towards dt where the position is aligned to the larger substep; under error
            control only where the error is below a tenth of the tolerance (BDF2's error grows
-           as h^3: 8x for a doubled substep) */
-        bool may_grow = !control || local_error <= 0.1 * sp->error_tolerance;
+           as h^3: 8x for a doubled substep). Deep down, from dt / 2^IMPLICIT_NOISE_LEVEL, also
+           where it is within a few Newton tolerances: there the estimate is mostly Newton's error
+           in the rates (a velocity error dv makes a rate error dv / hb, and the estimate
+           h/2 (a0 + a1) takes ~dv from it at any h), which does not shrink with the substep. Where
+           the weeder's Newton tolerance is a tenth of its error tolerance, such noise held g5 at
+           dt / 2^14 for whole steps: 2^14 substeps each, 150 000 substeps more in 0.3 s of a run
+           on an unlucky trajectory (docs/integrator.md, session 10) */
+        bool may_grow = !control || local_error <= 0.1 * sp->error_tolerance ||
+                        (level >= IMPLICIT_NOISE_LEVEL && local_error <= IMPLICIT_NOISE_FLOOR * sp->tolerance);
         if (level > 0 && may_grow && (pos % (full >> (level - 1))) == 0) level--;
         w->time = t_begin + H * (double)pos / (double)full;
         if ((st = body_check(w, im, err)) != TD_OK) break;
