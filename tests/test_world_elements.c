@@ -204,36 +204,8 @@ static void test_error_estimate_falls_as_the_cube_of_the_step(void **state)
     assert_close(e2 / e4, 8.0, 0.15, 0);
 }
 
-/* The jump a rejection makes (implicit_error_jump) on an error that falls as h^p exactly, from
-   ratio r = error / tolerance. need = ceil(log2 r / p) levels bring it to the tolerance. For
-   p = 3 (BDF2 on smooth motion) the first jump must land on need exactly; for any p in [1/2, 3]
-   the substep must land on need or one level below it, and be accepted after at most two
-   rejections (three for p = 1/2), where halving one level at a time takes need rejections
-   (8 for a kink, p = 1, at r = 255). */
-static void test_error_jump_lands_on_the_level_the_error_asks_for(void **state)
-{
-    (void)state;
-    const double orders[] = {0.5, 0.75, 1.0, 2.0, 3.0};
-    const double ratios[] = {1.001, 1.5, 2.0, 3.0, 7.9, 8.1, 10.0, 100.0, 255.0};
-    for (int a = 0; a < TD_COUNT(orders); ++a)
-        for (int b = 0; b < TD_COUNT(ratios); ++b) {
-            double p = orders[a], r = ratios[b], e = r, last = 0.0;
-            int level = 0, tries = 0, last_jump = 1;
-            while (e > 1.0) {
-                int k = implicit_error_jump(e, last, last_jump);
-                assert_true(k >= 1 && k <= 8);
-                last = e, last_jump = k, level += k, ++tries;
-                e = r * pow(2.0, -p * level);
-            }
-            int need = (int)ceil(log2(r) / p);
-            assert_true(level >= need && level <= need + 1);
-            assert_true(tries <= (p < 0.75 ? 3 : 2));
-            if (p == 3.0) assert_true(tries == 1 && level == need);
-        }
-}
-
 /* The oscillator above with a tolerance a 64th of its largest estimate at 2 ms: BDF2's h^3 asks
-   for substeps of dt/4 where the motion is fastest. The control (jumping on rejections) must keep
+   for substeps of dt/4 where the motion is fastest. The control must keep
    every accepted estimate under the tolerance, follow the closed form at least 5x closer than the
    plain 2 ms step does (measured 8.2x; dt/4 all through, BDF2 being second order, would give 16x,
    but the control takes larger substeps where the motion is slow), and cost no more than dt/4 all
@@ -287,7 +259,6 @@ int main(void)
         cmocka_unit_test(test_pendulum_on_revolute_keeps_energy_and_period),
         cmocka_unit_test(test_planar_lock_solves_the_same_system),
         cmocka_unit_test(test_error_estimate_falls_as_the_cube_of_the_step),
-        cmocka_unit_test(test_error_jump_lands_on_the_level_the_error_asks_for),
         cmocka_unit_test(test_error_control_follows_the_closed_form_at_its_cost),
     };
     return cmocka_run_group_tests_name("world_elements", tests, NULL, NULL);

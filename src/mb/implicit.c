@@ -23,10 +23,10 @@
  * next substep's, so an accepted substep costs one collision pass.
  *
  * Local error control (error_tolerance > 0): a converged substep is also compared with the
- * trapezoid over it (substep_error) and redone smaller when they differ by more than the
- * tolerance, by as many halvings as the error asks for (implicit_error_jump); substeps then grow
- * back only where the error is well below it, and a step starts at the level the last one ended
- * with (docs/integrator.md).
+ * trapezoid over it (substep_error) and redone at half the size when they differ by more than the
+ * tolerance (before the collision pass, which a rejected substep then skips); substeps grow back
+ * only where the error is well below it, and a step starts at the level the last one ended with
+ * (docs/integrator.md).
  *
  * Determinism: the pair Jacobians are computed on threads into their own slots and added into the
  * matrix serially in element and contact order, and KLU is serial, so 1 and 2 threads give the
@@ -69,8 +69,6 @@ enum { IMPLICIT_PARALLEL_PAIRS = 32 };  /* substep positions are counted in unit
    tolerances (implicit_step) */
 enum { IMPLICIT_NOISE_LEVEL = 6 };
 static const double IMPLICIT_NOISE_FLOOR = 3.0;
-/* the most levels one error rejection skips (implicit_error_jump) */
-enum { IMPLICIT_MAX_JUMP = 8 };
 
 struct td_implicit {
     int nd;                     /* dynamic bodies = 6x6 diagonal blocks */
@@ -914,28 +912,6 @@ static double substep_error(const td_world *w, td_implicit *im, double h)
     return e;
 }
 
-/* How many levels to halve a substep whose local error is ratio times the tolerance. BDF2's error
-   falls as h^3 on smooth motion, so the first jump takes that order: ceil(log2(ratio) / 3)
-   levels, one below a ratio of 8. At a kink (a contact beginning or ending, friction switching
-   inside the substep) the error falls as h only, and where a halved substep of g5 was rejected
-   again (3 s) the halving had cut the error by less than 2x in 2552 of 3187 cases (it grew in
-   639), by 4x or more in 22: so a second rejection of the same substep takes the order its last
-   jump showed, but no less than 1/2 (an error a halving hardly moved then skips two levels).
-   Assuming order 1 for the first jump instead saved about as much more (g5, 2.9 s: 3689 against
-   4077 error rejections) but moved g5's trajectory over 2.5-2.9 s three to six times further from
-   the 12.5 us run than main's is, where order 3 follows main's to within rounding of those
-   differences. last_ratio 0: no earlier rejection of this substep. */
-int implicit_error_jump(double ratio, double last_ratio, int last_jump)
-{
-    double order = 3.0;
-    if (last_ratio > 0.0) {
-        order = log2(last_ratio / ratio) / (double)last_jump;
-        if (!(order >= 0.5)) order = 0.5;
-    }
-    double k = ceil(log2(ratio) / order);
-    return k < 1.0 ? 1 : k > IMPLICIT_MAX_JUMP ? IMPLICIT_MAX_JUMP : (int)k;
-}
-
 td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
 {
     const double H = w->spec.dt, t_begin = w->time;
@@ -980,9 +956,6 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
     /* with error control a step starts at the substep the last one ended with (a substep that the
        error needed halved is needed so at the next step's start too); without, at dt */
     int level = control && im->level_carry <= max_level ? im->level_carry : 0;
-    /* the last error rejection of the substep being retried: its error and its level (0: none) */
-    double rejected_error = 0.0;
-    int rejected_level = 0;
     td_status st = TD_OK;
     while (pos < full) {
         double t = t_begin + H * (double)pos / (double)full;
@@ -1027,14 +1000,11 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
             if (s != TD_OK) im->stats.rejected_newton++;
             else if (too_coarse) im->stats.rejected_error++;
             else im->stats.rejected_events++;
+            /* one level at a time: jumping as many levels as an h^3 error asks for saved 5 % on g5
+               but cost 1.8 times the substeps on g8 and 1.2 on g7, where a burst of rejections
+               dove deeper than the error needed (docs/integrator.md, session 10) */
             substep_restore(w, im);
-            int jump = 1;
-            if (too_coarse) {
-                jump = implicit_error_jump(local_error / sp->error_tolerance, rejected_error / sp->error_tolerance,
-                                  level - rejected_level);
-                rejected_error = local_error, rejected_level = level;
-            }
-            level = level + jump < max_level ? level + jump : max_level;
+            level++;
             continue;
         }
         /* accepted. With grains the bodies stay on backward Euler (no history): the impulse the
@@ -1042,7 +1012,6 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
         memcpy(im->prev, im->start, (size_t)w->body_count * sizeof *im->prev);
         im->h_prev = w->particles ? 0.0 : h;
         contact_update(w, found);
-        rejected_error = 0.0;
         if (control) {
             td_vec3 *t = im->acc0;
             im->acc0 = im->acc1, im->acc1 = t;

@@ -23,11 +23,6 @@ void implicit_destroy(td_implicit *im);
    time when Newton does not converge at the smallest substep or a body goes non-finite. */
 td_status implicit_step(td_world *world, td_implicit *im, td_error *err);
 
-/* How many levels to halve a substep the error control rejected with ratio = error / tolerance;
-   last_ratio and last_jump: the same substep's previous rejection and how many levels it jumped
-   (last_ratio 0: none). Between 1 and 8 (implicit.c says why). */
-int implicit_error_jump(double ratio, double last_ratio, int last_jump);
-
 /* Totals since the start of the run, for summary.json (the stage times are in the world's profile). */
 typedef struct td_implicit_stats {
     int64_t substeps;            /* accepted substeps */
