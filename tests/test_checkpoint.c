@@ -127,6 +127,22 @@ static int64_t section_first(const char *file, uint32_t tag)
     return v;
 }
 
+/* summary.json's results.<key>.value of scratch/dir */
+static double summary_result(const char *dir, const char *key)
+{
+    char name[512];
+    snprintf(name, sizeof name, "%s/summary.json", dir);
+    char *text = (char *)slurp(name, NULL);
+    assert_non_null(text);
+    cJSON *j = cJSON_Parse(text);
+    const cJSON *v = cJSON_GetObjectItem(cJSON_GetObjectItem(cJSON_GetObjectItem(j, "results"), key), "value");
+    assert_true(cJSON_IsNumber(v));
+    double x = v->valuedouble;
+    cJSON_Delete(j);
+    free(text);
+    return x;
+}
+
 /* Runs case (with extra arguments: --set overrides) into A, resumes B from A's checkpoint before
    last, compares. */
 static void resume_matches(const char *case_path, const char *extra, const char *tag)
@@ -170,31 +186,9 @@ static void test_resume_vehicle_with_error_control_is_bit_identical(void **state
     (void)state;
     resume_matches("tests/ckpt/vehicle.json", "--set 'integrator={\"type\": \"implicit\", \"error_tolerance\": \"1e-5 m/s\"}'",
                    "vehicle_ec");
-    char *text = (char *)slurp("vehicle_ec_b/summary.json", NULL);
-    assert_non_null(text);
-    cJSON *j = cJSON_Parse(text);
-    const cJSON *v = cJSON_GetObjectItem(cJSON_GetObjectItem(cJSON_GetObjectItem(j, "results"), "integrator_rejected_error"), "value");
-    assert_true(cJSON_IsNumber(v));
-    print_message("vehicle with error control: %.0f substeps redone for the error\n", v->valuedouble);
-    assert_true(v->valuedouble > 0.0);
-    cJSON_Delete(j);
-    free(text);
-}
-
-/* summary.json's results.<key>.value of scratch/dir */
-static double summary_result(const char *dir, const char *key)
-{
-    char name[512];
-    snprintf(name, sizeof name, "%s/summary.json", dir);
-    char *text = (char *)slurp(name, NULL);
-    assert_non_null(text);
-    cJSON *j = cJSON_Parse(text);
-    const cJSON *v = cJSON_GetObjectItem(cJSON_GetObjectItem(cJSON_GetObjectItem(j, "results"), key), "value");
-    assert_true(cJSON_IsNumber(v));
-    double x = v->valuedouble;
-    cJSON_Delete(j);
-    free(text);
-    return x;
+    double redone = summary_result("vehicle_ec_b", "integrator_rejected_error");
+    print_message("vehicle with error control: %.0f substeps redone for the error\n", redone);
+    assert_true(redone > 0.0);
 }
 
 /* the implicit integrator's block pattern, with the substep each block was last needed at: a

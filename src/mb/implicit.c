@@ -60,7 +60,8 @@ typedef struct soil_lin {
     td_quat q;
     double K[6][6], D[6][6];    /* d(force, torque) / d(x, theta) and / d(v, w), from the last
                                    evaluation that made Jacobians (the factorisation's) */
-    bool is_on;                 /* loads or a Jacobian: the linearisation is not zero */
+    bool has_load, has_jac;     /* loads at the last evaluation, a Jacobian at the last one with
+                                   them: else the linearisation is zero */
 } soil_lin;
 /* from this many elements and contact points the pair Jacobians are computed on threads (each is
    a few microseconds: the weeder's ~150 take ~0.6 ms, well above a thread team's fork and join) */
@@ -107,7 +108,8 @@ struct td_implicit {
     double hb;                  /* s  the last substep's hb */
     double *V, *dV;             /* 6 nd */
 
-    /* block pattern, columns in order, rows sorted in each column; sticky: it only grows */
+    /* block pattern, columns in order, rows sorted in each column; sticky, but rebuilt without
+       the blocks long unneeded (pattern_update) */
     int32_t *col_start;         /* nd + 1 */
     int32_t *blk_row;
     int64_t *blk_used;          /* per block: the pattern_clock it was last needed at */
@@ -469,8 +471,8 @@ static void soil_full(td_world *w, td_implicit *im, double h, bool want_jac)
         const td_body_state *s = &w->state[i];
         l->force = f, l->torque = t;
         l->x = s->x, l->v = s->v, l->w = s->w, l->q = s->q;
-        if (want_jac) memset(l->K, 0, sizeof l->K), memset(l->D, 0, sizeof l->D);
-        l->is_on = !(f.x == 0.0 && f.y == 0.0 && f.z == 0.0 && t.x == 0.0 && t.y == 0.0 && t.z == 0.0);
+        l->has_load = !(f.x == 0.0 && f.y == 0.0 && f.z == 0.0 && t.x == 0.0 && t.y == 0.0 && t.z == 0.0);
+        if (want_jac) l->has_jac = false;
     }
     if (want_jac)
         for (int k = 0; k < soil_jacobian_count(soil); ++k) {
@@ -478,14 +480,8 @@ static void soil_full(td_world *w, td_implicit *im, double h, bool want_jac)
             soil_lin *l = &im->soil_lin[soil_jacobian_body(soil, k)];
             for (int r = 0; r < 6; ++r)
                 for (int c = 0; c < 6; ++c) l->K[r][c] = J->K[r][c], l->D[r][c] = J->D[r][c];
+            l->has_jac = true;
         }
-    for (int i = 0; i < w->body_count; ++i) {
-        const soil_lin *l = &im->soil_lin[i];
-        bool has_jac = false;
-        for (int r = 0; r < 6 && !has_jac; ++r)
-            for (int c = 0; c < 6; ++c) has_jac |= l->K[r][c] != 0.0 || l->D[r][c] != 0.0;
-        im->soil_lin[i].is_on |= has_jac;
-    }
     im->has_soil_base = true;
 }
 
@@ -494,14 +490,16 @@ static void soil_linear(td_world *w, const td_implicit *im)
 {
     for (int i = 0; i < w->body_count; ++i) {
         const soil_lin *l = &im->soil_lin[i];
-        if (!l->is_on) continue;
+        if (!l->has_load && !l->has_jac) continue;
         const td_body_state *s = &w->state[i];
-        td_vec3 dx = v3_sub(s->x, l->x), dth = quat_log_vec(quat_mul(s->q, quat_conj(l->q)));
-        td_vec3 dv = v3_sub(s->v, l->v), dw = v3_sub(s->w, l->w);
-        const double u[6] = {dx.x, dx.y, dx.z, dth.x, dth.y, dth.z}, ud[6] = {dv.x, dv.y, dv.z, dw.x, dw.y, dw.z};
         double f[6] = {l->force.x, l->force.y, l->force.z, l->torque.x, l->torque.y, l->torque.z};
-        for (int r = 0; r < 6; ++r)
-            for (int c = 0; c < 6; ++c) f[r] += l->K[r][c] * u[c] + l->D[r][c] * ud[c];
+        if (l->has_jac) {
+            td_vec3 dx = v3_sub(s->x, l->x), dth = quat_log_vec(quat_mul(s->q, quat_conj(l->q)));
+            td_vec3 dv = v3_sub(s->v, l->v), dw = v3_sub(s->w, l->w);
+            const double u[6] = {dx.x, dx.y, dx.z, dth.x, dth.y, dth.z}, ud[6] = {dv.x, dv.y, dv.z, dw.x, dw.y, dw.z};
+            for (int r = 0; r < 6; ++r)
+                for (int c = 0; c < 6; ++c) f[r] += l->K[r][c] * u[c] + l->D[r][c] * ud[c];
+        }
         td_body_load *ld = &w->load[i];
         td_vec3 F = v3(f[0], f[1], f[2]);
         ld->force = v3_add(ld->force, F);
@@ -1053,9 +1051,10 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
 /* ---- checkpoints ----------------------------------------------------------------------------------- */
 
 /* What carries over from one step to the next (docs/checkpoints.md): the BDF2 history, the step the
-   history belongs to, the counters, the block pattern (it only grows, and its order is the matrix's
-   and so KLU's), and the last factorisation with its modified-Newton flags. The rest is rebuilt at
-   every substep from the world. */
+   history belongs to, the counters, the block pattern with the substep each block was last needed
+   at (its order is the matrix's and so KLU's), the last factorisation with its modified-Newton
+   flags, the error control's rates and level, and the soil's linearisation. The rest is rebuilt
+   at every substep from the world. */
 void implicit_state_write(const td_implicit *im, const td_world *w, td_state_out *out)
 {
     state_out_i64(out, im->nd);

@@ -31,7 +31,7 @@ typedef struct td_implicit_stats {
     int64_t rejected_error;      /* substeps redone because their local error exceeded error_tolerance */
     int64_t iterations;          /* Newton iterations (each one residual and one solve) */
     int64_t jacobians;           /* Jacobian assemblies (each one numeric factorisation) */
-    int64_t analyses;            /* symbolic analyses (the block pattern grew) */
+    int64_t analyses;            /* symbolic analyses (the block pattern changed) */
     int64_t soil_evaluations;    /* evaluations of the continuum soil (the others are its linearisation) */
     int64_t pattern_shrinks;     /* block pattern rebuilt without the blocks long unneeded */
     int smallest_level;          /* the deepest halving used: smallest substep dt / 2^level */
