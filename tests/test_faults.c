@@ -7,7 +7,8 @@
  * newline and has the header's columns) and at least the first sample; summary.json must parse and
  * say "status": "failed: <the message>", with peak_rss_mb. A file without "expect: " is a part the
  * others include (dem_small_bin.json). The faults, one file each: body_nan, body_blowup,
- * body_penetration, implicit_nonconvergence, dem_blowup, dem_penetration, dem_body_penetration, soil_sinkage.
+ * body_penetration, implicit_nonconvergence, dem_blowup, dem_penetration, dem_body_penetration, soil_sinkage,
+ * soil_max_sinkage.
  */
 #include "test_util.h"
 
@@ -135,7 +136,7 @@ static void test_faults_are_named_and_outputs_intact(void **state)
         ++cases;
     }
     closedir(d);
-    assert_int_equal(cases, 8);
+    assert_int_equal(cases, 9);
 }
 
 /* A bed file is bounded by its header's count before it is read; the same case loads under the

@@ -119,6 +119,10 @@ static void test_soil_plate_sinkage_two_widths(void **state)
                       widths[k] * h, b, p * 1e-3, z * 1e3, expected * 1e3);
         assert_close(soil_shape_patch_b(w->terrain, 0), b, 1e-12, 0.0);
         assert_close(z, expected, 1e-4, 0.0);
+        /* the rut the summary reports is the plastic part, the loaded sinkage less p / K_e; the fault
+           bound by default the plate's longest edge */
+        assert_close(soil_max_plastic_sinkage(w->terrain), expected - p / sp.K_e, 1e-4, 0.0);
+        assert_close(soil_sinkage_bound(w->terrain), 49 * h, 1e-12, 0.0);
         world_destroy(w);
     }
 }

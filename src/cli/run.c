@@ -34,6 +34,7 @@
 #include "io/vtk_shapes.h"
 #include "mb/world.h"
 #include "progress.h"
+#include "terrain/soil.h"
 #include "run_checkpoint.h"
 
 td_run_options td_run_options_default(void)
@@ -484,6 +485,12 @@ td_status run_case(const td_run_options *opt, td_run_result *result, td_error *e
                                                        (double)cs.damping_limited / n};
             values[value_count++] = (td_summary_value){"contact_friction_limited_fraction", "1",
                                                        (double)cs.friction_limited / n};
+        }
+        const td_soil *soil = world_terrain(w);
+        if (soil && value_count + 2 <= TD_RUN_VALUES_MAX) {
+            /* how deep the machine went, beside the bound a deeper node would have stopped it at */
+            values[value_count++] = (td_summary_value){"soil_plastic_sinkage_max", "m", soil_max_plastic_sinkage(soil)};
+            values[value_count++] = (td_summary_value){"soil_plastic_sinkage_bound", "m", soil_sinkage_bound(soil)};
         }
         td_integrator_report ir = world_integrator_report(w);
         if (ir.is_implicit_active && value_count + 14 <= TD_RUN_VALUES_MAX) {

@@ -105,6 +105,7 @@ static const td_param_desc soil_desc[] = {
     {"memory_limit", TD_Q_NUMBER, SOIL(memory_limit), TD_POSITIVE, TD_OPTIONAL, 256.0, "MB the full grid may take"},
     {"bulldozing", TD_Q_NUMBER, SOIL(bulldozing), TD_UNIT, TD_OPTIONAL, 0.0, "share of displaced soil piled around footprints"},
     {"plate_width", TD_Q_LENGTH, SOIL(plate_width), TD_NONNEG, TD_OPTIONAL, 0.0, "Bekker's b for every contact (m); 0: each patch's 2 A / P"},
+    {"max_sinkage", TD_Q_LENGTH, SOIL(max_sinkage), TD_NONNEG, TD_OPTIONAL, 0.0, "a node sinking deeper is a runtime fault (m); 0: the largest extent of a shape that presses the soil"},
     {"k_c", TD_Q_BEKKER_KC, SOILP(k_c), TD_NONNEG, TD_OPTIONAL, 0, "Bekker cohesive modulus (N/m^(n+1))"},
     {"k_phi", TD_Q_BEKKER_KPHI, SOILP(k_phi), TD_NONNEG, TD_OPTIONAL, 0, "Bekker frictional modulus (N/m^(n+2))"},
     {"n", TD_Q_NUMBER, SOILP(n), TD_POSITIVE, TD_OPTIONAL, 0, "Bekker sinkage exponent"},

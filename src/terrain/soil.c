@@ -122,9 +122,9 @@ struct td_terrain {
     double h;                        /* m  cell */
     int32_t ix_min, ix_max, iy_min, iy_max;  /* node index range of the patch */
     double pile_max;                 /* m  highest bulldozed pile above the original surface */
-    double sink_bound;               /* m  a node sinking deeper is a fault (soil_commit): the largest
-                                           extent of the shapes that press the soil, so a shape
-                                           wholly below the original surface (docs/faults.md) */
+    double sink_bound;               /* m  a node sinking deeper is a fault (soil_commit): the spec's
+                                           max_sinkage, else the largest extent of the shapes that
+                                           press the soil (docs/faults.md) */
 
     soil_tile *tiles;
     int tile_count, tile_capacity;
@@ -391,6 +391,7 @@ td_status soil_finalize(td_soil *s, td_world *w, td_error *err)
                                                   : 2.0 * g->u.sphere.radius;
         s->sink_bound = fmax(s->sink_bound, e);
     }
+    if (s->spec.max_sinkage > 0.0) s->sink_bound = s->spec.max_sinkage;
     return TD_OK;
 }
 
@@ -1020,10 +1021,16 @@ static td_status soil_fault(const td_soil *s, const td_world *w, const soil_body
                             "soil node (%d, %d) at (%.4g, %.4g) m under body '%s' got a non-finite sinkage (%g) at "
                             "t = %.6g s: check the soil's parameters (k_c, k_phi, n)",
                             (int)ht->ix, (int)ht->iy, ht->ix * s->h, ht->iy * s->h, body, zp, w->time);
+    if (s->spec.max_sinkage > 0.0)
+        return td_error_set(err, TD_ERR_RUNTIME,
+                            "soil node (%d, %d) at (%.4g, %.4g) m under body '%s' sank %.4g m at t = %.6g s, deeper "
+                            "than terrain.soil.max_sinkage (%.4g m)",
+                            (int)ht->ix, (int)ht->iy, ht->ix * s->h, ht->iy * s->h, body, zp, w->time, s->sink_bound);
     return td_error_set(err, TD_ERR_RUNTIME,
                         "soil node (%d, %d) at (%.4g, %.4g) m under body '%s' sank %.4g m at t = %.6g s, deeper than "
                         "the largest shape pressing the soil is long (%.4g m): the soil no longer carries the load "
-                        "(k_c, k_phi too small for it?)",
+                        "(k_c, k_phi too small for it?), or the machine sinks deeper than its parts: give "
+                        "terrain.soil.max_sinkage if it may",
                         (int)ht->ix, (int)ht->iy, ht->ix * s->h, ht->iy * s->h, body, zp, w->time, s->sink_bound);
 }
 
@@ -1093,6 +1100,16 @@ td_soil_stats soil_stats(const td_soil *s)
     st.patches = s->patches;
     return st;
 }
+
+double soil_max_plastic_sinkage(const td_soil *s)
+{
+    double deepest = 0.0;
+    for (int t = 0; t < s->tile_count; ++t)
+        for (int i = 0; i < SOIL_TILE_NODES; ++i) deepest = fmax(deepest, s->tiles[t].zp[i]);
+    return deepest;
+}
+
+double soil_sinkage_bound(const td_soil *s) { return s->sink_bound; }
 
 double soil_sinkage_at(const td_soil *s, double x, double y)
 {

@@ -34,6 +34,10 @@ typedef struct td_soil_spec {
                                         2 A / P. A grousered track presses the soil first with its
                                         grouser rows, separate patches whose 2 A / P is about the
                                         grouser's thickness, where Bekker's b is the track's width */
+    double max_sinkage;        /* m     a node's plastic sinkage past this is a runtime fault; 0: the
+                                        largest extent of a shape that presses the soil (a runaway
+                                        bound for a plate; a machine that may sink deeper, as a
+                                        tracked vehicle squatting on soft clay, gives its own) */
 } td_soil_spec;
 
 /* 20 mm cell over 100 m x 20 m, 256 MB, no bulldozing, the given params. */
@@ -98,6 +102,12 @@ typedef struct td_soil_stats {
                                  plate_width: none are labelled) */
 } td_soil_stats;
 td_soil_stats soil_stats(const td_soil *soil);
+
+/* The deepest plastic sinkage of any stored node (m below the original surface: the rut a node
+   keeps, its loaded sinkage less p / K_e), a scan of the tiles; and the bound past which a node is
+   a fault (max_sinkage, or the largest shape's extent). */
+double soil_max_plastic_sinkage(const td_soil *soil);
+double soil_sinkage_bound(const td_soil *soil);
 
 /* Plastic sinkage (m below the original surface) of the node nearest (x, y). */
 double soil_sinkage_at(const td_soil *soil, double x, double y);
