@@ -523,7 +523,7 @@ static void test_sweep_miner_l16_resolved_is_the_analytic_design(void **state)
                      0, 0.06);
     int pairs = 0;
     for (int i = 0; i < r.response_count; ++i) pairs += r.responses[i].model_of >= 0;
-    assert_int_equal(pairs, 4);
+    assert_int_equal(pairs, 6);  /* the four tensions, the sprocket torque (M_D) and the sinkage (z0) */
     for (int run = 0; run < 16; ++run) {
         int n = 0, na = 0;
         char **ov = sweep_run_overrides(&r, run, &n);
