@@ -14,7 +14,8 @@
  *    perpendicular to the box axes (sampled, then golden-section refined).
  * 2. Points. The deepest features along the normal (box: vertex, edge or face; cylinder: rim
  *    point, side line or end disc, each within 0.02 rad of alignment) are intersected in the
- *    plane perpendicular to the normal: a side line clipped by a face, an edge against a line,
+ *    plane perpendicular to the normal: a side line clipped by a face (by an edge it lies along
+ *    only past the reach of its curved side: line_face), an edge against a line,
  *    an edge clipped by a disc, a face against a disc. Each point has its own depth, measured
  *    along the normal between the two features (so a slightly tilted roller gets a deeper and
  *    a shallower end, and a shallow end above the plate is dropped). A point feature on either
@@ -241,17 +242,41 @@ static bool clip_circle(td_vec3 y0, td_vec3 y1, td_vec3 q, double r, double *t0,
 typedef struct cb_face { int i, j, k; double s; uint32_t id; } cb_face;
 
 
-/* Side line against a face: the line lifted onto the face plane, clipped by the rectangle. */
+/* Side line against a face: the line lifted onto the face plane, clipped by the rectangle, each
+   end then moved onto the face. A boundary the line runs along (within CB_ALIGN) clips it only
+   past the side's reach: beyond that edge by delta across the axis the curved side still presses
+   on the edge, to the depth d - (R - sqrt(R^2 - delta^2)) (d the line's depth there), which is
+   zero at delta = reach = sqrt(d (2R - d)); an end within the reach sits on the edge at that
+   depth. Why: a roller or a tube lying on a face's edge has its normal radial through the edge,
+   and within CB_ALIGN of the face's that lifts the line onto the boundary itself (to rounding).
+   Clipped there, a sub-nanometre skew decided whether the line kept both ends, one end (half the
+   force, and a moment) or none (then an edge contact with both ends again), so the force jumped
+   from one substep to the next (weeder g8 at 2.86 s, shoes on the exciter tube: 170 000 extra
+   substeps in 4 ms; docs/integrator.md, session 11). A boundary the line crosses at a larger
+   angle clips it at the crossing as before, where the deepest point is; along the axis the side
+   is straight, so past an end edge of the face nothing presses beyond it. */
 static void line_face(const cb_geom *g, cb_list *l, td_vec3 l0, td_vec3 l1, cb_face f)
 {
     td_vec3 m = axis_vec(f.i, 1.0), q = axis_vec(f.i, f.s * half_along(g->h, f.i));
     td_vec3 y0 = lift(l0, l->n, q, m), y1 = lift(l1, l->n, q, m);
+    /* the line's depth is linear along it: d(t) = d0 + t (d1 - d0) */
+    double d0 = v3_dot(l->n, v3_sub(l0, y0)), d1 = v3_dot(l->n, v3_sub(l1, y1)), dmax = fmax(d0, d1);
+    if (!(dmax > 0.0)) return;
+    double reach = dmax < g->R ? sqrt(dmax * (2.0 * g->R - dmax)) : g->R;
+    td_vec3 dy = v3_sub(y1, y0);
+    double len = v3_len(dy);
+    if (!(len > 0.0)) return;
+    td_vec3 along = v3_scale(dy, 1.0 / len);  /* the lifted line's direction, in the face plane */
     double t0 = 0.0, t1 = 1.0;
     int side0 = -1, side1 = -1;  /* which rectangle boundary clipped each end (-1: none) */
     int free_axes[2] = {f.j, f.k};
     for (int w = 0; w < 2; ++w) {
         int ax = free_axes[w];
-        double a0 = comp(y0, ax), da = comp(y1, ax) - a0, hmax = g->h[ax];
+        /* a boundary the line runs along (within CB_ALIGN, as features are aligned) grows by
+           the reach; one it crosses clips it at the crossing, where the deepest point is */
+        double ca = comp(along, ax);
+        double grow = fabs(ca) < CB_ALIGN ? reach / sqrt(1.0 - ca * ca) : 0.0;
+        double a0 = comp(y0, ax), da = comp(y1, ax) - a0, hmax = g->h[ax] + grow;
         for (int sg = 0; sg < 2; ++sg) {  /* sg 0: x_ax >= -h, sg 1: x_ax <= h */
             double num = sg ? hmax - a0 : a0 + hmax, den = sg ? da : -da;  /* num - t den >= 0 */
             if (den == 0.0) {
@@ -270,7 +295,17 @@ static void line_face(const cb_geom *g, cb_list *l, td_vec3 l0, td_vec3 l1, cb_f
     double ts[2] = {t0, t1};
     int sides[2] = {side0, side1};
     for (int e = 0; e < 2; ++e) {
-        td_vec3 xc = v3_add(l0, v3_scale(v3_sub(l1, l0), ts[e])), xb = v3_add(y0, v3_scale(v3_sub(y1, y0), ts[e]));
+        /* the end on the face: the lifted point clamped into the rectangle; the line's depth at
+           the clamped point's place along the axis, less the curvature across it */
+        td_vec3 yb = v3_add(y0, v3_scale(dy, ts[e]));
+        double hj = g->h[f.j], hk = g->h[f.k];
+        double cj = fmin(hj, fmax(-hj, comp(yb, f.j))), ck = fmin(hk, fmax(-hk, comp(yb, f.k)));
+        td_vec3 xb = v3_add(v3_add(v3_scale(axis_vec(f.i, 1.0), comp(yb, f.i)), axis_vec(f.j, cj)), axis_vec(f.k, ck));
+        td_vec3 shift = v3_sub(xb, yb);
+        double s_along = v3_dot(shift, along), across2 = fmax(0.0, v3_len2(shift) - s_along * s_along);
+        double tc = fmin(1.0, fmax(0.0, ts[e] + s_along / len));
+        double depth = d0 + tc * (d1 - d0) - (g->R - sqrt(fmax(0.0, g->R * g->R - across2)));
+        td_vec3 xc = v3_madd(xb, l->n, depth);
         if (sides[e] < 0) cb_add(l, xb, xc, 16 + f.id, 1 + (uint32_t)e);
         else cb_add(l, xb, xc, 64 + 4 * f.id + (uint32_t)sides[e], 4);
     }

@@ -630,6 +630,57 @@ static void test_roller_on_plate_edge_and_cap_on_face(void **state)
     assert_close(dmax, d - hl * (1 - cos(th)) + r * sin(th), 0, 1e-12);
 }
 
+/* A long tube lying on a plate's edge, its axis along the edge, the normal radial through the edge
+   and within the 0.02 rad face tolerance of the face's (the weeder's shoes rolling over the
+   exciter tube, g8 at 2.86 s; docs/integrator.md session 11). Closed form: the edge is the
+   contact line, pressed to d = R - (distance from the axis to the edge) along its whole length,
+   so two points at the edge's ends, each at depth d, whatever skew of rounding's order the tube
+   has about the face normal. The lifted side line lies on the face's boundary there, and
+   clipping it at the boundary kept both ends, one end (half the force and a moment of half of
+   it times the plate's half width) or neither, by the sign of a sub-nanometre skew. Checked
+   over a sweep of skews and tilts and a plate turned like a shoe on the tube: the sum of depths
+   (the force over the stiffness) and their moment about the plate's centre line. */
+static void test_tube_along_a_plate_edge_is_continuous(void **state)
+{
+    (void)state;
+    td_vec3 half = v3(0.036, 0.075, 0.00925);  /* a weeder shoe plate: pitch, width, thickness */
+    double R = 0.045, hl = 0.6, d = 2e-4;     /* the exciter tube, 0.2 mm into the edge */
+    double alphas[3] = {0.004, 0.01, 0.017};   /* the normal's angle off the face's, < 0.02 rad */
+    double skews[9] = {-1e-6, -1e-9, -1e-12, -1e-15, 0.0, 1e-15, 1e-12, 1e-9, 1e-6};
+    double tilts[2] = {0.0, 0.5};              /* the plate turned about its width, as on the tube */
+    int checked = 0;
+    for (int it = 0; it < 2; ++it)
+        for (int ia = 0; ia < 3; ++ia)
+            for (int is = 0; is < 9; ++is) {
+                /* box frame: the edge x = -hx, z = -hz along y; the tube below and outside it */
+                double a = alphas[ia];
+                td_vec3 u = v3(sin(a), 0.0, cos(a));  /* from the tube's axis to the edge: the normal */
+                td_vec3 edge = v3(-half.x, 0.0, -half.z);
+                td_vec3 c = v3_madd(edge, u, -(R - d));
+                td_quat tube_q = quat_mul(quat_from_axis_angle(v3(0, 0, 1), skews[is]),
+                                          quat_from_axis_angle(v3(1, 0, 0), TD_PI / 2));  /* axis along y */
+                td_pose plate = pose(v3(1.1, 0.32, 0.08), quat_from_axis_angle(v3(0, 1, 0), tilts[it]));
+                td_pose tube = pose(pose_apply(plate, c), quat_mul(plate.q, tube_q));
+                td_manifold_point mp[4];
+                int n = cylinder_box_manifold(tube, R, hl, plate, half, mp);
+                assert_int_equal(n, 2);
+                double sum = 0.0, moment = 0.0;
+                for (int i = 0; i < n; ++i) {
+                    td_vec3 local = pose_apply_inv(plate, mp[i].point);
+                    sum += mp[i].depth;
+                    moment += mp[i].depth * local.y;
+                    assert_close(fabs(local.y), half.y, 0, 1e-9);  /* at the edge's ends */
+                    assert_close(local.x, -half.x, 0, d);  /* the midpoint, depth / 2 along n */
+                }
+                /* a skew psi moves the edge's ends across the axis by psi hy, which changes their
+                   depths by up to psi hy sin(alpha) each; the normal's 1-D search leaves ~1e-11 m */
+                assert_close(sum, 2.0 * d, 0, 1e-9 + 4.0 * fabs(skews[is]) * half.y * sin(a));
+                assert_close(moment, 0.0, 0, 1e-9 * half.y);
+                ++checked;
+            }
+    assert_int_equal(checked, 54);
+}
+
 static void test_sphere_triangle_regions(void **state)
 {
     (void)state;
@@ -847,6 +898,7 @@ int main(void)
         cmocka_unit_test(test_roller_on_plate_line_contact),
         cmocka_unit_test(test_roller_on_plate_edge_and_cap_on_face),
         cmocka_unit_test(test_sphere_triangle_regions),
+        cmocka_unit_test(test_tube_along_a_plate_edge_is_continuous),
         cmocka_unit_test(test_cylinder_box_cost),
         cmocka_unit_test(test_collide_find_order_and_filters),
         cmocka_unit_test(test_bridge_distance_and_convex),
