@@ -34,8 +34,8 @@
 #include "io/vtk_shapes.h"
 #include "mb/world.h"
 #include "progress.h"
-#include "terrain/soil.h"
 #include "run_checkpoint.h"
+#include "terrain/soil.h"
 
 td_run_options td_run_options_default(void)
 {
