@@ -504,6 +504,19 @@ static void add_moving_box(td_world *w, const char *name, double m, td_vec3 half
     w->state[b.index].w = v3(0.0, 0.0, wz);
 }
 
+/* Finalizes w, runs it 200 steps, keeps its bodies' states (and, when asked, its integrator's
+   report and the soil's contact nodes) and destroys it. */
+static void run_and_keep(td_world *w, td_body_state *out, int *count, td_integrator_report *report, int *contact)
+{
+    finalize(w);
+    step(w, 200);
+    if (report) *report = world_integrator_report(w);
+    if (contact) *contact = soil_stats(w->terrain).contact_nodes;
+    *count = w->body_count;
+    memcpy(out, w->state, (size_t)w->body_count * sizeof *out);
+    world_destroy(w);
+}
+
 static void run_boxes(int threads, td_body_state *out, int *count, int *contact)
 {
     omp_set_num_threads(threads);
@@ -516,12 +529,7 @@ static void run_boxes(int threads, td_body_state *out, int *count, int *contact)
         add_moving_box(w, name, 80.0 + i, v3(0.2 + 0.01 * i, 0.15, 0.03), v3(0.8 * (i % 4), 0.5 * (i / 4), 0.03 - 0.0002 * i),
                        0.002 * i, v3(0.1 * (i % 3), -0.05 * (i % 2), 0.0), 0.3 * (i % 5));
     }
-    finalize(w);
-    step(w, 200);
-    *contact = soil_stats(w->terrain).contact_nodes;
-    *count = w->body_count;
-    memcpy(out, w->state, (size_t)w->body_count * sizeof *out);
-    world_destroy(w);
+    run_and_keep(w, out, count, NULL, contact);
 }
 
 static void test_soil_one_and_two_threads_same_bits(void **state)
@@ -571,12 +579,7 @@ static void run_plates(int mode, double tol, td_body_state *out, int *count, td_
                        v3(40 * h * (i % 4), 25 * h * (i / 4), 0.03 - 0.0002 * i), 0.002 * i,
                        v3(0.02 * (i % 3), -0.01 * (i % 2), 0.0), 0.02 * (i % 3));
     }
-    finalize(w);
-    step(w, 200);
-    *report = world_integrator_report(w);
-    *count = w->body_count;
-    memcpy(out, w->state, (size_t)w->body_count * sizeof *out);
-    world_destroy(w);
+    run_and_keep(w, out, count, report, NULL);
 }
 
 static void test_soil_linearised_between_evaluations_solves_the_same_steps(void **state)

@@ -508,10 +508,13 @@ static void soil_linear(td_world *w, const td_implicit *im)
     }
 }
 
-/* Loads at the trial state: gravity, contacts, elements, the soil (evaluated when soil_full, else
-   linearised) and the held loads; with want_jac also the Jacobian A into im->Ax. */
-static void evaluate(td_world *w, td_implicit *im, double t1, double h, double hb, bool want_jac, bool soil_full_now)
+/* Loads at the trial state: gravity, contacts, elements, the soil (evaluated when soil_full_now,
+   for a Jacobian or without a base yet, else linearised) and the held loads; with want_jac also
+   the Jacobian A into im->Ax. Returns whether the soil's loads are a fresh evaluation (true
+   without a soil). */
+static bool evaluate(td_world *w, td_implicit *im, double t1, double h, double hb, bool want_jac, bool soil_full_now)
 {
+    bool soil_fresh = true;
     body_clear_loads(w);
     for (int e = 0; e < w->element_count; ++e)
         memcpy(w->elements[e].state, im->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, sizeof w->elements[e].state);
@@ -523,7 +526,8 @@ static void evaluate(td_world *w, td_implicit *im, double t1, double h, double h
     /* terrain hook: the soil's loads (and per-body Jacobians) at the trial state, from the soil
        state committed at the last accepted substep */
     if (w->terrain) {
-        if (soil_full_now || want_jac || !im->has_soil_base) soil_full(w, im, h, want_jac);
+        soil_fresh = soil_full_now || want_jac || !im->has_soil_base;
+        if (soil_fresh) soil_full(w, im, h, want_jac);
         else soil_linear(w, im);
         w->profile.seconds[TD_STAGE_TERRAIN] += td_wall_time() - t2w;
         w->profile.calls[TD_STAGE_TERRAIN]++;
@@ -536,7 +540,7 @@ static void evaluate(td_world *w, td_implicit *im, double t1, double h, double h
         w->load[i].force = v3_add(w->load[i].force, im->ext_force[i]);
         w->load[i].torque = v3_add(w->load[i].torque, im->ext_torque[i]);
     }
-    if (!want_jac) return;
+    if (!want_jac) return soil_fresh;
     double tj = td_wall_time();
     memset(im->Ax, 0, (size_t)im->nnz * sizeof *im->Ax);
     /* M': m I and I_w + hb (I_w [w]x - [I_w w]x) */
@@ -597,6 +601,7 @@ static void evaluate(td_world *w, td_implicit *im, double t1, double h, double h
     w->profile.seconds[TD_STAGE_JACOBIAN] += dtj;
     w->profile.calls[TD_STAGE_JACOBIAN]++;
     im->stats.jacobians++;
+    return soil_fresh;
 }
 
 /* -R per block into dV (the right-hand side of A dV = -R). */
@@ -725,8 +730,7 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
     bool soil_now = !lag;
     for (int it = 0; it < sp->max_iterations; ++it) {
         set_trial_state(w, im, hb, planar);
-        const bool soil_fresh = !lag || soil_now || (want_jac && im->nd > 0) || !im->has_soil_base;
-        evaluate(w, im, t + h, h, hb, want_jac && im->nd > 0, soil_now);
+        const bool soil_fresh = evaluate(w, im, t + h, h, hb, want_jac && im->nd > 0, soil_now);
         if (im->nd == 0) return TD_OK;
         if (want_jac) {
             double tf = td_wall_time();
@@ -781,7 +785,7 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
             set_trial_state(w, im, hb, planar);
             /* the soil linearised about this iterate's evaluation, which is also what the soil
                commits: the last correction moves a node by hb |dV| (nm) */
-            evaluate(w, im, t + h, h, hb, false, !lag);
+            (void)evaluate(w, im, t + h, h, hb, false, !lag);
             return TD_OK;
         }
         for (int j = 0; j < 6 * im->nd; ++j) im->V[j] += im->dV[j];

@@ -1021,17 +1021,14 @@ static td_status soil_fault(const td_soil *s, const td_world *w, const soil_body
                             "soil node (%d, %d) at (%.4g, %.4g) m under body '%s' got a non-finite sinkage (%g) at "
                             "t = %.6g s: check the soil's parameters (k_c, k_phi, n)",
                             (int)ht->ix, (int)ht->iy, ht->ix * s->h, ht->iy * s->h, body, zp, w->time);
-    if (s->spec.max_sinkage > 0.0)
-        return td_error_set(err, TD_ERR_RUNTIME,
-                            "soil node (%d, %d) at (%.4g, %.4g) m under body '%s' sank %.4g m at t = %.6g s, deeper "
-                            "than terrain.soil.max_sinkage (%.4g m)",
-                            (int)ht->ix, (int)ht->iy, ht->ix * s->h, ht->iy * s->h, body, zp, w->time, s->sink_bound);
+    const bool given = s->spec.max_sinkage > 0.0;
     return td_error_set(err, TD_ERR_RUNTIME,
                         "soil node (%d, %d) at (%.4g, %.4g) m under body '%s' sank %.4g m at t = %.6g s, deeper than "
-                        "the largest shape pressing the soil is long (%.4g m): the soil no longer carries the load "
-                        "(k_c, k_phi too small for it?), or the machine sinks deeper than its parts: give "
-                        "terrain.soil.max_sinkage if it may",
-                        (int)ht->ix, (int)ht->iy, ht->ix * s->h, ht->iy * s->h, body, zp, w->time, s->sink_bound);
+                        "%s (%.4g m)%s",
+                        (int)ht->ix, (int)ht->iy, ht->ix * s->h, ht->iy * s->h, body, zp, w->time,
+                        given ? "terrain.soil.max_sinkage" : "the largest shape pressing the soil is long", s->sink_bound,
+                        given ? "" : ": the soil no longer carries the load (k_c, k_phi too small for it?), or the "
+                                     "machine sinks deeper than its parts: give terrain.soil.max_sinkage if it may");
 }
 
 td_status soil_commit(td_soil *s, td_world *w, td_error *err)
