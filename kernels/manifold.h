@@ -85,5 +85,9 @@ int cylinder_halfspace_manifold(td_pose cylinder, double radius, double half_len
    fallback. A part is 0 when that side's point is the other side's point moved along n. */
 int cylinder_box_manifold(td_pose cylinder, double radius, double half_length, td_pose box, td_vec3 half,
                           td_manifold_point *out);
+/* The same without skipping the 1-D searches that a lower bound shows cannot win (tests: the
+   pruned result must be this one's). */
+int cylinder_box_manifold_unpruned(td_pose cylinder, double radius, double half_length, td_pose box, td_vec3 half,
+                                   td_manifold_point *out);
 
 #endif

@@ -133,7 +133,73 @@ static inline double cb_overlap_2d(const cb_plane *q, double c, double s)
    and the three chains of square roots and divisions overlap instead of waiting on each other. */
 enum { CB_LANES = 4 };
 
-static void cb_circles(const cb_geom *g, double *best, td_vec3 *n)
+/* The least of (alpha + beta t) / sqrt(1 + t^2) over [t0, t1]: its derivative has the sign of
+   beta - alpha t, so the least is at an end or at t = beta / alpha. */
+static double cb_line_min(double alpha, double beta, double t0, double t1)
+{
+    double m = fmin((alpha + beta * t0) / sqrt(1.0 + t0 * t0), (alpha + beta * t1) / sqrt(1.0 + t1 * t1));
+    if (alpha != 0.0) {
+        double ts = beta / alpha;
+        if (ts > t0 && ts < t1) m = fmin(m, (alpha + beta * ts) / sqrt(1.0 + ts * ts));
+    }
+    return m;
+}
+
+/* A lower bound of the overlap over a circle's bracket, d ~ u0 + t w0 with t in [-tmax, tmax]
+   (u0 = (c0, s0), w0 = (-s0, c0)). Along that line f(t) = o_2d(u0 + t w0) is a linear term, three
+   kinks |.| (the cylinder's axis term and the box's two) and R sqrt(side(t)), a seminorm of an
+   affine map and so convex: above its tangent at t = 0. So f is above a convex piecewise-linear
+   PL, exact at t = 0 with the same one-sided slopes there, and the overlap f / sqrt(1 + t^2) is
+   above PL / sqrt(1 + t^2), whose least on each linear piece cb_line_min gives. Where the overlap's
+   least is at a kink (a face normal), the bound is that kink's value. */
+static double cb_bracket_bound(const cb_plane *q, double c0, double s0)
+{
+    const double tmax = 0.41421356237309503;
+    double lin_a = c0 * q->pu + s0 * q->pw, lin_b = -s0 * q->pu + c0 * q->pw;
+    double va_a = c0 * q->au + s0 * q->aw, va_b = -s0 * q->au + c0 * q->aw;
+    /* the kinks |alpha + beta t| with their weights; a fourth for the side near the axis */
+    double ka[4] = {va_a, c0, s0, 0.0}, kb[4] = {va_b, -s0, c0, 0.0}, kw[4] = {q->hc, q->hu, q->hw, 0.0};
+    double side0 = 1.0 - va_a * va_a;
+    if (side0 > 1e-6) {
+        double r0 = sqrt(side0);
+        lin_a += q->R * r0, lin_b += q->R * (-va_a * va_b) / r0;
+    } else {
+        /* u0 (nearly) along the axis' trace a = (au, aw) in the plane, where the tangent is steep:
+           with d = x a/|a| + y n (n across a), side = (1 - |a|^2) x^2 + y^2 >= y^2, so R sqrt(side)
+           >= R |n.d|, a kink at the axis (exact for an axis in the plane) */
+        double al = sqrt(q->au * q->au + q->aw * q->aw);
+        if (!(al > 0.0)) return -INFINITY;
+        double nu = -q->aw / al, nw = q->au / al;
+        ka[3] = c0 * nu + s0 * nw, kb[3] = -s0 * nu + c0 * nw, kw[3] = q->R;
+    }
+    double cut[6];
+    int nc = 0;
+    cut[nc++] = -tmax;
+    for (int k = 0; k < 4; ++k)
+        if (kb[k] != 0.0) {
+            double t = -ka[k] / kb[k];
+            if (t > -tmax && t < tmax) cut[nc++] = t;
+        }
+    cut[nc++] = tmax;
+    for (int a = 1; a < nc - 1; ++a)  /* sort the inner cuts (at most 4) */
+        for (int b = a + 1; b < nc - 1; ++b)
+            if (cut[b] < cut[a]) {
+                double x = cut[a];
+                cut[a] = cut[b], cut[b] = x;
+            }
+    double bound = INFINITY;
+    for (int p = 0; p + 1 < nc; ++p) {
+        double m = 0.5 * (cut[p] + cut[p + 1]), alpha = lin_a, beta = lin_b;
+        for (int k = 0; k < 4; ++k) {
+            double sg = ka[k] + kb[k] * m >= 0.0 ? kw[k] : -kw[k];
+            alpha += sg * ka[k], beta += sg * kb[k];
+        }
+        bound = fmin(bound, cb_line_min(alpha, beta, cut[p], cut[p + 1]));
+    }
+    return bound;
+}
+
+static void cb_circles(const cb_geom *g, double *best, td_vec3 *n, bool prune)
 {
     enum { SAMPLES = 16, REFINE = 30 };
     /* cos and sin of k * 22.5 degrees */
@@ -146,6 +212,14 @@ static void cb_circles(const cb_geom *g, double *best, td_vec3 *n)
         {0.7071067811865476, -0.7071067811865476}, {0.9238795325112867, -0.3826834323650898}};
     cb_plane q[CB_LANES];
     double c0[CB_LANES], s0[CB_LANES];
+    /* Each circle's golden section searches the 45 degrees around its best sample, and its result is
+       tried against the best overlap so far. Where a lower bound of every circle's overlap over its
+       bracket is not below that best (less a rounding margin), no refinement can win, and the
+       search is skipped: a roller on a plate's face (the face normal, a closed-form candidate, is
+       on two of the circles, at their kink) or a circle far from the minimum, the common cases. A
+       skipped search can only have lowered the depth by the margin, 1e-14 of the shapes' size. */
+    const double margin = 1e-14 * (g->R + g->hc + g->h[0] + g->h[1] + g->h[2]);
+    bool can_win = !prune;
     for (int j = 0; j < CB_LANES; ++j) {
         int jj = j < 3 ? j : 0, iu = (jj + 1) % 3, iw = (jj + 2) % 3;
         q[j] = (cb_plane){comp(g->p, iu), comp(g->p, iw), comp(g->a, iu), comp(g->a, iw), g->h[iu], g->h[iw], g->hc, g->R};
@@ -157,7 +231,11 @@ static void cb_circles(const cb_geom *g, double *best, td_vec3 *n)
             if (o[k] < o_best) o_best = o[k], k_best = k;
         /* u0 = the best sample, w0 = u0 turned by +90 degrees; d(t) ~ u0 + t w0 */
         c0[j] = cs[k_best][0], s0[j] = cs[k_best][1];
+        if (j < 3 && !can_win && prune) {
+            can_win = !(cb_bracket_bound(&q[j], c0[j], s0[j]) >= *best - margin);
+        }
     }
+    if (!can_win) return;
     const double gr = 0.6180339887498949, tmax = 0.41421356237309503;  /* tan(22.5 degrees) */
     double lo[CB_LANES], hi[CB_LANES], x1[CB_LANES], x2[CB_LANES], f1[CB_LANES], f2[CB_LANES];
     for (int j = 0; j < CB_LANES; ++j) {
@@ -494,8 +572,8 @@ static int cb_points(const cb_geom *gp, td_vec3 n, double depth, double align, c
     return l.count;
 }
 
-int cylinder_box_manifold(td_pose cylinder, double radius, double half_length, td_pose box, td_vec3 half,
-                          td_manifold_point *out)
+static int cb_manifold(td_pose cylinder, double radius, double half_length, td_pose box, td_vec3 half,
+                       td_manifold_point *out, bool prune)
 {
     cb_geom g;
     g.h[0] = half.x, g.h[1] = half.y, g.h[2] = half.z;
@@ -548,7 +626,7 @@ int cylinder_box_manifold(td_pose cylinder, double radius, double half_length, t
     }
     cb_try_batch(&g, &cand, &depth, &n);
     if (!(depth > 0.0)) return 0;  /* separated along a closed-form axis: most misses end here */
-    cb_circles(&g, &depth, &n);
+    cb_circles(&g, &depth, &n, prune);
     if (!(depth > 0.0)) return 0;
 
     /* 2. points: aligned features first; a near-alignment whose features do not meet (a roller
@@ -576,4 +654,16 @@ int cylinder_box_manifold(td_pose cylinder, double radius, double half_length, t
         out[k].feature = c->feature;
     }
     return m;
+}
+
+int cylinder_box_manifold(td_pose cylinder, double radius, double half_length, td_pose box, td_vec3 half,
+                          td_manifold_point *out)
+{
+    return cb_manifold(cylinder, radius, half_length, box, half, out, true);
+}
+
+int cylinder_box_manifold_unpruned(td_pose cylinder, double radius, double half_length, td_pose box, td_vec3 half,
+                                   td_manifold_point *out)
+{
+    return cb_manifold(cylinder, radius, half_length, box, half, out, false);
 }

@@ -681,6 +681,55 @@ static void test_tube_along_a_plate_edge_is_continuous(void **state)
     assert_int_equal(checked, 54);
 }
 
+/* The 1-D searches of the cylinder-box normal are skipped where a lower bound of the overlap over
+   their brackets shows they cannot win (kernels/manifold_cylinder_box.c, cb_bracket_bound): the
+   result must be the full search's, to the bound's margin of 1e-14 of the shapes' size in depth,
+   over random poses and over the aligned ones where the skip happens (rollers and tubes on plates:
+   axes along a box axis, turned by 0 ... 0.05 rad). */
+static void test_cylinder_box_pruned_search_is_exact(void **state)
+{
+    (void)state;
+    td_rng rng = td_rng_seed(2024);
+    const double turns[6] = {0.0, 1e-12, 1e-9, 1e-6, 1e-3, 0.05};
+    const td_vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    int compared = 0, contacts = 0, identical = 0;
+    for (int i = 0; i < 6000; ++i) {
+        double R = td_rng_uniform(&rng, 0.02, 0.1), hl = td_rng_uniform(&rng, 0.02, 0.6);
+        td_vec3 half = v3(td_rng_uniform(&rng, 0.005, 0.1), td_rng_uniform(&rng, 0.005, 0.1), td_rng_uniform(&rng, 0.005, 0.1));
+        td_quat q;
+        if (i < 1000) {
+            q = random_quat(&rng);
+        } else {
+            /* the cylinder's z axis along box axis k, turned a little about a random axis */
+            int k = (i / 7) % 3;
+            td_quat along = k == 2 ? quat_identity() : quat_from_axis_angle(k == 0 ? axes[1] : axes[0], k == 0 ? TD_PI / 2 : -TD_PI / 2);
+            q = quat_mul(quat_from_axis_angle(random_unit(&rng), turns[i % 6]), along);
+        }
+        td_vec3 p = v3(td_rng_uniform(&rng, -0.15, 0.15), td_rng_uniform(&rng, -0.15, 0.15), td_rng_uniform(&rng, -0.15, 0.15));
+        td_pose box = pose(v3(0.3, -0.2, 0.1), quat_from_axis_angle(v3(0.6, 0, 0.8), 0.3));
+        td_pose cyl = pose(pose_apply(box, p), quat_mul(box.q, q));
+        td_manifold_point a[TD_MANIFOLD_MAX], b[TD_MANIFOLD_MAX];
+        int na = cylinder_box_manifold(cyl, R, hl, box, half, a);
+        int nb = cylinder_box_manifold_unpruned(cyl, R, hl, box, half, b);
+        assert_int_equal(na, nb);
+        ++compared;
+        if (na == 0) continue;
+        ++contacts;
+        double margin = 1e-14 * (R + hl + half.x + half.y + half.z);
+        bool same = true;
+        for (int m = 0; m < na; ++m) {
+            assert_close(a[m].depth, b[m].depth, 0, 2.0 * margin);
+            same = same && a[m].depth == b[m].depth && a[m].feature == b[m].feature &&
+                   memcmp(&a[m].point, &b[m].point, sizeof a[m].point) == 0 &&
+                   memcmp(&a[m].normal, &b[m].normal, sizeof a[m].normal) == 0;
+        }
+        identical += same;
+    }
+    print_message("  cylinder-box pruned against full search: %d poses, %d in contact, %d identical to the bit\n",
+                  compared, contacts, identical);
+    assert_true(contacts > 3000);
+}
+
 static void test_sphere_triangle_regions(void **state)
 {
     (void)state;
@@ -899,6 +948,7 @@ int main(void)
         cmocka_unit_test(test_roller_on_plate_edge_and_cap_on_face),
         cmocka_unit_test(test_sphere_triangle_regions),
         cmocka_unit_test(test_tube_along_a_plate_edge_is_continuous),
+        cmocka_unit_test(test_cylinder_box_pruned_search_is_exact),
         cmocka_unit_test(test_cylinder_box_cost),
         cmocka_unit_test(test_collide_find_order_and_filters),
         cmocka_unit_test(test_bridge_distance_and_convex),
