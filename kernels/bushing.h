@@ -48,6 +48,7 @@ typedef struct td_bushing_input {
     td_vec3 u_a, u_b;      /* 1      pin axes, world, unit */
     td_vec3 ref_a, ref_b;  /* 1      reference vectors across the pin, fixed in each body, world */
     double theta_prev;     /* rad    the unwrapped pin angle of the previous call */
+    double cos_prev, sin_prev;  /* 1  its cosine and sine (as that call returned them) */
 } td_bushing_input;
 
 typedef struct td_bushing_output {
@@ -55,6 +56,7 @@ typedef struct td_bushing_output {
     td_vec3 force;     /* N     on b (a gets -force) */
     td_vec3 torque;    /* N*m   couple on b besides the moment of force (a gets -torque) */
     double theta;      /* rad   unwrapped pin angle of b relative to a */
+    double cos_theta, sin_theta;  /* 1  its cosine and sine, for the next call */
     double pin_torque; /* N*m   T_pin, on b about n */
 } td_bushing_output;
 
@@ -80,19 +82,48 @@ static inline td_bushing_params bushing_from_prismatic(const td_joint_params *j)
     return b;
 }
 
-/* angle wrapped into (-pi, pi] */
-static inline double bushing_wrap(double a)
-{
-    const double two_pi = 6.28318530717958647692;
-    return a - two_pi * floor((a + 3.14159265358979323846) / two_pi);
-}
-
 /* the dead band of the free angle */
 static inline double bushing_dead_band(double theta, double free_angle)
 {
     if (theta > free_angle) return theta - free_angle;
     if (theta < -free_angle) return theta + free_angle;
     return 0.0;
+}
+
+/* The unwrapped pin angle from y = |r|^2 sin(theta), x = |r|^2 cos(theta) and the last call's angle:
+   its increment is the angle of (x, y) turned back by theta_prev, a few milliradians per step,
+   where the series of atan(q) to q^7 is exact to rounding (the next term is q^9 / 9 < 2e-19 for
+   q <= 1e-2) and costs a division instead of an atan2 (which stays for larger increments). The
+   cosine and sine of the new angle, for the next call, are (x, y) normalised. */
+static inline double bushing_pin_angle(double x, double y, const td_bushing_input *in, double *c, double *s)
+{
+    double X = x * in->cos_prev + y * in->sin_prev, Y = y * in->cos_prev - x * in->sin_prev, d;
+    if (X > 0.0 && fabs(Y) <= 1e-2 * X) {
+        double q = Y / X, q2 = q * q;
+        d = q * (1.0 + q2 * (-1.0 / 3.0 + q2 * (0.2 + q2 * (-1.0 / 7.0))));
+    } else {
+        d = atan2(Y, X);
+    }
+    double r2 = x * x + y * y;
+    if (r2 > 0.0) {
+        double inv = 1.0 / sqrt(r2);
+        *c = x * inv, *s = y * inv;
+    } else {
+        *c = in->cos_prev, *s = in->sin_prev;
+    }
+    return in->theta_prev + d;
+}
+
+/* phi / s for the bending angle phi = atan2(s, c) between the two axes (s = |u_a x u_b|, c = u_a.u_b):
+   for a track pin s is ~1e-4, where the series of atan(x)/x to x^6 is exact to rounding (the next
+   term is x^8 / 9 < 1e-24 for x <= 1e-3) and costs a division instead of an atan2 */
+static inline double bushing_bend_ratio(double s, double c)
+{
+    if (c > 0.0 && s <= 1e-3 * c) {
+        double x = s / c, x2 = x * x;
+        return (1.0 + x2 * (-1.0 / 3.0 + x2 * (0.2 + x2 * (-1.0 / 7.0)))) / c;
+    }
+    return s > 0.0 ? atan2(s, c) / s : 1.0 / c;
 }
 
 static inline void bushing_force(const td_bushing_params *p, const td_bushing_input *in, td_bushing_output *out)
@@ -108,8 +139,7 @@ static inline void bushing_force(const td_bushing_params *p, const td_bushing_in
 
     /* pin angle: both references projected across n */
     td_vec3 ra = v3_reject(in->ref_a, n), rb = v3_reject(in->ref_b, n);
-    double raw = atan2(v3_dot(n, v3_cross(ra, rb)), v3_dot(ra, rb));
-    double theta = in->theta_prev + bushing_wrap(raw - in->theta_prev);
+    double theta = bushing_pin_angle(v3_dot(ra, rb), v3_dot(n, v3_cross(ra, rb)), in, &out->cos_theta, &out->sin_theta);
     td_vec3 w_rel = v3_sub(in->w_b, in->w_a);
     double w_pin = v3_dot(w_rel, n);
     double bent = bushing_dead_band(theta, p->free_angle);
@@ -118,8 +148,7 @@ static inline void bushing_force(const td_bushing_params *p, const td_bushing_in
     /* bending/torsion: the rotation that takes u_a to u_b */
     td_vec3 e = v3_cross(in->u_a, in->u_b);
     double s = v3_len(e);
-    double phi = atan2(s, v3_dot(in->u_a, in->u_b));
-    td_vec3 t_bend = s > 0.0 ? v3_scale(e, -p->k_bend * phi / s) : v3_zero();
+    td_vec3 t_bend = s > 0.0 ? v3_scale(e, -p->k_bend * bushing_bend_ratio(s, v3_dot(in->u_a, in->u_b))) : v3_zero();
     t_bend = v3_madd(t_bend, v3_reject(w_rel, n), -p->c_bend);
 
     out->point = v3_scale(v3_add(in->p_a, in->p_b), 0.5);
@@ -198,7 +227,8 @@ static inline void bushing_jacobian(const td_bushing_params *p, const td_bushing
 
     /* pin torque T = -k_rot band(theta) - c_rot w_rel.n outside the free band; couple T n */
     td_vec3 w_rel = v3_sub(in->w_b, in->w_a);
-    double theta = in->theta_prev + bushing_wrap(atan2(y, x) - in->theta_prev);
+    double c_theta, s_theta;
+    double theta = bushing_pin_angle(x, y, in, &c_theta, &s_theta);
     int active = theta > p->free_angle || theta < -p->free_angle;
     double T = active ? -p->k_rot * bushing_dead_band(theta, p->free_angle) - p->c_rot * v3_dot(w_rel, n) : 0.0;
     double dT_dth = active ? -p->k_rot : 0.0;
@@ -222,7 +252,7 @@ static inline void bushing_jacobian(const td_bushing_params *p, const td_bushing
         dg_ds = (c / (se * se + c * c) * se - phi) / (se * se);
     } else {
         /* the series of atan(s/c)/s: 1/c - s^2/(3 c^3); the quotient above loses all digits */
-        g = se > 0.0 ? atan2(se, c) / se : 1.0 / c;
+        g = bushing_bend_ratio(se, c);
         dg_ds = -2.0 * se / (3.0 * c * c * c);
     }
     td_vec3 e_hat = se > 0.0 ? v3_scale(e, 1.0 / se) : v3_zero();

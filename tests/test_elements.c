@@ -171,6 +171,44 @@ static void test_bushing_bending(void **state)
     assert_close(wb.torque.x, -1e5 * phi, 1e-12, 0);
     assert_close(wb.torque.y, 0.0, 0, 1e-9);
     assert_close(e.report[1], 0.0, 0, 1e-9);
+    /* a track pin's bending (~1e-4 rad) takes the series of atan(x)/x instead of atan2: the same
+       torque to rounding, either side of the switch at x = 1e-3 */
+    const double small[5] = {1e-7, 1e-4, 9.99e-4, 1.001e-3, 5e-3};
+    for (int i = 0; i < 5; ++i) {
+        b.q = quat_from_axis_angle(v3(1, 0, 0), small[i]);
+        element_eval(&e, &a, &b, 0, 1e-4, &wa, &wb);
+        assert_close(wb.torque.x, -1e5 * small[i], 1e-13, 0);
+    }
+}
+
+/* The pin angle is unwrapped over whole turns from one call to the next, by increments of a few
+   milliradians (the series of bushing_pin_angle) as well as by large ones (its atan2), in both
+   directions; the free band and the torque follow it. */
+static void test_bushing_pin_angle_unwraps_over_turns(void **state)
+{
+    (void)state;
+    td_bushing_params p = weeder_bushing();
+    p.c_rot = 0.0;
+    td_element e = element_make("bushing", &p);
+    td_kin a = kin_at(v3(0, 0, 0), quat_from_axis_angle(v3(0.3, 0.2, 1), 0.4)), b = a;
+    td_elements[e.kind].init(&e, &a, &b);
+    td_wrench wa, wb;
+    const double steps[4] = {1e-3, 0.4, 9e-3, 1.3};
+    double th = 0.0;
+    int calls = 0;
+    for (int dir = 1; dir >= -1; dir -= 2)
+        for (int k = 0; k < 2000; ++k) {
+            th += dir * steps[k % 4];
+            /* b turned by th about the pin axis as a sees it */
+            b.q = quat_mul(a.q, quat_from_axis_angle(v3(0, 0, 1), th));
+            element_eval(&e, &a, &b, 0, 1e-4, &wa, &wb);
+            assert_close(e.report[2], th, 0, 1e-9);
+            double band = th > 0.1 ? th - 0.1 : (th < -0.1 ? th + 0.1 : 0.0);
+            assert_close(e.report[1], -1e4 * band, 0, 1e-5);
+            ++calls;
+        }
+    assert_int_equal(calls, 4000);
+    assert_true(fabs(th) < 1e-9);  /* back where it started, after ~136 turns each way */
 }
 
 /* Equal and opposite wrenches: the forces sum to zero and so do the torques about the origin,
@@ -350,6 +388,7 @@ int main(void)
         cmocka_unit_test(test_bushing_damping),
         cmocka_unit_test(test_bushing_free_angle_band),
         cmocka_unit_test(test_bushing_bending),
+        cmocka_unit_test(test_bushing_pin_angle_unwraps_over_turns),
         cmocka_unit_test(test_elements_newton_third_law),
         cmocka_unit_test(test_joints_free_their_motion),
         cmocka_unit_test(test_spring_preload),

@@ -9,7 +9,8 @@
  *
  * state[] per kind:
  *   bushing, revolute, prismatic  [0..2] reference across the pin in a's frame, [3..5] in b's
- *                                 frame (equal in the world at assembly), [6] unwrapped pin angle
+ *                                 frame (equal in the world at assembly), [6] unwrapped pin angle,
+ *                                 [7..8] its cosine and sine
  *   spring                        [0] extension at assembly (m)
  *   motor                         [0] angle lag behind the speed profile (rad)
  */
@@ -75,7 +76,7 @@ static void pin_init(td_element *e, const td_kin *a, const td_kin *b)
     td_vec3 ref_b = quat_rotate_inv(b->q, v3_normalize(v3_reject(ref_world, u_b)));
     e->state[0] = ref_a.x, e->state[1] = ref_a.y, e->state[2] = ref_a.z;
     e->state[3] = ref_b.x, e->state[4] = ref_b.y, e->state[5] = ref_b.z;
-    e->state[6] = 0.0;
+    e->state[6] = 0.0, e->state[7] = 1.0, e->state[8] = 0.0;
 }
 
 /* The bushing kernel's input from the two bodies' states and the element's references. */
@@ -93,6 +94,7 @@ static td_bushing_input pin_input(const td_element *e, const td_kin *a, const td
     in.ref_a = quat_rotate(a->q, v3(e->state[0], e->state[1], e->state[2]));
     in.ref_b = quat_rotate(b->q, v3(e->state[3], e->state[4], e->state[5]));
     in.theta_prev = e->state[6];
+    in.cos_prev = e->state[7], in.sin_prev = e->state[8];
     return in;
 }
 
@@ -102,7 +104,7 @@ static void pin_force(td_element *e, const td_bushing_params *p, const td_kin *a
     td_bushing_input in = pin_input(e, a, b);
     td_bushing_output out;
     bushing_force(p, &in, &out);
-    e->state[6] = out.theta;
+    e->state[6] = out.theta, e->state[7] = out.cos_theta, e->state[8] = out.sin_theta;
     element_apply(a, b, out.point, out.force, out.torque, on_a, on_b);
     /* Tension, positive when the pull on b points back towards a: the force along the markers'
        offset (the direction the pin spring pulls in), signed by the line between the two bodies.

@@ -13,7 +13,7 @@
 #include "jacobian.h"
 #include "params.h"
 
-enum { TD_ELEMENT_STATE_MAX = 8, TD_ELEMENT_REPORT_MAX = 4 };
+enum { TD_ELEMENT_STATE_MAX = 10, TD_ELEMENT_REPORT_MAX = 4 };
 
 /* A body's kinematic state as an element sees it (world frame; the ground is all zero). */
 typedef struct td_kin {
