@@ -6,6 +6,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 td_status td_error_set(td_error *err, td_status status, const char *fmt, ...)
 {
@@ -84,6 +87,15 @@ void td_assert_fail(const char *expr, const char *file, int line)
     abort();
 }
 #endif
+
+bool td_team(bool want)
+{
+#ifdef _OPENMP
+    return want && omp_get_max_threads() > 1;
+#else
+    return false;
+#endif
+}
 
 double td_wall_time(void)
 {

@@ -60,6 +60,12 @@ void td_assert_fail(const char *expr, const char *file, int line);
 /* Monotonic wall clock in seconds. */
 double td_wall_time(void);
 
+/* Whether a loop worth threads (want) gets a team: more than one thread to run on. A parallel
+   construct whose if clause is false still starts and ends a one-thread team, and libgomp ends it
+   with a futex wake, a system call (~2 us on this machine class, 14 a step on the weeder: 8 % of a
+   one-thread run), so the small loops of the multibody step test this and run plain when false. */
+bool td_team(bool want);
+
 /* td_step, td_step_rate (RecurDyn's STEP) live in kernels/step.h so kernels share them. */
 #include "step.h"
 

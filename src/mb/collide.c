@@ -45,7 +45,10 @@
 
 enum { COLLIDE_FCL_MAX = 8 };  /* FCL contacts asked per pair (num_max_contacts) */
 enum { COLLIDE_SLOT = 16 };    /* points kept per pair (a mesh pair's de-duplicated features) */
-enum { COLLIDE_PARALLEL_MIN = 64 };  /* pairs from which the narrowphase runs on threads */
+/* pairs from which the narrowphase runs on threads: the weeder's 60-100 pairs (~36 us a pass) ran
+   slower on two threads than on one (3.8 against 3.3 s of g5's first 3 s: the second core first
+   fetches every shape's pose from the first), so a vehicle's pass stays on one */
+enum { COLLIDE_PARALLEL_MIN = 128 };
 
 struct td_collide {
     td_fcl_object **objects;   /* per shape; NULL when FCL refused the geometry */
@@ -440,8 +443,12 @@ int collide_find(td_collide *c, const td_world *w, td_contact_point **points, in
         c->slot_count = td_realloc(c->slot_count, (size_t)cap * sizeof *c->slot_count);
         c->slot_capacity = cap;
     }
-#pragma omp parallel for schedule(dynamic, 16) if (count >= COLLIDE_PARALLEL_MIN)
-    for (int k = 0; k < count; ++k) narrowphase_pair(c, w, k);
+    if (td_team(count >= COLLIDE_PARALLEL_MIN)) {
+#pragma omp parallel for schedule(dynamic, 16)
+        for (int k = 0; k < count; ++k) narrowphase_pair(c, w, k);
+    } else {
+        for (int k = 0; k < count; ++k) narrowphase_pair(c, w, k);
+    }
     /* 5. gathered in (a, b, feature) order */
     int found = 0;
     for (int k = 0; k < count; ++k) found += c->slot_count[k];

@@ -113,6 +113,14 @@ static void contact_reserve_scratch(td_world *w, int n)
 
 static bool body_is_dynamic(const td_world *w, int b) { return b >= 0 && w->bodies[b].kind == TD_BODY_DYNAMIC; }
 
+/* Chunk ch of the m points gathered for pair law p. */
+static void law_chunk(td_world *w, const td_law_info *law, const td_pair_law *p, int m, int ch)
+{
+    int lo = ch * TD_CONTACTS_CHUNK, cnt = m - lo < TD_CONTACTS_CHUNK ? m - lo : TD_CONTACTS_CHUNK;
+    law->batch(p->params, cnt, w->scratch_in + lo, w->scratch_history + (size_t)lo * TD_HISTORY_MAX, w->scratch_out + lo,
+               TD_HISTORY_MAX);
+}
+
 /* One batch per pair law, in pair-law order; within a batch, key order. Only points with
    is_active run the law (the others get a zero output); with jac, each active point also gets
    the law's derivatives, taken with the history it had before this call. */
@@ -136,11 +144,11 @@ static void contact_run_laws(td_world *w, const bool *is_active, td_contact_jaco
         /* the batch in fixed chunks on threads: a law is pure per point, so the chunking cannot
            change a result */
         int chunks = (m + TD_CONTACTS_CHUNK - 1) / TD_CONTACTS_CHUNK;
-#pragma omp parallel for schedule(static) if (chunks > 1)
-        for (int ch = 0; ch < chunks; ++ch) {
-            int lo = ch * TD_CONTACTS_CHUNK, cnt = m - lo < TD_CONTACTS_CHUNK ? m - lo : TD_CONTACTS_CHUNK;
-            law->batch(p->params, cnt, w->scratch_in + lo, w->scratch_history + (size_t)lo * TD_HISTORY_MAX,
-                       w->scratch_out + lo, TD_HISTORY_MAX);
+        if (td_team(chunks > 1)) {
+#pragma omp parallel for schedule(static)
+            for (int ch = 0; ch < chunks; ++ch) law_chunk(w, law, p, m, ch);
+        } else {
+            for (int ch = 0; ch < chunks; ++ch) law_chunk(w, law, p, m, ch);
         }
         for (int k = 0; k < m; ++k) {
             td_contact *c = &w->contacts[w->scratch_index[k]];
@@ -167,6 +175,32 @@ static void contact_apply_forces(td_world *w)
     }
 }
 
+/* The explicit step's law input of point i (independent of every other point). */
+static void explicit_input(td_world *w, int i)
+{
+    td_contact *c = &w->contacts[i];
+    int ba = w->shapes[c->geo.shape_a].body, bb = w->shapes[c->geo.shape_b].body;
+    td_vec3 v_rel = v3_sub(body_point_velocity(w, bb, c->geo.point), body_point_velocity(w, ba, c->geo.point));
+    c->point_a = c->point_b = c->geo.point;
+    c->in.depth = c->geo.depth;
+    c->in.normal = c->geo.normal;
+    c->in.v_rel = v_rel;
+    c->in.w_rel = v3_sub(w->state[bb].w, w->state[ba].w);
+    c->in.i_eff = 0.0; /* no rolling dashpot between bodies */
+    c->in.area = 0.0;  /* laws that need it take 2 pi R* d */
+    c->in.depth_rate = -v3_dot(v_rel, c->geo.normal);
+    c->in.m_eff = body_effective_mass(w, ba, bb);
+    c->in.r_eff = contact_effective_radius(w, c->geo.shape_a, c->geo.shape_b);
+    c->in.dt = w->spec.dt;
+    int share = 1;
+    if (body_is_dynamic(w, ba) && w->body_points[ba] > share) share = w->body_points[ba];
+    if (body_is_dynamic(w, bb) && w->body_points[bb] > share) share = w->body_points[bb];
+    td_vec3 vt = v3_reject(v_rel, c->geo.normal);
+    double vt_len = v3_len(vt);
+    c->in.m_normal = point_mass(w, ba, bb, c->geo.point, c->geo.normal) / share;
+    c->in.m_tangent = vt_len > 0.0 ? point_mass(w, ba, bb, c->geo.point, v3_scale(vt, 1.0 / vt_len)) / share : 0.0;
+}
+
 void contact_apply(td_world *w)
 {
     int n = w->contact_count;
@@ -183,29 +217,11 @@ void contact_apply(td_world *w)
         if (body_is_dynamic(w, bb)) w->body_points[bb]++;
     }
     /* 1. inputs of every point (independent: on threads) */
-#pragma omp parallel for schedule(static) if (n >= TD_CONTACTS_PARALLEL_MIN)
-    for (int i = 0; i < n; ++i) {
-        td_contact *c = &w->contacts[i];
-        int ba = w->shapes[c->geo.shape_a].body, bb = w->shapes[c->geo.shape_b].body;
-        td_vec3 v_rel = v3_sub(body_point_velocity(w, bb, c->geo.point), body_point_velocity(w, ba, c->geo.point));
-        c->point_a = c->point_b = c->geo.point;
-        c->in.depth = c->geo.depth;
-        c->in.normal = c->geo.normal;
-        c->in.v_rel = v_rel;
-        c->in.w_rel = v3_sub(w->state[bb].w, w->state[ba].w);
-        c->in.i_eff = 0.0; /* no rolling dashpot between bodies */
-        c->in.area = 0.0;  /* laws that need it take 2 pi R* d */
-        c->in.depth_rate = -v3_dot(v_rel, c->geo.normal);
-        c->in.m_eff = body_effective_mass(w, ba, bb);
-        c->in.r_eff = contact_effective_radius(w, c->geo.shape_a, c->geo.shape_b);
-        c->in.dt = w->spec.dt;
-        int share = 1;
-        if (body_is_dynamic(w, ba) && w->body_points[ba] > share) share = w->body_points[ba];
-        if (body_is_dynamic(w, bb) && w->body_points[bb] > share) share = w->body_points[bb];
-        td_vec3 vt = v3_reject(v_rel, c->geo.normal);
-        double vt_len = v3_len(vt);
-        c->in.m_normal = point_mass(w, ba, bb, c->geo.point, c->geo.normal) / share;
-        c->in.m_tangent = vt_len > 0.0 ? point_mass(w, ba, bb, c->geo.point, v3_scale(vt, 1.0 / vt_len)) / share : 0.0;
+    if (td_team(n >= TD_CONTACTS_PARALLEL_MIN)) {
+#pragma omp parallel for schedule(static)
+        for (int i = 0; i < n; ++i) explicit_input(w, i);
+    } else {
+        for (int i = 0; i < n; ++i) explicit_input(w, i);
     }
     /* 2. the laws, 3. the forces */
     contact_run_laws(w, NULL, NULL);

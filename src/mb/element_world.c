@@ -13,19 +13,26 @@
    the weeder under load 5), so they stay serial */
 enum { TD_ELEMENTS_PARALLEL_MIN = 512 };
 
+static void element_wrench(td_world *w, int i, double t, double dt, td_wrench *wr)
+{
+    td_element *e = &w->elements[i];
+    td_kin ka = body_kin(w, e->a), kb = body_kin(w, e->b);
+    wr[2 * i] = (td_wrench){v3_zero(), v3_zero()};
+    wr[2 * i + 1] = (td_wrench){v3_zero(), v3_zero()};
+    td_elements[e->kind].force(e, &ka, &kb, t, dt, &wr[2 * i], &wr[2 * i + 1]);
+}
+
 void element_world_apply(td_world *w, double t, double dt)
 {
     int n = w->element_count;
     if (n == 0) return;
     TD_RESERVE(w->element_wrench, w->element_wrench_capacity, 2 * n);
     td_wrench *wr = w->element_wrench;
-#pragma omp parallel for schedule(static) if (n >= TD_ELEMENTS_PARALLEL_MIN)
-    for (int i = 0; i < n; ++i) {
-        td_element *e = &w->elements[i];
-        td_kin ka = body_kin(w, e->a), kb = body_kin(w, e->b);
-        wr[2 * i] = (td_wrench){v3_zero(), v3_zero()};
-        wr[2 * i + 1] = (td_wrench){v3_zero(), v3_zero()};
-        td_elements[e->kind].force(e, &ka, &kb, t, dt, &wr[2 * i], &wr[2 * i + 1]);
+    if (td_team(n >= TD_ELEMENTS_PARALLEL_MIN)) {
+#pragma omp parallel for schedule(static)
+        for (int i = 0; i < n; ++i) element_wrench(w, i, t, dt, wr);
+    } else {
+        for (int i = 0; i < n; ++i) element_wrench(w, i, t, dt, wr);
     }
     for (int i = 0; i < n; ++i) {
         const td_element *e = &w->elements[i];

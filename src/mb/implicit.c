@@ -508,6 +508,27 @@ static void soil_linear(td_world *w, const td_implicit *im)
     }
 }
 
+/* Pair k's Jacobian (elements first, then contact points) into its slot, and whether it applies. */
+static void pair_jacobian(const td_world *w, td_implicit *im, int k, double t1, double h)
+{
+    int ne = w->element_count;
+    im->pair_used[k] = false;
+    if (k < ne) {
+        const td_element *el = &w->elements[k];
+        int ba = el->a >= 0 ? im->block_of[el->a] : -1, bb = el->b >= 0 ? im->block_of[el->b] : -1;
+        if (ba < 0 && bb < 0) return;
+        td_kin ka = body_kin(w, el->a), kb = body_kin(w, el->b);
+        td_elements[el->kind].jacobian(el, &ka, &kb, t1, h, &im->pairs[k]);
+    } else {
+        int i = k - ne;
+        if (!w->trial_active[i]) return;
+        int ba = w->shapes[w->contacts[i].geo.shape_a].body, bb = w->shapes[w->contacts[i].geo.shape_b].body;
+        if ((ba < 0 || im->block_of[ba] < 0) && (bb < 0 || im->block_of[bb] < 0)) return;
+        contact_pair_jacobian(w, i, &im->cjac[i], &im->pairs[k]);
+    }
+    im->pair_used[k] = true;
+}
+
 /* Loads at the trial state: gravity, contacts, elements, the soil (evaluated when soil_full_now,
    for a Jacobian or without a base yet, else linearised) and the held loads; with want_jac also
    the Jacobian A into im->Ax. Returns whether the soil's loads are a fresh evaluation (true
@@ -565,23 +586,11 @@ static bool evaluate(td_world *w, td_implicit *im, double t1, double h, double h
         im->pair_used = td_realloc(im->pair_used, (size_t)np * sizeof *im->pair_used);
         im->pair_capacity = np;
     }
-#pragma omp parallel for schedule(static) if (np >= IMPLICIT_PARALLEL_PAIRS)
-    for (int k = 0; k < np; ++k) {
-        im->pair_used[k] = false;
-        if (k < ne) {
-            const td_element *el = &w->elements[k];
-            int ba = el->a >= 0 ? im->block_of[el->a] : -1, bb = el->b >= 0 ? im->block_of[el->b] : -1;
-            if (ba < 0 && bb < 0) continue;
-            td_kin ka = body_kin(w, el->a), kb = body_kin(w, el->b);
-            td_elements[el->kind].jacobian(el, &ka, &kb, t1, h, &im->pairs[k]);
-        } else {
-            int i = k - ne;
-            if (!w->trial_active[i]) continue;
-            int ba = w->shapes[w->contacts[i].geo.shape_a].body, bb = w->shapes[w->contacts[i].geo.shape_b].body;
-            if ((ba < 0 || im->block_of[ba] < 0) && (bb < 0 || im->block_of[bb] < 0)) continue;
-            contact_pair_jacobian(w, i, &im->cjac[i], &im->pairs[k]);
-        }
-        im->pair_used[k] = true;
+    if (td_team(np >= IMPLICIT_PARALLEL_PAIRS)) {
+#pragma omp parallel for schedule(static)
+        for (int k = 0; k < np; ++k) pair_jacobian(w, im, k, t1, h);
+    } else {
+        for (int k = 0; k < np; ++k) pair_jacobian(w, im, k, t1, h);
     }
     for (int k = 0; k < np; ++k) {
         if (!im->pair_used[k]) continue;

@@ -918,6 +918,50 @@ static inline int body_thread(const td_soil *s, int b, int nt)
     return t < nt ? t : nt - 1;
 }
 
+/* soil_evaluate's passes 1-4, run by every thread of a team (or by one thread alone: the barriers
+   and the master section then stand for themselves). */
+static void soil_evaluate_team(td_soil *s, td_world *w, double h, bool want_jac, bool *need)
+{
+#ifdef _OPENMP
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+#else
+    const int t = 0, nt = 1;
+#endif
+    /* 1. footprints (each thread writes only its bodies' hits and shapes; tiles are only read);
+       a body whose hits all have their b (given, or held over the step) goes on at once to
+       its shear (3) and forces (4), while its hits are in the cache: the same sums in the same
+       order as when they come after step 2 */
+    for (int b = 0; b < s->body_count; ++b) {
+        if (body_thread(s, b, nt) != t) continue;
+        soil_body *sb = &s->bodies[b];
+        body_footprint(s, w, sb);
+        if (!sb->needs_patches) body_finish(s, w, sb, h, want_jac, nt > 1);
+    }
+#pragma omp barrier
+    /* 2. patches and their b; within a step (between commits) a shape keeps the b it had
+       first, so the labelling is needed only when a shape without one touches the soil (the
+       footprint set the b of every hit that has one); with Bekker's b given there are no
+       patches to label (bulldozing labels them itself when on) */
+#pragma omp master
+    {
+        int total = 0;
+        for (int b = 0; b < s->body_count; ++b) total += s->bodies[b].hit_count, *need |= s->bodies[b].needs_patches;
+        if (s->spec.plate_width > 0.0) s->patches = 0;
+        else if (s->is_fresh && total == 0) *need = true;  /* (no hits: no patches, counted so) */
+        if (*need) patches(s);
+        else s->contact_nodes = total;
+        s->is_map_stale = !*need;
+    }
+#pragma omp barrier
+    /* 3. and 4. for the bodies that waited for their b */
+    if (*need)
+        for (int b = 0; b < s->body_count; ++b) {
+            if (body_thread(s, b, nt) != t) continue;
+            soil_body *sb = &s->bodies[b];
+            if (sb->needs_patches) body_finish(s, w, sb, h, want_jac, nt > 1);
+        }
+}
+
 void soil_evaluate(td_soil *s, td_world *w, double h, bool want_jac)
 {
     s->h_step = h;
@@ -925,46 +969,11 @@ void soil_evaluate(td_soil *s, td_world *w, double h, bool want_jac)
     bool need = false;
     /* One parallel region (a fork and join of the team costs a few us, the labelling between the
        passes is a barrier instead); each body on its thread (body_thread). */
-#pragma omp parallel if (s->body_count >= 8 && s->contact_nodes >= SOIL_PARALLEL_NODES)
-    {
-#ifdef _OPENMP
-        const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-#else
-        const int t = 0, nt = 1;
-#endif
-        /* 1. footprints (each thread writes only its bodies' hits and shapes; tiles are only read);
-           a body whose hits all have their b (given, or held over the step) goes on at once to
-           its shear (3) and forces (4), while its hits are in the cache: the same sums in the same
-           order as when they come after step 2 */
-        for (int b = 0; b < s->body_count; ++b) {
-            if (body_thread(s, b, nt) != t) continue;
-            soil_body *sb = &s->bodies[b];
-            body_footprint(s, w, sb);
-            if (!sb->needs_patches) body_finish(s, w, sb, h, want_jac, nt > 1);
-        }
-#pragma omp barrier
-        /* 2. patches and their b; within a step (between commits) a shape keeps the b it had
-           first, so the labelling is needed only when a shape without one touches the soil (the
-           footprint set the b of every hit that has one); with Bekker's b given there are no
-           patches to label (bulldozing labels them itself when on) */
-#pragma omp master
-        {
-            int total = 0;
-            for (int b = 0; b < s->body_count; ++b) total += s->bodies[b].hit_count, need |= s->bodies[b].needs_patches;
-            if (s->spec.plate_width > 0.0) s->patches = 0;
-            else if (s->is_fresh && total == 0) need = true;  /* (no hits: no patches, counted so) */
-            if (need) patches(s);
-            else s->contact_nodes = total;
-            s->is_map_stale = !need;
-        }
-#pragma omp barrier
-        /* 3. and 4. for the bodies that waited for their b */
-        if (need)
-            for (int b = 0; b < s->body_count; ++b) {
-                if (body_thread(s, b, nt) != t) continue;
-                soil_body *sb = &s->bodies[b];
-                if (sb->needs_patches) body_finish(s, w, sb, h, want_jac, nt > 1);
-            }
+    if (td_team(s->body_count >= 8 && s->contact_nodes >= SOIL_PARALLEL_NODES)) {
+#pragma omp parallel
+        soil_evaluate_team(s, w, h, want_jac, &need);
+    } else {
+        soil_evaluate_team(s, w, h, want_jac, &need);
     }
     /* 5. onto the bodies, in body order */
     s->jac_count = 0;
