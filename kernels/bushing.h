@@ -48,7 +48,7 @@ typedef struct td_bushing_input {
     td_vec3 u_a, u_b;      /* 1      pin axes, world, unit */
     td_vec3 ref_a, ref_b;  /* 1      reference vectors across the pin, fixed in each body, world */
     double theta_prev;     /* rad    the unwrapped pin angle of the previous call */
-    double cos_prev, sin_prev;  /* 1  its cosine and sine (as that call returned them) */
+    double cos_prev, sin_prev;  /* 1  its direction as that call returned it (r cos, r sin: any r > 0) */
 } td_bushing_input;
 
 typedef struct td_bushing_output {
@@ -56,7 +56,7 @@ typedef struct td_bushing_output {
     td_vec3 force;     /* N     on b (a gets -force) */
     td_vec3 torque;    /* N*m   couple on b besides the moment of force (a gets -torque) */
     double theta;      /* rad   unwrapped pin angle of b relative to a */
-    double cos_theta, sin_theta;  /* 1  its cosine and sine, for the next call */
+    double cos_theta, sin_theta;  /* 1  its direction (r cos, r sin, r ~ 1), for the next call */
     double pin_torque; /* N*m   T_pin, on b about n */
 } td_bushing_output;
 
@@ -90,11 +90,12 @@ static inline double bushing_dead_band(double theta, double free_angle)
     return 0.0;
 }
 
-/* The unwrapped pin angle from y = |r|^2 sin(theta), x = |r|^2 cos(theta) and the last call's angle:
-   its increment is the angle of (x, y) turned back by theta_prev, a few milliradians per step,
-   where the series of atan(q) to q^7 is exact to rounding (the next term is q^9 / 9 < 2e-19 for
-   q <= 1e-2) and costs a division instead of an atan2 (which stays for larger increments). The
-   cosine and sine of the new angle, for the next call, are (x, y) normalised. */
+/* The unwrapped pin angle from x = r cos(theta), y = r sin(theta) (r > 0, ~1) and the last call's
+   angle: its increment is the angle of (x, y) turned back by the last call's (x, y), a few
+   milliradians per step, where the series of atan(q) to q^7 is exact to rounding (the next term is
+   q^9 / 9 < 2e-19 for q <= 1e-2) and costs a division instead of an atan2 (which stays for larger
+   increments). Both angles' scales cancel in the quotient, so (x, y) is kept for the next call as
+   it is, unnormalised. */
 static inline double bushing_pin_angle(double x, double y, const td_bushing_input *in, double *c, double *s)
 {
     double X = x * in->cos_prev + y * in->sin_prev, Y = y * in->cos_prev - x * in->sin_prev, d;
@@ -104,25 +105,22 @@ static inline double bushing_pin_angle(double x, double y, const td_bushing_inpu
     } else {
         d = atan2(Y, X);
     }
-    double r2 = x * x + y * y;
-    if (r2 > 0.0) {
-        double inv = 1.0 / sqrt(r2);
-        *c = x * inv, *s = y * inv;
-    } else {
-        *c = in->cos_prev, *s = in->sin_prev;
-    }
+    if (x != 0.0 || y != 0.0) *c = x, *s = y;
+    else *c = in->cos_prev, *s = in->sin_prev;
     return in->theta_prev + d;
 }
 
-/* phi / s for the bending angle phi = atan2(s, c) between the two axes (s = |u_a x u_b|, c = u_a.u_b):
-   for a track pin s is ~1e-4, where the series of atan(x)/x to x^6 is exact to rounding (the next
-   term is x^8 / 9 < 1e-24 for x <= 1e-3) and costs a division instead of an atan2 */
-static inline double bushing_bend_ratio(double s, double c)
+/* phi / s for the bending angle phi = atan2(s, c) between the two axes (s = |u_a x u_b|, given as
+   s2 = s^2, and c = u_a.u_b): for a track pin s is ~1e-4, where the series of atan(x)/x to x^6 is
+   exact to rounding (the next term is x^8 / 9 < 1e-24 for x <= 1e-3) and needs neither the square
+   root nor an atan2 */
+static inline double bushing_bend_ratio(double s2, double c)
 {
-    if (c > 0.0 && s <= 1e-3 * c) {
-        double x = s / c, x2 = x * x;
-        return (1.0 + x2 * (-1.0 / 3.0 + x2 * (0.2 + x2 * (-1.0 / 7.0)))) / c;
+    if (c > 0.0 && s2 <= 1e-6 * c * c) {
+        double ic = 1.0 / c, x2 = s2 * ic * ic;
+        return (1.0 + x2 * (-1.0 / 3.0 + x2 * (0.2 + x2 * (-1.0 / 7.0)))) * ic;
     }
+    double s = sqrt(s2);
     return s > 0.0 ? atan2(s, c) / s : 1.0 / c;
 }
 
@@ -147,8 +145,8 @@ static inline void bushing_force(const td_bushing_params *p, const td_bushing_in
 
     /* bending/torsion: the rotation that takes u_a to u_b */
     td_vec3 e = v3_cross(in->u_a, in->u_b);
-    double s = v3_len(e);
-    td_vec3 t_bend = s > 0.0 ? v3_scale(e, -p->k_bend * bushing_bend_ratio(s, v3_dot(in->u_a, in->u_b))) : v3_zero();
+    double s2 = v3_len2(e);
+    td_vec3 t_bend = s2 > 0.0 ? v3_scale(e, -p->k_bend * bushing_bend_ratio(s2, v3_dot(in->u_a, in->u_b))) : v3_zero();
     t_bend = v3_madd(t_bend, v3_reject(w_rel, n), -p->c_bend);
 
     out->point = v3_scale(v3_add(in->p_a, in->p_b), 0.5);
@@ -252,7 +250,7 @@ static inline void bushing_jacobian(const td_bushing_params *p, const td_bushing
         dg_ds = (c / (se * se + c * c) * se - phi) / (se * se);
     } else {
         /* the series of atan(s/c)/s: 1/c - s^2/(3 c^3); the quotient above loses all digits */
-        g = bushing_bend_ratio(se, c);
+        g = bushing_bend_ratio(se * se, c);
         dg_ds = -2.0 * se / (3.0 * c * c * c);
     }
     td_vec3 e_hat = se > 0.0 ? v3_scale(e, 1.0 / se) : v3_zero();

@@ -10,7 +10,7 @@
  * state[] per kind:
  *   bushing, revolute, prismatic  [0..2] reference across the pin in a's frame, [3..5] in b's
  *                                 frame (equal in the world at assembly), [6] unwrapped pin angle,
- *                                 [7..8] its cosine and sine
+ *                                 [7..8] its direction (r cos, r sin; bushing_pin_angle)
  *   spring                        [0] extension at assembly (m)
  *   motor                         [0] angle lag behind the speed profile (rad)
  */
@@ -110,13 +110,20 @@ static void pin_force(td_element *e, const td_bushing_params *p, const td_kin *a
        offset (the direction the pin spring pulls in), signed by the line between the two bodies.
        Projected on that line instead, a track bushing on a wheel, where two shoes meet at an angle,
        read ~5 % low (987 N carried, 944 N reported on the weeder's idler). */
-    td_vec3 line = element_line(e, a, b, in.p_a, in.p_b), offset = v3_sub(in.p_b, in.p_a);
+    td_vec3 offset = v3_sub(in.p_b, in.p_a);
     double off_len = v3_len(offset);
-    td_vec3 along = off_len > 1e-12 ? v3_scale(offset, (v3_dot(offset, line) >= 0.0 ? 1.0 : -1.0) / off_len) : line;
+    td_vec3 along;
+    if (off_len > 1e-12) {
+        /* only the line's direction counts here, so it needs no normalising */
+        td_vec3 ca = e->a >= 0 ? a->x : in.p_a, cb = e->b >= 0 ? b->x : in.p_b;
+        along = v3_scale(offset, (v3_dot(offset, v3_sub(cb, ca)) >= 0.0 ? 1.0 : -1.0) / off_len);
+    } else {
+        along = element_line(e, a, b, in.p_a, in.p_b);
+    }
     e->report[0] = -v3_dot(out.force, along);
     e->report[1] = out.pin_torque;
     e->report[2] = out.theta;
-    e->report[3] = v3_len(v3_sub(in.p_b, in.p_a));
+    e->report[3] = off_len;
 }
 
 /* The wrenches of a force F (its derivative dF) acting on b at point m (dm) and -F on a at m, plus
