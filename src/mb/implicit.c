@@ -65,7 +65,16 @@ typedef struct soil_lin {
 } soil_lin;
 /* from this many elements and contact points the pair Jacobians are computed on threads (each is
    a few microseconds: the weeder's ~150 take ~0.6 ms, well above a thread team's fork and join) */
-enum { IMPLICIT_PARALLEL_PAIRS = 32 };  /* substep positions are counted in units of dt / 2^IMPLICIT_LEVELS */
+enum { IMPLICIT_PARALLEL_PAIRS = 32 };
+/* An assembly takes the force elements' pair Jacobians from an earlier one for up to this many
+   assemblies. A Jacobian only steers Newton (its solution is the residual's), and an element's
+   changes slowly with the bodies' turning, while the contacts' switch; on a track the elements'
+   terms are also small against the mass matrix at a vehicle's step (a bushing's k hb^2 / m and
+   c hb / m ~ 0.01-0.03; bending ~0.5 on a weeder shoe), so Newton's iterations hardly change
+   (harvester v10's first 2.7 s: +0.1 %, weeder g5's first 3 s: +0.01 %) while the assembly costs
+   half (docs/integrator.md, session 12). A substep's second refresh, and a failed substep, take
+   them afresh. */
+enum { IMPLICIT_ELEMENT_JAC_REUSE = 16 };  /* substep positions are counted in units of dt / 2^IMPLICIT_LEVELS */
 /* from this level down a substep may also grow where its error estimate is within this many Newton
    tolerances (implicit_step) */
 enum { IMPLICIT_NOISE_LEVEL = 6 };
@@ -133,6 +142,9 @@ struct td_implicit {
     double *Rx, *Rb;
     int rnnz;
     bool has_factor;            /* the last factorisation may serve the next substep (modified Newton) */
+    bool has_element_jac;       /* pairs[0, element_count) hold element Jacobians that may serve again */
+    int element_jac_age;        /* assemblies since they were computed */
+    bool element_jac_fresh;     /* the next assembly computes them afresh (substep_solve) */
     double factor_hb;           /* s  the hb it was assembled with */
 
     td_implicit_stats stats;
@@ -586,11 +598,16 @@ static bool evaluate(td_world *w, td_implicit *im, double t1, double h, double h
         im->pair_used = td_realloc(im->pair_used, (size_t)np * sizeof *im->pair_used);
         im->pair_capacity = np;
     }
-    if (td_team(np >= IMPLICIT_PARALLEL_PAIRS)) {
+    /* the elements' pair Jacobians from an earlier assembly while they are young enough and the
+       substep's own refreshes have not shown them wanting (element_jac_fresh) */
+    int k0 = im->has_element_jac && !im->element_jac_fresh && im->element_jac_age < IMPLICIT_ELEMENT_JAC_REUSE ? ne : 0;
+    if (k0 == 0) im->has_element_jac = true, im->element_jac_age = 0;
+    else im->element_jac_age++;
+    if (td_team(np - k0 >= IMPLICIT_PARALLEL_PAIRS)) {
 #pragma omp parallel for schedule(static)
-        for (int k = 0; k < np; ++k) pair_jacobian(w, im, k, t1, h);
+        for (int k = k0; k < np; ++k) pair_jacobian(w, im, k, t1, h);
     } else {
-        for (int k = 0; k < np; ++k) pair_jacobian(w, im, k, t1, h);
+        for (int k = k0; k < np; ++k) pair_jacobian(w, im, k, t1, h);
     }
     for (int k = 0; k < np; ++k) {
         if (!im->pair_used[k]) continue;
@@ -732,7 +749,8 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
     double r = im->has_factor ? hb / im->factor_hb : 0.0;
     bool kept = im->has_factor && (im->factor_hb == hb || (sp->error_tolerance > 0.0 && r >= 0.5 && r <= 2.0));
     bool want_jac = !kept;
-    int since_jac = 0;
+    int since_jac = 0, refreshes = 0;
+    im->element_jac_fresh = false;
     /* the soil linearised (soil_lin): the iterations start from the last evaluation's loads, and
        a substep is accepted only at an iterate where the soil was evaluated afresh */
     const bool lag = w->terrain && sp->soil_update == TD_SOIL_UPDATE_CONVERGED;
@@ -803,10 +821,13 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
            60 us), so an old Jacobian is kept while it still more than halves the correction */
         ++since_jac;
         want_jac = norm > 0.5 * prev_norm || since_jac >= 8;
+        /* a second refresh within one substep: the elements' part may be what Newton lacks */
+        if (want_jac && ++refreshes >= 2) im->element_jac_fresh = true;
         prev_norm = norm;
         soil_now = !lag;
     }
     im->has_factor = false;  /* a failed substep is retried with a fresh Jacobian */
+    im->has_element_jac = false;
     return td_error_set(err, TD_ERR_RUNTIME, "Newton did not converge in %d iterations (last correction %.3g m/s, "
                         "tolerance %.3g m/s)", sp->max_iterations, prev_norm, sp->tolerance);
 }
@@ -1093,6 +1114,12 @@ void implicit_state_write(const td_implicit *im, const td_world *w, td_state_out
     /* the soil's linearisation: the next substep's first iterations run on it */
     state_out_u32(out, im->has_soil_base);
     state_out_array(out, im->soil_lin, sizeof *im->soil_lin, w->body_count);
+    /* the elements' pair Jacobians that the next assemblies may take again */
+    int ne = im->has_element_jac ? w->element_count : 0;
+    state_out_u32(out, im->has_element_jac);
+    state_out_i64(out, im->element_jac_age);
+    state_out_array(out, im->pairs, sizeof *im->pairs, ne);
+    state_out_array(out, im->pair_used, sizeof *im->pair_used, ne);
 }
 
 td_status implicit_state_read(td_implicit *im, const td_world *w, td_state_in *in, td_error *err)
@@ -1157,6 +1184,16 @@ td_status implicit_state_read(td_implicit *im, const td_world *w, td_state_in *i
     state_in_array(in, im->tq0, sizeof *im->tq0, im->nd, "implicit.torques");
     im->has_soil_base = state_in_u32(in) != 0;
     state_in_array(in, im->soil_lin, sizeof *im->soil_lin, w->body_count, "implicit.soil_linearisation");
+    im->has_element_jac = state_in_u32(in) != 0;
+    im->element_jac_age = (int)state_in_count(in, 0, IMPLICIT_ELEMENT_JAC_REUSE, "implicit.element_jacobian_age");
+    int ne = im->has_element_jac ? w->element_count : 0;
+    if (ne > im->pair_capacity) {
+        im->pairs = td_realloc(im->pairs, (size_t)ne * sizeof *im->pairs);
+        im->pair_used = td_realloc(im->pair_used, (size_t)ne * sizeof *im->pair_used);
+        im->pair_capacity = ne;
+    }
+    state_in_array(in, im->pairs, sizeof *im->pairs, ne, "implicit.element_jacobians");
+    state_in_array(in, im->pair_used, sizeof *im->pair_used, ne, "implicit.element_jacobians_used");
     if (!state_in_ok(in)) return TD_ERR_INPUT;
     return TD_OK;
 }
