@@ -73,6 +73,18 @@ static inline td_quat quat_integrate(td_quat q, td_vec3 w, double dt)
     td_quat dq = quat(cos(half), w.x * s, w.y * s, w.z * s);
     return quat_normalize(quat_mul(dq, q));
 }
+/* exp(phi) q for a rotation vector phi (rad): quat_integrate(q, phi, 1) without its sine and cosine
+   where the half angle x is below 1e-2 (an implicit substep's turn), by their series to x^6
+   (the next terms are below 3e-21) from |phi|^2 alone. */
+static inline td_quat quat_exp_mul(td_vec3 phi, td_quat q)
+{
+    double x2 = 0.25 * (phi.x * phi.x + phi.y * phi.y + phi.z * phi.z);
+    if (!(x2 < 1e-4)) return quat_integrate(q, phi, 1.0);
+    double c = 1.0 + x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0)));
+    double s = 0.5 * (1.0 + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0))));  /* sin(x) / |phi| */
+    td_quat dq = quat(c, phi.x * s, phi.y * s, phi.z * s);
+    return quat_normalize(quat_mul(dq, q));
+}
 /* Rotation angle of q about the unit axis n (twist part), in (-pi, pi]. */
 static inline double quat_twist_angle(td_quat q, td_vec3 n)
 {

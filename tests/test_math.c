@@ -33,6 +33,28 @@ static void test_quat_integrate_constant_spin(void **state)
     assert_close(quat_twist_angle(q, v3(0, 0, 1)), 2.0, 1e-12, 0);
 }
 
+/* exp(phi) q by the half angle's series (quat_exp_mul, the implicit step's rotation) against the
+   sine and cosine of quat_integrate, either side of the switch at a half angle of 1e-2 rad; and
+   2 rad about z in 1000 turns of 2 mrad */
+static void test_quat_exp_mul_matches_integrate(void **state)
+{
+    (void)state;
+    td_quat q = quat_normalize(quat(0.3, -0.5, 0.7, 0.2));
+    const double angles[6] = {1e-13, 1e-9, 1e-5, 1e-3, 0.0199, 0.0201};
+    for (int i = 0; i < 6; ++i)
+        for (int a = 0; a < 3; ++a) {
+            td_vec3 phi = v3_scale(v3_normalize(v3(a == 0 ? 1.0 : 0.2, a == 1 ? 1.0 : -0.4, a == 2 ? 1.0 : 0.3)), angles[i]);
+            td_quat e = quat_exp_mul(phi, q), r = quat_integrate(q, phi, 1.0);
+            assert_close(e.w, r.w, 0, 2e-16);
+            assert_close(e.x, r.x, 0, 2e-16);
+            assert_close(e.y, r.y, 0, 2e-16);
+            assert_close(e.z, r.z, 0, 2e-16);
+        }
+    td_quat p = quat_identity();
+    for (int i = 0; i < 1000; ++i) p = quat_exp_mul(v3(0, 0, 2e-3), p);
+    assert_close(quat_twist_angle(p, v3(0, 0, 1)), 2.0, 1e-12, 0);
+}
+
 static void test_mat3_inverse(void **state)
 {
     (void)state;
@@ -68,6 +90,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_quat_rotation_matches_matrix),
         cmocka_unit_test(test_quat_integrate_constant_spin),
+        cmocka_unit_test(test_quat_exp_mul_matches_integrate),
         cmocka_unit_test(test_mat3_inverse),
         cmocka_unit_test(test_step_ramp),
     };

@@ -455,6 +455,12 @@ static td_mat3 world_inertia(const td_body *b, td_quat q)
     return m3_mul(m3_mul(R, b->inertia), m3_transpose(R));
 }
 
+/* The angular momentum I_w w = R (I (R^T w)): a third of the arithmetic of forming I_w first. */
+static td_vec3 world_momentum(const td_body *b, td_quat q, td_vec3 w)
+{
+    return quat_rotate(q, m3_mul_v(b->inertia, quat_rotate_inv(q, w)));
+}
+
 /* The trial state of every dynamic body from V. */
 static void set_trial_state(td_world *w, td_implicit *im, double hb, bool planar)
 {
@@ -466,7 +472,7 @@ static void set_trial_state(td_world *w, td_implicit *im, double hb, bool planar
         s->w = v3(V[3], V[4], V[5]);
         if (planar) s->v.y = 0.0, s->w.x = 0.0, s->w.z = 0.0;
         s->x = v3_madd(im->xhat[k], s->v, hb);
-        s->q = quat_integrate(im->start[i].q, v3_madd(im->phihat[k], s->w, hb), 1.0);
+        s->q = quat_exp_mul(v3_madd(im->phihat[k], s->w, hb), im->start[i].q);
     }
 }
 
@@ -639,7 +645,7 @@ static void residual(const td_world *w, td_implicit *im, double hb, bool planar)
         const td_body_state *s = &w->state[i];
         const td_body_load *l = &w->load[i];
         td_vec3 rl = v3_sub(v3_scale(v3_sub(s->v, im->vhat[k]), b->mass), v3_scale(l->force, hb));
-        td_vec3 L = m3_mul_v(world_inertia(b, s->q), s->w);
+        td_vec3 L = world_momentum(b, s->q, s->w);
         td_vec3 ra = v3_sub(v3_sub(L, im->Lhat[k]), v3_scale(l->torque, hb));
         double *r = im->dV + 6 * k;
         r[0] = -rl.x, r[1] = -rl.y, r[2] = -rl.z;
@@ -701,8 +707,8 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
         im->xhat[k] = hist ? v3_madd(s->x, v3_sub(s->x, p->x), rho) : s->x;
         im->phihat[k] = hist ? v3_scale(quat_log_vec(quat_mul(s->q, quat_conj(p->q))), rho) : v3_zero();
         im->vhat[k] = hist ? v3_madd(s->v, v3_sub(s->v, p->v), rho) : s->v;
-        td_vec3 Ln = m3_mul_v(world_inertia(b, s->q), s->w);
-        im->Lhat[k] = hist ? v3_madd(Ln, v3_sub(Ln, m3_mul_v(world_inertia(b, p->q), p->w)), rho) : Ln;
+        td_vec3 Ln = world_momentum(b, s->q, s->w);
+        im->Lhat[k] = hist ? v3_madd(Ln, v3_sub(Ln, world_momentum(b, p->q, p->w)), rho) : Ln;
         /* the first iterate: the velocities extrapolated linearly from the last two substeps */
         td_vec3 v0 = hist ? v3_madd(s->v, v3_sub(s->v, p->v), omega) : s->v;
         td_vec3 w0 = hist ? v3_madd(s->w, v3_sub(s->w, p->w), omega) : s->w;
@@ -929,7 +935,7 @@ static double substep_error(const td_world *w, td_implicit *im, double h)
         int i = im->body_of[k];
         const td_body *b = &w->bodies[i];
         const td_body_state *s0 = &im->start[i], *s1 = &w->state[i];
-        td_vec3 L0 = m3_mul_v(world_inertia(b, s0->q), s0->w), L1 = m3_mul_v(world_inertia(b, s1->q), s1->w);
+        td_vec3 L0 = world_momentum(b, s0->q, s0->w), L1 = world_momentum(b, s1->q, s1->w);
         im->acc1[k] = v3_scale(v3_sub(s1->v, im->vhat[k]), 1.0 / hb);
         im->tq1[k] = v3_scale(v3_sub(L1, im->Lhat[k]), 1.0 / hb);
         if (!im->has_rates) continue;
