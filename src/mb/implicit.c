@@ -72,8 +72,9 @@ enum { IMPLICIT_PARALLEL_PAIRS = 32 };
    terms are also small against the mass matrix at a vehicle's step (a bushing's k hb^2 / m and
    c hb / m ~ 0.01-0.03; bending ~0.5 on a weeder shoe), so Newton's iterations hardly change
    (harvester v10's first 2.7 s: +0.1 %, weeder g5's first 3 s: +0.01 %) while the assembly costs
-   half (docs/integrator.md, session 12). A substep's second refresh, and a failed substep, take
-   them afresh. */
+   half (docs/integrator.md, session 12). A failed substep takes them afresh. (Also afresh at a
+   substep's second refresh, as a guard: no fewer iterations anywhere, and the harvester's Jacobian
+   stage 1.55 -> 2.28 s, so not taken.) */
 enum { IMPLICIT_ELEMENT_JAC_REUSE = 16 };  /* substep positions are counted in units of dt / 2^IMPLICIT_LEVELS */
 /* from this level down a substep may also grow where its error estimate is within this many Newton
    tolerances (implicit_step) */
@@ -144,7 +145,6 @@ struct td_implicit {
     bool has_factor;            /* the last factorisation may serve the next substep (modified Newton) */
     bool has_element_jac;       /* pairs[0, element_count) hold element Jacobians that may serve again */
     int element_jac_age;        /* assemblies since they were computed */
-    bool element_jac_fresh;     /* the next assembly computes them afresh (substep_solve) */
     double factor_hb;           /* s  the hb it was assembled with */
 
     td_implicit_stats stats;
@@ -604,9 +604,8 @@ static bool evaluate(td_world *w, td_implicit *im, double t1, double h, double h
         im->pair_used = td_realloc(im->pair_used, (size_t)np * sizeof *im->pair_used);
         im->pair_capacity = np;
     }
-    /* the elements' pair Jacobians from an earlier assembly while they are young enough and the
-       substep's own refreshes have not shown them wanting (element_jac_fresh) */
-    int k0 = im->has_element_jac && !im->element_jac_fresh && im->element_jac_age < IMPLICIT_ELEMENT_JAC_REUSE ? ne : 0;
+    /* the elements' pair Jacobians from an earlier assembly while they are young enough */
+    int k0 = im->has_element_jac && im->element_jac_age < IMPLICIT_ELEMENT_JAC_REUSE ? ne : 0;
     if (k0 == 0) im->has_element_jac = true, im->element_jac_age = 0;
     else im->element_jac_age++;
     if (td_team(np - k0 >= IMPLICIT_PARALLEL_PAIRS)) {
@@ -755,8 +754,7 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
     double r = im->has_factor ? hb / im->factor_hb : 0.0;
     bool kept = im->has_factor && (im->factor_hb == hb || (sp->error_tolerance > 0.0 && r >= 0.5 && r <= 2.0));
     bool want_jac = !kept;
-    int since_jac = 0, refreshes = 0;
-    im->element_jac_fresh = false;
+    int since_jac = 0;
     /* the soil linearised (soil_lin): the iterations start from the last evaluation's loads, and
        a substep is accepted only at an iterate where the soil was evaluated afresh */
     const bool lag = w->terrain && sp->soil_update == TD_SOIL_UPDATE_CONVERGED;
@@ -827,8 +825,6 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
            60 us), so an old Jacobian is kept while it still more than halves the correction */
         ++since_jac;
         want_jac = norm > 0.5 * prev_norm || since_jac >= 8;
-        /* a second refresh within one substep: the elements' part may be what Newton lacks */
-        if (want_jac && ++refreshes >= 2) im->element_jac_fresh = true;
         prev_norm = norm;
         soil_now = !lag;
     }
