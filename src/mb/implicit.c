@@ -425,15 +425,29 @@ static void add_block(td_implicit *im, int r, int c, const double (*M)[12], int 
     }
 }
 
-/* The pair Jacobian J of bodies a, b into A: -(hb D + hb^2 K) on the dynamic sides. */
+/* The pair Jacobian J of bodies a, b into A: -(hb D + hb^2 K) on the dynamic sides, both in one
+   pass; planar, only the free unknowns' entries (v_x, v_z, w_y: the reduced system reads no other,
+   and the assembly zeroes them all first). */
 static void add_pair_jacobian(td_implicit *im, int a, int b, const td_pair_jacobian *J, double hb)
 {
+    static const int all[6] = {0, 1, 2, 3, 4, 5}, free_dof[3] = {0, 2, 4};
+    const int *dof = im->planar ? free_dof : all, nf = im->planar ? 3 : 6;
+    const double sd = -hb, sk = -hb * hb;
     int blk[2] = {a >= 0 ? im->block_of[a] : -1, b >= 0 ? im->block_of[b] : -1};
     for (int rs = 0; rs < 2; ++rs)
         for (int cs = 0; cs < 2; ++cs) {
             if (blk[rs] < 0 || blk[cs] < 0) continue;
-            add_block(im, blk[rs], blk[cs], J->D, 6 * rs, 6 * cs, -hb);
-            add_block(im, blk[rs], blk[cs], J->K, 6 * rs, 6 * cs, -hb * hb);
+            int r = blk[rs], c = blk[cs], k = block_find(im, r, c);
+            TD_ASSERT(k >= 0);
+            int pos = k - im->col_start[c], per_col = im->col_start[c + 1] - im->col_start[c];
+            for (int jj = 0; jj < nf; ++jj) {
+                int j = dof[jj];
+                double *col = im->Ax + (size_t)(36 * im->col_start[c] + 6 * per_col * j + 6 * pos);
+                for (int ii = 0; ii < nf; ++ii) {
+                    int i = dof[ii];
+                    col[i] += sd * J->D[6 * rs + i][6 * cs + j] + sk * J->K[6 * rs + i][6 * cs + j];
+                }
+            }
         }
 }
 
