@@ -287,27 +287,56 @@ void contact_apply_trial(td_world *w, const td_vec3 *arm_a, const td_vec3 *arm_b
     contact_apply_forces(w);
 }
 
+/* M into the 3x3 block (row block rb, column block cb) of a 12x12, scaled by s. */
+static inline void put_block(double X[12][12], int rb, int cb, td_mat3 M, double s)
+{
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) X[3 * rb + r][3 * cb + c] = s * M.m[r][c];
+}
+
+/* The chain rule of jacobian.h written out for a contact point (its dvec form built and copied
+   eight-block derivatives per step, a tenth of the harvester's time):
+     depth = d0 - n.(p_b - p_a), depth_rate = -n.v_rel, v_rel = v_pb - v_pa, so with
+     A = -dF/ddepth n^T and B = dF/dv - dF/drate n^T, per side s (sign +1 for b, -1 for a):
+       dF/dx_s = s A, dF/dtheta_s = -s (A [r_s]x + B [w_s]x [r_s]x), dF/dv_s = s B,
+       dF/dw_s = -s B [r_s]x;
+     the torque r_s x F with r_s turning with its body: [r_s]x dF, plus [F]x [r_s]x on theta_s;
+     rows: -F and -(r_a x F) on a, F and r_b x F on b. */
 void contact_pair_jacobian(const td_world *w, int i, const td_contact_jacobian *jac, td_pair_jacobian *J)
 {
     const td_contact *c = &w->contacts[i];
     int ba = w->shapes[c->geo.shape_a].body, bb = w->shapes[c->geo.shape_b].body;
     td_kin ka = body_kin(w, ba), kb = body_kin(w, bb);
     td_vec3 n = c->geo.normal, F = c->out.force;
-    td_vec3 r_a = v3_sub(c->point_a, ka.x), r_b = v3_sub(c->point_b, kb.x);
-    /* depth = d0 - n.(p_b - p_a), depth_rate = -n.v_rel, v_rel = v_pb - v_pa */
-    td_dvec dpa = dvec_point(0, r_a), dpb = dvec_point(1, r_b);
-    td_dvec dp = dvec_madd(&dpb, &dpa, -1.0);
-    td_dvec dva = dvec_point_velocity(0, r_a, ka.w), dvb = dvec_point_velocity(1, r_b, kb.w);
-    td_dvec dv = dvec_madd(&dvb, &dva, -1.0);
-    td_dvec dF = dvec_mul(m3_scale(m3_outer(jac->dF_ddepth, n), -1.0), &dp);
-    dF = dvec_add_mul(&dF, m3_sub(jac->dF_dv, m3_outer(jac->dF_drate, n)), &dv);
-    /* torques r x F with r = p - x turning with its body */
-    td_dvec xa = dvec_centre(0), xb = dvec_centre(1);
-    td_dvec dra = dvec_madd(&dpa, &xa, -1.0), drb = dvec_madd(&dpb, &xb, -1.0);
-    td_dvec ta = dvec_cross(r_a, &dra, F, &dF), tb = dvec_cross(r_b, &drb, F, &dF);
-    memset(J, 0, sizeof *J);
-    dvec_store(&dF, 0, -1.0, J->K, J->D);
-    dvec_store(&ta, 1, -1.0, J->K, J->D);
-    dvec_store(&dF, 2, 1.0, J->K, J->D);
-    dvec_store(&tb, 3, 1.0, J->K, J->D);
+    td_mat3 A = m3_scale(m3_outer(jac->dF_ddepth, n), -1.0);
+    td_mat3 B = m3_sub(jac->dF_dv, m3_outer(jac->dF_drate, n));
+    td_mat3 S[2] = {m3_skew(v3_sub(c->point_a, ka.x)), m3_skew(v3_sub(c->point_b, kb.x))};
+    td_mat3 Wk[2] = {m3_skew(ka.w), m3_skew(kb.w)};
+    td_mat3 SF = m3_skew(F);
+    /* dF over each side's four coordinate blocks, side b's sign (+1); side a's are negated */
+    td_mat3 dth[2], dw[2];
+    for (int sd = 0; sd < 2; ++sd) {
+        dth[sd] = m3_add(m3_mul(A, S[sd]), m3_mul(B, m3_mul(Wk[sd], S[sd])));  /* -dF/dtheta_b-like */
+        dw[sd] = m3_mul(B, S[sd]);
+    }
+    for (int sd = 0; sd < 2; ++sd) {
+        double sg = sd == 1 ? 1.0 : -1.0;
+        int col = 2 * sd;
+        /* dF's blocks for side sd: x: sg A, theta: -sg dth, v: sg B, w: -sg dw */
+        td_mat3 fx = m3_scale(A, sg), fth = m3_scale(dth[sd], -sg), fv = m3_scale(B, sg), fw = m3_scale(dw[sd], -sg);
+        /* rows 0, 2: the forces on a and b */
+        put_block(J->K, 0, col, fx, -1.0), put_block(J->K, 0, col + 1, fth, -1.0);
+        put_block(J->D, 0, col, fv, -1.0), put_block(J->D, 0, col + 1, fw, -1.0);
+        put_block(J->K, 2, col, fx, 1.0), put_block(J->K, 2, col + 1, fth, 1.0);
+        put_block(J->D, 2, col, fv, 1.0), put_block(J->D, 2, col + 1, fw, 1.0);
+        /* rows 1, 3: the torques r_a x F on a (negated) and r_b x F on b */
+        for (int t = 0; t < 2; ++t) {
+            double st = t == 1 ? 1.0 : -1.0;
+            int row = 2 * t + 1;
+            td_mat3 tth = m3_mul(S[t], fth);
+            if (t == sd) tth = m3_add(tth, m3_mul(SF, S[t]));
+            put_block(J->K, row, col, m3_mul(S[t], fx), st), put_block(J->K, row, col + 1, tth, st);
+            put_block(J->D, row, col, m3_mul(S[t], fv), st), put_block(J->D, row, col + 1, m3_mul(S[t], fw), st);
+        }
+    }
 }
