@@ -63,9 +63,12 @@ typedef struct soil_lin {
     bool has_load, has_jac;     /* loads at the last evaluation, a Jacobian at the last one with
                                    them: else the linearisation is zero */
 } soil_lin;
-/* from this many elements and contact points the pair Jacobians are computed on threads (each is
-   a few microseconds: the weeder's ~150 take ~0.6 ms, well above a thread team's fork and join) */
-enum { IMPLICIT_PARALLEL_PAIRS = 32 };
+/* from this many pair Jacobians to compute they go on threads. With the elements' taken from an
+   earlier assembly (IMPLICIT_ELEMENT_JAC_REUSE) and the contacts' written out, a vehicle's are
+   ~0.3 us each, and on two threads the stage took twice as long as on one (harvester v10 1.08 ->
+   2.32 s, g5 0.95 -> 1.70 s: the second core first fetches the contacts and states the first one
+   wrote), so a vehicle's stay on one */
+enum { IMPLICIT_PARALLEL_PAIRS = 512 };
 /* An assembly takes the force elements' pair Jacobians from an earlier one for up to this many
    assemblies. A Jacobian only steers Newton (its solution is the residual's), and an element's
    changes slowly with the bodies' turning, while the contacts' switch; on a track the elements'
