@@ -83,16 +83,19 @@ static void pin_init(td_element *e, const td_kin *a, const td_kin *b)
 static td_bushing_input pin_input(const td_element *e, const td_kin *a, const td_kin *b)
 {
     td_bushing_input in;
-    in.p_a = kin_point(a, e->anchor_a);
-    in.p_b = kin_point(b, e->anchor_b);
+    /* three body-fixed vectors per side: one rotation matrix each (fewer operations than three
+       quaternion rotations) */
+    td_mat3 Ra = quat_to_mat3(a->q), Rb = quat_to_mat3(b->q);
+    in.p_a = v3_add(a->x, m3_mul_v(Ra, e->anchor_a));
+    in.p_b = v3_add(b->x, m3_mul_v(Rb, e->anchor_b));
     in.v_a = kin_point_velocity(a, in.p_a);
     in.v_b = kin_point_velocity(b, in.p_b);
     in.w_a = a->w;
     in.w_b = b->w;
-    in.u_a = quat_rotate(a->q, e->axis_a);
-    in.u_b = quat_rotate(b->q, e->axis_b);
-    in.ref_a = quat_rotate(a->q, v3(e->state[0], e->state[1], e->state[2]));
-    in.ref_b = quat_rotate(b->q, v3(e->state[3], e->state[4], e->state[5]));
+    in.u_a = m3_mul_v(Ra, e->axis_a);
+    in.u_b = m3_mul_v(Rb, e->axis_b);
+    in.ref_a = m3_mul_v(Ra, v3(e->state[0], e->state[1], e->state[2]));
+    in.ref_b = m3_mul_v(Rb, v3(e->state[3], e->state[4], e->state[5]));
     in.theta_prev = e->state[6];
     in.cos_prev = e->state[7], in.sin_prev = e->state[8];
     return in;
