@@ -67,6 +67,9 @@ void contact_update(td_world *w, int count)
         td_contact *c = &w->contacts_next[n++];
         c->geo = *p;
         c->pair_law = pl;
+        /* fixed for the point's life: set here once, not at every evaluation of a step */
+        c->in.m_eff = body_effective_mass(w, w->shapes[p->shape_a].body, w->shapes[p->shape_b].body);
+        c->in.r_eff = contact_effective_radius(w, p->shape_a, p->shape_b);
         if (old < w->contact_count && key_cmp(&w->contacts[old].geo, p) == 0)
             memcpy(c->history, w->contacts[old].history, sizeof c->history);
         else
@@ -271,9 +274,7 @@ void contact_apply_trial(td_world *w, const td_vec3 *arm_a, const td_vec3 *arm_b
         c->in.i_eff = 0.0;
         c->in.area = 0.0;
         c->in.depth_rate = -v3_dot(v_rel, c->geo.normal);
-        c->in.m_eff = body_effective_mass(w, ba, bb);
-        c->in.r_eff = contact_effective_radius(w, c->geo.shape_a, c->geo.shape_b);
-        c->in.dt = dt;
+        c->in.dt = dt;  /* m_eff and r_eff: contact_update */
         c->in.m_normal = 0.0;  /* no rate limit: the implicit step carries the law as written */
         c->in.m_tangent = 0.0;
         /* a point that separated within the step pushes no more (and a law need not see d <= 0) */
