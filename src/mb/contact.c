@@ -192,9 +192,7 @@ static void explicit_input(td_world *w, int i)
     c->in.i_eff = 0.0; /* no rolling dashpot between bodies */
     c->in.area = 0.0;  /* laws that need it take 2 pi R* d */
     c->in.depth_rate = -v3_dot(v_rel, c->geo.normal);
-    c->in.m_eff = body_effective_mass(w, ba, bb);
-    c->in.r_eff = contact_effective_radius(w, c->geo.shape_a, c->geo.shape_b);
-    c->in.dt = w->spec.dt;
+    c->in.dt = w->spec.dt;  /* m_eff and r_eff: contact_update */
     int share = 1;
     if (body_is_dynamic(w, ba) && w->body_points[ba] > share) share = w->body_points[ba];
     if (body_is_dynamic(w, bb) && w->body_points[bb] > share) share = w->body_points[bb];

@@ -14,7 +14,8 @@
  * stops when its last correction is below the tolerance, takes that correction and evaluates the
  * loads once more there, so loads, element reports and contact histories are those of the
  * accepted state. The Jacobian is refreshed when a correction shrinks by less than half
- * (modified Newton).
+ * (modified Newton); a refresh recomputes the contact points' pair Jacobians and takes the force
+ * elements' from an earlier one for up to IMPLICIT_ELEMENT_JAC_REUSE assemblies.
  *
  * Contacts: the set collide found at the substep's start; within the substep each point rides on
  * its two bodies (contact.h). After a converged substep collide runs at the new state; a point
@@ -47,7 +48,7 @@
 #include "linsolve.h"
 #include "terrain/soil.h"  /* the soil hooks in evaluate() and at acceptance */
 
-enum { IMPLICIT_LEVELS = 24 };
+enum { IMPLICIT_LEVELS = 24 };  /* substep positions are counted in units of dt / 2^IMPLICIT_LEVELS */
 
 /* The continuum soil's loads on one body, linearised about its last evaluation (soil_update
    "converged"): evaluating the soil costs more than the rest of a miner's iteration together
@@ -78,7 +79,7 @@ enum { IMPLICIT_PARALLEL_PAIRS = 512 };
    half (docs/integrator.md, session 12). A failed substep takes them afresh. (Also afresh at a
    substep's second refresh, as a guard: no fewer iterations anywhere, and the harvester's Jacobian
    stage 1.55 -> 2.28 s, so not taken.) */
-enum { IMPLICIT_ELEMENT_JAC_REUSE = 16 };  /* substep positions are counted in units of dt / 2^IMPLICIT_LEVELS */
+enum { IMPLICIT_ELEMENT_JAC_REUSE = 16 };
 /* from this level down a substep may also grow where its error estimate is within this many Newton
    tolerances (implicit_step) */
 enum { IMPLICIT_NOISE_LEVEL = 6 };
