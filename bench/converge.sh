@@ -15,16 +15,22 @@ dt=${2:-}
 [ -n "$dt" ] || dt=$(sh "$(dirname "$0")/case_dt.sh" "$case_file" "$trackdem")
 quarter=$(python3 -c "print($dt / 4)")
 echo "converge: $case_file at dt = $dt s and dt/4 = $quarter s on $threads thread(s)" >&2
-# CONVERGE_DURATION (e.g. "10 s"): a longer run than the case's, for statistics over more periods
+# CONVERGE_DURATION (e.g. "10 s"): a longer run than the case's, for statistics over more periods.
+# CONVERGE_QUARTER_SET (a --set key=value for the dt/4 run only): e.g. 'integrator={"type":
+# "implicit", "tolerance": "1e-7 m/s"}' for the harvester, whose quarter step at the case's own
+# Newton tolerance comes out with a noisier pitch (docs/integrator.md, session 12)
 run_at() {
-    if [ -n "${CONVERGE_DURATION:-}" ]; then
-        "$trackdem" run "$case_file" --out "$1" --set dt="$2" --set duration="$CONVERGE_DURATION" --threads "$threads" --quiet
-    else
-        "$trackdem" run "$case_file" --out "$1" --set dt="$2" --threads "$threads" --quiet
-    fi
+    d=$1 step=$2
+    shift 2
+    if [ -n "${CONVERGE_DURATION:-}" ]; then set -- "$@" --set duration="$CONVERGE_DURATION"; fi
+    "$trackdem" run "$case_file" --out "$d" --set dt="$step" "$@" --threads "$threads" --quiet
 }
 run_at "$out/a" "$dt"
-run_at "$out/b" "$quarter"
+if [ -n "${CONVERGE_QUARTER_SET:-}" ]; then
+    run_at "$out/b" "$quarter" --set "$CONVERGE_QUARTER_SET"
+else
+    run_at "$out/b" "$quarter"
+fi
 python3 - "$out/a/summary.json" "$out/b/summary.json" <<'PY'
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:3])

@@ -7,7 +7,9 @@
 # moved by k nm along x (ENSEMBLE_SET overrides: a --set key=value whose value holds K, replaced
 # by k; default vehicle.position=[Ke-9,0,0]), and prints every sensor statistic as the mean and
 # the standard deviation over each ensemble, the difference of the two means in % and over its
-# standard error (sd_a^2/N + sd_b^2/N)^(1/2). The step is converged for a statistic when the
+# standard error (sd_a^2/N + sd_b^2/N)^(1/2). ENSEMBLE_QUARTER_SET: one more --set key=value for
+# the dt/4 runs only (the harvester's quarter step needs Newton at 1e-7 m/s: docs/integrator.md,
+# session 12). The step is converged for a statistic when the
 # ensembles agree: within 5 % and within about 2 standard errors. A benchmark: asserts nothing.
 set -eu
 case_file=${1:?usage: bench/ensemble.sh CASE.json N [DT_seconds] [THREADS]}
@@ -27,7 +29,12 @@ while [ "$k" -lt "$n" ]; do
     for which in a b; do
         step=$dt
         [ "$which" = b ] && step=$quarter
-        "$trackdem" run "$case_file" --out "$out/$which$k" --set dt="$step" --set "$s" --threads "$threads" --quiet
+        if [ "$which" = b ] && [ -n "${ENSEMBLE_QUARTER_SET:-}" ]; then
+            "$trackdem" run "$case_file" --out "$out/$which$k" --set dt="$step" --set "$s" --set "$ENSEMBLE_QUARTER_SET" \
+                --threads "$threads" --quiet
+        else
+            "$trackdem" run "$case_file" --out "$out/$which$k" --set dt="$step" --set "$s" --threads "$threads" --quiet
+        fi
     done
     echo "  copy $k done" >&2
     k=$((k + 1))
