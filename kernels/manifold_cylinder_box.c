@@ -231,9 +231,7 @@ static void cb_circles(const cb_geom *g, double *best, td_vec3 *n, bool prune)
             if (o[k] < o_best) o_best = o[k], k_best = k;
         /* u0 = the best sample, w0 = u0 turned by +90 degrees; d(t) ~ u0 + t w0 */
         c0[j] = cs[k_best][0], s0[j] = cs[k_best][1];
-        if (j < 3 && !can_win && prune) {
-            can_win = !(cb_bracket_bound(&q[j], c0[j], s0[j]) >= *best - margin);
-        }
+        if (j < 3 && !can_win) can_win = !(cb_bracket_bound(&q[j], c0[j], s0[j]) >= *best - margin);
     }
     if (!can_win) return;
     const double gr = 0.6180339887498949, tmax = 0.41421356237309503;  /* tan(22.5 degrees) */
