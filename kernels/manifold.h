@@ -74,6 +74,10 @@ int box_halfspace_manifold(td_pose box, td_vec3 half, td_vec3 n, double offset, 
 int cylinder_halfspace_manifold(td_pose cylinder, double radius, double half_length, td_vec3 n, double offset,
                                 td_manifold_point *out);
 
+/* Whether boxes a and b (poses of their centres and axes, half extents) are apart along one of
+   their 15 separating axes, with a margin that only ever hides a gap (manifold_box.c). */
+bool box_box_apart(td_pose a, td_vec3 ha, td_pose b, td_vec3 hb);
+
 /* Cylinder a against the box b: up to 4 points covering line contacts (a roller lying on a plate
    or on a plate's edge), face contacts (an end cap on a face) and point contacts. The normal is
    the minimum-overlap direction of the two solids (separating-axis candidates, refined over the

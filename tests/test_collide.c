@@ -730,6 +730,55 @@ static void test_cylinder_box_pruned_search_is_exact(void **state)
     assert_true(contacts > 3000);
 }
 
+/* box_box_apart lets collide skip FCL for box pairs: where it says apart FCL must find no contact
+   of positive depth, and a gap FCL measures (more than its own accuracy) must be found. Random
+   poses, and a track's neighbouring plates (same attitude, a small turn, a gap of -2 ... 2 mm). */
+static void test_box_box_apart_agrees_with_fcl(void **state)
+{
+    (void)state;
+    td_rng rng = td_rng_seed(77);
+    int apart = 0, touching = 0, gaps = 0;
+    for (int i = 0; i < 4000; ++i) {
+        td_vec3 ha = v3(td_rng_uniform(&rng, 0.005, 0.1), td_rng_uniform(&rng, 0.005, 0.1), td_rng_uniform(&rng, 0.005, 0.1));
+        td_vec3 hb = v3(td_rng_uniform(&rng, 0.005, 0.1), td_rng_uniform(&rng, 0.005, 0.1), td_rng_uniform(&rng, 0.005, 0.1));
+        td_pose a = pose(v3(0.3, -0.2, 0.1), quat_from_axis_angle(v3(0.6, 0, 0.8), 0.3)), b;
+        if (i < 2000) {
+            td_vec3 p = v3(td_rng_uniform(&rng, -0.25, 0.25), td_rng_uniform(&rng, -0.25, 0.25), td_rng_uniform(&rng, -0.25, 0.25));
+            b = pose(pose_apply(a, p), quat_mul(a.q, random_quat(&rng)));
+        } else {
+            hb = ha;
+            double gap = td_rng_uniform(&rng, -0.002, 0.002);
+            td_vec3 p = v3(2.0 * ha.x + gap, td_rng_uniform(&rng, -1e-3, 1e-3), td_rng_uniform(&rng, -1e-3, 1e-3));
+            double turn = (i % 4) == 0 ? 0.0 : td_rng_uniform(&rng, -0.1, 0.1);
+            b = pose(pose_apply(a, p), quat_mul(a.q, quat_from_axis_angle(v3(0, 1, 0), turn)));
+        }
+        td_fcl_object *fa = fcl_bridge_box(ha), *fb = fcl_bridge_box(hb);
+        fcl_bridge_set_pose(fa, a);
+        fcl_bridge_set_pose(fb, b);
+        bool is_apart = box_box_apart(a, ha, b, hb);
+        td_fcl_contact fc[8];
+        int n = fcl_bridge_collide(fa, fb, 8, fc);
+        bool deep = false;
+        for (int k = 0; k < n; ++k) deep = deep || fc[k].depth > 0.0;
+        if (is_apart) {
+            ++apart;
+            assert_false(deep);
+            assert_false(fcl_bridge_intersect(fa, fb));
+        } else {
+            ++touching;
+            td_vec3 pa, pb;
+            double d = fcl_bridge_intersect(fa, fb) ? 0.0 : fcl_bridge_distance(fa, fb, &pa, &pb);
+            if (d > 1e-6) ++gaps;
+            assert_true(d <= 1e-6);  /* a measurable gap is always found */
+        }
+        fcl_bridge_destroy(fa);
+        fcl_bridge_destroy(fb);
+    }
+    print_message("  box-box separating axes: %d apart, %d not apart (%d with an FCL gap above 1 um)\n", apart,
+                  touching, gaps);
+    assert_true(apart > 1000 && touching > 1000);
+}
+
 static void test_sphere_triangle_regions(void **state)
 {
     (void)state;
@@ -949,6 +998,7 @@ int main(void)
         cmocka_unit_test(test_sphere_triangle_regions),
         cmocka_unit_test(test_tube_along_a_plate_edge_is_continuous),
         cmocka_unit_test(test_cylinder_box_pruned_search_is_exact),
+        cmocka_unit_test(test_box_box_apart_agrees_with_fcl),
         cmocka_unit_test(test_cylinder_box_cost),
         cmocka_unit_test(test_collide_find_order_and_filters),
         cmocka_unit_test(test_bridge_distance_and_convex),

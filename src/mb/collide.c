@@ -20,7 +20,8 @@
  * swapped and turn the normals round". A new shape kind adds its rows; a missing fast path is
  * the FCL row.
  *
- * FCL rows (capsule, convex, and meshes against anything but spheres and half-spaces): FCL's
+ * FCL rows (capsule, convex, box-box where the separating axes show no gap, and meshes against
+ * anything but spheres and half-spaces): FCL's
  * point is not moved to the midway point, its features are the point's index in FCL's answer
  * (stable only while FCL returns the same count), and mesh-mesh depths are not physical (FCL
  * reports per-triangle overlaps). Sphere-mesh does not use FCL: FCL 0.7.0's sphere-triangle test
@@ -209,6 +210,15 @@ static int pair_fcl(const collide_side *a, const collide_side *b, td_manifold_po
     return m;
 }
 
+/* Box-box: FCL's points where the separating axes cannot show a gap (box_box_apart: most
+   listed box pairs on a track are neighbouring shoes' parts that never touch; weeder g5 lists
+   24 such pairs a call, and FCL's test cost them ~2.7 % of the run). */
+static int pair_box_box(const collide_side *a, const collide_side *b, td_manifold_point *out, int cap)
+{
+    if (box_box_apart(a->pose, a->shape->geom.u.box.half, b->pose, b->shape->geom.u.box.half)) return 0;
+    return pair_fcl(a, b, out, cap);
+}
+
 static int pair_none(const collide_side *a, const collide_side *b, td_manifold_point *out, int cap)
 {
     (void)a, (void)b, (void)out, (void)cap;
@@ -244,6 +254,7 @@ static void init_registers(void)
     add_type(pair_cylinder_halfspace, TD_SHAPE_CYLINDER, TD_SHAPE_HALFSPACE);
     add_type(pair_cylinder_box, TD_SHAPE_CYLINDER, TD_SHAPE_BOX);
     add_type(pair_mesh_halfspace, TD_SHAPE_MESH, TD_SHAPE_HALFSPACE);
+    add_type(pair_box_box, TD_SHAPE_BOX, TD_SHAPE_BOX);
     add_type(pair_none, TD_SHAPE_HALFSPACE, TD_SHAPE_HALFSPACE);
 }
 
@@ -428,7 +439,8 @@ int collide_find(td_collide *c, const td_world *w, td_contact_point **points, in
     /* 3. FCL's objects get this step's poses (serially: threads only read them) */
     for (int k = 0; k < count; ++k) {
         int32_t ia = c->pairs_sorted[2 * k], ib = c->pairs_sorted[2 * k + 1];
-        if (s_registers[w->shapes[ia].geom.kind][w->shapes[ib].geom.kind].fn != pair_fcl) continue;
+        collide_fn fn = s_registers[w->shapes[ia].geom.kind][w->shapes[ib].geom.kind].fn;
+        if (fn != pair_fcl && fn != pair_box_box) continue;
         int32_t ids[2] = {ia, ib};
         for (int t = 0; t < 2; ++t) {
             if (!c->objects[ids[t]] || c->fcl_stamp[ids[t]] == c->calls) continue;
