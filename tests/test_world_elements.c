@@ -151,12 +151,13 @@ static void test_pendulum_on_revolute_keeps_energy_and_period(void **state)
    h^3, 8x for a halved step. A 1 kg mass on a 400 N/m spring to the world (20 rad/s), let go 10 mm
    from its rest by the spring's 4 N preload, no gravity, 1 s: z(t) = 0.01 (1 - cos 20 t) m. Run at
    dt with error_tolerance tol; returns the stats, the largest |z - z(t)| over the steps. */
-static td_implicit_stats oscillator_run(double dt, double tol, double *z_error)
+static td_implicit_stats oscillator_run_newton(double dt, double tol, double newton, double *z_error)
 {
     td_world_spec ws = td_world_spec_default();
     ws.dt = dt;
     ws.gravity = v3_zero();
     ws.implicit.error_tolerance = tol;
+    if (newton > 0.0) ws.implicit.tolerance = newton;
     td_world *w = world_create(&ws);
     td_body_id mass = add_body(w, "mass", TD_BODY_DYNAMIC, 1.0, v3(0.01, 0.01, 0.01), v3_zero());
     int kind = element_find("spring");
@@ -180,6 +181,31 @@ static td_implicit_stats oscillator_run(double dt, double tol, double *z_error)
     world_destroy(w);
     *z_error = worst;
     return st;
+}
+
+static td_implicit_stats oscillator_run(double dt, double tol, double *z_error)
+{
+    return oscillator_run_newton(dt, tol, 0.0, z_error);
+}
+
+/* Newton's first iterate (implicit.c, substep_solve) is v + h a + h^2/2 (da/dt) from the start's
+   rates, the change of a taken from the substep before: its error is O(h^3), about
+   h^3 |a''| (1/6 + 1/4) = 8e-8 m/s on the oscillator at 0.5 ms (|a''| = 1600 m/s^4), below a Newton
+   tolerance of 1e-6 m/s, so every substep but the first two (no rates yet) converges at its first
+   correction, with the error control on or off. The velocities extrapolated linearly from the last
+   two substeps (the first iterate before) miss by h^2 |da/dt| = 2e-5 m/s and take two corrections. */
+static void test_first_iterate_is_second_order(void **state)
+{
+    (void)state;
+    const double controls[2] = {0.0, 1e9};
+    for (int c = 0; c < 2; ++c) {
+        double z_error;
+        td_implicit_stats st = oscillator_run_newton(5e-4, controls[c], 1e-6, &z_error);
+        print_message("oscillator at 0.5 ms, Newton 1e-6 m/s, error control %s: %lld substeps, %lld iterations\n",
+                      c ? "on" : "off", (long long)st.substeps, (long long)st.iterations);
+        assert_int_equal(st.substeps, 2000);
+        assert_true(st.iterations <= st.substeps + 4);
+    }
 }
 
 /* with the control on but a tolerance no substep reaches (so each run takes one substep per step):
@@ -259,6 +285,7 @@ int main(void)
         cmocka_unit_test(test_pendulum_on_revolute_keeps_energy_and_period),
         cmocka_unit_test(test_planar_lock_solves_the_same_system),
         cmocka_unit_test(test_error_estimate_falls_as_the_cube_of_the_step),
+        cmocka_unit_test(test_first_iterate_is_second_order),
         cmocka_unit_test(test_error_control_follows_the_closed_form_at_its_cost),
     };
     return cmocka_run_group_tests_name("world_elements", tests, NULL, NULL);
