@@ -98,12 +98,15 @@ $(BUILD)/kernels/dem_pair.o: CFLAGS_ += -O3 -fno-math-errno -fno-trapping-math $
 # track shoes, a third of a vehicle step) batches its candidate normals and runs its three
 # great-circle searches side by side for the same vectoriser, under the same rule: the same bits.
 $(BUILD)/kernels/manifold_cylinder_box.o: CFLAGS_ += -O3 -fno-math-errno -fno-trapping-math $(DEM_ARCH)
+# The bushing lanes (kernels/bushing_batch.c: a track's bushings 8 at a time, a seventh of a
+# vehicle step one by one), likewise: each lane is the scalar element's arithmetic.
+$(BUILD)/kernels/bushing_batch.o: CFLAGS_ += -O3 -fno-math-errno -fno-trapping-math $(DEM_ARCH)
 # The native objects are checked after compiling for fused multiply-adds, which would change the
 # bits against the portable build: GCC 12's vectoriser fuses a*b -+ c lane pairs into vfmaddsub
 # even under -ffp-contract=off (seen in src/mb/collide.c at -O3 -march=native), so the rule for
 # these objects is a check, not a flag.
 NATIVE_OBJ := $(addprefix $(BUILD)/,kernels/dem_pair.o kernels/dem_wall.o kernels/dem_body_wall.o kernels/dem_integrate.o \
-                kernels/manifold_cylinder_box.o src/dem/dem_parallel.o)
+                kernels/manifold_cylinder_box.o kernels/bushing_batch.o src/dem/dem_parallel.o)
 no_fma = $(if $(filter $(1),$(NATIVE_OBJ)),@! objdump -d $(1) | grep -qE '[[:space:]]vfn?m(add|sub)' || \
   { echo "$(1): fused multiply-add in a native object (not the portable build's bits); see the Makefile"; rm -f $(1); exit 1; })
 $(BUILD)/kernels/dem_wall.o $(BUILD)/kernels/dem_body_wall.o $(BUILD)/kernels/dem_integrate.o $(BUILD)/src/dem/dem_parallel.o: CFLAGS_ += -O3 $(DEM_ARCH)

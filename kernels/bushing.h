@@ -26,8 +26,10 @@
 #define TD_BUSHING_H
 
 #include <math.h>
+#include <stdbool.h>
 
 #include "mat3.h"
+#include "quat.h"
 
 typedef struct td_bushing_params {
     double k_radial;    /* N/m        translational stiffness across the pin axis */
@@ -96,35 +98,55 @@ static inline double bushing_dead_band(double theta, double free_angle)
    q^9 / 9 < 2e-19 for q <= 1e-2) and costs a division instead of an atan2 (which stays for larger
    increments). Both angles' scales cancel in the quotient, so (x, y) is kept for the next call as
    it is, unnormalised. */
-static inline double bushing_pin_angle(double x, double y, const td_bushing_input *in, double *c, double *s)
+static inline double bushing_pin_angle_impl(double x, double y, const td_bushing_input *in, double *c, double *s,
+                                            bool exact, double *series)
 {
     double X = x * in->cos_prev + y * in->sin_prev, Y = y * in->cos_prev - x * in->sin_prev, d;
-    if (X > 0.0 && fabs(Y) <= 1e-2 * X) {
+    bool small = X > 0.0 && fabs(Y) <= 1e-2 * X;
+    *series = small ? *series : 0.0;
+    if (small || !exact) {
         double q = Y / X, q2 = q * q;
         d = q * (1.0 + q2 * (-1.0 / 3.0 + q2 * (0.2 + q2 * (-1.0 / 7.0))));
     } else {
         d = atan2(Y, X);
     }
-    if (x != 0.0 || y != 0.0) *c = x, *s = y;
-    else *c = in->cos_prev, *s = in->sin_prev;
+    bool turned = x != 0.0 || y != 0.0;
+    *c = turned ? x : in->cos_prev;
+    *s = turned ? y : in->sin_prev;
     return in->theta_prev + d;
+}
+static inline double bushing_pin_angle(double x, double y, const td_bushing_input *in, double *c, double *s)
+{
+    double series = 1.0;
+    return bushing_pin_angle_impl(x, y, in, c, s, true, &series);
 }
 
 /* phi / s for the bending angle phi = atan2(s, c) between the two axes (s = |u_a x u_b|, given as
    s2 = s^2, and c = u_a.u_b): for a track pin s is ~1e-4, where the series of atan(x)/x to x^6 is
    exact to rounding (the next term is x^8 / 9 < 1e-24 for x <= 1e-3) and needs neither the square
    root nor an atan2 */
-static inline double bushing_bend_ratio(double s2, double c)
+static inline double bushing_bend_ratio_impl(double s2, double c, bool exact, double *series)
 {
-    if (c > 0.0 && s2 <= 1e-6 * c * c) {
+    bool small = c > 0.0 && s2 <= 1e-6 * c * c;
+    *series = small ? *series : 0.0;
+    if (small || !exact) {
         double ic = 1.0 / c, x2 = s2 * ic * ic;
         return (1.0 + x2 * (-1.0 / 3.0 + x2 * (0.2 + x2 * (-1.0 / 7.0)))) * ic;
     }
     double s = sqrt(s2);
     return s > 0.0 ? atan2(s, c) / s : 1.0 / c;
 }
+static inline double bushing_bend_ratio(double s2, double c)
+{
+    double series = 1.0;
+    return bushing_bend_ratio_impl(s2, c, true, &series);
+}
 
-static inline void bushing_force(const td_bushing_params *p, const td_bushing_input *in, td_bushing_output *out)
+/* exact false (the lanes of bushing_batch.c): the two angles by their series only, and *series
+   set to 0 where that was not exact (the caller then takes the element through bushing_force). A
+   double, not a bool: GCC 12 does not vectorise the lanes with a bool flag among the doubles. */
+static inline void bushing_force_impl(const td_bushing_params *p, const td_bushing_input *in, td_bushing_output *out,
+                                      bool exact, double *series)
 {
     td_vec3 n = v3_add(in->u_a, in->u_b);
     double n_len = v3_len(n);
@@ -137,16 +159,19 @@ static inline void bushing_force(const td_bushing_params *p, const td_bushing_in
 
     /* pin angle: both references projected across n */
     td_vec3 ra = v3_reject(in->ref_a, n), rb = v3_reject(in->ref_b, n);
-    double theta = bushing_pin_angle(v3_dot(ra, rb), v3_dot(n, v3_cross(ra, rb)), in, &out->cos_theta, &out->sin_theta);
+    double theta = bushing_pin_angle_impl(v3_dot(ra, rb), v3_dot(n, v3_cross(ra, rb)), in, &out->cos_theta,
+                                          &out->sin_theta, exact, series);
     td_vec3 w_rel = v3_sub(in->w_b, in->w_a);
     double w_pin = v3_dot(w_rel, n);
     double bent = bushing_dead_band(theta, p->free_angle);
-    double t_pin = theta > p->free_angle || theta < -p->free_angle ? -p->k_rot * bent - p->c_rot * w_pin : 0.0;
+    bool engaged = theta > p->free_angle || theta < -p->free_angle;
+    double t_pin = engaged ? -p->k_rot * bent - p->c_rot * w_pin : 0.0;
 
     /* bending/torsion: the rotation that takes u_a to u_b */
     td_vec3 e = v3_cross(in->u_a, in->u_b);
     double s2 = v3_len2(e);
-    td_vec3 t_bend = s2 > 0.0 ? v3_scale(e, -p->k_bend * bushing_bend_ratio(s2, v3_dot(in->u_a, in->u_b))) : v3_zero();
+    double ratio = bushing_bend_ratio_impl(s2, v3_dot(in->u_a, in->u_b), exact, series);
+    td_vec3 t_bend = s2 > 0.0 ? v3_scale(e, -p->k_bend * ratio) : v3_zero();
     t_bend = v3_madd(t_bend, v3_reject(w_rel, n), -p->c_bend);
 
     out->point = v3_scale(v3_add(in->p_a, in->p_b), 0.5);
@@ -154,6 +179,11 @@ static inline void bushing_force(const td_bushing_params *p, const td_bushing_in
     out->torque = v3_madd(t_bend, n, t_pin);
     out->theta = theta;
     out->pin_torque = t_pin;
+}
+static inline void bushing_force(const td_bushing_params *p, const td_bushing_input *in, td_bushing_output *out)
+{
+    double series = 1.0;
+    bushing_force_impl(p, in, out, true, &series);
 }
 
 /* The element's dt bound: sqrt(m/k) for each spring and m/c for each damper (the same half of
@@ -266,6 +296,100 @@ static inline void bushing_jacobian(const td_bushing_params *p, const td_bushing
     j->dC_dua = m3_add(m3_add(m3_scale(dge_dua, -p->k_bend), dBd_du), dCpin_du);
     j->dC_dub = m3_add(m3_add(m3_scale(dge_dub, -p->k_bend), dBd_du), dCpin_du);
     j->dC_dw = m3_add(j->dC_dw, m3_scale(P, -p->c_bend));
+}
+
+
+/* ---- the element around the kernel: the two bodies' states in, wrenches and report out ------------ */
+
+/* One side's body: centre, attitude, velocities (the ground: zero, identity, zero). */
+typedef struct td_bushing_body {
+    td_vec3 x;  /* m      centre of mass */
+    td_quat q;  /* 1      body to world */
+    td_vec3 v;  /* m/s */
+    td_vec3 w;  /* rad/s */
+} td_bushing_body;
+
+/* The element's body-frame geometry and what its last call left. */
+typedef struct td_bushing_frame {
+    td_vec3 anchor_a, anchor_b;        /* m  body frames (anchor_b in world on the ground) */
+    td_vec3 axis_a, axis_b;            /* 1  body frames */
+    td_vec3 ref_a, ref_b;              /* 1  body frames, across the pin */
+    double theta_prev, cos_prev, sin_prev;
+    bool a_is_body, b_is_body;         /* false: that side is the ground */
+} td_bushing_frame;
+
+/* What one call gives: the wrenches about each body's centre of mass, the pin angle with its
+   direction for the next call, and the element's report (tension, pin torque, theta, offset). */
+typedef struct td_bushing_result {
+    td_vec3 force_a, torque_a, force_b, torque_b;  /* N, N*m */
+    double theta, cos_theta, sin_theta;            /* rad, 1, 1 */
+    double tension, pin_torque, offset;            /* N, N*m, m */
+} td_bushing_result;
+
+static inline td_vec3 bushing_point_velocity(const td_bushing_body *k, td_vec3 p)
+{
+    return v3_add(k->v, v3_cross(k->w, v3_sub(p, k->x)));
+}
+
+/* The kernel's input: three body-fixed vectors per side by one rotation matrix each (fewer
+   operations than three quaternion rotations). */
+static inline td_bushing_input bushing_input(const td_bushing_body *a, const td_bushing_body *b,
+                                             const td_bushing_frame *f)
+{
+    td_bushing_input in;
+    td_mat3 Ra = quat_to_mat3(a->q), Rb = quat_to_mat3(b->q);
+    in.p_a = v3_add(a->x, m3_mul_v(Ra, f->anchor_a));
+    in.p_b = v3_add(b->x, m3_mul_v(Rb, f->anchor_b));
+    in.v_a = bushing_point_velocity(a, in.p_a);
+    in.v_b = bushing_point_velocity(b, in.p_b);
+    in.w_a = a->w;
+    in.w_b = b->w;
+    in.u_a = m3_mul_v(Ra, f->axis_a);
+    in.u_b = m3_mul_v(Rb, f->axis_b);
+    in.ref_a = m3_mul_v(Ra, f->ref_a);
+    in.ref_b = m3_mul_v(Rb, f->ref_b);
+    in.theta_prev = f->theta_prev;
+    in.cos_prev = f->cos_prev, in.sin_prev = f->sin_prev;
+    return in;
+}
+
+/* The whole element for one call (src/mb/element.c's bushing, and bushing_batch.c's lanes with
+   exact false: see bushing_force_impl). Both forces act at the anchors' midpoint. The tension is
+   positive when the pull on b points back towards a: the force along the anchors' offset (the
+   direction the pin spring pulls in), signed by the line between the two bodies (a ground side
+   counts at its anchor). Projected on that line instead, a track bushing on a wheel, where two
+   shoes meet at an angle, read ~5 % low (987 N carried, 944 N reported on the weeder's idler). */
+static inline void bushing_element_impl(const td_bushing_params *p, const td_bushing_body *a, const td_bushing_body *b,
+                                        const td_bushing_frame *f, td_bushing_result *r, bool exact, double *series)
+{
+    td_bushing_input in = bushing_input(a, b, f);
+    td_bushing_output out;
+    bushing_force_impl(p, &in, &out, exact, series);
+    r->force_b = out.force;
+    r->torque_b = v3_add(v3_cross(v3_sub(out.point, b->x), out.force), out.torque);
+    r->force_a = v3_neg(out.force);
+    r->torque_a = v3_sub(v3_cross(v3_sub(out.point, a->x), v3_neg(out.force)), out.torque);
+    r->theta = out.theta, r->cos_theta = out.cos_theta, r->sin_theta = out.sin_theta;
+
+    td_vec3 offset = v3_sub(in.p_b, in.p_a);
+    double off_len = v3_len(offset);
+    td_vec3 ca = f->a_is_body ? a->x : in.p_a, cb = f->b_is_body ? b->x : in.p_b;
+    /* only the line's direction counts for the sign, so it needs no normalising */
+    td_vec3 along_offset = v3_scale(offset, (v3_dot(offset, v3_sub(cb, ca)) >= 0.0 ? 1.0 : -1.0) / off_len);
+    td_vec3 l = v3_sub(cb, ca);
+    double len = v3_len(l);
+    td_vec3 along_line = len > 0.0 ? v3_scale(l, 1.0 / len) : v3_zero();
+    td_vec3 along = off_len > 1e-12 ? along_offset : along_line;
+    r->tension = -v3_dot(out.force, along);
+    r->pin_torque = out.pin_torque;
+    r->offset = off_len;
+}
+
+static inline void bushing_element(const td_bushing_params *p, const td_bushing_body *a, const td_bushing_body *b,
+                                   const td_bushing_frame *f, td_bushing_result *r)
+{
+    double series = 1.0;
+    bushing_element_impl(p, a, b, f, r, true, &series);
 }
 
 #endif

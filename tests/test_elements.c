@@ -251,6 +251,66 @@ static void test_elements_newton_third_law(void **state)
     }
 }
 
+/* The bushing's lanes (kernels/bushing_batch.c, force_lanes) against its force one by one: the same
+   bits in every output (wrenches, pin angle state, report), over 203 elements (not a multiple of
+   the 8 lanes), some to the ground, a third with small motions (the series path), a third turned
+   0.3 rad about the pin (the pin angle's atan2) and a third bent 0.01 rad across it (the bending's
+   atan2): the lanes must hand those to the scalar path, whose results their series would miss. */
+static void test_bushing_lanes_match_one_by_one(void **state)
+{
+    (void)state;
+    enum { N = 203 };
+    td_rng r = td_rng_seed(29);
+    td_bushing_params bp = weeder_bushing();
+    int kind = element_find("bushing");
+    assert_non_null(td_elements[kind].force_lanes);
+    static td_element one[N], lanes[N];
+    td_element *es[N];
+    td_kin ka[N], kb[N];
+    td_wrench wa1[N], wb1[N], wa2[N], wb2[N];
+    td_wrench *pa[N], *pb[N];
+    for (int i = 0; i < N; ++i) {
+        td_element e = element_make("bushing", &bp);
+        e.anchor_a = v3(td_rng_uniform(&r, -0.1, 0.1), td_rng_uniform(&r, -0.1, 0.1), 0.02);
+        e.anchor_b = v3(td_rng_uniform(&r, -0.1, 0.1), td_rng_uniform(&r, -0.1, 0.1), -0.02);
+        td_kin a = kin_at(v3(td_rng_uniform(&r, -1, 1), td_rng_uniform(&r, -1, 1), td_rng_uniform(&r, -1, 1)),
+                          quat_normalize(quat(1, td_rng_uniform(&r, -1, 1), td_rng_uniform(&r, -1, 1), 0.3)));
+        /* b's pin axis along a's (a track's links), turned about it at random */
+        td_kin b = kin_at(v3(td_rng_uniform(&r, -1, 1), td_rng_uniform(&r, -1, 1), td_rng_uniform(&r, -1, 1)),
+                          quat_mul(a.q, quat_from_axis_angle(v3(0, 0, 1), td_rng_uniform(&r, -3, 3))));
+        if (i % 7 == 3) e.b = -1, b = kin_at(v3_zero(), quat_identity()), e.axis_b = quat_rotate(a.q, e.axis_a);
+        td_elements[kind].init(&e, &a, &b);
+        td_vec3 pin = quat_rotate(a.q, e.axis_a);
+        int how = i % 3;
+        double turn = how == 1 ? 0.3 : td_rng_uniform(&r, -2e-3, 2e-3);
+        td_quat dq = quat_from_axis_angle(pin, turn);
+        if (how == 2) dq = quat_mul(quat_from_axis_angle(v3_normalize(v3_cross(pin, v3(0.3, -0.5, 0.7))), 0.01), dq);
+        if (e.b >= 0) {
+            b.q = quat_normalize(quat_mul(dq, b.q));
+            b.x = v3_add(b.x, v3(td_rng_uniform(&r, -1e-3, 1e-3), 2e-4, -3e-4));
+            b.v = v3(0.1, td_rng_uniform(&r, -1, 1), -0.3);
+            b.w = v3(-0.5, td_rng_uniform(&r, -3, 3), 2.0);
+        } else {
+            a.q = quat_normalize(quat_mul(quat_conj(dq), a.q));
+        }
+        a.v = v3(td_rng_uniform(&r, -1, 1), 0.1, 0.2);
+        a.w = v3(td_rng_uniform(&r, -3, 3), 1.0, 0.5);
+        one[i] = e, lanes[i] = e;
+        es[i] = &lanes[i], ka[i] = a, kb[i] = b, pa[i] = &wa2[i], pb[i] = &wb2[i];
+        element_eval(&one[i], &a, &b, 0.3, 1e-4, &wa1[i], &wb1[i]);
+    }
+    td_elements[kind].force_lanes(es, ka, kb, N, pa, pb);
+    for (int i = 0; i < N; ++i) {
+        assert_memory_equal(&wa1[i], &wa2[i], sizeof wa1[i]);
+        assert_memory_equal(&wb1[i], &wb2[i], sizeof wb1[i]);
+        assert_memory_equal(one[i].state, lanes[i].state, sizeof one[i].state);
+        assert_memory_equal(one[i].report, lanes[i].report, sizeof one[i].report);
+    }
+    /* each third is what it should be: the series' reach (pin angle within 2e-3 rad), past it
+       (0.3 rad: the scalar took atan2), bent */
+    assert_true(fabs(one[0].report[2]) < 2e-3 && fabs(one[1].report[2]) > 0.25);
+}
+
 /* A revolute frees the turn about its axis; a prismatic the slide along it. */
 static void test_joints_free_their_motion(void **state)
 {
@@ -390,6 +450,7 @@ int main(void)
         cmocka_unit_test(test_bushing_bending),
         cmocka_unit_test(test_bushing_pin_angle_unwraps_over_turns),
         cmocka_unit_test(test_elements_newton_third_law),
+        cmocka_unit_test(test_bushing_lanes_match_one_by_one),
         cmocka_unit_test(test_joints_free_their_motion),
         cmocka_unit_test(test_spring_preload),
         cmocka_unit_test(test_motor_pd_on_inertia),

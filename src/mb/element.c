@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "bushing.h"
+#include "bushing_batch.h"
 #include "element_motor.h"
 #include "element_spring.h"
 #include "jacobian.h"
@@ -56,15 +57,6 @@ static void element_apply(const td_kin *a, const td_kin *b, td_vec3 point, td_ve
     on_a->torque = v3_sub(v3_cross(v3_sub(point, a->x), v3_neg(f)), couple);
 }
 
-/* Unit vector along the line from a to b (centres of mass; a ground side counts at its anchor). */
-static td_vec3 element_line(const td_element *e, const td_kin *a, const td_kin *b, td_vec3 p_a, td_vec3 p_b)
-{
-    td_vec3 ca = e->a >= 0 ? a->x : p_a, cb = e->b >= 0 ? b->x : p_b;
-    td_vec3 l = v3_sub(cb, ca);
-    double len = v3_len(l);
-    return len > 0.0 ? v3_scale(l, 1.0 / len) : v3_zero();
-}
-
 /* ---- bushing, revolute, prismatic ---------------------------------------------------------- */
 
 static void pin_init(td_element *e, const td_kin *a, const td_kin *b)
@@ -79,54 +71,40 @@ static void pin_init(td_element *e, const td_kin *a, const td_kin *b)
     e->state[6] = 0.0, e->state[7] = 1.0, e->state[8] = 0.0;
 }
 
-/* The bushing kernel's input from the two bodies' states and the element's references. */
+/* The bushing kernel's frame from the element (its sides are the bodies' td_kin). */
+static td_bushing_frame pin_frame(const td_element *e)
+{
+    return (td_bushing_frame){e->anchor_a, e->anchor_b, e->axis_a, e->axis_b,
+                              v3(e->state[0], e->state[1], e->state[2]), v3(e->state[3], e->state[4], e->state[5]),
+                              e->state[6], e->state[7], e->state[8], e->a >= 0, e->b >= 0};
+}
+
 static td_bushing_input pin_input(const td_element *e, const td_kin *a, const td_kin *b)
 {
-    td_bushing_input in;
-    /* three body-fixed vectors per side: one rotation matrix each (fewer operations than three
-       quaternion rotations) */
-    td_mat3 Ra = quat_to_mat3(a->q), Rb = quat_to_mat3(b->q);
-    in.p_a = v3_add(a->x, m3_mul_v(Ra, e->anchor_a));
-    in.p_b = v3_add(b->x, m3_mul_v(Rb, e->anchor_b));
-    in.v_a = kin_point_velocity(a, in.p_a);
-    in.v_b = kin_point_velocity(b, in.p_b);
-    in.w_a = a->w;
-    in.w_b = b->w;
-    in.u_a = m3_mul_v(Ra, e->axis_a);
-    in.u_b = m3_mul_v(Rb, e->axis_b);
-    in.ref_a = m3_mul_v(Ra, v3(e->state[0], e->state[1], e->state[2]));
-    in.ref_b = m3_mul_v(Rb, v3(e->state[3], e->state[4], e->state[5]));
-    in.theta_prev = e->state[6];
-    in.cos_prev = e->state[7], in.sin_prev = e->state[8];
-    return in;
+    td_bushing_frame f = pin_frame(e);
+    return bushing_input(a, b, &f);
+}
+
+/* What one call of the element leaves: its pin angle for the next call, its wrenches, its report
+   (tension, pin torque, theta, offset: kernels/bushing.h, bushing_element_impl). */
+static void pin_store(td_element *e, const td_bushing_result *r, td_wrench *on_a, td_wrench *on_b)
+{
+    e->state[6] = r->theta, e->state[7] = r->cos_theta, e->state[8] = r->sin_theta;
+    on_a->force = r->force_a, on_a->torque = r->torque_a;
+    on_b->force = r->force_b, on_b->torque = r->torque_b;
+    e->report[0] = r->tension;
+    e->report[1] = r->pin_torque;
+    e->report[2] = r->theta;
+    e->report[3] = r->offset;
 }
 
 static void pin_force(td_element *e, const td_bushing_params *p, const td_kin *a, const td_kin *b, td_wrench *on_a,
                       td_wrench *on_b)
 {
-    td_bushing_input in = pin_input(e, a, b);
-    td_bushing_output out;
-    bushing_force(p, &in, &out);
-    e->state[6] = out.theta, e->state[7] = out.cos_theta, e->state[8] = out.sin_theta;
-    element_apply(a, b, out.point, out.force, out.torque, on_a, on_b);
-    /* Tension, positive when the pull on b points back towards a: the force along the markers'
-       offset (the direction the pin spring pulls in), signed by the line between the two bodies.
-       Projected on that line instead, a track bushing on a wheel, where two shoes meet at an angle,
-       read ~5 % low (987 N carried, 944 N reported on the weeder's idler). */
-    td_vec3 offset = v3_sub(in.p_b, in.p_a);
-    double off_len = v3_len(offset);
-    td_vec3 along;
-    if (off_len > 1e-12) {
-        /* only the line's direction counts here, so it needs no normalising */
-        td_vec3 ca = e->a >= 0 ? a->x : in.p_a, cb = e->b >= 0 ? b->x : in.p_b;
-        along = v3_scale(offset, (v3_dot(offset, v3_sub(cb, ca)) >= 0.0 ? 1.0 : -1.0) / off_len);
-    } else {
-        along = element_line(e, a, b, in.p_a, in.p_b);
-    }
-    e->report[0] = -v3_dot(out.force, along);
-    e->report[1] = out.pin_torque;
-    e->report[2] = out.theta;
-    e->report[3] = off_len;
+    td_bushing_frame f = pin_frame(e);
+    td_bushing_result r;
+    bushing_element(p, a, b, &f, &r);
+    pin_store(e, &r, on_a, on_b);
 }
 
 /* The wrenches of a force F (its derivative dF) acting on b at point m (dm) and -F on a at m, plus
@@ -204,6 +182,48 @@ static void prismatic_jacobian(const td_element *e, const td_kin *a, const td_ki
     (void)dt;
     td_bushing_params p = bushing_from_prismatic(e->params);
     pin_jacobian(e, &p, a, b, jac);
+}
+
+/* Bushings TD_BUSHING_LANES at a time (kernels/bushing_batch.h): each lane is bushing_element with
+   the angles by their series; an element whose angle needed the atan2 is taken one by one. */
+static void bushing_elem_force_lanes(td_element *const es[], const td_kin ka[], const td_kin kb[], int count,
+                                     td_wrench *const on_a[], td_wrench *const on_b[])
+{
+    td_bushing_lanes L;
+    for (int base = 0; base < count; base += TD_BUSHING_LANES) {
+        int m = count - base < TD_BUSHING_LANES ? count - base : TD_BUSHING_LANES;
+        for (int l = 0; l < TD_BUSHING_LANES; ++l) {
+            int k = base + (l < m ? l : 0);  /* unused lanes repeat the first */
+            const td_element *e = es[k];
+            const td_kin *a = &ka[k], *b = &kb[k];
+            const td_vec3 *v3s[] = {&a->x, &a->v, &a->w, &b->x, &b->v, &b->w, &e->anchor_a, &e->anchor_b,
+                                    &e->axis_a, &e->axis_b};
+            double(*dst[])[TD_BUSHING_LANES] = {L.xa, L.va, L.wa, L.xb, L.vb, L.wb, L.anchor_a, L.anchor_b, L.axis_a, L.axis_b};
+            for (int j = 0; j < 10; ++j) dst[j][0][l] = v3s[j]->x, dst[j][1][l] = v3s[j]->y, dst[j][2][l] = v3s[j]->z;
+            L.qa[0][l] = a->q.w, L.qa[1][l] = a->q.x, L.qa[2][l] = a->q.y, L.qa[3][l] = a->q.z;
+            L.qb[0][l] = b->q.w, L.qb[1][l] = b->q.x, L.qb[2][l] = b->q.y, L.qb[3][l] = b->q.z;
+            for (int j = 0; j < 3; ++j) L.ref_a[j][l] = e->state[j], L.ref_b[j][l] = e->state[3 + j];
+            L.theta_prev[l] = e->state[6], L.cos_prev[l] = e->state[7], L.sin_prev[l] = e->state[8];
+            L.a_is_body[l] = e->a >= 0 ? 1.0 : 0.0, L.b_is_body[l] = e->b >= 0 ? 1.0 : 0.0;
+            const td_bushing_params *p = e->params;
+            const double pv[9] = {p->k_radial, p->k_axial, p->c_radial, p->c_axial, p->k_rot,
+                                  p->c_rot,    p->free_angle, p->k_bend, p->c_bend};
+            for (int j = 0; j < 9; ++j) L.param[j][l] = pv[j];
+        }
+        bushing_lanes(&L);
+        for (int l = 0; l < m; ++l) {
+            int k = base + l;
+            if (L.series[l] != 1.0) {
+                pin_force(es[k], es[k]->params, &ka[k], &kb[k], on_a[k], on_b[k]);
+                continue;
+            }
+            td_bushing_result r = {
+                v3(L.force_a[0][l], L.force_a[1][l], L.force_a[2][l]), v3(L.torque_a[0][l], L.torque_a[1][l], L.torque_a[2][l]),
+                v3(L.force_b[0][l], L.force_b[1][l], L.force_b[2][l]), v3(L.torque_b[0][l], L.torque_b[1][l], L.torque_b[2][l]),
+                L.theta[l], L.cos_theta[l], L.sin_theta[l], L.tension[l], L.pin_torque[l], L.offset[l]};
+            pin_store(es[k], &r, on_a[k], on_b[k]);
+        }
+    }
 }
 
 static void bushing_elem_force(td_element *e, const td_kin *a, const td_kin *b, double t, double dt,
@@ -439,20 +459,21 @@ static const td_param_desc motor_desc[] = {
 const td_element_info td_elements[] = {
     {"bushing", sizeof(td_bushing_params), TD_TABLE(bushing_desc), pin_init, bushing_elem_force,
      bushing_elem_jacobian, bushing_elem_critical, PIN_REPORT,
-     "RecurDyn track bushing: radial/axial springs, pin rotation with a free angle, stiff bending"},
+     "RecurDyn track bushing: radial/axial springs, pin rotation with a free angle, stiff bending",
+     bushing_elem_force_lanes},
     {"revolute", sizeof(td_joint_params), TD_TABLE(revolute_desc), pin_init, revolute_force, revolute_jacobian,
      revolute_critical,
-     PIN_REPORT, "revolute joint as a stiff bushing with the pin rotation free"},
+     PIN_REPORT, "revolute joint as a stiff bushing with the pin rotation free", NULL},
     {"prismatic", sizeof(td_joint_params), TD_TABLE(prismatic_desc), pin_init, prismatic_force, prismatic_jacobian,
      prismatic_critical,
-     PIN_REPORT, "prismatic joint as a stiff bushing with the translation along the axis free"},
+     PIN_REPORT, "prismatic joint as a stiff bushing with the translation along the axis free", NULL},
     {"spring", sizeof(td_spring_params), TD_TABLE(spring_desc), spring_elem_init, spring_elem_force,
      spring_elem_jacobian, spring_elem_critical, {"force", "extension"}, {"N", "m"},
-     "preloaded linear spring-damper along axis_a (the tensioner: F = F_t - k ds - c ds/dt)"},
+     "preloaded linear spring-damper along axis_a (the tensioner: F = F_t - k ds - c ds/dt)", NULL},
     {"motor", sizeof(td_motor_params), TD_TABLE(motor_desc), motor_elem_init, motor_elem_force,
      motor_elem_jacobian, motor_elem_critical,
      {"torque", "speed", "target_speed"}, {"N*m", "rad/s", "rad/s"},
-     "PD motor driving b's angular velocity relative to a about axis_a along a STEP profile; torque M_D"},
+     "PD motor driving b's angular velocity relative to a about axis_a along a STEP profile; torque M_D", NULL},
 };
 const int td_element_count = (int)(sizeof td_elements / sizeof td_elements[0]);
 

@@ -9,19 +9,16 @@
 #ifndef TD_ELEMENT_H
 #define TD_ELEMENT_H
 
+#include "bushing.h"
 #include "core/types.h"
 #include "jacobian.h"
 #include "params.h"
 
 enum { TD_ELEMENT_STATE_MAX = 10, TD_ELEMENT_REPORT_MAX = 4 };
 
-/* A body's kinematic state as an element sees it (world frame; the ground is all zero). */
-typedef struct td_kin {
-    td_vec3 x;   /* m      centre of mass */
-    td_quat q;   /* 1      body to world */
-    td_vec3 v;   /* m/s    */
-    td_vec3 w;   /* rad/s  */
-} td_kin;
+/* A body's kinematic state as an element sees it (world frame; the ground: zero, identity, zero):
+   x (m, centre of mass), q (body to world), v (m/s), w (rad/s). The bushing kernel's side. */
+typedef td_bushing_body td_kin;
 
 typedef struct td_wrench {
     td_vec3 force;   /* N   */
@@ -61,6 +58,10 @@ typedef struct td_element_info {
     const char *report[TD_ELEMENT_REPORT_MAX];  /* names of report[] entries, e.g. "axial_force" */
     const char *report_unit[TD_ELEMENT_REPORT_MAX];
     const char *doc;
+    /* optional: force for count elements of this kind at once, with the same results as force one
+       by one (the bushing: kernels/bushing_batch.c); NULL: one by one */
+    void (*force_lanes)(td_element *const es[], const td_kin ka[], const td_kin kb[], int count,
+                        td_wrench *const on_a[], td_wrench *const on_b[]);
 } td_element_info;
 
 extern const td_element_info td_elements[];

@@ -22,17 +22,63 @@ static void element_wrench(td_world *w, int i, double t, double dt, td_wrench *w
     td_elements[e->kind].force(e, &ka, &kb, t, dt, &wr[2 * i], &wr[2 * i + 1]);
 }
 
+/* The elements of one kind that has force_lanes, in element order, through it: per chunk of
+   ELEMENT_LANE_CHUNK elements (a chunk's lanes on one thread) */
+enum { ELEMENT_LANE_CHUNK = 64 };
+
+static void element_lane_chunk(td_world *w, const int32_t *idx, int count, td_wrench *wr)
+{
+    td_element *es[ELEMENT_LANE_CHUNK];
+    td_kin ka[ELEMENT_LANE_CHUNK], kb[ELEMENT_LANE_CHUNK];
+    td_wrench *on_a[ELEMENT_LANE_CHUNK], *on_b[ELEMENT_LANE_CHUNK];
+    for (int k = 0; k < count; ++k) {
+        int i = idx[k];
+        es[k] = &w->elements[i];
+        ka[k] = body_kin(w, es[k]->a), kb[k] = body_kin(w, es[k]->b);
+        on_a[k] = &wr[2 * i], on_b[k] = &wr[2 * i + 1];
+    }
+    td_elements[es[0]->kind].force_lanes(es, ka, kb, count, on_a, on_b);
+}
+
 void element_world_apply(td_world *w, double t, double dt)
 {
     int n = w->element_count;
     if (n == 0) return;
     TD_RESERVE(w->element_wrench, w->element_wrench_capacity, 2 * n);
     td_wrench *wr = w->element_wrench;
-    if (td_team(n >= TD_ELEMENTS_PARALLEL_MIN)) {
+    /* the kinds with lanes (the bushing) first, gathered kind by kind; the rest one by one. Each
+       element writes only its own slots, report and state, so the order cannot change a result */
+    TD_RESERVE(w->element_lane_index, w->element_lane_capacity, n);
+    int32_t *idx = w->element_lane_index;
+    int single = 0;
+    for (int kind = 0; kind < td_element_count; ++kind) {
+        if (!td_elements[kind].force_lanes) continue;
+        int count = 0;
+        for (int i = 0; i < n; ++i)
+            if (w->elements[i].kind == kind) idx[count++] = i;
+        int chunks = (count + ELEMENT_LANE_CHUNK - 1) / ELEMENT_LANE_CHUNK;
+        if (td_team(count >= TD_ELEMENTS_PARALLEL_MIN)) {
 #pragma omp parallel for schedule(static)
-        for (int i = 0; i < n; ++i) element_wrench(w, i, t, dt, wr);
+            for (int c = 0; c < chunks; ++c)
+                element_lane_chunk(w, idx + c * ELEMENT_LANE_CHUNK,
+                                   count - c * ELEMENT_LANE_CHUNK < ELEMENT_LANE_CHUNK ? count - c * ELEMENT_LANE_CHUNK
+                                                                                     : ELEMENT_LANE_CHUNK,
+                                   wr);
+        } else {
+            for (int c = 0; c < chunks; ++c)
+                element_lane_chunk(w, idx + c * ELEMENT_LANE_CHUNK,
+                                   count - c * ELEMENT_LANE_CHUNK < ELEMENT_LANE_CHUNK ? count - c * ELEMENT_LANE_CHUNK
+                                                                                     : ELEMENT_LANE_CHUNK,
+                                   wr);
+        }
+    }
+    for (int i = 0; i < n; ++i)
+        if (!td_elements[w->elements[i].kind].force_lanes) idx[single++] = i;
+    if (td_team(single >= TD_ELEMENTS_PARALLEL_MIN)) {
+#pragma omp parallel for schedule(static)
+        for (int k = 0; k < single; ++k) element_wrench(w, idx[k], t, dt, wr);
     } else {
-        for (int i = 0; i < n; ++i) element_wrench(w, i, t, dt, wr);
+        for (int k = 0; k < single; ++k) element_wrench(w, idx[k], t, dt, wr);
     }
     for (int i = 0; i < n; ++i) {
         const td_element *e = &w->elements[i];

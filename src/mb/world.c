@@ -109,6 +109,7 @@ void world_destroy(td_world *w)
     td_free(w->trial_active);
     td_free(w->body_points);
     td_free(w->element_wrench);
+    td_free(w->element_lane_index);
     td_free(w->shape_thickness);
     td_free(w);
 }

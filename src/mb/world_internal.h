@@ -115,6 +115,8 @@ struct td_world {
     int64_t contact_limited_steps[2]; /* of those, points where a rate limit capped the normal
                                           dashpot [0] / the friction [1] */
     int element_wrench_capacity;
+    int32_t *element_lane_index;     /* scratch: elements by kind for element_world_apply */
+    int element_lane_capacity;
 
     double *shape_thickness;         /* m  per shape its smallest extent, INFINITY for half-spaces
                                            and meshes: bounds its contacts' depth (fault.c, made at
