@@ -137,10 +137,10 @@ enum { CB_LANES = 4 };
    beta - alpha t, so the least is at an end or at t = beta / alpha. */
 static double cb_line_min(double alpha, double beta, double t0, double t1)
 {
-    double m = fmin((alpha + beta * t0) / sqrt(1.0 + t0 * t0), (alpha + beta * t1) / sqrt(1.0 + t1 * t1));
+    double m = td_fmin((alpha + beta * t0) / sqrt(1.0 + t0 * t0), (alpha + beta * t1) / sqrt(1.0 + t1 * t1));
     if (alpha != 0.0) {
         double ts = beta / alpha;
-        if (ts > t0 && ts < t1) m = fmin(m, (alpha + beta * ts) / sqrt(1.0 + ts * ts));
+        if (ts > t0 && ts < t1) m = td_fmin(m, (alpha + beta * ts) / sqrt(1.0 + ts * ts));
     }
     return m;
 }
@@ -194,7 +194,7 @@ static double cb_bracket_bound(const cb_plane *q, double c0, double s0)
             double sg = ka[k] + kb[k] * m >= 0.0 ? kw[k] : -kw[k];
             alpha += sg * ka[k], beta += sg * kb[k];
         }
-        bound = fmin(bound, cb_line_min(alpha, beta, cut[p], cut[p + 1]));
+        bound = td_fmin(bound, cb_line_min(alpha, beta, cut[p], cut[p + 1]));
     }
     return bound;
 }
@@ -309,8 +309,8 @@ static bool clip_circle(td_vec3 y0, td_vec3 y1, td_vec3 q, double r, double *t0,
     double disc = B * B - 4.0 * A * C;
     if (disc < 0.0) return false;
     double s = sqrt(disc);
-    *t0 = fmax(0.0, (-B - s) / (2.0 * A));
-    *t1 = fmin(1.0, (-B + s) / (2.0 * A));
+    *t0 = td_fmax(0.0, (-B - s) / (2.0 * A));
+    *t1 = td_fmin(1.0, (-B + s) / (2.0 * A));
     return *t0 <= *t1;
 }
 
@@ -336,7 +336,7 @@ static void line_face(const cb_geom *g, cb_list *l, td_vec3 l0, td_vec3 l1, cb_f
     td_vec3 m = axis_vec(f.i, 1.0), q = axis_vec(f.i, f.s * half_along(g->h, f.i));
     td_vec3 y0 = lift(l0, l->n, q, m), y1 = lift(l1, l->n, q, m);
     /* the line's depth is linear along it: d(t) = d0 + t (d1 - d0) */
-    double d0 = v3_dot(l->n, v3_sub(l0, y0)), d1 = v3_dot(l->n, v3_sub(l1, y1)), dmax = fmax(d0, d1);
+    double d0 = v3_dot(l->n, v3_sub(l0, y0)), d1 = v3_dot(l->n, v3_sub(l1, y1)), dmax = td_fmax(d0, d1);
     if (!(dmax > 0.0)) return;
     double reach = dmax < g->R ? sqrt(dmax * (2.0 * g->R - dmax)) : g->R;
     td_vec3 dy = v3_sub(y1, y0);
@@ -375,12 +375,12 @@ static void line_face(const cb_geom *g, cb_list *l, td_vec3 l0, td_vec3 l1, cb_f
            the clamped point's place along the axis, less the curvature across it */
         td_vec3 yb = v3_add(y0, v3_scale(dy, ts[e]));
         double hj = g->h[f.j], hk = g->h[f.k];
-        double cj = fmin(hj, fmax(-hj, comp(yb, f.j))), ck = fmin(hk, fmax(-hk, comp(yb, f.k)));
+        double cj = td_fmin(hj, td_fmax(-hj, comp(yb, f.j))), ck = td_fmin(hk, td_fmax(-hk, comp(yb, f.k)));
         td_vec3 xb = v3_add(v3_add(v3_scale(axis_vec(f.i, 1.0), comp(yb, f.i)), axis_vec(f.j, cj)), axis_vec(f.k, ck));
         td_vec3 shift = v3_sub(xb, yb);
-        double s_along = v3_dot(shift, along), across2 = fmax(0.0, v3_len2(shift) - s_along * s_along);
-        double tc = fmin(1.0, fmax(0.0, ts[e] + s_along / len));
-        double depth = d0 + tc * (d1 - d0) - (g->R - sqrt(fmax(0.0, g->R * g->R - across2)));
+        double s_along = v3_dot(shift, along), across2 = td_fmax(0.0, v3_len2(shift) - s_along * s_along);
+        double tc = td_fmin(1.0, td_fmax(0.0, ts[e] + s_along / len));
+        double depth = d0 + tc * (d1 - d0) - (g->R - sqrt(td_fmax(0.0, g->R * g->R - across2)));
         td_vec3 xc = v3_madd(xb, l->n, depth);
         if (sides[e] < 0) cb_add(l, xb, xc, 16 + f.id, 1 + (uint32_t)e);
         else cb_add(l, xb, xc, 64 + 4 * f.id + (uint32_t)sides[e], 4);
@@ -419,16 +419,16 @@ static void edge_line(cb_list *l, td_vec3 b0, td_vec3 b1, uint32_t v0, uint32_t 
     if (fabs(sin_angle) < 1e-3) {
         /* parallel: the overlap of the two intervals along the line */
         double tb0 = v3_dot(r0, dl) / (ll * ll), tb1 = v3_dot(v3_reject(v3_sub(b1, l0), n), dl) / (ll * ll);
-        double lo = fmax(0.0, fmin(tb0, tb1)), hi = fmin(1.0, fmax(tb0, tb1));
+        double lo = td_fmax(0.0, td_fmin(tb0, tb1)), hi = td_fmin(1.0, td_fmax(tb0, tb1));
         if (lo > hi) return;
         double ts[2] = {lo, hi};
         for (int e = 0; e < 2; ++e) {
             double t = ts[e];
             td_vec3 xc = v3_add(l0, v3_scale(v3_sub(l1, l0), t));
             double s = v3_dot(v3_reject(v3_sub(xc, b0), n), db) / (lb * lb);
-            s = fmax(0.0, fmin(1.0, s));
+            s = td_fmax(0.0, td_fmin(1.0, s));
             td_vec3 xb = v3_add(b0, v3_scale(v3_sub(b1, b0), s));
-            bool is_line_end = (e == 0 && lo == 0.0 && fmin(tb0, tb1) < 0.0) || (e == 1 && hi == 1.0 && fmax(tb0, tb1) > 1.0);
+            bool is_line_end = (e == 0 && lo == 0.0 && td_fmin(tb0, tb1) < 0.0) || (e == 1 && hi == 1.0 && td_fmax(tb0, tb1) > 1.0);
             if (is_line_end) cb_add(l, xb, xc, 32 + edge_id, 1 + (uint32_t)e);
             else cb_add(l, xb, xc, 1 + ((tb0 < tb1) == (e == 0) ? v0 : v1), 4);
         }
@@ -502,7 +502,7 @@ static int cb_reduce(const cb_list *l, double scale, int *keep)
         double far = eps2;
         for (int i = 0; i < l->count; ++i) {
             double dmin = INFINITY;
-            for (int k = 0; k < m; ++k) dmin = fmin(dmin, v3_len2(v3_sub(l->c[i].xb, l->c[keep[k]].xb)));
+            for (int k = 0; k < m; ++k) dmin = td_fmin(dmin, v3_len2(v3_sub(l->c[i].xb, l->c[keep[k]].xb)));
             if (dmin > far || (dmin == far && pick >= 0 && l->c[i].feature < l->c[pick].feature)) far = dmin, pick = i;
         }
         if (pick < 0) break;

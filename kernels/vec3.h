@@ -30,8 +30,13 @@ static inline td_vec3 v3_normalize(td_vec3 a)
     double l = v3_len(a);
     return l > 0.0 ? v3_scale(a, 1.0 / l) : v3_zero();
 }
-static inline td_vec3 v3_min(td_vec3 a, td_vec3 b) { return v3(fmin(a.x, b.x), fmin(a.y, b.y), fmin(a.z, b.z)); }
-static inline td_vec3 v3_max(td_vec3 a, td_vec3 b) { return v3(fmax(a.x, b.x), fmax(a.y, b.y), fmax(a.z, b.z)); }
+/* fmin and fmax without the library call (GCC calls them unless NaNs and signed zeros are given up),
+   bit for bit glibc's (tests/test_math.c): between numbers b where it is strictly smaller (larger),
+   else a, so a tie of +0 and -0 gives a; b where a is a NaN, a where only b is. */
+static inline double td_fmin(double a, double b) { return a != a ? b : (b < a ? b : a); }
+static inline double td_fmax(double a, double b) { return a != a ? b : (b > a ? b : a); }
+static inline td_vec3 v3_min(td_vec3 a, td_vec3 b) { return v3(td_fmin(a.x, b.x), td_fmin(a.y, b.y), td_fmin(a.z, b.z)); }
+static inline td_vec3 v3_max(td_vec3 a, td_vec3 b) { return v3(td_fmax(a.x, b.x), td_fmax(a.y, b.y), td_fmax(a.z, b.z)); }
 static inline td_vec3 v3_abs(td_vec3 a) { return v3(fabs(a.x), fabs(a.y), fabs(a.z)); }
 static inline double v3_comp(td_vec3 a, int i) { return i == 0 ? a.x : (i == 1 ? a.y : a.z); }
 static inline int v3_is_finite(td_vec3 a) { return isfinite(a.x) && isfinite(a.y) && isfinite(a.z); }

@@ -85,12 +85,36 @@ static void test_step_ramp(void **state)
     assert_close(td_step_rate(3.0, 1, 0, 3, 10), 0.0, 0, 0);
 }
 
+/* td_fmin / td_fmax (kernels/vec3.h) stand in for fmin / fmax in the hot paths: the same bits for
+   every pair, signed zeros, infinities and NaNs included (the contact manifold, the AABBs and the
+   error control give the same series with either only if this holds). */
+static void test_fmin_fmax_inline_match_libm(void **state)
+{
+    (void)state;
+    const double special[] = {0.0, -0.0, 1.0, -1.0, 1e-310, -1e-310, INFINITY, -INFINITY, NAN, -NAN, 3.5, 3.5};
+    const int ns = (int)(sizeof special / sizeof special[0]);
+    td_rng r = td_rng_seed(5);
+    int compared = 0;
+    for (int i = 0; i < ns + 2000; ++i)
+        for (int j = 0; j < ns + 2; ++j) {
+            double a = i < ns ? special[i] : td_rng_uniform(&r, -2, 2), b = j < ns ? special[j] : td_rng_uniform(&r, -2, 2);
+            if (j == ns) b = a;   /* ties */
+            if (j == ns + 1) b = -a;
+            double m1 = fmin(a, b), m2 = td_fmin(a, b), x1 = fmax(a, b), x2 = td_fmax(a, b);
+            assert_memory_equal(&m1, &m2, sizeof m1);
+            assert_memory_equal(&x1, &x2, sizeof x1);
+            ++compared;
+        }
+    assert_true(compared > 20000);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_quat_rotation_matches_matrix),
         cmocka_unit_test(test_quat_integrate_constant_spin),
         cmocka_unit_test(test_quat_exp_mul_matches_integrate),
+        cmocka_unit_test(test_fmin_fmax_inline_match_libm),
         cmocka_unit_test(test_mat3_inverse),
         cmocka_unit_test(test_step_ramp),
     };

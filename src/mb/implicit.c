@@ -171,7 +171,7 @@ td_implicit *implicit_create(const td_world *w)
         const td_body *b = &w->bodies[i];
         im->body_of[im->nd] = i;
         double tr = b->inertia.m[0][0] + b->inertia.m[1][1] + b->inertia.m[2][2];
-        im->r_gyr[im->nd] = sqrt(fmax(tr, 1e-300) / (3.0 * b->mass));
+        im->r_gyr[im->nd] = sqrt(td_fmax(tr, 1e-300) / (3.0 * b->mass));
         im->block_of[i] = im->nd++;
     }
     size_t nb = (size_t)(n > 0 ? n : 1), nd = (size_t)(im->nd > 0 ? im->nd : 1);
@@ -890,7 +890,7 @@ static bool contact_began_deep(const td_world *w, int count, double event_depth)
         for (int k = old; k < w->contact_count && w->contacts[k].geo.shape_a == p->shape_a &&
                           w->contacts[k].geo.shape_b == p->shape_b;
              ++k) {
-            deepest = fmax(deepest, w->contacts[k].geo.depth);
+            deepest = td_fmax(deepest, w->contacts[k].geo.depth);
             if (w->contacts[k].geo.feature == p->feature) same_key = true;
         }
         if (!same_key && p->depth > deepest + event_depth) return true;
@@ -921,7 +921,7 @@ static int worst_bodies(const td_world *w, const td_implicit *im, char *out, siz
     double val[2] = {-1.0, -1.0};
     for (int k = 0; k < im->nd; ++k) {
         double a = 0.0;
-        for (int j = 0; j < 6; ++j) a = fmax(a, fabs(im->dV[6 * k + j]) * (j < 3 ? 1.0 : im->r_gyr[k]));
+        for (int j = 0; j < 6; ++j) a = td_fmax(a, fabs(im->dV[6 * k + j]) * (j < 3 ? 1.0 : im->r_gyr[k]));
         if (!(a == a)) a = INFINITY;
         if (a > val[0]) best[1] = best[0], val[1] = val[0], best[0] = k, val[0] = a;
         else if (a > val[1]) best[1] = k, val[1] = a;
@@ -975,9 +975,9 @@ static double substep_error(const td_world *w, td_implicit *im, double h)
         if (!im->has_rates) continue;
         td_vec3 ev = v3_sub(v3_sub(s1->v, s0->v), v3_scale(v3_add(im->acc0[k], im->acc1[k]), 0.5 * h));
         td_vec3 eL = v3_sub(v3_sub(L1, L0), v3_scale(v3_add(im->tq0[k], im->tq1[k]), 0.5 * h));
-        double lin = fmax(fabs(ev.x), fmax(fabs(ev.y), fabs(ev.z)));
-        double ang = fmax(fabs(eL.x), fmax(fabs(eL.y), fabs(eL.z))) / (b->mass * im->r_gyr[k]);
-        double m = fmax(lin, ang);
+        double lin = td_fmax(fabs(ev.x), td_fmax(fabs(ev.y), fabs(ev.z)));
+        double ang = td_fmax(fabs(eL.x), td_fmax(fabs(eL.y), fabs(eL.z))) / (b->mass * im->r_gyr[k]);
+        double m = td_fmax(lin, ang);
         if (!(m == m)) m = INFINITY;
         if (m > e) e = m;
     }

@@ -106,7 +106,7 @@ static void aabb_points(const td_vec3 *p, int n, td_pose world, td_vec3 *lo, td_
 static double bound_points(const td_vec3 *p, int n)
 {
     double r2 = 0.0;
-    for (int i = 0; i < n; ++i) r2 = fmax(r2, v3_len2(p[i]));
+    for (int i = 0; i < n; ++i) r2 = td_fmax(r2, v3_len2(p[i]));
     return sqrt(r2);
 }
 
@@ -119,7 +119,7 @@ static void aabb_axial(td_pose world, double r, double h, bool is_disc, td_vec3 
     for (int i = 0; i < 3; ++i) {
         double ai = v3_comp(a, i);
         /* a disc of radius r with unit normal a reaches r*sqrt(1 - a_i^2) along axis i */
-        e[i] = fabs(ai) * h + (is_disc ? r * sqrt(fmax(0.0, 1.0 - ai * ai)) : r);
+        e[i] = fabs(ai) * h + (is_disc ? r * sqrt(td_fmax(0.0, 1.0 - ai * ai)) : r);
     }
     td_vec3 ext = v3(e[0], e[1], e[2]);
     *lo = v3_sub(world.p, ext);
