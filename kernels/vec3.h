@@ -30,9 +30,10 @@ static inline td_vec3 v3_normalize(td_vec3 a)
     double l = v3_len(a);
     return l > 0.0 ? v3_scale(a, 1.0 / l) : v3_zero();
 }
-/* fmin and fmax without the library call (GCC calls them unless NaNs and signed zeros are given up),
-   bit for bit glibc's (tests/test_math.c): between numbers b where it is strictly smaller (larger),
-   else a, so a tie of +0 and -0 gives a; b where a is a NaN, a where only b is. */
+/* fmin and fmax without the library call (GCC calls them unless NaNs and signed zeros are given up):
+   the same value as libm's for every pair (tests/test_math.c), b where it is strictly smaller
+   (larger), else a, and the other argument where one is a NaN. What C leaves open (which zero of
+   a +0/-0 tie, which of two NaNs) is fixed here as a, where GCC's call picked by operand order. */
 static inline double td_fmin(double a, double b) { return a != a ? b : (b < a ? b : a); }
 static inline double td_fmax(double a, double b) { return a != a ? b : (b > a ? b : a); }
 static inline td_vec3 v3_min(td_vec3 a, td_vec3 b) { return v3(td_fmin(a.x, b.x), td_fmin(a.y, b.y), td_fmin(a.z, b.z)); }
