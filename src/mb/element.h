@@ -58,8 +58,9 @@ typedef struct td_element_info {
     const char *report[TD_ELEMENT_REPORT_MAX];  /* names of report[] entries, e.g. "axial_force" */
     const char *report_unit[TD_ELEMENT_REPORT_MAX];
     const char *doc;
-    /* optional: force for count elements of this kind at once, with the same results as force one
-       by one (the bushing: kernels/bushing_batch.c); NULL: one by one */
+    /* optional, for a kind whose force reads neither t nor dt: force for count elements of this
+       kind at once, with the same results as force one by one (the bushing:
+       kernels/bushing_batch.c); NULL: one by one */
     void (*force_lanes)(td_element *const es[], const td_kin ka[], const td_kin kb[], int count,
                         td_wrench *const on_a[], td_wrench *const on_b[]);
 } td_element_info;

@@ -22,12 +22,14 @@ static void element_wrench(td_world *w, int i, double t, double dt, td_wrench *w
     td_elements[e->kind].force(e, &ka, &kb, t, dt, &wr[2 * i], &wr[2 * i + 1]);
 }
 
-/* The elements of one kind that has force_lanes, in element order, through it: per chunk of
-   ELEMENT_LANE_CHUNK elements (a chunk's lanes on one thread) */
+/* Chunk c (of ELEMENT_LANE_CHUNK elements, one thread's) of the count elements idx[] of one kind
+   that has force_lanes, through it */
 enum { ELEMENT_LANE_CHUNK = 64 };
 
-static void element_lane_chunk(td_world *w, const int32_t *idx, int count, td_wrench *wr)
+static void element_lane_chunk(td_world *w, const int32_t *all, int total, int c, td_wrench *wr)
 {
+    const int32_t *idx = all + c * ELEMENT_LANE_CHUNK;
+    int left = total - c * ELEMENT_LANE_CHUNK, count = left < ELEMENT_LANE_CHUNK ? left : ELEMENT_LANE_CHUNK;
     td_element *es[ELEMENT_LANE_CHUNK];
     td_kin ka[ELEMENT_LANE_CHUNK], kb[ELEMENT_LANE_CHUNK];
     td_wrench *on_a[ELEMENT_LANE_CHUNK], *on_b[ELEMENT_LANE_CHUNK];
@@ -59,17 +61,9 @@ void element_world_apply(td_world *w, double t, double dt)
         int chunks = (count + ELEMENT_LANE_CHUNK - 1) / ELEMENT_LANE_CHUNK;
         if (td_team(count >= TD_ELEMENTS_PARALLEL_MIN)) {
 #pragma omp parallel for schedule(static)
-            for (int c = 0; c < chunks; ++c)
-                element_lane_chunk(w, idx + c * ELEMENT_LANE_CHUNK,
-                                   count - c * ELEMENT_LANE_CHUNK < ELEMENT_LANE_CHUNK ? count - c * ELEMENT_LANE_CHUNK
-                                                                                     : ELEMENT_LANE_CHUNK,
-                                   wr);
+            for (int c = 0; c < chunks; ++c) element_lane_chunk(w, idx, count, c, wr);
         } else {
-            for (int c = 0; c < chunks; ++c)
-                element_lane_chunk(w, idx + c * ELEMENT_LANE_CHUNK,
-                                   count - c * ELEMENT_LANE_CHUNK < ELEMENT_LANE_CHUNK ? count - c * ELEMENT_LANE_CHUNK
-                                                                                     : ELEMENT_LANE_CHUNK,
-                                   wr);
+            for (int c = 0; c < chunks; ++c) element_lane_chunk(w, idx, count, c, wr);
         }
     }
     for (int i = 0; i < n; ++i)

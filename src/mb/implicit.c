@@ -733,7 +733,7 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
         td_vec3 Ln = world_momentum(b, s->q, s->w);
         im->Lhat[k] = hist ? v3_madd(Ln, v3_sub(Ln, world_momentum(b, p->q, p->w)), rho) : Ln;
         /* the first iterate: Taylor from the start's rates, the acceleration's change taken from
-           the substep before (second order: weeder g5 needs 23 % fewer iterations than with the
+           the substep before (second order: weeder g5 takes 18 % fewer iterations than with the
            velocities extrapolated linearly from the last two substeps, which is the fallback) */
         td_vec3 v0, w0;
         if (hist && im->has_rates) {
