@@ -298,7 +298,6 @@ static inline void bushing_jacobian(const td_bushing_params *p, const td_bushing
     j->dC_dw = m3_add(j->dC_dw, m3_scale(P, -p->c_bend));
 }
 
-
 /* ---- the element around the kernel: the two bodies' states in, wrenches and report out ------------ */
 
 /* One side's body: centre, attitude, velocities (the ground: zero, identity, zero). */
@@ -373,10 +372,9 @@ static inline void bushing_element_impl(const td_bushing_params *p, const td_bus
 
     td_vec3 offset = v3_sub(in.p_b, in.p_a);
     double off_len = v3_len(offset);
-    td_vec3 ca = f->a_is_body ? a->x : in.p_a, cb = f->b_is_body ? b->x : in.p_b;
+    td_vec3 ca = f->a_is_body ? a->x : in.p_a, cb = f->b_is_body ? b->x : in.p_b, l = v3_sub(cb, ca);
     /* only the line's direction counts for the sign, so it needs no normalising */
-    td_vec3 along_offset = v3_scale(offset, (v3_dot(offset, v3_sub(cb, ca)) >= 0.0 ? 1.0 : -1.0) / off_len);
-    td_vec3 l = v3_sub(cb, ca);
+    td_vec3 along_offset = v3_scale(offset, (v3_dot(offset, l) >= 0.0 ? 1.0 : -1.0) / off_len);
     double len = v3_len(l);
     td_vec3 along_line = len > 0.0 ? v3_scale(l, 1.0 / len) : v3_zero();
     td_vec3 along = off_len > 1e-12 ? along_offset : along_line;

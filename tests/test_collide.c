@@ -737,7 +737,7 @@ static void test_box_box_apart_agrees_with_fcl(void **state)
 {
     (void)state;
     td_rng rng = td_rng_seed(77);
-    int apart = 0, touching = 0, gaps = 0;
+    int apart = 0, touching = 0;
     for (int i = 0; i < 4000; ++i) {
         td_vec3 ha = v3(td_rng_uniform(&rng, 0.005, 0.1), td_rng_uniform(&rng, 0.005, 0.1), td_rng_uniform(&rng, 0.005, 0.1));
         td_vec3 hb = v3(td_rng_uniform(&rng, 0.005, 0.1), td_rng_uniform(&rng, 0.005, 0.1), td_rng_uniform(&rng, 0.005, 0.1));
@@ -768,14 +768,12 @@ static void test_box_box_apart_agrees_with_fcl(void **state)
             ++touching;
             td_vec3 pa, pb;
             double d = fcl_bridge_intersect(fa, fb) ? 0.0 : fcl_bridge_distance(fa, fb, &pa, &pb);
-            if (d > 1e-6) ++gaps;
             assert_true(d <= 1e-6);  /* a measurable gap is always found */
         }
         fcl_bridge_destroy(fa);
         fcl_bridge_destroy(fb);
     }
-    print_message("  box-box separating axes: %d apart, %d not apart (%d with an FCL gap above 1 um)\n", apart,
-                  touching, gaps);
+    print_message("  box-box separating axes: %d apart, %d not apart\n", apart, touching);
     assert_true(apart > 1000 && touching > 1000);
 }
 

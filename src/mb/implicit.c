@@ -960,19 +960,21 @@ static void largest_load(const td_world *w, int body, char *out, size_t size)
    difference is the leading error term: per block
        e_v = v1 - v0 - h/2 (a0 + a1),   e_L = L1 - L0 - h/2 (T0 + T1),   |e_L| / (m r_gyr),
    with a1 = F1/m = (v1 - vhat)/hb and T1 = (L1 - Lhat)/hb from the method's own relation (no extra
-   evaluation) and a0, T0 kept from the substep before. Writes a1, T1 to acc1/tq1; returns 0 when
-   there is no a0 (the first substep after a reset). */
-static double substep_error(const td_world *w, td_implicit *im, double h)
+   evaluation) and a0, T0 kept from the substep before. Writes a1, T1 to acc1/tq1 (the next
+   substep's start rates); returns 0 when there is no a0 (the first substep after a reset) or
+   without with_error (no error control: the rates only, for the first iterate). */
+static double substep_error(const td_world *w, td_implicit *im, double h, bool with_error)
 {
     double e = 0.0, hb = im->hb;
     for (int k = 0; k < im->nd; ++k) {
         int i = im->body_of[k];
         const td_body *b = &w->bodies[i];
         const td_body_state *s0 = &im->start[i], *s1 = &w->state[i];
-        td_vec3 L0 = world_momentum(b, s0->q, s0->w), L1 = world_momentum(b, s1->q, s1->w);
+        td_vec3 L1 = world_momentum(b, s1->q, s1->w);
         im->acc1[k] = v3_scale(v3_sub(s1->v, im->vhat[k]), 1.0 / hb);
         im->tq1[k] = v3_scale(v3_sub(L1, im->Lhat[k]), 1.0 / hb);
-        if (!im->has_rates) continue;
+        if (!with_error || !im->has_rates) continue;
+        td_vec3 L0 = world_momentum(b, s0->q, s0->w);
         td_vec3 ev = v3_sub(v3_sub(s1->v, s0->v), v3_scale(v3_add(im->acc0[k], im->acc1[k]), 0.5 * h));
         td_vec3 eL = v3_sub(v3_sub(L1, L0), v3_scale(v3_add(im->tq0[k], im->tq1[k]), 0.5 * h));
         double lin = td_fmax(fabs(ev.x), td_fmax(fabs(ev.y), fabs(ev.z)));
@@ -1040,7 +1042,7 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
         double local_error = 0.0;
         bool too_coarse = false;
         if (s == TD_OK && control) {
-            local_error = substep_error(w, im, h);
+            local_error = substep_error(w, im, h, true);
             too_coarse = level < max_level && local_error > sp->error_tolerance;
         }
         int found = 0;
@@ -1086,7 +1088,7 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
         contact_update(w, found);
         /* the rates of this substep (the error control has them already) become the next one's
            start rates, for its first iterate and its error */
-        if (!control) (void)substep_error(w, im, h);
+        if (!control) (void)substep_error(w, im, h, false);
         if (control && im->has_rates && local_error > im->stats.max_error) im->stats.max_error = local_error;
         {
             td_vec3 *t = im->acc_m1;
