@@ -7,7 +7,9 @@
 
 #include "law_hertz.h"
 #include "law_linear.h"
+#include "element_spring.h"
 #include "law_penalty.h"
+#include "mb/element.h"
 #include "mb/law.h"
 #include "mb/world.h"
 #include "mb/implicit.h"
@@ -191,6 +193,8 @@ typedef struct shoe_drop {
     double drop;     /* m   lowest corner's height over the floor, before the tilt */
     double ramp;     /* m   the damping ramp */
     int shoes;       /* identical shoes side by side, 1 m apart */
+    double stagger;  /* m   shoe k > 0 falls from drop + k stagger (0: all from drop) */
+    bool tether;     /* shoe k > 0 joined to shoe 0 by a spring of no stiffness: one island */
 } shoe_drop;
 
 static td_world *shoe_drop_make_with(int rate_limit, td_status expect, shoe_drop d)
@@ -226,12 +230,24 @@ static td_world *shoe_drop_make_with(int rate_limit, td_status expect, shoe_drop
     bb.orientation = quat_from_axis_angle(v3_normalize(v3(1, 2, 0)), 0.02);
     for (int k = 0; k < d.shoes; ++k) {
         snprintf(bb.name, sizeof bb.name, "shoe%d", k);
-        bb.position = v3(1.0 * k, 0, half.z + d.drop);
+        bb.position = v3(1.0 * k, 0, half.z + d.drop + k * d.stagger);
         td_body_id id = world_add_body(w, &bb);
         td_shape_spec bs = td_shape_spec_default(TD_SHAPE_BOX);
         bs.material = m;
         bs.u.box.half = half;
         world_add_shape(w, id, &bs);
+        if (d.tether && k > 0) {
+            static td_spring_params none = {0.0, 0.0, 0.0};
+            td_element_spec e;
+            memset(&e, 0, sizeof e);
+            snprintf(e.name, sizeof e.name, "tether%d", k);
+            e.kind = element_find("spring");
+            e.a = (td_body_id){1};
+            e.b = id;
+            e.axis_a = e.axis_b = v3(1, 0, 0);
+            e.params = &none;
+            world_add_element(w, &e);
+        }
     }
     td_error err;
     td_error_clear(&err);
@@ -249,7 +265,7 @@ static td_world *shoe_drop_make_with(int rate_limit, td_status expect, shoe_drop
 /* The explicit integrator at the weeder's old explicit step, 5 mm drop, 10 nm ramp. */
 static td_world *shoe_drop_make(int rate_limit, td_status expect)
 {
-    shoe_drop d = {TD_INTEGRATOR_EXPLICIT, 35e-6, 0.005, 1e-8, 1};
+    shoe_drop d = {TD_INTEGRATOR_EXPLICIT, 35e-6, 0.005, 1e-8, 1, 0.0, false};
     return shoe_drop_make_with(rate_limit, expect, d);
 }
 
@@ -325,9 +341,9 @@ static double shoe_rebound(shoe_drop d, double *z_out, int z_count)
 static void test_implicit_shoe_drop_rebound_converges_to_the_explicit_reference(void **state)
 {
     (void)state;
-    double ref = shoe_rebound((shoe_drop){TD_INTEGRATOR_EXPLICIT, 1e-6, 0.01225, 1e-4, 1}, NULL, 0);
-    double prod = shoe_rebound((shoe_drop){TD_INTEGRATOR_IMPLICIT, 50e-6, 0.01225, 1e-4, 1}, NULL, 0);
-    double quarter = shoe_rebound((shoe_drop){TD_INTEGRATOR_IMPLICIT, 12.5e-6, 0.01225, 1e-4, 1}, NULL, 0);
+    double ref = shoe_rebound((shoe_drop){TD_INTEGRATOR_EXPLICIT, 1e-6, 0.01225, 1e-4, 1, 0.0, false}, NULL, 0);
+    double prod = shoe_rebound((shoe_drop){TD_INTEGRATOR_IMPLICIT, 50e-6, 0.01225, 1e-4, 1, 0.0, false}, NULL, 0);
+    double quarter = shoe_rebound((shoe_drop){TD_INTEGRATOR_IMPLICIT, 12.5e-6, 0.01225, 1e-4, 1, 0.0, false}, NULL, 0);
     print_message("shoe drop rebound: explicit 1 us %.4f mm, implicit 50 us %.4f mm (%+.1f %%), 12.5 us %.4f mm (%+.1f %%)\n",
                   ref * 1e3, prod * 1e3, 100 * (prod / ref - 1), quarter * 1e3, 100 * (quarter / ref - 1));
     assert_close(ref, 1.128e-3, 0.01, 0);  /* the converged figure for this drop is 1.11 mm */
@@ -387,33 +403,49 @@ static void test_error_control_keeps_an_elastic_impact_elastic_at_a_coarse_step(
     assert_true(coarse_st.max_error <= tol);
 }
 
-/* A body's motion does not depend on bodies it never touches through the physics: the rate limit
-   of the explicit integrator once shared its cap among every point on the floor (3.06 -> 9.00 mm
-   rebound with nine more shoes), and the implicit integrator has no such coupling. It steps all
-   bodies with one substep schedule and one Newton stopping test, though, so nine more shoes 1 m
-   away change shoe 0's trajectory by rounding-level differences that the schedule amplifies up to
-   the integration error (docs/integrator.md: per-island substeps are left to do). The check: that
-   change stays below a quarter of the integration error itself, the difference between the
-   production step (50 us) and a quarter of it. */
+/* A body's motion does not depend on bodies it never touches through the physics. The explicit
+   integrator's rate limit once shared its cap among every point on the floor (3.06 -> 9.00 mm
+   rebound with nine more shoes); the implicit integrator stepped all bodies with one substep
+   schedule and one Newton stopping test, so nine more shoes 1 m away moved shoe 0 by 5-11 um.
+   Now each island (bodies joined by elements, contacts or nearness) has its own substeps, Newton
+   test and error control, and the nine shoes, falling from other heights so that their impacts
+   halve their substeps at other times, leave shoe 0's state the same to the bit. */
 static void test_unrelated_bodies_do_not_change_a_trajectory(void **state)
 {
     (void)state;
     enum { N = 3000 };  /* 0.15 s at 50 us */
-    static double alone[N], crowd[N], fine[4 * N];
-    shoe_rebound((shoe_drop){TD_INTEGRATOR_IMPLICIT, 50e-6, 0.01225, 1e-4, 1}, alone, N);
-    shoe_rebound((shoe_drop){TD_INTEGRATOR_IMPLICIT, 50e-6, 0.01225, 1e-4, 10}, crowd, N);
-    shoe_rebound((shoe_drop){TD_INTEGRATOR_IMPLICIT, 12.5e-6, 0.01225, 1e-4, 1}, fine, 4 * N);
-    double coupling = 0.0, error = 0.0;
-    for (int i = 0; i < N; ++i) {
-        coupling = fmax(coupling, fabs(alone[i] - crowd[i]));
-        error = fmax(error, fabs(alone[i] - fine[4 * i + 3]));
+    static td_body_state alone[N], crowd[N], tethered[N];
+    td_body_state *out[3] = {alone, crowd, tethered};
+    td_implicit_stats st[3];
+    for (int run = 0; run < 3; ++run) {
+        shoe_drop d = {TD_INTEGRATOR_IMPLICIT, 50e-6, 0.01225, 1e-4, run == 0 ? 1 : 10, 2.5e-3, run == 2};
+        td_world *w = shoe_drop_make_with(TD_PENALTY_LIMIT_NONE, TD_OK, d);
+        w->spec.implicit.error_tolerance = 1e-5;  /* the weeder's: substeps that follow each impact */
+        td_error err = {0};
+        for (int i = 0; i < N; ++i) {
+            assert_int_equal(world_step(w, &err), TD_OK);
+            out[run][i] = w->state[1];
+        }
+        st[run] = implicit_stats(w->implicit);
+        world_destroy(w);
     }
-    print_message("shoe 0 alone vs with nine more shoes: largest height difference %.3g m; 50 us vs 12.5 us: %.3g m\n",
-                  coupling, error);
-    assert_true(error > 0.0);
-    assert_true(coupling < 0.25 * error);
+    print_message("shoe 0 alone: %lld substeps; with nine more shoes: %lld substeps in %d islands\n",
+                  (long long)st[0].substeps, (long long)st[1].substeps, st[1].islands);
+    assert_int_equal(st[0].islands, 1);
+    assert_int_equal(st[1].islands, 10);
+    assert_int_equal(st[2].islands, 1);
+    assert_int_equal(st[1].late_contacts, 0);
+    assert_true(crowd[N - 1].x.z < 0.1);  /* it fell and rebounded */
+    assert_memory_equal(alone, crowd, sizeof alone);
+    /* the check can fail: the same ten shoes in one island (tethered by springs that pull with no
+       force) share the crowd's substeps, and shoe 0 then moves */
+    double moved = 0.0;
+    for (int i = 0; i < N; ++i) moved = fmax(moved, fabs(tethered[i].x.z - alone[i].x.z));
+    print_message("the ten shoes as one island: shoe 0 %lld substeps, its height moved by up to %.3g m\n",
+                  (long long)st[2].substeps, moved);
+    assert_true(moved > 0.0);
     /* and the explicit integrator's rate limit, now counted over dynamic bodies only */
-    shoe_drop e1 = {TD_INTEGRATOR_EXPLICIT, 35e-6, 0.01225, 1e-4, 1}, e10 = e1;
+    shoe_drop e1 = {TD_INTEGRATOR_EXPLICIT, 35e-6, 0.01225, 1e-4, 1, 0.0, false}, e10 = e1;
     e10.shoes = 10;
     td_world *w1 = shoe_drop_make_with(TD_PENALTY_LIMIT_STEP, TD_OK, e1);
     td_world *w10 = shoe_drop_make_with(TD_PENALTY_LIMIT_STEP, TD_OK, e10);

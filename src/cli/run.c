@@ -493,13 +493,16 @@ td_status run_case(const td_run_options *opt, td_run_result *result, td_error *e
             values[value_count++] = (td_summary_value){"soil_plastic_sinkage_bound", "m", soil_sinkage_bound(soil)};
         }
         td_integrator_report ir = world_integrator_report(w);
-        if (ir.is_implicit_active && value_count + 14 <= TD_RUN_VALUES_MAX) {
+        if (ir.is_implicit_active && value_count + 16 <= TD_RUN_VALUES_MAX) {
             values[value_count++] = (td_summary_value){"integrator_substeps", "1", (double)ir.substeps};
             values[value_count++] = (td_summary_value){"integrator_rejected_events", "1", (double)ir.rejected_events};
             values[value_count++] = (td_summary_value){"integrator_rejected_newton", "1", (double)ir.rejected_newton};
             values[value_count++] = (td_summary_value){"integrator_iterations", "1", (double)ir.iterations};
             values[value_count++] = (td_summary_value){"integrator_jacobians", "1", (double)ir.jacobians};
             values[value_count++] = (td_summary_value){"integrator_pattern_shrinks", "1", (double)ir.pattern_shrinks};
+            values[value_count++] = (td_summary_value){"integrator_islands", "1", (double)ir.islands};
+            if (ir.late_contacts > 0)
+                values[value_count++] = (td_summary_value){"integrator_late_contacts", "1", (double)ir.late_contacts};
             values[value_count++] = (td_summary_value){"integrator_smallest_substep", "s", ir.smallest_substep};
             values[value_count++] = (td_summary_value){"integrator_max_correction", "m/s", ir.max_correction};
             values[value_count++] = (td_summary_value){"integrator_tolerance", "m/s", ir.tolerance};

@@ -26,7 +26,7 @@
 #include "core/core.h"
 #include "core/state_io.h"
 
-enum { TD_CHECKPOINT_VERSION = 3, TD_CHECKPOINT_HEADER_SIZE = 128, TD_CHECKPOINT_BUILD_MAX = 64 };
+enum { TD_CHECKPOINT_VERSION = 4, TD_CHECKPOINT_HEADER_SIZE = 128, TD_CHECKPOINT_BUILD_MAX = 64 };
 enum { TD_CHECKPOINT_SECTION_MAX = 16 };
 
 /* Section tags: four characters. */

@@ -26,7 +26,7 @@ void body_apply_motion(td_world *world, double t)
 {
     for (int i = 0; i < world->body_count; ++i) {
         const td_body *b = &world->bodies[i];
-        if (b->kind != TD_BODY_PRESCRIBED) continue;
+        if (b->kind != TD_BODY_PRESCRIBED || !world_body_in_island(world, i)) continue;
         const td_motion_spec *m = &b->motion;
         td_body_state *s = &world->state[i];
         s->w = m->has_angular ? v3_scale(m->axis, td_step(t, m->w_t0, m->w_v0, m->w_t1, m->w_v1)) : v3_zero();
@@ -38,6 +38,7 @@ void body_clear_loads(td_world *world)
 {
     td_vec3 g = world->spec.gravity;
     for (int i = 0; i < world->body_count; ++i) {
+        if (!world_body_in_island(world, i)) continue;
         td_body_load *l = &world->load[i];
         l->force = world->bodies[i].kind == TD_BODY_DYNAMIC ? v3_scale(g, world->bodies[i].mass) : v3_zero();
         l->torque = v3_zero();

@@ -162,19 +162,25 @@ static void contact_run_laws(td_world *w, const bool *is_active, td_contact_jaco
     }
 }
 
-/* Forces in key order: +F on b at point_b, -F on a at point_a. */
+void contact_load_sides(td_world *w, const td_contact *c, int ba, int bb)
+{
+    body_apply_force(w, bb, c->out.force, c->point_b);
+    body_apply_force(w, ba, v3_neg(c->out.force), c->point_a);
+    /* a couple (rolling resistance) on b, its opposite on a */
+    if (bb >= 0) w->load[bb].torque = v3_add(w->load[bb].torque, c->out.torque);
+    if (ba >= 0) w->load[ba].torque = v3_sub(w->load[ba].torque, c->out.torque);
+    if (bb >= 0) w->load[bb].contact_force = v3_add(w->load[bb].contact_force, c->out.force);
+    if (ba >= 0) w->load[ba].contact_force = v3_sub(w->load[ba].contact_force, c->out.force);
+}
+
+/* Forces in key order: +F on b at point_b, -F on a at point_a (of the island being stepped). */
 static void contact_apply_forces(td_world *w)
 {
     for (int i = 0; i < w->contact_count; ++i) {
         const td_contact *c = &w->contacts[i];
         int ba = w->shapes[c->geo.shape_a].body, bb = w->shapes[c->geo.shape_b].body;
-        body_apply_force(w, bb, c->out.force, c->point_b);
-        body_apply_force(w, ba, v3_neg(c->out.force), c->point_a);
-        /* a couple (rolling resistance) on b, its opposite on a */
-        if (bb >= 0) w->load[bb].torque = v3_add(w->load[bb].torque, c->out.torque);
-        if (ba >= 0) w->load[ba].torque = v3_sub(w->load[ba].torque, c->out.torque);
-        if (bb >= 0) w->load[bb].contact_force = v3_add(w->load[bb].contact_force, c->out.force);
-        if (ba >= 0) w->load[ba].contact_force = v3_sub(w->load[ba].contact_force, c->out.force);
+        if (!world_pair_in_island(w, ba, bb)) continue;
+        contact_load_sides(w, c, world_body_in_island(w, ba) ? ba : -1, world_body_in_island(w, bb) ? bb : -1);
     }
 }
 
@@ -261,6 +267,10 @@ void contact_apply_trial(td_world *w, const td_vec3 *arm_a, const td_vec3 *arm_b
     for (int i = 0; i < n; ++i) {
         td_contact *c = &w->contacts[i];
         int ba = w->shapes[c->geo.shape_a].body, bb = w->shapes[c->geo.shape_b].body;
+        if (!world_pair_in_island(w, ba, bb)) {  /* another island's: its state, out and history stay */
+            w->trial_active[i] = false;
+            continue;
+        }
         memcpy(c->history, history0 + (size_t)i * TD_HISTORY_MAX, sizeof c->history);
         c->point_a = contact_material_point(w, ba, arm_a[i]);
         c->point_b = contact_material_point(w, bb, arm_b[i]);

@@ -13,6 +13,11 @@
    the weeder under load 5), so they stay serial */
 enum { TD_ELEMENTS_PARALLEL_MIN = 512 };
 
+static bool element_in_island(const td_world *w, int i)
+{
+    return world_pair_in_island(w, w->elements[i].a, w->elements[i].b);
+}
+
 static void element_wrench(td_world *w, int i, double t, double dt, td_wrench *wr)
 {
     td_element *e = &w->elements[i];
@@ -57,7 +62,7 @@ void element_world_apply(td_world *w, double t, double dt)
         if (!td_elements[kind].force_lanes) continue;
         int count = 0;
         for (int i = 0; i < n; ++i)
-            if (w->elements[i].kind == kind) idx[count++] = i;
+            if (w->elements[i].kind == kind && element_in_island(w, i)) idx[count++] = i;
         int chunks = (count + ELEMENT_LANE_CHUNK - 1) / ELEMENT_LANE_CHUNK;
         if (td_team(count >= TD_ELEMENTS_PARALLEL_MIN)) {
 #pragma omp parallel for schedule(static)
@@ -67,7 +72,7 @@ void element_world_apply(td_world *w, double t, double dt)
         }
     }
     for (int i = 0; i < n; ++i)
-        if (!td_elements[w->elements[i].kind].force_lanes) idx[single++] = i;
+        if (!td_elements[w->elements[i].kind].force_lanes && element_in_island(w, i)) idx[single++] = i;
     if (td_team(single >= TD_ELEMENTS_PARALLEL_MIN)) {
 #pragma omp parallel for schedule(static)
         for (int k = 0; k < single; ++k) element_wrench(w, idx[k], t, dt, wr);
@@ -76,14 +81,21 @@ void element_world_apply(td_world *w, double t, double dt)
     }
     for (int i = 0; i < n; ++i) {
         const td_element *e = &w->elements[i];
-        if (e->a >= 0) {
-            w->load[e->a].force = v3_add(w->load[e->a].force, wr[2 * i].force);
-            w->load[e->a].torque = v3_add(w->load[e->a].torque, wr[2 * i].torque);
-        }
-        if (e->b >= 0) {
-            w->load[e->b].force = v3_add(w->load[e->b].force, wr[2 * i + 1].force);
-            w->load[e->b].torque = v3_add(w->load[e->b].torque, wr[2 * i + 1].torque);
-        }
+        if (!element_in_island(w, i)) continue;
+        element_load_sides(w, i, world_body_in_island(w, e->a) ? e->a : -1, world_body_in_island(w, e->b) ? e->b : -1);
+    }
+}
+
+void element_load_sides(td_world *w, int i, int a, int b)
+{
+    const td_wrench *wr = w->element_wrench;
+    if (a >= 0) {
+        w->load[a].force = v3_add(w->load[a].force, wr[2 * i].force);
+        w->load[a].torque = v3_add(w->load[a].torque, wr[2 * i].torque);
+    }
+    if (b >= 0) {
+        w->load[b].force = v3_add(w->load[b].force, wr[2 * i + 1].force);
+        w->load[b].torque = v3_add(w->load[b].torque, wr[2 * i + 1].torque);
     }
 }
 

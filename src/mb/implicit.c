@@ -46,6 +46,7 @@
 #include "element_world.h"
 #include "core/state_io.h"
 #include "linsolve.h"
+#include "shape.h"
 #include "terrain/soil.h"  /* the soil hooks in evaluate() and at acceptance */
 
 enum { IMPLICIT_LEVELS = 24 };  /* substep positions are counted in units of dt / 2^IMPLICIT_LEVELS */
@@ -85,8 +86,14 @@ enum { IMPLICIT_ELEMENT_JAC_REUSE = 16 };
 enum { IMPLICIT_NOISE_LEVEL = 6 };
 static const double IMPLICIT_NOISE_FLOOR = 3.0;
 
-struct td_implicit {
+/* One island's integrator: the bodies that elements, contacts or nearness join (its members:
+   dynamic and prescribed), stepped with their own substeps, Newton test and error control. A
+   vehicle is one island; a world with one island is stepped exactly as before islands existed. */
+typedef struct im_island im_island;
+struct im_island {
     int nd;                     /* dynamic bodies = 6x6 diagonal blocks */
+    int32_t *members;           /* its bodies (dynamic and prescribed), ascending; NULL: every body */
+    int member_count;
     int32_t *block_of;          /* per body: its block, or -1 */
     int32_t *body_of;           /* per block: its body */
     double *r_gyr;              /* per block: radius of gyration (m), for the angular tolerance */
@@ -106,9 +113,7 @@ struct td_implicit {
     bool *pair_used;            /* which of them apply (a dynamic side, an active point) */
     int pair_capacity;
     int contact_capacity;
-    td_vec3 *ext_force, *ext_torque;  /* per body: loads held over the step (DEM grains) */
-    td_body_load *load0;        /* per body: scratch for the grains' share of the loads */
-    td_vec3 *v0, *w0;           /* per body: velocities at the step's start (sensor accelerations) */
+    const td_vec3 *ext_force, *ext_torque;  /* per body: loads held over the step (DEM grains; td_implicit's) */
     soil_lin *soil_lin;         /* per body (with a terrain) */
     bool has_soil_base;         /* soil_lin holds an evaluation */
 
@@ -156,17 +161,49 @@ struct td_implicit {
     td_implicit_stats stats;
 };
 
+typedef struct body_key {
+    double x;    /* m  the grown AABB's low x */
+    int32_t body;
+} body_key;
+
+/* The integrator: the world's islands, made anew at every step from what joins the bodies
+   (implicit_step), each stepped apart. What all islands share lives here. */
+struct td_implicit {
+    im_island **islands;        /* ordered by their first member */
+    int island_count, island_capacity;
+    int32_t *island_of;         /* per body: its island (-1: fixed, or no island yet) */
+    uint8_t *mask;              /* per body: in the island being stepped (world->island_mask) */
+    int32_t *parent;            /* per body: union-find over the moving bodies (-1: fixed) */
+    int32_t *order, *members;   /* per body: scratch */
+    td_vec3 *lo, *hi;           /* per body: its AABB grown by what it can travel in a step */
+    body_key *keys;             /* per body: scratch for the sweep */
+    td_vec3 *ext_force, *ext_torque;  /* per body: loads held over the step (DEM grains) */
+    td_body_load *load0;        /* per body: scratch for the grains' share of the loads */
+    td_vec3 *v0, *w0;           /* per body: velocities at the step's start (sensor accelerations) */
+    int64_t history_step;       /* world->step at which the contact set is this world's */
+    bool has_history;
+    td_implicit_stats retired;  /* the totals of islands that were dissolved */
+};
+
 /* ---- setup ----------------------------------------------------------------------------------- */
 
-td_implicit *implicit_create(const td_world *w)
+/* members: the island's bodies ascending (NULL: every body of the world) */
+static im_island *island_create(const td_world *w, const int32_t *members, int member_count, const td_vec3 *ext_force,
+                                const td_vec3 *ext_torque)
 {
-    td_implicit *im = td_calloc(1, sizeof *im);
+    im_island *im = td_calloc(1, sizeof *im);
     int n = w->body_count;
+    if (members) {
+        im->members = td_alloc((size_t)(member_count > 0 ? member_count : 1) * sizeof *im->members);
+        memcpy(im->members, members, (size_t)member_count * sizeof *members);
+        im->member_count = member_count;
+    }
     im->block_of = td_alloc((size_t)(n > 0 ? n : 1) * sizeof *im->block_of);
     im->body_of = td_alloc((size_t)(n > 0 ? n : 1) * sizeof *im->body_of);
     im->r_gyr = td_alloc((size_t)(n > 0 ? n : 1) * sizeof *im->r_gyr);
-    for (int i = 0; i < n; ++i) {
-        im->block_of[i] = -1;
+    for (int i = 0; i < n; ++i) im->block_of[i] = -1;
+    for (int m = 0; m < (members ? member_count : n); ++m) {
+        int i = members ? members[m] : m;
         if (w->bodies[i].kind != TD_BODY_DYNAMIC) continue;
         const td_body *b = &w->bodies[i];
         im->body_of[im->nd] = i;
@@ -176,12 +213,9 @@ td_implicit *implicit_create(const td_world *w)
     }
     size_t nb = (size_t)(n > 0 ? n : 1), nd = (size_t)(im->nd > 0 ? im->nd : 1);
     im->start = td_alloc(nb * sizeof *im->start);
-    im->prev = td_alloc(nb * sizeof *im->prev);
-    im->ext_force = td_calloc(nb, sizeof *im->ext_force);
-    im->ext_torque = td_calloc(nb, sizeof *im->ext_torque);
-    im->load0 = td_alloc(nb * sizeof *im->load0);
-    im->v0 = td_alloc(nb * sizeof *im->v0);
-    im->w0 = td_alloc(nb * sizeof *im->w0);
+    im->prev = td_calloc(nb, sizeof *im->prev);  /* zeroed: checkpoints write it whole */
+    im->ext_force = ext_force;
+    im->ext_torque = ext_torque;
     im->soil_lin = td_calloc(nb, sizeof *im->soil_lin);  /* zeroed: checkpoints write it whole */
     im->xhat = td_alloc(nd * sizeof *im->xhat);
     im->phihat = td_alloc(nd * sizeof *im->phihat);
@@ -203,9 +237,10 @@ td_implicit *implicit_create(const td_world *w)
     return im;
 }
 
-void implicit_destroy(td_implicit *im)
+static void island_destroy(im_island *im)
 {
     if (!im) return;
+    td_free(im->members);
     td_free(im->block_of);
     td_free(im->body_of);
     td_free(im->r_gyr);
@@ -218,11 +253,6 @@ void implicit_destroy(td_implicit *im)
     td_free(im->cjac);
     td_free(im->pairs);
     td_free(im->pair_used);
-    td_free(im->ext_force);
-    td_free(im->ext_torque);
-    td_free(im->load0);
-    td_free(im->v0);
-    td_free(im->w0);
     td_free(im->soil_lin);
     td_free(im->xhat);
     td_free(im->phihat);
@@ -252,16 +282,17 @@ void implicit_destroy(td_implicit *im)
     td_free(im);
 }
 
-td_implicit_stats implicit_stats(const td_implicit *im)
+static td_implicit_stats island_stats(const im_island *im)
 {
     td_implicit_stats s = im->stats;
     s.analyses = linsolve_stats(im->ls).analyses;
     return s;
 }
 
+
 /* ---- block pattern ----------------------------------------------------------------------------- */
 
-static void need_pair(td_implicit *im, int r, int c)
+static void need_pair(im_island *im, int r, int c)
 {
     if (r < 0 || c < 0) return;
     TD_RESERVE(im->need, im->need_capacity, 2 * (im->need_count + 1));
@@ -271,7 +302,7 @@ static void need_pair(td_implicit *im, int r, int c)
 }
 
 /* Position of block (r, c) among column c's blocks, or -1. */
-static int block_find(const td_implicit *im, int r, int c)
+static int block_find(const im_island *im, int r, int c)
 {
     int lo = im->col_start[c], hi = im->col_start[c + 1] - 1;
     while (lo <= hi) {
@@ -283,7 +314,7 @@ static int block_find(const td_implicit *im, int r, int c)
     return -1;
 }
 
-static void pattern_scalar(td_implicit *im);
+static void pattern_scalar(im_island *im);
 
 /* Pattern blocks not needed for this many substeps are dropped when they are most of the pattern. */
 enum { PATTERN_AGE = 512, PATTERN_CHECK_EVERY = 64 };
@@ -308,7 +339,7 @@ static int entry_cmp(const void *a, const void *b)
    (KLU factors the pattern's explicit zeros too). So each block remembers the substep it was last
    needed at, and when more than half of the pattern has not been needed for PATTERN_AGE substeps
    it is rebuilt from the blocks needed since. */
-static void pattern_update(td_implicit *im)
+static void pattern_update(im_island *im)
 {
     const int64_t clock = ++im->pattern_clock;
     int missing = 0;
@@ -356,7 +387,7 @@ static void pattern_update(td_implicit *im)
 }
 
 /* The scalar CSC of the block pattern: column 6c + j lists the 6 rows of each block of block column c. */
-static void pattern_scalar(td_implicit *im)
+static void pattern_scalar(im_island *im)
 {
     int u = im->blk_count;
     int n = 6 * im->nd;
@@ -401,7 +432,7 @@ static void pattern_scalar(td_implicit *im)
 }
 
 /* The values KLU factors: Ax itself, or its free part when planar. */
-static const double *solve_values(td_implicit *im)
+static const double *solve_values(im_island *im)
 {
     if (!im->planar) return im->Ax;
     for (int q = 0; q < im->rnnz; ++q) im->Rx[q] = im->Ax[im->Rsrc[q]];
@@ -409,7 +440,7 @@ static const double *solve_values(td_implicit *im)
 }
 
 /* A dV = -R: dV holds -R on entry (the locked entries 0), the correction on return. */
-static td_status solve_correction(td_implicit *im, td_error *err)
+static td_status solve_correction(im_island *im, td_error *err)
 {
     if (!im->planar) return linsolve_solve(im->ls, im->dV, err);
     for (int k = 0; k < im->nd; ++k)
@@ -423,7 +454,7 @@ static td_status solve_correction(td_implicit *im, td_error *err)
 }
 
 /* A[6r + i][6c + j] += s * M[i][j] for a 6x6 block M given as rows of a 12-wide array */
-static void add_block(td_implicit *im, int r, int c, const double (*M)[12], int r0, int c0, double s)
+static void add_block(im_island *im, int r, int c, const double (*M)[12], int r0, int c0, double s)
 {
     int k = block_find(im, r, c);
     TD_ASSERT(k >= 0);
@@ -438,7 +469,7 @@ static void add_block(td_implicit *im, int r, int c, const double (*M)[12], int 
 /* The pair Jacobian J of bodies a, b into A: -(hb D + hb^2 K) on the dynamic sides, both in one
    pass; planar, only the free unknowns' entries (v_x, v_z, w_y: the reduced system reads no other,
    and the assembly zeroes them all first). */
-static void add_pair_jacobian(td_implicit *im, int a, int b, const td_pair_jacobian *J, double hb)
+static void add_pair_jacobian(im_island *im, int a, int b, const td_pair_jacobian *J, double hb)
 {
     static const int all[6] = {0, 1, 2, 3, 4, 5}, free_dof[3] = {0, 2, 4};
     const int *dof = im->planar ? free_dof : all, nf = im->planar ? 3 : 6;
@@ -486,7 +517,7 @@ static td_vec3 world_momentum(const td_body *b, td_quat q, td_vec3 w)
 }
 
 /* The trial state of every dynamic body from V. */
-static void set_trial_state(td_world *w, td_implicit *im, double hb, bool planar)
+static void set_trial_state(td_world *w, im_island *im, double hb, bool planar)
 {
     for (int k = 0; k < im->nd; ++k) {
         int i = im->body_of[k];
@@ -501,7 +532,7 @@ static void set_trial_state(td_world *w, td_implicit *im, double hb, bool planar
 }
 
 /* The soil evaluated at the trial state, kept as the base of its linearisation (soil_lin). */
-static void soil_full(td_world *w, td_implicit *im, double h, bool want_jac)
+static void soil_full(td_world *w, im_island *im, double h, bool want_jac)
 {
     td_soil *soil = w->terrain;
     soil_evaluate(soil, w, h, want_jac);
@@ -528,7 +559,7 @@ static void soil_full(td_world *w, td_implicit *im, double h, bool want_jac)
 }
 
 /* The soil's loads at the trial state from its linearisation about the last evaluation. */
-static void soil_linear(td_world *w, const td_implicit *im)
+static void soil_linear(td_world *w, const im_island *im)
 {
     for (int i = 0; i < w->body_count; ++i) {
         const soil_lin *l = &im->soil_lin[i];
@@ -551,7 +582,7 @@ static void soil_linear(td_world *w, const td_implicit *im)
 }
 
 /* Pair k's Jacobian (elements first, then contact points) into its slot, and whether it applies. */
-static void pair_jacobian(const td_world *w, td_implicit *im, int k, double t1, double h)
+static void pair_jacobian(const td_world *w, im_island *im, int k, double t1, double h)
 {
     int ne = w->element_count;
     im->pair_used[k] = false;
@@ -575,7 +606,7 @@ static void pair_jacobian(const td_world *w, td_implicit *im, int k, double t1, 
    for a Jacobian or without a base yet, else linearised) and the held loads; with want_jac also
    the Jacobian A into im->Ax. Returns whether the soil's loads are a fresh evaluation (true
    without a soil). */
-static bool evaluate(td_world *w, td_implicit *im, double t1, double h, double hb, bool want_jac, bool soil_full_now)
+static bool evaluate(td_world *w, im_island *im, double t1, double h, double hb, bool want_jac, bool soil_full_now)
 {
     bool soil_fresh = true;
     body_clear_loads(w);
@@ -600,6 +631,7 @@ static bool evaluate(td_world *w, td_implicit *im, double t1, double h, double h
     w->profile.calls[TD_STAGE_CONTACTS]++;
     w->profile.calls[TD_STAGE_ELEMENTS]++;
     for (int i = 0; i < w->body_count; ++i) {
+        if (!world_body_in_island(w, i)) continue;
         w->load[i].force = v3_add(w->load[i].force, im->ext_force[i]);
         w->load[i].torque = v3_add(w->load[i].torque, im->ext_torque[i]);
     }
@@ -660,7 +692,7 @@ static bool evaluate(td_world *w, td_implicit *im, double t1, double h, double h
 }
 
 /* -R per block into dV (the right-hand side of A dV = -R). */
-static void residual(const td_world *w, td_implicit *im, double hb, bool planar)
+static void residual(const td_world *w, im_island *im, double hb, bool planar)
 {
     for (int k = 0; k < im->nd; ++k) {
         int i = im->body_of[k];
@@ -678,7 +710,7 @@ static void residual(const td_world *w, td_implicit *im, double hb, bool planar)
 }
 
 /* Saves what a redone substep must start from again. */
-static void substep_save(td_world *w, td_implicit *im)
+static void substep_save(td_world *w, im_island *im)
 {
     memcpy(im->start, w->state, (size_t)w->body_count * sizeof *w->state);
     int ne = w->element_count;
@@ -702,7 +734,7 @@ static void substep_save(td_world *w, td_implicit *im)
     contact_arms(w, im->arm_a, im->arm_b);
 }
 
-static void substep_restore(td_world *w, td_implicit *im)
+static void substep_restore(td_world *w, im_island *im)
 {
     memcpy(w->state, im->start, (size_t)w->body_count * sizeof *w->state);
     for (int e = 0; e < w->element_count; ++e)
@@ -714,7 +746,7 @@ static void substep_restore(td_world *w, td_implicit *im)
 /* Newton over one substep [t, t + h] from the saved start. Returns TD_OK when converged (the
    world then holds the state at t + h), TD_ERR_RUNTIME otherwise (err says why, world unchanged
    beyond the saved start). */
-static td_status substep_solve(td_world *w, td_implicit *im, double t, double h, td_error *err)
+static td_status substep_solve(td_world *w, im_island *im, double t, double h, td_error *err)
 {
     const bool planar = im->planar;
     const td_implicit_spec *sp = &w->spec.implicit;
@@ -756,7 +788,7 @@ static td_status substep_solve(td_world *w, td_implicit *im, double t, double h,
        (the trapezoid: second order, as BDF2 is) */
     body_apply_motion(w, t + h);
     for (int i = 0; i < w->body_count; ++i)
-        if (w->bodies[i].kind == TD_BODY_PRESCRIBED) {
+        if (w->bodies[i].kind == TD_BODY_PRESCRIBED && world_body_in_island(w, i)) {
             td_vec3 v = v3_scale(v3_add(im->start[i].v, w->state[i].v), 0.5);
             td_vec3 om = v3_scale(v3_add(im->start[i].w, w->state[i].w), 0.5);
             w->state[i].x = v3_madd(im->start[i].x, v, h);
@@ -881,6 +913,7 @@ static bool contact_began_deep(const td_world *w, int count, double event_depth)
     for (int i = 0; i < count; ++i) {
         const td_contact_point *p = &w->found[i];
         if (!(p->depth > event_depth)) continue;
+        if (!world_pair_in_island(w, w->shapes[p->shape_a].body, w->shapes[p->shape_b].body)) continue;
         while (old < w->contact_count &&
                (w->contacts[old].geo.shape_a < p->shape_a ||
                 (w->contacts[old].geo.shape_a == p->shape_a && w->contacts[old].geo.shape_b < p->shape_b)))
@@ -898,24 +931,28 @@ static bool contact_began_deep(const td_world *w, int count, double event_depth)
     return false;
 }
 
-static td_status body_check(const td_world *w, const td_implicit *im, td_error *err)
+static td_status body_check_one(const td_world *w, int i, td_error *err)
 {
-    for (int k = 0; k < im->nd; ++k) {
-        int i = im->body_of[k];
-        const td_body_state *s = &w->state[i];
-        if (!v3_is_finite(s->x) || !v3_is_finite(s->v) || !v3_is_finite(s->w))
-            return td_error_set(err, TD_ERR_RUNTIME, "body '%s' became non-finite (NaN or inf) at t = %.6g s",
-                                w->bodies[i].name, w->time);
-        if (v3_len(s->v) > TD_BLOWUP_SPEED)
-            return td_error_set(err, TD_ERR_RUNTIME, "body '%s' reached %.3g m/s at t = %.6g s (limit %.0f m/s): the run blew up",
-                                w->bodies[i].name, v3_len(s->v), w->time, TD_BLOWUP_SPEED);
-    }
+    const td_body_state *s = &w->state[i];
+    if (!v3_is_finite(s->x) || !v3_is_finite(s->v) || !v3_is_finite(s->w))
+        return td_error_set(err, TD_ERR_RUNTIME, "body '%s' became non-finite (NaN or inf) at t = %.6g s",
+                            w->bodies[i].name, w->time);
+    if (v3_len(s->v) > TD_BLOWUP_SPEED)
+        return td_error_set(err, TD_ERR_RUNTIME, "body '%s' reached %.3g m/s at t = %.6g s (limit %.0f m/s): the run blew up",
+                            w->bodies[i].name, v3_len(s->v), w->time, TD_BLOWUP_SPEED);
+    return TD_OK;
+}
+
+static td_status body_check(const td_world *w, const im_island *im, td_error *err)
+{
+    for (int k = 0; k < im->nd; ++k)
+        if (body_check_one(w, im->body_of[k], err) != TD_OK) return err->status;
     return TD_OK;
 }
 
 /* The bodies whose last Newton correction was largest, for the non-convergence message; returns
    the first one's world index (-1: none). */
-static int worst_bodies(const td_world *w, const td_implicit *im, char *out, size_t size)
+static int worst_bodies(const td_world *w, const im_island *im, char *out, size_t size)
 {
     int best[2] = {-1, -1};
     double val[2] = {-1.0, -1.0};
@@ -963,7 +1000,7 @@ static void largest_load(const td_world *w, int body, char *out, size_t size)
    evaluation) and a0, T0 kept from the substep before. Writes a1, T1 to acc1/tq1 (the next
    substep's start rates); returns 0 when there is no a0 (the first substep after a reset) or
    without with_error (no error control: the rates only, for the first iterate). */
-static double substep_error(const td_world *w, td_implicit *im, double h, bool with_error)
+static double substep_error(const td_world *w, im_island *im, double h, bool with_error)
 {
     double e = 0.0, hb = im->hb;
     for (int k = 0; k < im->nd; ++k) {
@@ -986,43 +1023,20 @@ static double substep_error(const td_world *w, td_implicit *im, double h, bool w
     return e;
 }
 
-td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
+/* One island over the world's step (implicit_step has set the world's island_mask to it, the held
+   loads and the contact set). */
+static td_status island_step(td_world *w, im_island *im, td_error *err)
 {
     const double H = w->spec.dt, t_begin = w->time;
     const td_implicit_spec *sp = &w->spec.implicit;
-    /* the contact set and the BDF2 history belong to the state the last step left; a world
-       stepped for the first time (or changed from outside between steps) starts afresh */
+    /* the BDF2 history belongs to the state the last step left; an island stepped for the first
+       time (or a world changed from outside between steps) starts afresh */
     if (!im->has_history || im->history_step != w->step) {
-        int found = collide_find(w->collide, w, &w->found, &w->found_capacity);
-        contact_update(w, found);
         im->h_prev = 0.0;
         im->has_history = true;
         im->has_rates = im->has_rates_m1 = false;
         im->level_carry = 0;
     }
-    /* a state made non-finite from outside (or by the last step) is named before Newton sees it */
-    td_status bad = body_check(w, im, err);
-    if (bad != TD_OK) return bad;
-    /* DEM grains: their forces on the bodies at the step's start, held over the step */
-    for (int i = 0; i < w->body_count; ++i) im->ext_force[i] = v3_zero(), im->ext_torque[i] = v3_zero();
-    if (w->particles) {
-        body_clear_loads(w);
-        td_body_load *l0 = im->load0;
-        memcpy(l0, w->load, (size_t)w->body_count * sizeof *l0);
-        td_status st = TD_OK;
-        double t0 = td_wall_time();
-        st = dem_world_forces(w, err);
-        w->profile.seconds[TD_STAGE_PARTICLES] += td_wall_time() - t0;
-        w->profile.calls[TD_STAGE_PARTICLES]++;
-        for (int i = 0; i < w->body_count; ++i) {
-            im->ext_force[i] = v3_sub(w->load[i].force, l0[i].force);
-            im->ext_torque[i] = v3_sub(w->load[i].torque, l0[i].torque);
-        }
-        if (st != TD_OK) return st;
-    }
-    td_vec3 *v0 = im->v0, *w0 = im->w0;
-    for (int i = 0; i < w->body_count; ++i) v0[i] = w->state[i].v, w0[i] = w->state[i].w;
-
     const int64_t full = (int64_t)1 << IMPLICIT_LEVELS;
     int64_t pos = 0;
     int max_level = sp->max_halvings < IMPLICIT_LEVELS ? sp->max_halvings : IMPLICIT_LEVELS;
@@ -1117,14 +1131,338 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
         w->time = t_begin + H * (double)pos / (double)full;
         if ((st = body_check(w, im, err)) != TD_OK) break;
     }
+    if (st != TD_OK) return st;
+    im->level_carry = level;
+    im->history_step = w->step + 1;
+    return TD_OK;
+}
+
+
+/* ---- islands -------------------------------------------------------------------------------- */
+
+td_implicit *implicit_create(const td_world *w)
+{
+    td_implicit *c = td_calloc(1, sizeof *c);
+    size_t nb = (size_t)(w->body_count > 0 ? w->body_count : 1);
+    c->island_of = td_alloc(nb * sizeof *c->island_of);
+    for (int i = 0; i < w->body_count; ++i) c->island_of[i] = -1;
+    c->mask = td_calloc(nb, sizeof *c->mask);
+    c->parent = td_alloc(nb * sizeof *c->parent);
+    c->order = td_alloc(nb * sizeof *c->order);
+    c->members = td_alloc(nb * sizeof *c->members);
+    c->lo = td_alloc(nb * sizeof *c->lo);
+    c->hi = td_alloc(nb * sizeof *c->hi);
+    c->keys = td_alloc(nb * sizeof *c->keys);
+    c->ext_force = td_calloc(nb, sizeof *c->ext_force);
+    c->ext_torque = td_calloc(nb, sizeof *c->ext_torque);
+    c->load0 = td_alloc(nb * sizeof *c->load0);
+    c->v0 = td_alloc(nb * sizeof *c->v0);
+    c->w0 = td_alloc(nb * sizeof *c->w0);
+    return c;
+}
+
+static void islands_clear(td_implicit *c)
+{
+    for (int k = 0; k < c->island_count; ++k) island_destroy(c->islands[k]);
+    c->island_count = 0;
+}
+
+void implicit_destroy(td_implicit *c)
+{
+    if (!c) return;
+    islands_clear(c);
+    td_free(c->islands);
+    td_free(c->island_of);
+    td_free(c->mask);
+    td_free(c->parent);
+    td_free(c->order);
+    td_free(c->members);
+    td_free(c->lo);
+    td_free(c->hi);
+    td_free(c->keys);
+    td_free(c->ext_force);
+    td_free(c->ext_torque);
+    td_free(c->load0);
+    td_free(c->v0);
+    td_free(c->w0);
+    td_free(c);
+}
+
+static void stats_add(td_implicit_stats *s, const td_implicit_stats *a)
+{
+    s->substeps += a->substeps;
+    s->rejected_events += a->rejected_events;
+    s->rejected_newton += a->rejected_newton;
+    s->rejected_error += a->rejected_error;
+    s->iterations += a->iterations;
+    s->jacobians += a->jacobians;
+    s->analyses += a->analyses;
+    s->soil_evaluations += a->soil_evaluations;
+    s->pattern_shrinks += a->pattern_shrinks;
+    s->late_contacts += a->late_contacts;
+    if (a->smallest_level > s->smallest_level) s->smallest_level = a->smallest_level;
+    if (a->islands > s->islands) s->islands = a->islands;
+    s->max_correction = td_fmax(s->max_correction, a->max_correction);
+    s->max_error = td_fmax(s->max_error, a->max_error);
+}
+
+/* Totals over the islands, those dissolved included. Substeps, iterations and the like are
+   summed over islands: with ten islands a step of one substep each counts ten. */
+td_implicit_stats implicit_stats(const td_implicit *c)
+{
+    td_implicit_stats s = c->retired;
+    for (int k = 0; k < c->island_count; ++k) {
+        td_implicit_stats a = island_stats(c->islands[k]);
+        stats_add(&s, &a);
+    }
+    return s;
+}
+
+static int uf_find(int32_t *parent, int i)
+{
+    while (parent[i] != i) {
+        parent[i] = parent[parent[i]];
+        i = parent[i];
+    }
+    return i;
+}
+
+static void uf_join(int32_t *parent, int a, int b)
+{
+    if (a < 0 || b < 0 || parent[a] < 0 || parent[b] < 0) return;
+    a = uf_find(parent, a), b = uf_find(parent, b);
+    if (a == b) return;
+    if (a < b) parent[b] = a;  /* the root is the set's least body: islands are named by it */
+    else parent[a] = b;
+}
+
+static int body_key_cmp(const void *pa, const void *pb)
+{
+    const body_key *a = pa, *b = pb;
+    if (a->x != b->x) return a->x < b->x ? -1 : 1;
+    return a->body < b->body ? -1 : (a->body > b->body);
+}
+
+/* Joins the moving bodies that may touch within the step: their AABBs grown by twice what they
+   can travel in it (speed, turning at the AABB's half diagonal, the gravity's drop) and 0.1 mm.
+   A contact that still begins between two islands inside the step belongs to neither there and
+   joins them at the next step (counted: late_contacts). Returns false when a body has a shape
+   without a bounded AABB (a moving half-space): then everything is one island. */
+static bool join_near(td_implicit *c, const td_world *w)
+{
+    const double H = w->spec.dt, g = v3_len(w->spec.gravity);
+    int n = 0;
+    for (int i = 0; i < w->body_count; ++i) {
+        if (c->parent[i] < 0) continue;
+        c->lo[i] = v3(INFINITY, INFINITY, INFINITY), c->hi[i] = v3(-INFINITY, -INFINITY, -INFINITY);
+        c->order[n++] = i;
+    }
+    for (int k = 0; k < w->shape_count; ++k) {
+        const td_shape *sh = &w->shapes[k];
+        int b = sh->body;
+        if (b < 0 || c->parent[b] < 0) continue;
+        if (sh->geom.kind == TD_SHAPE_HALFSPACE) return false;
+        td_vec3 lo, hi;
+        shape_aabb(&sh->geom, sh->points, world_shape_mesh(w, k),
+                   pose_mul(pose(w->state[b].x, w->state[b].q), sh->geom.local), &lo, &hi);
+        c->lo[b] = v3(td_fmin(c->lo[b].x, lo.x), td_fmin(c->lo[b].y, lo.y), td_fmin(c->lo[b].z, lo.z));
+        c->hi[b] = v3(td_fmax(c->hi[b].x, hi.x), td_fmax(c->hi[b].y, hi.y), td_fmax(c->hi[b].z, hi.z));
+    }
+    for (int k = 0; k < n; ++k) {
+        int i = c->order[k];
+        if (!(c->lo[i].x <= c->hi[i].x)) {  /* no shape: nothing to touch */
+            c->lo[i] = c->hi[i] = w->state[i].x;
+            continue;
+        }
+        double half = 0.5 * v3_len(v3_sub(c->hi[i], c->lo[i]));
+        double reach = 2.0 * H * (v3_len(w->state[i].v) + v3_len(w->state[i].w) * half) + 2.0 * g * H * H + 1e-4;
+        if (!(reach < INFINITY)) return false;
+        c->lo[i] = v3_sub(c->lo[i], v3(reach, reach, reach));
+        c->hi[i] = v3_add(c->hi[i], v3(reach, reach, reach));
+    }
+    body_key *key = c->keys;
+    for (int k = 0; k < n; ++k) key[k] = (body_key){c->lo[c->order[k]].x, c->order[k]};
+    qsort(key, (size_t)n, sizeof *key, body_key_cmp);
+    for (int k = 0; k < n; ++k) {
+        int a = key[k].body;
+        for (int j = k + 1; j < n && key[j].x <= c->hi[a].x; ++j) {
+            int b = key[j].body;
+            if (c->lo[b].y > c->hi[a].y || c->hi[b].y < c->lo[a].y || c->lo[b].z > c->hi[a].z || c->hi[b].z < c->lo[a].z)
+                continue;
+            uf_join(c->parent, a, b);
+        }
+    }
+    return true;
+}
+
+/* The islands of this step: the moving bodies (dynamic and prescribed; fixed ones join nothing)
+   joined by elements, by the contact set and by nearness. An island whose members are those of
+   an island of the last step keeps its integrator (history, factorisation, error control's
+   level); a new one starts as a first step does. One island is the whole world, stepped
+   exactly as without islands; so is every world with a continuum soil, whose ground remembers
+   every body's passage (its ruts join them). */
+static void islands_make(td_implicit *c, const td_world *w)
+{
+    int nb = w->body_count;
+    int moving = 0;
+    for (int i = 0; i < nb; ++i) {
+        c->parent[i] = w->bodies[i].kind == TD_BODY_FIXED ? -1 : i;
+        moving += c->parent[i] >= 0;
+    }
+    bool single = w->terrain != NULL || moving <= 1;
+    if (!single) {
+        for (int e = 0; e < w->element_count; ++e) uf_join(c->parent, w->elements[e].a, w->elements[e].b);
+        for (int k = 0; k < w->contact_count; ++k)
+            uf_join(c->parent, w->shapes[w->contacts[k].geo.shape_a].body, w->shapes[w->contacts[k].geo.shape_b].body);
+        int roots = 0;
+        for (int i = 0; i < nb; ++i) roots += c->parent[i] == i;
+        single = roots <= 1 || !join_near(c, w);
+        if (!single) {
+            roots = 0;
+            for (int i = 0; i < nb; ++i) roots += c->parent[i] >= 0 && uf_find(c->parent, i) == i;
+            single = roots <= 1;
+        }
+    }
+    if (single) {
+        if (c->island_count == 1 && !c->islands[0]->members) return;
+        for (int k = 0; k < c->island_count; ++k) {
+            td_implicit_stats a = island_stats(c->islands[k]);
+            stats_add(&c->retired, &a);
+        }
+        islands_clear(c);
+        TD_RESERVE(c->islands, c->island_capacity, 1);
+        c->islands[0] = island_create(w, NULL, 0, c->ext_force, c->ext_torque);
+        c->island_count = 1;
+        for (int i = 0; i < nb; ++i) c->island_of[i] = c->parent[i] >= 0 ? 0 : -1;
+        if (c->retired.islands < 1) c->retired.islands = 1;
+        return;
+    }
+    /* the new islands in the order of their least member; each reuses the old island of exactly
+       its members, if there was one */
+    int count = 0;
+    for (int i = 0; i < nb; ++i)
+        if (c->parent[i] >= 0 && uf_find(c->parent, i) == i) c->order[i] = count++;
+    im_island **next = td_calloc((size_t)count, sizeof *next);
+    bool *reused = td_calloc((size_t)(c->island_count > 0 ? c->island_count : 1), sizeof *reused);
+    for (int k = 0; k < count; ++k) {
+        int m = 0, root = -1;
+        for (int i = 0; i < nb; ++i)
+            if (c->parent[i] >= 0 && c->order[uf_find(c->parent, i)] == k) {
+                if (root < 0) root = i;
+                c->members[m++] = i;
+            }
+        int old = c->island_of[c->members[0]];
+        bool same = old >= 0 && old < c->island_count && c->islands[old]->members &&
+                    c->islands[old]->member_count == m && !reused[old];
+        for (int j = 0; same && j < m; ++j) same = c->islands[old]->members[j] == c->members[j];
+        if (same) {
+            next[k] = c->islands[old];
+            reused[old] = true;
+        } else {
+            next[k] = island_create(w, c->members, m, c->ext_force, c->ext_torque);
+        }
+    }
+    for (int k = 0; k < c->island_count; ++k)
+        if (!reused[k]) {
+            td_implicit_stats a = island_stats(c->islands[k]);
+            stats_add(&c->retired, &a);
+            island_destroy(c->islands[k]);
+        }
+    td_free(reused);
+    TD_RESERVE(c->islands, c->island_capacity, count);
+    memcpy(c->islands, next, (size_t)count * sizeof *next);
+    td_free(next);
+    c->island_count = count;
+    for (int i = 0; i < nb; ++i) c->island_of[i] = c->parent[i] >= 0 ? c->order[uf_find(c->parent, i)] : -1;
+    if (count > c->retired.islands) c->retired.islands = count;
+}
+
+/* After the islands of a step: the contacts between two islands (begun inside the step; they
+   applied nothing, and join their islands at the next step) and the fixed bodies' loads, which
+   each island left to the others: summed here from every element's and contact's last output,
+   in the stages' order. */
+static void islands_finish(td_implicit *c, td_world *w)
+{
+    for (int i = 0; i < w->body_count; ++i)
+        if (w->bodies[i].kind == TD_BODY_FIXED) {
+            w->load[i].force = w->load[i].torque = w->load[i].contact_force = v3_zero();
+        }
+    for (int e = 0; e < w->element_count; ++e) {
+        int a = w->elements[e].a, b = w->elements[e].b;
+        bool fa = a >= 0 && w->bodies[a].kind == TD_BODY_FIXED, fb = b >= 0 && w->bodies[b].kind == TD_BODY_FIXED;
+        if (fa || fb) element_load_sides(w, e, fa ? a : -1, fb ? b : -1);
+    }
+    for (int k = 0; k < w->contact_count; ++k) {
+        td_contact *ct = &w->contacts[k];
+        int a = w->shapes[ct->geo.shape_a].body, b = w->shapes[ct->geo.shape_b].body;
+        int ia = a >= 0 ? c->island_of[a] : -1, ib = b >= 0 ? c->island_of[b] : -1;
+        if (ia >= 0 && ib >= 0 && ia != ib) {
+            memset(&ct->out, 0, sizeof ct->out);
+            c->retired.late_contacts++;
+            continue;
+        }
+        bool fa = a >= 0 && w->bodies[a].kind == TD_BODY_FIXED, fb = b >= 0 && w->bodies[b].kind == TD_BODY_FIXED;
+        if (fa || fb) contact_load_sides(w, ct, fa ? a : -1, fb ? b : -1);
+    }
+}
+
+td_status implicit_step(td_world *w, td_implicit *c, td_error *err)
+{
+    const double H = w->spec.dt, t_begin = w->time;
+    w->island_mask = NULL;
+    /* the contact set belongs to the state the last step left; a world stepped for the first
+       time (or changed from outside between steps) finds it afresh */
+    if (!c->has_history || c->history_step != w->step) {
+        int found = collide_find(w->collide, w, &w->found, &w->found_capacity);
+        contact_update(w, found);
+        c->has_history = true;
+        for (int k = 0; k < c->island_count; ++k) c->islands[k]->has_history = false;
+    }
+    /* a state made non-finite from outside (or by the last step) is named before Newton sees it */
+    for (int i = 0; i < w->body_count; ++i)
+        if (w->bodies[i].kind == TD_BODY_DYNAMIC && body_check_one(w, i, err) != TD_OK) return err->status;
+    /* DEM grains: their forces on the bodies at the step's start, held over the step */
+    for (int i = 0; i < w->body_count; ++i) c->ext_force[i] = v3_zero(), c->ext_torque[i] = v3_zero();
+    if (w->particles) {
+        body_clear_loads(w);
+        td_body_load *l0 = c->load0;
+        memcpy(l0, w->load, (size_t)w->body_count * sizeof *l0);
+        double t0 = td_wall_time();
+        td_status st = dem_world_forces(w, err);
+        w->profile.seconds[TD_STAGE_PARTICLES] += td_wall_time() - t0;
+        w->profile.calls[TD_STAGE_PARTICLES]++;
+        for (int i = 0; i < w->body_count; ++i) {
+            c->ext_force[i] = v3_sub(w->load[i].force, l0[i].force);
+            c->ext_torque[i] = v3_sub(w->load[i].torque, l0[i].torque);
+        }
+        if (st != TD_OK) return st;
+    }
+    td_vec3 *v0 = c->v0, *w0 = c->w0;
+    for (int i = 0; i < w->body_count; ++i) v0[i] = w->state[i].v, w0[i] = w->state[i].w;
+
+    islands_make(c, w);
+    const bool several = c->island_count > 1;
+    td_status st = TD_OK;
+    for (int k = 0; k < c->island_count && st == TD_OK; ++k) {
+        im_island *im = c->islands[k];
+        if (several) {
+            memset(c->mask, 0, (size_t)w->body_count * sizeof *c->mask);
+            for (int j = 0; j < im->member_count; ++j) c->mask[im->members[j]] = 1;
+            w->island_mask = c->mask;
+        }
+        w->time = t_begin;
+        st = island_step(w, im, err);
+    }
+    w->island_mask = NULL;
+    if (several) islands_finish(c, w);
     for (int i = 0; i < w->body_count; ++i) {
         w->load[i].accel = v3_scale(v3_sub(w->state[i].v, v0[i]), 1.0 / H);
         w->load[i].alpha = v3_scale(v3_sub(w->state[i].w, w0[i]), 1.0 / H);
     }
     if (st != TD_OK) return st;
-    im->level_carry = level;
+    w->time = t_begin + H;
     if (w->particles) dem_world_integrate(w);
-    im->history_step = w->step + 1;
+    c->history_step = w->step + 1;
     return TD_OK;
 }
 
@@ -1135,7 +1473,7 @@ td_status implicit_step(td_world *w, td_implicit *im, td_error *err)
    at (its order is the matrix's and so KLU's), the last factorisation with its modified-Newton
    flags, the error control's rates and level, and the soil's linearisation. The rest is rebuilt
    at every substep from the world. */
-void implicit_state_write(const td_implicit *im, const td_world *w, td_state_out *out)
+static void island_state_write(const im_island *im, const td_world *w, td_state_out *out)
 {
     state_out_i64(out, im->nd);
     state_out_array(out, im->prev, sizeof *im->prev, w->body_count);
@@ -1171,7 +1509,7 @@ void implicit_state_write(const td_implicit *im, const td_world *w, td_state_out
     state_out_array(out, im->pair_used, sizeof *im->pair_used, ne);
 }
 
-td_status implicit_state_read(td_implicit *im, const td_world *w, td_state_in *in, td_error *err)
+static td_status island_state_read(im_island *im, const td_world *w, td_state_in *in, td_error *err)
 {
     if (state_in_count(in, 0, INT32_MAX, "implicit.dynamic_bodies") != im->nd && state_in_ok(in))
         state_in_fail(in, "implicit: another count of dynamic bodies than the case's %d", im->nd);
@@ -1247,5 +1585,64 @@ td_status implicit_state_read(td_implicit *im, const td_world *w, td_state_in *i
     state_in_array(in, im->pairs, sizeof *im->pairs, ne, "implicit.element_jacobians");
     state_in_array(in, im->pair_used, sizeof *im->pair_used, ne, "implicit.element_jacobians_used");
     if (!state_in_ok(in)) return TD_ERR_INPUT;
+    return TD_OK;
+}
+
+/* The container: whether the contact set is the world's, the retired totals, then each island
+   as its member list (-1: every body, the one-island world) and its integrator. */
+void implicit_state_write(const td_implicit *c, const td_world *w, td_state_out *out)
+{
+    state_out_u32(out, c->has_history);
+    state_out_i64(out, c->history_step);
+    state_out_bytes(out, &c->retired, sizeof c->retired);
+    state_out_i64(out, c->island_count);
+    for (int k = 0; k < c->island_count; ++k) {
+        const im_island *im = c->islands[k];
+        state_out_i64(out, im->members ? im->member_count : -1);
+        if (im->members) state_out_array(out, im->members, sizeof *im->members, im->member_count);
+        island_state_write(im, w, out);
+    }
+}
+
+td_status implicit_state_read(td_implicit *c, const td_world *w, td_state_in *in, td_error *err)
+{
+    islands_clear(c);
+    for (int i = 0; i < w->body_count; ++i) c->island_of[i] = -1;
+    c->has_history = state_in_u32(in) != 0;
+    c->history_step = state_in_i64(in);
+    state_in_bytes(in, &c->retired, sizeof c->retired);
+    int count = (int)state_in_count(in, 0, w->body_count > 0 ? w->body_count : 1, "implicit.islands");
+    if (!state_in_ok(in)) return TD_ERR_INPUT;
+    TD_RESERVE(c->islands, c->island_capacity, count > 0 ? count : 1);
+    for (int k = 0; k < count; ++k) {
+        int64_t m = state_in_i64(in);
+        int32_t *members = NULL;
+        if (state_in_ok(in) && m >= 0) {
+            int64_t got = 0;
+            members = state_in_array_alloc(in, sizeof *members, w->body_count, &got, "implicit.island_members");
+            /* ascending bodies of this world that move, each in one island */
+            bool ok = state_in_ok(in) && got == m && m > 0;
+            for (int64_t j = 0; ok && j < m; ++j) {
+                int b = members[j];
+                ok = b >= 0 && b < w->body_count && w->bodies[b].kind != TD_BODY_FIXED && c->island_of[b] < 0 &&
+                     (j == 0 || b > members[j - 1]);
+                if (ok) c->island_of[b] = k;
+            }
+            if (!ok && state_in_ok(in)) state_in_fail(in, "implicit: island %d's members are not bodies of this case", k);
+        } else if (state_in_ok(in) && (m != -1 || count != 1)) {
+            state_in_fail(in, "implicit: island %d has no member list", k);
+        }
+        if (!state_in_ok(in)) {
+            td_free(members);
+            return TD_ERR_INPUT;
+        }
+        c->islands[k] = island_create(w, members, (int)(m > 0 ? m : 0), c->ext_force, c->ext_torque);
+        c->island_count = k + 1;
+        td_free(members);
+        if (m < 0)
+            for (int i = 0; i < w->body_count; ++i) c->island_of[i] = w->bodies[i].kind == TD_BODY_FIXED ? -1 : 0;
+        td_status st = island_state_read(c->islands[k], w, in, err);
+        if (st != TD_OK) return st;
+    }
     return TD_OK;
 }

@@ -125,6 +125,10 @@ struct td_world {
     char critical_what[512];         /* which law or element gives it */
 
     struct td_implicit *implicit;    /* the implicit integrator's state (implicit.h), or NULL */
+    const uint8_t *island_mask;      /* per body: in the island the implicit integrator is stepping
+                                        (NULL: every body, the one-island case). The stages then
+                                        skip the contacts, elements and loads outside it, so an
+                                        island's substeps leave every other body as it was */
 
     struct td_particles *particles;  /* DEM soil, or NULL */
     bool particles_moved;            /* the DEM stage moved them already (dem_forces_and_move) */
@@ -143,6 +147,24 @@ static inline bool world_shapes_can_touch(const td_world *world, int a, int b)
     if (world->bodies[sa->body].kind != TD_BODY_DYNAMIC && world->bodies[sb->body].kind != TD_BODY_DYNAMIC)
         return false;
     return (sa->geom.category & sb->geom.mask) != 0 && (sb->geom.category & sa->geom.mask) != 0;
+}
+
+/* Whether body b takes part in the island being stepped (world->island_mask). Fixed bodies are in
+   none: each island adds only its own share of their loads, and implicit.c sums them at the end. */
+static inline bool world_body_in_island(const td_world *world, int b)
+{
+    return !world->island_mask || (b >= 0 && world->island_mask[b]);
+}
+
+/* Whether a contact or element between bodies a and b belongs to the island being stepped: every
+   side that moves in it, and at least one. (A pair between two islands belongs to neither: it
+   joins them at the next step; implicit.c counts it.) */
+static inline bool world_pair_in_island(const td_world *world, int a, int b)
+{
+    if (!world->island_mask) return true;
+    bool ia = a >= 0 && world->island_mask[a], ib = b >= 0 && world->island_mask[b];
+    bool fa = a < 0 || world->bodies[a].kind == TD_BODY_FIXED, fb = b < 0 || world->bodies[b].kind == TD_BODY_FIXED;
+    return (ia || ib) && (ia || fa) && (ib || fb);
 }
 
 #endif
