@@ -206,6 +206,21 @@ static void test_resume_across_a_pattern_shrink_is_bit_identical(void **state)
     assert_true(before == 0.0 && after >= 1.0);
 }
 
+/* islands stepped apart: each island's integrator comes back from the checkpoint, and two islands
+   that merge after it (c reaches d at ~0.225 s) merge alike after the resume */
+static void test_resume_with_islands_is_bit_identical(void **state)
+{
+    (void)state;
+    resume_matches("tests/ckpt/islands.json", "", "islands");
+    double islands = summary_result("islands_b", "integrator_islands");
+    print_message("islands: at most %.0f at once\n", islands);
+    assert_true(islands >= 3.0);
+    /* d (series.csv's 5th column, its x speed) was pushed after the checkpoint, not before */
+    assert_int_equal(shf("awk -F, 'NR > 1 && $1 <= 0.2 && ($5 > 1e-6 || $5 < -1e-6) { bad = 1 } NR > 1 && $5 > 0.1 { moved = 1 } "
+                         "END { exit !(moved && !bad) }' '%s/islands_b/series.csv'", scratch),
+                     0);
+}
+
 /* a soil bin: grains with Verlet lists and tangential histories, walls, a box as a body wall */
 static void test_resume_dem_is_bit_identical(void **state)
 {
@@ -348,6 +363,7 @@ int main(void)
         cmocka_unit_test(test_resume_dem_is_bit_identical),
         cmocka_unit_test(test_resume_soil_with_ruts_is_bit_identical),
         cmocka_unit_test(test_resume_across_a_pattern_shrink_is_bit_identical),
+        cmocka_unit_test(test_resume_with_islands_is_bit_identical),
         cmocka_unit_test(test_resume_explicit_with_overrides_is_bit_identical),
         cmocka_unit_test(test_resume_refuses_another_case),
         cmocka_unit_test(test_resume_refuses_another_build),

@@ -422,10 +422,18 @@ static void test_unrelated_bodies_do_not_change_a_trajectory(void **state)
         td_world *w = shoe_drop_make_with(TD_PENALTY_LIMIT_NONE, TD_OK, d);
         w->spec.implicit.error_tolerance = 1e-5;  /* the weeder's: substeps that follow each impact */
         td_error err = {0};
+        double load_gap = 0.0, load_max = 0.0;
         for (int i = 0; i < N; ++i) {
             assert_int_equal(world_step(w, &err), TD_OK);
             out[run][i] = w->state[1];
+            /* the floor carries what every island put on it: minus the shoes' contact forces */
+            td_vec3 sum = w->load[0].contact_force;
+            for (int k = 1; k <= d.shoes; ++k) sum = v3_add(sum, w->load[k].contact_force);
+            load_gap = fmax(load_gap, v3_len(sum));
+            load_max = fmax(load_max, v3_len(w->load[0].contact_force));
         }
+        assert_true(load_max > 10.0 * 0.864 * 9.81 * (d.shoes > 1 ? 1 : 0.1));  /* impacts: several weights */
+        assert_true(load_gap <= 1e-12 * load_max);
         st[run] = implicit_stats(w->implicit);
         world_destroy(w);
     }
@@ -459,6 +467,62 @@ static void test_unrelated_bodies_do_not_change_a_trajectory(void **state)
     world_destroy(w10);
 }
 
+/* Islands are joined by nearness (AABBs grown by what a body can travel in a step), so a contact
+   between two islands begins inside a step only when a body is flung further than its last speed
+   and acceleration said: sphere c (1 m/s) strikes b within the step and b crosses the 0.25 mm to a
+   before the step ends. That contact applies nothing in its step (it belongs to neither island),
+   is counted, and joins the islands at the next step, whose pair forces keep the momentum. */
+static void test_a_contact_begun_between_islands_waits_for_the_next_step(void **state)
+{
+    (void)state;
+    td_world_spec ws = td_world_spec_default();
+    ws.dt = 2e-3;
+    ws.gravity = v3_zero();
+    ws.integrator = TD_INTEGRATOR_IMPLICIT;
+    td_world *w = world_create(&ws);
+    td_material_spec steel = {"steel", {7850.0, 210e9, 0.3}};
+    int m = world_add_material(w, &steel);
+    td_penalty_params pp = {.k = 1e8, .e = 1, .c = 0.0, .d_ramp = 1e-4, .mu_d = 0.0, .v_s = 0.01, .v_d = 0.02, .max_depth = 5e-3,
+                            .rate_limit = TD_PENALTY_LIMIT_NONE};
+    td_contact_spec cs = {m, m, law_find("penalty"), &pp};
+    world_add_contact_law(w, &cs);
+    const double R = 0.025, x[3] = {0.0, 2 * R + 0.25e-3, 4 * R + 0.75e-3}, v[3] = {0.0, 0.0, -1.0};
+    double mass = 0.0;
+    for (int k = 0; k < 3; ++k) {
+        td_body_spec bs = td_body_spec_default();
+        snprintf(bs.name, sizeof bs.name, "%c", 'a' + k);
+        bs.compute_mass = true;
+        bs.position = v3(x[k], 0, 0);
+        bs.velocity = v3(v[k], 0, 0);
+        td_body_id id = world_add_body(w, &bs);
+        td_shape_spec sh = td_shape_spec_default(TD_SHAPE_SPHERE);
+        sh.material = m;
+        sh.u.sphere.radius = R;
+        world_add_shape(w, id, &sh);
+    }
+    td_error err = {0};
+    assert_int_equal(world_finalize(w, &err), TD_OK);
+    mass = w->bodies[0].mass;
+    assert_int_equal(world_step(w, &err), TD_OK);
+    td_implicit_stats st = implicit_stats(w->implicit);
+    double va1 = w->state[0].v.x;
+    for (int i = 0; i < 20; ++i) assert_int_equal(world_step(w, &err), TD_OK);
+    td_implicit_stats end = implicit_stats(w->implicit);
+    double p = 0.0, ke = 0.0;
+    for (int k = 0; k < 3; ++k) p += mass * w->state[k].v.x, ke += 0.5 * mass * w->state[k].v.x * w->state[k].v.x;
+    print_message("first step: %d islands, %lld late contact points, a at %.3g m/s; 20 steps on: a %.4f, b %.4f, c %.4f m/s, "
+                  "momentum %.3g of %.3g kg*m/s, kinetic energy %.4g of %.4g J\n",
+                  st.islands, (long long)st.late_contacts, va1, w->state[0].v.x, w->state[1].v.x, w->state[2].v.x, p,
+                  -mass, ke, 0.5 * mass);
+    assert_int_equal(st.islands, 2);
+    assert_true(st.late_contacts > 0);
+    assert_true(va1 == 0.0);  /* nothing reached a in the step the contact began in */
+    assert_true(end.late_contacts == st.late_contacts);  /* joined from the next step on */
+    assert_true(w->state[0].v.x < -0.5);                 /* and then a was pushed */
+    assert_close(p, -mass, 1e-9, 0);
+    world_destroy(w);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -469,6 +533,7 @@ int main(void)
         cmocka_unit_test(test_shoe_drop_with_paper_damping_is_stable_under_rate_limit),
         cmocka_unit_test(test_implicit_shoe_drop_rebound_converges_to_the_explicit_reference),
         cmocka_unit_test(test_unrelated_bodies_do_not_change_a_trajectory),
+        cmocka_unit_test(test_a_contact_begun_between_islands_waits_for_the_next_step),
         cmocka_unit_test(test_error_control_keeps_an_elastic_impact_elastic_at_a_coarse_step),
     };
     return cmocka_run_group_tests_name("world_contact", tests, NULL, NULL);

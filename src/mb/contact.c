@@ -180,7 +180,7 @@ static void contact_apply_forces(td_world *w)
         const td_contact *c = &w->contacts[i];
         int ba = w->shapes[c->geo.shape_a].body, bb = w->shapes[c->geo.shape_b].body;
         if (!world_pair_in_island(w, ba, bb)) continue;
-        contact_load_sides(w, c, world_body_in_island(w, ba) ? ba : -1, world_body_in_island(w, bb) ? bb : -1);
+        contact_load_sides(w, c, world_body_takes_loads(w, ba) ? ba : -1, world_body_takes_loads(w, bb) ? bb : -1);
     }
 }
 

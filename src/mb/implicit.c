@@ -114,6 +114,7 @@ struct im_island {
     int pair_capacity;
     int contact_capacity;
     const td_vec3 *ext_force, *ext_torque;  /* per body: loads held over the step (DEM grains; td_implicit's) */
+    const td_body_load *fixed_load;  /* per body: the fixed bodies' loads from the islands stepped before (td_implicit's) */
     soil_lin *soil_lin;         /* per body (with a terrain) */
     bool has_soil_base;         /* soil_lin holds an evaluation */
 
@@ -179,6 +180,7 @@ struct td_implicit {
     body_key *keys;             /* per body: scratch for the sweep */
     td_vec3 *ext_force, *ext_torque;  /* per body: loads held over the step (DEM grains) */
     td_body_load *load0;        /* per body: scratch for the grains' share of the loads */
+    td_body_load *fixed_load;   /* per body: a fixed body's loads from the islands stepped so far */
     td_vec3 *v0, *w0;           /* per body: velocities at the step's start (sensor accelerations) */
     int64_t history_step;       /* world->step at which the contact set is this world's */
     bool has_history;
@@ -189,7 +191,7 @@ struct td_implicit {
 
 /* members: the island's bodies ascending (NULL: every body of the world) */
 static im_island *island_create(const td_world *w, const int32_t *members, int member_count, const td_vec3 *ext_force,
-                                const td_vec3 *ext_torque)
+                                const td_vec3 *ext_torque, const td_body_load *fixed_load)
 {
     im_island *im = td_calloc(1, sizeof *im);
     int n = w->body_count;
@@ -216,6 +218,7 @@ static im_island *island_create(const td_world *w, const int32_t *members, int m
     im->prev = td_calloc(nb, sizeof *im->prev);  /* zeroed: checkpoints write it whole */
     im->ext_force = ext_force;
     im->ext_torque = ext_torque;
+    im->fixed_load = fixed_load;
     im->soil_lin = td_calloc(nb, sizeof *im->soil_lin);  /* zeroed: checkpoints write it whole */
     im->xhat = td_alloc(nd * sizeof *im->xhat);
     im->phihat = td_alloc(nd * sizeof *im->phihat);
@@ -610,6 +613,10 @@ static bool evaluate(td_world *w, im_island *im, double t1, double h, double hb,
 {
     bool soil_fresh = true;
     body_clear_loads(w);
+    /* several islands: a fixed body carries what the islands before left on it, plus this one's */
+    if (w->island_mask)
+        for (int i = 0; i < w->body_count; ++i)
+            if (w->bodies[i].kind == TD_BODY_FIXED) w->load[i] = im->fixed_load[i];
     for (int e = 0; e < w->element_count; ++e)
         memcpy(w->elements[e].state, im->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, sizeof w->elements[e].state);
     double t0 = td_wall_time();
@@ -1156,6 +1163,7 @@ td_implicit *implicit_create(const td_world *w)
     c->ext_force = td_calloc(nb, sizeof *c->ext_force);
     c->ext_torque = td_calloc(nb, sizeof *c->ext_torque);
     c->load0 = td_alloc(nb * sizeof *c->load0);
+    c->fixed_load = td_calloc(nb, sizeof *c->fixed_load);
     c->v0 = td_alloc(nb * sizeof *c->v0);
     c->w0 = td_alloc(nb * sizeof *c->w0);
     return c;
@@ -1183,6 +1191,7 @@ void implicit_destroy(td_implicit *c)
     td_free(c->ext_force);
     td_free(c->ext_torque);
     td_free(c->load0);
+    td_free(c->fixed_load);
     td_free(c->v0);
     td_free(c->w0);
     td_free(c);
@@ -1244,7 +1253,8 @@ static int body_key_cmp(const void *pa, const void *pb)
 }
 
 /* Joins the moving bodies that may touch within the step: their AABBs grown by twice what they
-   can travel in it (speed, turning at the AABB's half diagonal, the gravity's drop) and 0.1 mm.
+   can travel in it (speed, turning at the AABB's half diagonal, the last step's acceleration and
+   gravity; a prescribed body's speed at the step's end too) and 0.1 mm.
    A contact that still begins between two islands inside the step belongs to neither there and
    joins them at the next step (counted: late_contacts). Returns false when a body has a shape
    without a bounded AABB (a moving half-space): then everything is one island. */
@@ -1275,7 +1285,15 @@ static bool join_near(td_implicit *c, const td_world *w)
             continue;
         }
         double half = 0.5 * v3_len(v3_sub(c->hi[i], c->lo[i]));
-        double reach = 2.0 * H * (v3_len(w->state[i].v) + v3_len(w->state[i].w) * half) + 2.0 * g * H * H + 1e-4;
+        double v = v3_len(w->state[i].v), om = v3_len(w->state[i].w), acc = v3_len(w->load[i].accel) + g;
+        const td_body *b = &w->bodies[i];
+        if (b->kind == TD_BODY_PRESCRIBED) {  /* its speed at the step's end is known */
+            const td_motion_spec *m = &b->motion;
+            double t1 = w->time + H;
+            if (m->has_linear) v = td_fmax(v, fabs(td_step(t1, m->v_t0, m->v_v0, m->v_t1, m->v_v1)) * v3_len(m->direction));
+            if (m->has_angular) om = td_fmax(om, fabs(td_step(t1, m->w_t0, m->w_v0, m->w_t1, m->w_v1)) * v3_len(m->axis));
+        }
+        double reach = 2.0 * H * (v + om * half) + 2.0 * acc * H * H + 1e-4;
         if (!(reach < INFINITY)) return false;
         c->lo[i] = v3_sub(c->lo[i], v3(reach, reach, reach));
         c->hi[i] = v3_add(c->hi[i], v3(reach, reach, reach));
@@ -1331,7 +1349,7 @@ static void islands_make(td_implicit *c, const td_world *w)
         }
         islands_clear(c);
         TD_RESERVE(c->islands, c->island_capacity, 1);
-        c->islands[0] = island_create(w, NULL, 0, c->ext_force, c->ext_torque);
+        c->islands[0] = island_create(w, NULL, 0, c->ext_force, c->ext_torque, c->fixed_load);
         c->island_count = 1;
         for (int i = 0; i < nb; ++i) c->island_of[i] = c->parent[i] >= 0 ? 0 : -1;
         if (c->retired.islands < 1) c->retired.islands = 1;
@@ -1359,7 +1377,7 @@ static void islands_make(td_implicit *c, const td_world *w)
             next[k] = c->islands[old];
             reused[old] = true;
         } else {
-            next[k] = island_create(w, c->members, m, c->ext_force, c->ext_torque);
+            next[k] = island_create(w, c->members, m, c->ext_force, c->ext_torque, c->fixed_load);
         }
     }
     for (int k = 0; k < c->island_count; ++k)
@@ -1377,21 +1395,10 @@ static void islands_make(td_implicit *c, const td_world *w)
     if (count > c->retired.islands) c->retired.islands = count;
 }
 
-/* After the islands of a step: the contacts between two islands (begun inside the step; they
-   applied nothing, and join their islands at the next step) and the fixed bodies' loads, which
-   each island left to the others: summed here from every element's and contact's last output,
-   in the stages' order. */
+/* After the islands of a step: the contacts between two islands (begun inside the step) applied
+   nothing; they join their islands at the next step. */
 static void islands_finish(td_implicit *c, td_world *w)
 {
-    for (int i = 0; i < w->body_count; ++i)
-        if (w->bodies[i].kind == TD_BODY_FIXED) {
-            w->load[i].force = w->load[i].torque = w->load[i].contact_force = v3_zero();
-        }
-    for (int e = 0; e < w->element_count; ++e) {
-        int a = w->elements[e].a, b = w->elements[e].b;
-        bool fa = a >= 0 && w->bodies[a].kind == TD_BODY_FIXED, fb = b >= 0 && w->bodies[b].kind == TD_BODY_FIXED;
-        if (fa || fb) element_load_sides(w, e, fa ? a : -1, fb ? b : -1);
-    }
     for (int k = 0; k < w->contact_count; ++k) {
         td_contact *ct = &w->contacts[k];
         int a = w->shapes[ct->geo.shape_a].body, b = w->shapes[ct->geo.shape_b].body;
@@ -1399,10 +1406,7 @@ static void islands_finish(td_implicit *c, td_world *w)
         if (ia >= 0 && ib >= 0 && ia != ib) {
             memset(&ct->out, 0, sizeof ct->out);
             c->retired.late_contacts++;
-            continue;
         }
-        bool fa = a >= 0 && w->bodies[a].kind == TD_BODY_FIXED, fb = b >= 0 && w->bodies[b].kind == TD_BODY_FIXED;
-        if (fa || fb) contact_load_sides(w, ct, fa ? a : -1, fb ? b : -1);
     }
 }
 
@@ -1443,6 +1447,9 @@ td_status implicit_step(td_world *w, td_implicit *c, td_error *err)
     islands_make(c, w);
     const bool several = c->island_count > 1;
     td_status st = TD_OK;
+    if (several)  /* the grains' loads on a fixed body first (one island adds them to all bodies) */
+        for (int i = 0; i < w->body_count; ++i)
+            c->fixed_load[i] = (td_body_load){.force = c->ext_force[i], .torque = c->ext_torque[i]};
     for (int k = 0; k < c->island_count && st == TD_OK; ++k) {
         im_island *im = c->islands[k];
         if (several) {
@@ -1452,6 +1459,10 @@ td_status implicit_step(td_world *w, td_implicit *c, td_error *err)
         }
         w->time = t_begin;
         st = island_step(w, im, err);
+        /* the fixed bodies' loads as the island's accepted state left them (its last evaluation) */
+        if (several)
+            for (int i = 0; i < w->body_count; ++i)
+                if (w->bodies[i].kind == TD_BODY_FIXED) c->fixed_load[i] = w->load[i];
     }
     w->island_mask = NULL;
     if (several) islands_finish(c, w);
@@ -1636,7 +1647,7 @@ td_status implicit_state_read(td_implicit *c, const td_world *w, td_state_in *in
             td_free(members);
             return TD_ERR_INPUT;
         }
-        c->islands[k] = island_create(w, members, (int)(m > 0 ? m : 0), c->ext_force, c->ext_torque);
+        c->islands[k] = island_create(w, members, (int)(m > 0 ? m : 0), c->ext_force, c->ext_torque, c->fixed_load);
         c->island_count = k + 1;
         td_free(members);
         if (m < 0)

@@ -150,10 +150,17 @@ static inline bool world_shapes_can_touch(const td_world *world, int a, int b)
 }
 
 /* Whether body b takes part in the island being stepped (world->island_mask). Fixed bodies are in
-   none: each island adds only its own share of their loads, and implicit.c sums them at the end. */
+   none (they join nothing). */
 static inline bool world_body_in_island(const td_world *world, int b)
 {
     return !world->island_mask || (b >= 0 && world->island_mask[b]);
+}
+
+/* Whether the island being stepped puts its loads on body b: its own bodies, and the fixed ones,
+   which carry every island's share (implicit.c hands each island what the ones before left). */
+static inline bool world_body_takes_loads(const td_world *world, int b)
+{
+    return !world->island_mask || (b >= 0 && (world->island_mask[b] || world->bodies[b].kind == TD_BODY_FIXED));
 }
 
 /* Whether a contact or element between bodies a and b belongs to the island being stepped: every
