@@ -442,7 +442,7 @@ static void test_unrelated_bodies_do_not_change_a_trajectory(void **state)
     assert_int_equal(st[0].islands, 1);
     assert_int_equal(st[1].islands, 10);
     assert_int_equal(st[2].islands, 1);
-    assert_int_equal(st[1].late_contacts, 0);
+    assert_int_equal(st[1].island_merges, 0);
     assert_true(crowd[N - 1].x.z < 0.1);  /* it fell and rebounded */
     assert_memory_equal(alone, crowd, sizeof alone);
     /* the check can fail: the same ten shoes in one island (tethered by springs that pull with no
@@ -469,16 +469,18 @@ static void test_unrelated_bodies_do_not_change_a_trajectory(void **state)
 
 /* Islands are joined by nearness (AABBs grown by what a body can travel in a step), so a contact
    between two islands begins inside a step only when a body is flung further than its last speed
-   and acceleration said: sphere c (1 m/s) strikes b within the step and b crosses the 0.25 mm to a
-   before the step ends. That contact applies nothing in its step (it belongs to neither island),
-   is counted, and joins the islands at the next step, whose pair forces keep the momentum. */
-static void test_a_contact_begun_between_islands_waits_for_the_next_step(void **state)
+   and acceleration said: here sphere c (1 m/s) strikes b inside the first step, and b crosses the
+   0.25 mm to a before the step ends. The two islands were one all along: they are merged and
+   their step redone as one from its start, so the impact on a is resolved like any other (the
+   same three spheres tethered into one island by a spring of no stiffness give the same speeds),
+   and the elastic collisions keep momentum and energy. */
+static double cradle(bool tether, td_implicit_stats *first, td_implicit_stats *end, double v_out[3], double *ke)
 {
-    (void)state;
     td_world_spec ws = td_world_spec_default();
     ws.dt = 2e-3;
     ws.gravity = v3_zero();
     ws.integrator = TD_INTEGRATOR_IMPLICIT;
+    ws.implicit.error_tolerance = 1e-5;
     td_world *w = world_create(&ws);
     td_material_spec steel = {"steel", {7850.0, 210e9, 0.3}};
     int m = world_add_material(w, &steel);
@@ -487,40 +489,63 @@ static void test_a_contact_begun_between_islands_waits_for_the_next_step(void **
     td_contact_spec cs = {m, m, law_find("penalty"), &pp};
     world_add_contact_law(w, &cs);
     const double R = 0.025, x[3] = {0.0, 2 * R + 0.25e-3, 4 * R + 0.75e-3}, v[3] = {0.0, 0.0, -1.0};
-    double mass = 0.0;
+    td_body_id ids[3];
     for (int k = 0; k < 3; ++k) {
         td_body_spec bs = td_body_spec_default();
         snprintf(bs.name, sizeof bs.name, "%c", 'a' + k);
         bs.compute_mass = true;
         bs.position = v3(x[k], 0, 0);
         bs.velocity = v3(v[k], 0, 0);
-        td_body_id id = world_add_body(w, &bs);
+        ids[k] = world_add_body(w, &bs);
         td_shape_spec sh = td_shape_spec_default(TD_SHAPE_SPHERE);
         sh.material = m;
         sh.u.sphere.radius = R;
-        world_add_shape(w, id, &sh);
+        world_add_shape(w, ids[k], &sh);
+    }
+    if (tether) {
+        static td_spring_params none = {0.0, 0.0, 0.0};
+        td_element_spec e;
+        memset(&e, 0, sizeof e);
+        snprintf(e.name, sizeof e.name, "tether");
+        e.kind = element_find("spring");
+        e.a = ids[0], e.b = ids[1];
+        e.axis_a = e.axis_b = v3(1, 0, 0);
+        e.params = &none;
+        world_add_element(w, &e);
     }
     td_error err = {0};
     assert_int_equal(world_finalize(w, &err), TD_OK);
-    mass = w->bodies[0].mass;
+    double mass = w->bodies[0].mass;
     assert_int_equal(world_step(w, &err), TD_OK);
-    td_implicit_stats st = implicit_stats(w->implicit);
-    double va1 = w->state[0].v.x;
+    *first = implicit_stats(w->implicit);
     for (int i = 0; i < 20; ++i) assert_int_equal(world_step(w, &err), TD_OK);
-    td_implicit_stats end = implicit_stats(w->implicit);
-    double p = 0.0, ke = 0.0;
-    for (int k = 0; k < 3; ++k) p += mass * w->state[k].v.x, ke += 0.5 * mass * w->state[k].v.x * w->state[k].v.x;
-    print_message("first step: %d islands, %lld late contact points, a at %.3g m/s; 20 steps on: a %.4f, b %.4f, c %.4f m/s, "
-                  "momentum %.3g of %.3g kg*m/s, kinetic energy %.4g of %.4g J\n",
-                  st.islands, (long long)st.late_contacts, va1, w->state[0].v.x, w->state[1].v.x, w->state[2].v.x, p,
-                  -mass, ke, 0.5 * mass);
-    assert_int_equal(st.islands, 2);
-    assert_true(st.late_contacts > 0);
-    assert_true(va1 == 0.0);  /* nothing reached a in the step the contact began in */
-    assert_true(end.late_contacts == st.late_contacts);  /* joined from the next step on */
-    assert_true(w->state[0].v.x < -0.5);                 /* and then a was pushed */
-    assert_close(p, -mass, 1e-9, 0);
+    *end = implicit_stats(w->implicit);
+    *ke = 0.0;
+    for (int k = 0; k < 3; ++k) v_out[k] = w->state[k].v.x, *ke += 0.5 * mass * v_out[k] * v_out[k];
     world_destroy(w);
+    return mass;
+}
+
+static void test_a_contact_begun_between_islands_merges_them(void **state)
+{
+    (void)state;
+    td_implicit_stats first, end, one_first, one_end;
+    double v[3], v1[3], ke, ke1;
+    double mass = cradle(false, &first, &end, v, &ke);
+    (void)cradle(true, &one_first, &one_end, v1, &ke1);
+    double p = mass * (v[0] + v[1] + v[2]);
+    print_message("first step: %d islands, %lld merge(s); 40 ms on: a %.5f, b %.5f, c %.5f m/s, momentum %.6g of %.6g "
+                  "kg*m/s, kinetic energy %.6g of %.6g J; one island all along: a %.5f, b %.5f, c %.5f m/s\n",
+                  first.islands, (long long)first.island_merges, v[0], v[1], v[2], p, -mass, ke, 0.5 * mass, v1[0], v1[1],
+                  v1[2]);
+    assert_int_equal(first.islands, 2);
+    assert_int_equal(first.island_merges, 1);
+    assert_int_equal(end.island_merges, 1);  /* one island from then on */
+    assert_int_equal(one_first.islands, 1);
+    assert_close(p, -mass, 1e-9, 0);
+    assert_close(ke, 0.5 * mass, 0.01, 0);  /* elastic: no energy made by a contact found late */
+    assert_true(v[0] < -0.9);               /* the cradle: a leaves with c's speed */
+    for (int k = 0; k < 3; ++k) assert_close(v[k], v1[k], 0, 0.01);
 }
 
 int main(void)
@@ -533,7 +558,7 @@ int main(void)
         cmocka_unit_test(test_shoe_drop_with_paper_damping_is_stable_under_rate_limit),
         cmocka_unit_test(test_implicit_shoe_drop_rebound_converges_to_the_explicit_reference),
         cmocka_unit_test(test_unrelated_bodies_do_not_change_a_trajectory),
-        cmocka_unit_test(test_a_contact_begun_between_islands_waits_for_the_next_step),
+        cmocka_unit_test(test_a_contact_begun_between_islands_merges_them),
         cmocka_unit_test(test_error_control_keeps_an_elastic_impact_elastic_at_a_coarse_step),
     };
     return cmocka_run_group_tests_name("world_contact", tests, NULL, NULL);

@@ -501,8 +501,8 @@ td_status run_case(const td_run_options *opt, td_run_result *result, td_error *e
             values[value_count++] = (td_summary_value){"integrator_jacobians", "1", (double)ir.jacobians};
             values[value_count++] = (td_summary_value){"integrator_pattern_shrinks", "1", (double)ir.pattern_shrinks};
             values[value_count++] = (td_summary_value){"integrator_islands", "1", (double)ir.islands};
-            if (ir.late_contacts > 0)
-                values[value_count++] = (td_summary_value){"integrator_late_contacts", "1", (double)ir.late_contacts};
+            if (ir.island_merges > 0)
+                values[value_count++] = (td_summary_value){"integrator_island_merges", "1", (double)ir.island_merges};
             values[value_count++] = (td_summary_value){"integrator_smallest_substep", "s", ir.smallest_substep};
             values[value_count++] = (td_summary_value){"integrator_max_correction", "m/s", ir.max_correction};
             values[value_count++] = (td_summary_value){"integrator_tolerance", "m/s", ir.tolerance};

@@ -38,7 +38,7 @@ void body_clear_loads(td_world *world)
 {
     td_vec3 g = world->spec.gravity;
     for (int i = 0; i < world->body_count; ++i) {
-        if (!world_body_in_island(world, i)) continue;
+        if (!world_body_takes_loads(world, i)) continue;
         td_body_load *l = &world->load[i];
         l->force = world->bodies[i].kind == TD_BODY_DYNAMIC ? v3_scale(g, world->bodies[i].mass) : v3_zero();
         l->torque = v3_zero();

@@ -75,14 +75,18 @@ void contact_update(td_world *w, int count)
         else
             memset(c->history, 0, sizeof c->history);
     }
-    /* swap buffers */
+    contact_swap(w, n);
+}
+
+void contact_swap(td_world *w, int count)
+{
     td_contact *t = w->contacts;
     int tc = w->contact_capacity;
     w->contacts = w->contacts_next;
     w->contact_capacity = w->contact_next_capacity;
     w->contacts_next = t;
     w->contact_next_capacity = tc;
-    w->contact_count = n;
+    w->contact_count = count;
 }
 
 /* 1 / (sum over both bodies of 1/m + (r x u) . I^-1 (r x u)): the mass that a unit force along u

@@ -7,6 +7,8 @@
 /* Turns this step's sorted points (world->found[0..count)) into world->contacts, carrying the
    history of every point whose key (shape_a, shape_b, feature) was in contact last step. */
 void contact_update(td_world *world, int count);
+/* Makes world->contacts_next[0..count) the contact set (the old one becomes the spare buffer). */
+void contact_swap(td_world *world, int count);
 /* Evaluates the contact laws (one batch per material pair) and applies the forces (explicit
    integrator: at the points and depths collide found at this state). */
 void contact_apply(td_world *world);

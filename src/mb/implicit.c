@@ -114,7 +114,8 @@ struct im_island {
     int pair_capacity;
     int contact_capacity;
     const td_vec3 *ext_force, *ext_torque;  /* per body: loads held over the step (DEM grains; td_implicit's) */
-    const td_body_load *fixed_load;  /* per body: the fixed bodies' loads from the islands stepped before (td_implicit's) */
+    td_body_load *fixed_share;  /* per fixed body (td_implicit's fixed list): this island's loads on it
+                                   at its accepted state, when there are several islands */
     soil_lin *soil_lin;         /* per body (with a terrain) */
     bool has_soil_base;         /* soil_lin holds an evaluation */
 
@@ -180,7 +181,14 @@ struct td_implicit {
     body_key *keys;             /* per body: scratch for the sweep */
     td_vec3 *ext_force, *ext_torque;  /* per body: loads held over the step (DEM grains) */
     td_body_load *load0;        /* per body: scratch for the grains' share of the loads */
-    td_body_load *fixed_load;   /* per body: a fixed body's loads from the islands stepped so far */
+    int32_t *fixed_list;        /* the fixed bodies */
+    int fixed_count;
+    td_body_state *state0;      /* per body: the state at the step's start (an island redone) */
+    double *elem_state0;        /* per element: its state at the step's start */
+    td_contact *contacts0;      /* the contact set at the step's start */
+    int contacts0_count, contacts0_capacity;
+    bool *done;                 /* per island: stepped this step */
+    int done_capacity;
     td_vec3 *v0, *w0;           /* per body: velocities at the step's start (sensor accelerations) */
     int64_t history_step;       /* world->step at which the contact set is this world's */
     bool has_history;
@@ -191,7 +199,7 @@ struct td_implicit {
 
 /* members: the island's bodies ascending (NULL: every body of the world) */
 static im_island *island_create(const td_world *w, const int32_t *members, int member_count, const td_vec3 *ext_force,
-                                const td_vec3 *ext_torque, const td_body_load *fixed_load)
+                                const td_vec3 *ext_torque, int fixed_count)
 {
     im_island *im = td_calloc(1, sizeof *im);
     int n = w->body_count;
@@ -218,7 +226,7 @@ static im_island *island_create(const td_world *w, const int32_t *members, int m
     im->prev = td_calloc(nb, sizeof *im->prev);  /* zeroed: checkpoints write it whole */
     im->ext_force = ext_force;
     im->ext_torque = ext_torque;
-    im->fixed_load = fixed_load;
+    im->fixed_share = td_calloc((size_t)(fixed_count > 0 ? fixed_count : 1), sizeof *im->fixed_share);
     im->soil_lin = td_calloc(nb, sizeof *im->soil_lin);  /* zeroed: checkpoints write it whole */
     im->xhat = td_alloc(nd * sizeof *im->xhat);
     im->phihat = td_alloc(nd * sizeof *im->phihat);
@@ -244,6 +252,7 @@ static void island_destroy(im_island *im)
 {
     if (!im) return;
     td_free(im->members);
+    td_free(im->fixed_share);
     td_free(im->block_of);
     td_free(im->body_of);
     td_free(im->r_gyr);
@@ -613,10 +622,6 @@ static bool evaluate(td_world *w, im_island *im, double t1, double h, double hb,
 {
     bool soil_fresh = true;
     body_clear_loads(w);
-    /* several islands: a fixed body carries what the islands before left on it, plus this one's */
-    if (w->island_mask)
-        for (int i = 0; i < w->body_count; ++i)
-            if (w->bodies[i].kind == TD_BODY_FIXED) w->load[i] = im->fixed_load[i];
     for (int e = 0; e < w->element_count; ++e)
         memcpy(w->elements[e].state, im->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, sizeof w->elements[e].state);
     double t0 = td_wall_time();
@@ -1163,7 +1168,10 @@ td_implicit *implicit_create(const td_world *w)
     c->ext_force = td_calloc(nb, sizeof *c->ext_force);
     c->ext_torque = td_calloc(nb, sizeof *c->ext_torque);
     c->load0 = td_alloc(nb * sizeof *c->load0);
-    c->fixed_load = td_calloc(nb, sizeof *c->fixed_load);
+    c->fixed_list = td_alloc(nb * sizeof *c->fixed_list);
+    for (int i = 0; i < w->body_count; ++i)
+        if (w->bodies[i].kind == TD_BODY_FIXED) c->fixed_list[c->fixed_count++] = i;
+    c->state0 = td_alloc(nb * sizeof *c->state0);
     c->v0 = td_alloc(nb * sizeof *c->v0);
     c->w0 = td_alloc(nb * sizeof *c->w0);
     return c;
@@ -1191,7 +1199,11 @@ void implicit_destroy(td_implicit *c)
     td_free(c->ext_force);
     td_free(c->ext_torque);
     td_free(c->load0);
-    td_free(c->fixed_load);
+    td_free(c->fixed_list);
+    td_free(c->state0);
+    td_free(c->elem_state0);
+    td_free(c->contacts0);
+    td_free(c->done);
     td_free(c->v0);
     td_free(c->w0);
     td_free(c);
@@ -1208,7 +1220,7 @@ static void stats_add(td_implicit_stats *s, const td_implicit_stats *a)
     s->analyses += a->analyses;
     s->soil_evaluations += a->soil_evaluations;
     s->pattern_shrinks += a->pattern_shrinks;
-    s->late_contacts += a->late_contacts;
+    s->island_merges += a->island_merges;
     if (a->smallest_level > s->smallest_level) s->smallest_level = a->smallest_level;
     if (a->islands > s->islands) s->islands = a->islands;
     s->max_correction = td_fmax(s->max_correction, a->max_correction);
@@ -1255,8 +1267,8 @@ static int body_key_cmp(const void *pa, const void *pb)
 /* Joins the moving bodies that may touch within the step: their AABBs grown by twice what they
    can travel in it (speed, turning at the AABB's half diagonal, the last step's acceleration and
    gravity; a prescribed body's speed at the step's end too) and 0.1 mm.
-   A contact that still begins between two islands inside the step belongs to neither there and
-   joins them at the next step (counted: late_contacts). Returns false when a body has a shape
+   A contact that still begins between two islands inside the step merges them, and the step is
+   redone for the merged island (implicit_step; counted: island_merges). Returns false when a body has a shape
    without a bounded AABB (a moving half-space): then everything is one island. */
 static bool join_near(td_implicit *c, const td_world *w)
 {
@@ -1349,7 +1361,7 @@ static void islands_make(td_implicit *c, const td_world *w)
         }
         islands_clear(c);
         TD_RESERVE(c->islands, c->island_capacity, 1);
-        c->islands[0] = island_create(w, NULL, 0, c->ext_force, c->ext_torque, c->fixed_load);
+        c->islands[0] = island_create(w, NULL, 0, c->ext_force, c->ext_torque, c->fixed_count);
         c->island_count = 1;
         for (int i = 0; i < nb; ++i) c->island_of[i] = c->parent[i] >= 0 ? 0 : -1;
         if (c->retired.islands < 1) c->retired.islands = 1;
@@ -1377,7 +1389,7 @@ static void islands_make(td_implicit *c, const td_world *w)
             next[k] = c->islands[old];
             reused[old] = true;
         } else {
-            next[k] = island_create(w, c->members, m, c->ext_force, c->ext_torque, c->fixed_load);
+            next[k] = island_create(w, c->members, m, c->ext_force, c->ext_torque, c->fixed_count);
         }
     }
     for (int k = 0; k < c->island_count; ++k)
@@ -1395,19 +1407,72 @@ static void islands_make(td_implicit *c, const td_world *w)
     if (count > c->retired.islands) c->retired.islands = count;
 }
 
-/* After the islands of a step: the contacts between two islands (begun inside the step) applied
-   nothing; they join their islands at the next step. */
-static void islands_finish(td_implicit *c, td_world *w)
+static int contact_key_cmp(const td_contact *a, const td_contact *b)
 {
-    for (int k = 0; k < w->contact_count; ++k) {
-        td_contact *ct = &w->contacts[k];
-        int a = w->shapes[ct->geo.shape_a].body, b = w->shapes[ct->geo.shape_b].body;
-        int ia = a >= 0 ? c->island_of[a] : -1, ib = b >= 0 ? c->island_of[b] : -1;
-        if (ia >= 0 && ib >= 0 && ia != ib) {
-            memset(&ct->out, 0, sizeof ct->out);
-            c->retired.late_contacts++;
+    if (a->geo.shape_a != b->geo.shape_a) return a->geo.shape_a < b->geo.shape_a ? -1 : 1;
+    if (a->geo.shape_b != b->geo.shape_b) return a->geo.shape_b < b->geo.shape_b ? -1 : 1;
+    return a->geo.feature < b->geo.feature ? -1 : (a->geo.feature > b->geo.feature);
+}
+
+static bool contact_touches(const td_implicit *c, const td_world *w, const td_contact *ct, const bool *merge)
+{
+    int a = w->shapes[ct->geo.shape_a].body, b = w->shapes[ct->geo.shape_b].body;
+    return (a >= 0 && c->island_of[a] >= 0 && merge[c->island_of[a]]) || (b >= 0 && c->island_of[b] >= 0 && merge[c->island_of[b]]);
+}
+
+/* The islands flagged in merge (stepped this step or not) become one island, put back at the
+   step's start: their bodies' states, their elements' states and their contacts as the step
+   began; the others' stepped state stays. The new island starts afresh (backward Euler, no kept
+   factorisation), at the place of the first of them. */
+static void islands_merge(td_implicit *c, td_world *w, bool *merge)
+{
+    int nb = w->body_count, m = 0;
+    for (int i = 0; i < nb; ++i)
+        if (c->island_of[i] >= 0 && merge[c->island_of[i]]) {
+            w->state[i] = c->state0[i];
+            c->members[m++] = i;
         }
+    for (int e = 0; e < w->element_count; ++e) {
+        int a = w->elements[e].a, b = w->elements[e].b;
+        if ((a >= 0 && c->island_of[a] >= 0 && merge[c->island_of[a]]) || (b >= 0 && c->island_of[b] >= 0 && merge[c->island_of[b]]))
+            memcpy(w->elements[e].state, c->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, sizeof w->elements[e].state);
     }
+    /* the contact set: the others' as they are now, the merged islands' as the step began (the
+       contact that began between them is found again inside the redone step), in key order */
+    TD_RESERVE(w->contacts_next, w->contact_next_capacity, w->contact_count + c->contacts0_count);
+    int n = 0, i = 0, j = 0;
+    for (;;) {
+        while (i < w->contact_count && contact_touches(c, w, &w->contacts[i], merge)) ++i;
+        while (j < c->contacts0_count && !contact_touches(c, w, &c->contacts0[j], merge)) ++j;
+        if (i >= w->contact_count && j >= c->contacts0_count) break;
+        if (j >= c->contacts0_count || (i < w->contact_count && contact_key_cmp(&w->contacts[i], &c->contacts0[j]) < 0))
+            w->contacts_next[n++] = w->contacts[i++];
+        else
+            w->contacts_next[n++] = c->contacts0[j++];
+    }
+    contact_swap(w, n);
+    /* the island list: the merged ones out, the new one at the first one's place */
+    int first = -1, count = 0;
+    for (int k = 0; k < c->island_count; ++k) {
+        if (merge[k]) {
+            td_implicit_stats st = island_stats(c->islands[k]);
+            stats_add(&c->retired, &st);
+            island_destroy(c->islands[k]);
+            if (first >= 0) continue;
+            first = count;
+            c->islands[count] = island_create(w, c->members, m, c->ext_force, c->ext_torque, c->fixed_count);
+            c->done[count++] = false;
+            continue;
+        }
+        c->islands[count] = c->islands[k];
+        c->done[count++] = c->done[k];
+    }
+    c->island_count = count;
+    for (int k = 0; k < count; ++k) {
+        const im_island *im = c->islands[k];
+        for (int q = 0; q < im->member_count; ++q) c->island_of[im->members[q]] = k;
+    }
+    c->retired.island_merges++;
 }
 
 td_status implicit_step(td_world *w, td_implicit *c, td_error *err)
@@ -1447,10 +1512,24 @@ td_status implicit_step(td_world *w, td_implicit *c, td_error *err)
     islands_make(c, w);
     const bool several = c->island_count > 1;
     td_status st = TD_OK;
-    if (several)  /* the grains' loads on a fixed body first (one island adds them to all bodies) */
-        for (int i = 0; i < w->body_count; ++i)
-            c->fixed_load[i] = (td_body_load){.force = c->ext_force[i], .torque = c->ext_torque[i]};
-    for (int k = 0; k < c->island_count && st == TD_OK; ++k) {
+    if (several) {
+        /* what an island redone after a merge starts from again */
+        memcpy(c->state0, w->state, (size_t)w->body_count * sizeof *c->state0);
+        int ne = w->element_count;
+        c->elem_state0 = td_realloc(c->elem_state0, (size_t)(ne > 0 ? ne : 1) * TD_ELEMENT_STATE_MAX * sizeof(double));
+        for (int e = 0; e < ne; ++e)
+            memcpy(c->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, w->elements[e].state, sizeof w->elements[e].state);
+        TD_RESERVE(c->contacts0, c->contacts0_capacity, w->contact_count);
+        if (w->contact_count > 0) memcpy(c->contacts0, w->contacts, (size_t)w->contact_count * sizeof *c->contacts0);
+        c->contacts0_count = w->contact_count;
+        TD_RESERVE(c->done, c->done_capacity, c->island_count);
+        memset(c->done, 0, (size_t)c->island_count * sizeof *c->done);
+    }
+    for (;;) {
+        int k = 0;
+        if (several)
+            while (k < c->island_count && c->done[k]) ++k;
+        if (k >= c->island_count || (!several && k > 0)) break;
         im_island *im = c->islands[k];
         if (several) {
             memset(c->mask, 0, (size_t)w->body_count * sizeof *c->mask);
@@ -1459,13 +1538,35 @@ td_status implicit_step(td_world *w, td_implicit *c, td_error *err)
         }
         w->time = t_begin;
         st = island_step(w, im, err);
-        /* the fixed bodies' loads as the island's accepted state left them (its last evaluation) */
-        if (several)
-            for (int i = 0; i < w->body_count; ++i)
-                if (w->bodies[i].kind == TD_BODY_FIXED) c->fixed_load[i] = w->load[i];
+        w->island_mask = NULL;
+        if (st != TD_OK || !several) break;
+        c->done[k] = true;
+        for (int j = 0; j < c->fixed_count; ++j) im->fixed_share[j] = w->load[c->fixed_list[j]];
+        /* a contact that began inside the step between this island and another: the two were
+           one island all along, and are redone as one from the step's start */
+        bool any = false;
+        bool *merge = td_calloc((size_t)c->island_count, sizeof *merge);
+        for (int q = 0; q < w->contact_count; ++q) {
+            int a = w->shapes[w->contacts[q].geo.shape_a].body, b = w->shapes[w->contacts[q].geo.shape_b].body;
+            int ia = a >= 0 ? c->island_of[a] : -1, ib = b >= 0 ? c->island_of[b] : -1;
+            if (ia >= 0 && ib >= 0 && ia != ib && (ia == k || ib == k)) merge[ia] = merge[ib] = any = true;
+        }
+        if (any) islands_merge(c, w, merge);
+        td_free(merge);
     }
-    w->island_mask = NULL;
-    if (several) islands_finish(c, w);
+    if (several && st == TD_OK)
+        /* the fixed bodies: the grains' loads, then each island's share in island order */
+        for (int j = 0; j < c->fixed_count; ++j) {
+            td_body_load *l = &w->load[c->fixed_list[j]];
+            l->force = c->ext_force[c->fixed_list[j]], l->torque = c->ext_torque[c->fixed_list[j]];
+            l->contact_force = v3_zero();
+            for (int k = 0; k < c->island_count; ++k) {
+                const td_body_load *sh = &c->islands[k]->fixed_share[j];
+                l->force = v3_add(l->force, sh->force);
+                l->torque = v3_add(l->torque, sh->torque);
+                l->contact_force = v3_add(l->contact_force, sh->contact_force);
+            }
+        }
     for (int i = 0; i < w->body_count; ++i) {
         w->load[i].accel = v3_scale(v3_sub(w->state[i].v, v0[i]), 1.0 / H);
         w->load[i].alpha = v3_scale(v3_sub(w->state[i].w, w0[i]), 1.0 / H);
@@ -1647,7 +1748,7 @@ td_status implicit_state_read(td_implicit *c, const td_world *w, td_state_in *in
             td_free(members);
             return TD_ERR_INPUT;
         }
-        c->islands[k] = island_create(w, members, (int)(m > 0 ? m : 0), c->ext_force, c->ext_torque, c->fixed_load);
+        c->islands[k] = island_create(w, members, (int)(m > 0 ? m : 0), c->ext_force, c->ext_torque, c->fixed_count);
         c->island_count = k + 1;
         td_free(members);
         if (m < 0)

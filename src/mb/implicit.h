@@ -34,8 +34,8 @@ typedef struct td_implicit_stats {
     int64_t analyses;            /* symbolic analyses (the block pattern changed) */
     int64_t soil_evaluations;    /* evaluations of the continuum soil (the others are its linearisation) */
     int64_t pattern_shrinks;     /* block pattern rebuilt without the blocks long unneeded */
-    int64_t late_contacts;       /* contact points that began between two islands inside a step
-                                    (they wait for the next step, which joins the islands) */
+    int64_t island_merges;       /* islands merged and their step redone as one, because a contact
+                                    began between them inside the step */
     int smallest_level;          /* the deepest halving used: smallest substep dt / 2^level */
     int islands;                 /* the most islands stepped apart in one step */
     double max_correction;       /* m/s the largest last Newton correction of an accepted substep */

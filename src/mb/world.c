@@ -515,7 +515,7 @@ td_integrator_report world_integrator_report(const td_world *w)
         r.analyses = s.analyses;
         r.soil_evaluations = s.soil_evaluations;
         r.pattern_shrinks = s.pattern_shrinks;
-        r.late_contacts = s.late_contacts;
+        r.island_merges = s.island_merges;
         r.islands = s.islands;
         r.smallest_substep = w->spec.dt / (double)((int64_t)1 << s.smallest_level);
         r.max_correction = s.max_correction;

@@ -81,7 +81,7 @@ typedef struct td_integrator_report {
     int64_t analyses;            /* implicit: symbolic analyses (the block pattern grew) */
     int64_t soil_evaluations;    /* implicit: evaluations of the continuum soil (0: none in the world) */
     int64_t pattern_shrinks;     /* implicit: the Jacobian's block pattern rebuilt without long-unneeded blocks */
-    int64_t late_contacts;       /* implicit: contact points that began between two islands inside a step */
+    int64_t island_merges;       /* implicit: islands merged and redone as one inside a step (a contact began between them) */
     int islands;                 /* implicit: the most islands (bodies stepped apart) in one step */
     double smallest_substep;     /* s  implicit: the smallest substep taken */
     double max_correction;       /* m/s implicit: the largest final Newton correction accepted */

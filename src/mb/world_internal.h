@@ -165,7 +165,7 @@ static inline bool world_body_takes_loads(const td_world *world, int b)
 
 /* Whether a contact or element between bodies a and b belongs to the island being stepped: every
    side that moves in it, and at least one. (A pair between two islands belongs to neither: it
-   joins them at the next step; implicit.c counts it.) */
+   began inside the step, and implicit.c merges the two and redoes their step.) */
 static inline bool world_pair_in_island(const td_world *world, int a, int b)
 {
     if (!world->island_mask) return true;
