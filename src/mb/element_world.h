@@ -9,7 +9,7 @@
 #include "world_internal.h"
 
 /* Every element's wrenches at time t (s) over a step dt (s), summed onto the bodies in element
-   order. */
+   order (those of the island being stepped, world->island_mask). */
 void element_world_apply(td_world *world, double t, double dt);
 /* Element i's last wrenches (world->element_wrench) onto bodies a and b (-1: not that side). */
 void element_load_sides(td_world *world, int i, int a, int b);

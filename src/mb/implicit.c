@@ -29,9 +29,15 @@
  * only where the error is well below it, and a step starts at the level the last one ended with
  * (docs/integrator.md).
  *
+ * Islands: each step the moving bodies are split into islands (joined by elements, contacts and
+ * nearness: islands_make), each stepped apart by everything above with the world's stages masked
+ * to its bodies (world->island_mask), so that bodies nothing joins do not share a substep schedule
+ * or a Newton test; a contact begun between two islands inside the step merges them and redoes
+ * their step (islands_merge). One island is the world stepped as before islands existed.
+ *
  * Determinism: the pair Jacobians are computed on threads into their own slots and added into the
  * matrix serially in element and contact order, and KLU is serial, so 1 and 2 threads give the
- * same bytes (the contact laws' chunks on threads are pure per point).
+ * same bytes (the contact laws' chunks on threads are pure per point); islands run in order.
  */
 #include "implicit.h"
 

@@ -7,6 +7,8 @@
  * gives its Jacobian (law.h, element.h). world_step advances the world by dt in substeps of
  * dt / 2^k: a substep whose Newton solve fails, or in which a contact begins deeper than
  * event_depth, is redone at half the size; after a good one the substep doubles back towards dt.
+ * Bodies that no element, contact or nearness joins are stepped apart (islands), each with its
+ * own substeps, Newton test and error control; a vehicle is one island.
  */
 #ifndef TD_IMPLICIT_H
 #define TD_IMPLICIT_H
