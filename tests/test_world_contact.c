@@ -548,6 +548,69 @@ static void test_a_contact_begun_between_islands_merges_them(void **state)
     for (int k = 0; k < 3; ++k) assert_close(v[k], v1[k], 0, 0.01);
 }
 
+/* Islands joined by nearness stay joined within twice the margin that joins them: sphere a, on a
+   spring to the ground, swings 80 um to and from sphere b, its gap between 0.17 and 0.33 mm
+   across the ~0.2 mm at which the two join. Without the hysteresis they would join and part
+   every swing (each time both integrators restart: backward Euler, no kept factorisation). */
+static void test_islands_do_not_rattle_at_their_margin(void **state)
+{
+    (void)state;
+    td_world_spec ws = td_world_spec_default();
+    ws.dt = 1e-3;
+    ws.gravity = v3_zero();
+    ws.integrator = TD_INTEGRATOR_IMPLICIT;
+    td_world *w = world_create(&ws);
+    td_material_spec steel = {"steel", {7850.0, 210e9, 0.3}};
+    int m = world_add_material(w, &steel);
+    td_penalty_params pp = {.k = 1e8, .e = 1, .c = 0.0, .d_ramp = 1e-4, .mu_d = 0.0, .v_s = 0.01, .v_d = 0.02, .max_depth = 5e-3,
+                            .rate_limit = TD_PENALTY_LIMIT_NONE};
+    td_contact_spec cs = {m, m, law_find("penalty"), &pp};
+    world_add_contact_law(w, &cs);
+    td_body_spec gs = td_body_spec_default();
+    snprintf(gs.name, sizeof gs.name, "ground");
+    gs.kind = TD_BODY_FIXED;
+    td_body_id ground = world_add_body(w, &gs);
+    const double R = 0.025, k = 1e4, amplitude = 8e-5;
+    td_body_id ids[2];
+    for (int q = 0; q < 2; ++q) {
+        td_body_spec bs = td_body_spec_default();
+        snprintf(bs.name, sizeof bs.name, "%c", 'a' + q);
+        bs.compute_mass = true;
+        bs.position = v3(q * (2 * R + 0.25e-3), 0, 0);
+        ids[q] = world_add_body(w, &bs);
+        td_shape_spec sh = td_shape_spec_default(TD_SHAPE_SPHERE);
+        sh.material = m;
+        sh.u.sphere.radius = R;
+        world_add_shape(w, ids[q], &sh);
+    }
+    static td_spring_params spring = {1e4, 0.0, 0.0};
+    td_element_spec e;
+    memset(&e, 0, sizeof e);
+    snprintf(e.name, sizeof e.name, "spring");
+    e.kind = element_find("spring");
+    e.a = ground, e.b = ids[0];
+    e.anchor_b = v3(0, 0, 0);
+    e.axis_a = e.axis_b = v3(1, 0, 0);
+    e.params = &spring;
+    world_add_element(w, &e);
+    td_error err = {0};
+    assert_int_equal(world_finalize(w, &err), TD_OK);
+    double mass = w->bodies[1].mass, omega = sqrt(k / mass);
+    w->state[1].v = v3(amplitude * omega, 0, 0);
+    double xmax = 0.0, xmin = 0.0;
+    for (int i = 0; i < 500; ++i) {
+        assert_int_equal(world_step(w, &err), TD_OK);
+        xmax = fmax(xmax, w->state[1].x.x), xmin = fmin(xmin, w->state[1].x.x);
+    }
+    td_implicit_stats st = implicit_stats(w->implicit);
+    print_message("a swings over [%.1f, %.1f] um (%.1f periods in 0.5 s): %lld islands begun, at most %d at once\n",
+                  xmin * 1e6, xmax * 1e6, 0.5 * omega / (2 * TD_PI), (long long)st.island_starts, st.islands);
+    assert_true(xmax > 0.9 * amplitude && xmin < -0.9 * amplitude);  /* it did swing across the margin */
+    assert_int_equal(st.islands, 2);
+    assert_int_equal(st.island_starts, 3);  /* a and b apart, then together once */
+    world_destroy(w);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -559,6 +622,7 @@ int main(void)
         cmocka_unit_test(test_implicit_shoe_drop_rebound_converges_to_the_explicit_reference),
         cmocka_unit_test(test_unrelated_bodies_do_not_change_a_trajectory),
         cmocka_unit_test(test_a_contact_begun_between_islands_merges_them),
+        cmocka_unit_test(test_islands_do_not_rattle_at_their_margin),
         cmocka_unit_test(test_error_control_keeps_an_elastic_impact_elastic_at_a_coarse_step),
     };
     return cmocka_run_group_tests_name("world_contact", tests, NULL, NULL);

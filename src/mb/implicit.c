@@ -183,7 +183,8 @@ struct td_implicit {
     uint8_t *mask;              /* per body: in the island being stepped (world->island_mask) */
     int32_t *parent;            /* per body: union-find over the moving bodies (-1: fixed) */
     int32_t *order, *members;   /* per body: scratch */
-    td_vec3 *lo, *hi;           /* per body: its AABB grown by what it can travel in a step */
+    td_vec3 *lo, *hi;           /* per body: its AABB grown by twice its reach (join_near) */
+    double *reach;              /* per body: m  what it may travel in a step, doubled */
     body_key *keys;             /* per body: scratch for the sweep */
     td_vec3 *ext_force, *ext_torque;  /* per body: loads held over the step (DEM grains) */
     td_body_load *load0;        /* per body: scratch for the grains' share of the loads */
@@ -1171,6 +1172,7 @@ td_implicit *implicit_create(const td_world *w)
     c->lo = td_alloc(nb * sizeof *c->lo);
     c->hi = td_alloc(nb * sizeof *c->hi);
     c->keys = td_alloc(nb * sizeof *c->keys);
+    c->reach = td_alloc(nb * sizeof *c->reach);
     c->ext_force = td_calloc(nb, sizeof *c->ext_force);
     c->ext_torque = td_calloc(nb, sizeof *c->ext_torque);
     c->load0 = td_alloc(nb * sizeof *c->load0);
@@ -1202,6 +1204,7 @@ void implicit_destroy(td_implicit *c)
     td_free(c->lo);
     td_free(c->hi);
     td_free(c->keys);
+    td_free(c->reach);
     td_free(c->ext_force);
     td_free(c->ext_torque);
     td_free(c->load0);
@@ -1227,6 +1230,7 @@ static void stats_add(td_implicit_stats *s, const td_implicit_stats *a)
     s->soil_evaluations += a->soil_evaluations;
     s->pattern_shrinks += a->pattern_shrinks;
     s->island_merges += a->island_merges;
+    s->island_starts += a->island_starts;
     if (a->smallest_level > s->smallest_level) s->smallest_level = a->smallest_level;
     if (a->islands > s->islands) s->islands = a->islands;
     s->max_correction = td_fmax(s->max_correction, a->max_correction);
@@ -1270,9 +1274,10 @@ static int body_key_cmp(const void *pa, const void *pb)
     return a->body < b->body ? -1 : (a->body > b->body);
 }
 
-/* Joins the moving bodies that may touch within the step: their AABBs grown by twice what they
-   can travel in it (speed, turning at the AABB's half diagonal, the last step's acceleration and
-   gravity; a prescribed body's speed at the step's end too) and 0.1 mm.
+/* Joins the moving bodies that may touch within the step: their AABBs grown by their reach, twice
+   what they can travel in it (speed, turning at the AABB's half diagonal, the last step's
+   acceleration and gravity; a prescribed body's speed at the step's end too) and 0.1 mm; bodies
+   of one island stay joined within twice that.
    A contact that still begins between two islands inside the step merges them, and the step is
    redone for the merged island (implicit_step; counted: island_merges). Returns false when a body has a shape
    without a bounded AABB (a moving half-space): then everything is one island. */
@@ -1313,8 +1318,9 @@ static bool join_near(td_implicit *c, const td_world *w)
         }
         double reach = 2.0 * H * (v + om * half) + 2.0 * acc * H * H + 1e-4;
         if (!(reach < INFINITY)) return false;
-        c->lo[i] = v3_sub(c->lo[i], v3(reach, reach, reach));
-        c->hi[i] = v3_add(c->hi[i], v3(reach, reach, reach));
+        c->reach[i] = reach;
+        c->lo[i] = v3_sub(c->lo[i], v3(2.0 * reach, 2.0 * reach, 2.0 * reach));
+        c->hi[i] = v3_add(c->hi[i], v3(2.0 * reach, 2.0 * reach, 2.0 * reach));
     }
     body_key *key = c->keys;
     for (int k = 0; k < n; ++k) key[k] = (body_key){c->lo[c->order[k]].x, c->order[k]};
@@ -1324,6 +1330,15 @@ static bool join_near(td_implicit *c, const td_world *w)
         for (int j = k + 1; j < n && key[j].x <= c->hi[a].x; ++j) {
             int b = key[j].body;
             if (c->lo[b].y > c->hi[a].y || c->hi[b].y < c->lo[a].y || c->lo[b].z > c->hi[a].z || c->hi[b].z < c->lo[a].z)
+                continue;
+            /* within twice the reach: kept together if they were (two bodies rattling at the
+               margin would otherwise join and part every few steps, each time restarting their
+               integrators); joined anew within the reach */
+            bool together = c->island_of[a] >= 0 && c->island_of[a] == c->island_of[b];
+            double ra = c->reach[a], rb = c->reach[b];
+            if (!together && (c->lo[b].x + rb > c->hi[a].x - ra || c->hi[b].x - rb < c->lo[a].x + ra ||
+                              c->lo[b].y + rb > c->hi[a].y - ra || c->hi[b].y - rb < c->lo[a].y + ra ||
+                              c->lo[b].z + rb > c->hi[a].z - ra || c->hi[b].z - rb < c->lo[a].z + ra))
                 continue;
             uf_join(c->parent, a, b);
         }
@@ -1368,6 +1383,7 @@ static void islands_make(td_implicit *c, const td_world *w)
         islands_clear(c);
         TD_RESERVE(c->islands, c->island_capacity, 1);
         c->islands[0] = island_create(w, NULL, 0, c->ext_force, c->ext_torque, c->fixed_count);
+        c->retired.island_starts++;
         c->island_count = 1;
         for (int i = 0; i < nb; ++i) c->island_of[i] = c->parent[i] >= 0 ? 0 : -1;
         if (c->retired.islands < 1) c->retired.islands = 1;
@@ -1396,6 +1412,7 @@ static void islands_make(td_implicit *c, const td_world *w)
             reused[old] = true;
         } else {
             next[k] = island_create(w, c->members, m, c->ext_force, c->ext_torque, c->fixed_count);
+            c->retired.island_starts++;
         }
     }
     for (int k = 0; k < c->island_count; ++k)
@@ -1467,6 +1484,7 @@ static void islands_merge(td_implicit *c, td_world *w, bool *merge)
             if (first >= 0) continue;
             first = count;
             c->islands[count] = island_create(w, c->members, m, c->ext_force, c->ext_torque, c->fixed_count);
+            c->retired.island_starts++;
             c->done[count++] = false;
             continue;
         }

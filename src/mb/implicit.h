@@ -38,6 +38,7 @@ typedef struct td_implicit_stats {
     int64_t pattern_shrinks;     /* block pattern rebuilt without the blocks long unneeded */
     int64_t island_merges;       /* islands merged and their step redone as one, because a contact
                                     began between them inside the step */
+    int64_t island_starts;       /* islands begun afresh (new members; the first step's count too) */
     int smallest_level;          /* the deepest halving used: smallest substep dt / 2^level */
     int islands;                 /* the most islands stepped apart in one step */
     double max_correction;       /* m/s the largest last Newton correction of an accepted substep */
