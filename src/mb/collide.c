@@ -30,6 +30,10 @@
  * mesh's triangles, one point per distinct closest point (a shared edge counts once). FCL
  * objects get their poses serially before the threads start, and are only read by them.
  *
+ * With an island being stepped (world->island_mask; implicit.c) only the pairs with a side in it
+ * are tested, and only its shapes' poses are taken afresh: the other islands' bodies have not
+ * moved since the call that last took theirs.
+ *
  * Determinism: the sweep order is a function of the poses (ties by index), pairs are sorted,
  * every pair's result lands in its own slot whichever thread computes it, and the gather runs in
  * key order: 1 and 2 threads give the same bytes (tests/test_vehicle.c).
@@ -46,6 +50,7 @@
 
 enum { COLLIDE_FCL_MAX = 8 };  /* FCL contacts asked per pair (num_max_contacts) */
 enum { COLLIDE_SLOT = 16 };    /* points kept per pair (a mesh pair's de-duplicated features) */
+enum { COLLIDE_ISLAND_DIRECT = 8 };  /* an island of at most this many shapes skips the sweep */
 /* pairs from which the narrowphase runs on threads: the weeder's 60-100 pairs (~36 us a pass) ran
    slower on two threads than on one (3.8 against 3.3 s of g5's first 3 s: the second core first
    fetches every shape's pose from the first), so a vehicle's pass stays on one */
@@ -354,6 +359,30 @@ static int broadphase_sweep(td_collide *c, const td_world *w)
             int32_t b = o[j];
             if (c->lo[b].y > ahi.y || c->hi[b].y < alo.y || c->lo[b].z > ahi.z || c->hi[b].z < alo.z) continue;
             if (!world_shapes_can_touch(w, a, b)) continue;
+            if (!world_body_in_island(w, w->shapes[a].body) && !world_body_in_island(w, w->shapes[b].body)) continue;
+            add_pair(c, &count, a, b);
+        }
+    }
+    return count;
+}
+
+/* The pairs of a small island's shapes with every other shape (and among themselves, each once),
+   tested directly; the order array is left as it is (the next sweep's insertion sort takes in
+   what moved). */
+static int broadphase_island(td_collide *c, const td_world *w)
+{
+    int count = 0;
+    for (int k = 0; k < c->order_count; ++k) {
+        int32_t a = c->order[k];
+        if (!world_body_in_island(w, w->shapes[a].body)) continue;
+        td_vec3 alo = c->lo[a], ahi = c->hi[a];
+        for (int j = 0; j < c->order_count; ++j) {
+            int32_t b = c->order[j];
+            if (b == a || (b < a && world_body_in_island(w, w->shapes[b].body))) continue;  /* each pair once */
+            if (c->lo[b].x > ahi.x || c->hi[b].x < alo.x || c->lo[b].y > ahi.y || c->hi[b].y < alo.y ||
+                c->lo[b].z > ahi.z || c->hi[b].z < alo.z)
+                continue;
+            if (!world_shapes_can_touch(w, a, b)) continue;
             add_pair(c, &count, a, b);
         }
     }
@@ -413,15 +442,24 @@ int collide_find(td_collide *c, const td_world *w, td_contact_point **points, in
 {
     if (!c) return 0;
     c->calls++;
-    /* 1. poses and AABBs */
+    /* 1. poses and AABBs (with an island being stepped, of its shapes: the others have not moved
+       since their last call) */
     for (int i = 0; i < c->shape_count; ++i) {
         const td_shape *s = &w->shapes[i];
+        if (!world_body_in_island(w, s->body) && c->calls > 1) continue;
         c->poses[i] = pose_mul(pose(w->state[s->body].x, w->state[s->body].q), s->geom.local);
         if (s->geom.kind != TD_SHAPE_HALFSPACE)
             shape_aabb(&s->geom, s->points, shape_mesh(w, s), c->poses[i], &c->lo[i], &c->hi[i]);
     }
-    /* 2. broadphase: sweep and prune, then every half-space against the AABBs */
-    int count = broadphase_sweep(c, w);
+    /* 2. broadphase: sweep and prune, then every half-space against the AABBs; a small island's
+       few shapes against every shape directly (a sweep would pass over every other island's) */
+    int count = 0, island_shapes = 0;
+    if (w->island_mask)
+        for (int i = 0; i < c->order_count && island_shapes <= COLLIDE_ISLAND_DIRECT; ++i)
+            island_shapes += world_body_in_island(w, w->shapes[c->order[i]].body);
+    bool direct = w->island_mask && island_shapes <= COLLIDE_ISLAND_DIRECT;
+    if (direct) count = broadphase_island(c, w);
+    else count = broadphase_sweep(c, w);
     for (int h = 0; h < c->halfspace_count; ++h) {
         int32_t hi_ = c->halfspaces[h];
         collide_side hs = {&w->shapes[hi_], NULL, c->poses[hi_], c->objects[hi_]};
@@ -431,6 +469,7 @@ int collide_find(td_collide *c, const td_world *w, td_contact_point **points, in
         for (int k = 0; k < c->order_count; ++k) {
             int32_t i = c->order[k];
             if (!world_shapes_can_touch(w, i, hi_)) continue;
+            if (!world_body_in_island(w, w->shapes[i].body) && !world_body_in_island(w, w->shapes[hi_].body)) continue;
             if (aabb_below_plane(c->lo[i], c->hi[i], n, off)) add_pair(c, &count, i, hi_);
         }
     }

@@ -54,16 +54,54 @@ double contact_effective_radius(const td_world *w, int shape_a, int shape_b)
     return inv > 0.0 ? 1.0 / inv : INFINITY;
 }
 
+/* Whether contact c has a side in the island being stepped (world->island_mask): one its collide
+   pass finds again (or loses). */
+static bool contact_has_island_side(const td_world *w, const td_contact *c)
+{
+    return world_body_in_island(w, w->shapes[c->geo.shape_a].body) || world_body_in_island(w, w->shapes[c->geo.shape_b].body);
+}
+
+static int found_law(const td_world *w, const td_contact_point *p)
+{
+    int ma = w->shapes[p->shape_a].geom.material, mb = w->shapes[p->shape_b].geom.material;
+    return w->pair_law_of[ma * w->material_count + mb];
+}
+
+/* With an island being stepped: when its points have the keys its contacts had, the new geometry
+   in place (what the rebuild below gives them: the same law, masses, radius and history), and
+   no copy of the other islands' contacts. */
+static bool contact_update_in_place(td_world *w, int count)
+{
+    for (int pass = 0; pass < 2; ++pass) {
+        int o = 0;
+        for (int i = 0; i < count; ++i) {
+            const td_contact_point *p = &w->found[i];
+            if (found_law(w, p) < 0) continue;
+            while (o < w->contact_count && !contact_has_island_side(w, &w->contacts[o])) ++o;
+            if (pass == 0 && (o >= w->contact_count || key_cmp(&w->contacts[o].geo, p) != 0)) return false;
+            if (pass == 1) w->contacts[o].geo = *p;
+            ++o;
+        }
+        while (pass == 0 && o < w->contact_count && !contact_has_island_side(w, &w->contacts[o])) ++o;
+        if (pass == 0 && o != w->contact_count) return false;
+    }
+    return true;
+}
+
 void contact_update(td_world *w, int count)
 {
-    TD_RESERVE(w->contacts_next, w->contact_next_capacity, count);
+    /* with an island being stepped, collide found only the points with a side in it: the other
+       contacts stay as they are, in key order among the new ones */
+    const bool keep_others = w->island_mask != NULL;
+    if (keep_others && contact_update_in_place(w, count)) return;
+    TD_RESERVE(w->contacts_next, w->contact_next_capacity, count + (keep_others ? w->contact_count : 0));
     int n = 0, old = 0;
     for (int i = 0; i < count; ++i) {
         const td_contact_point *p = &w->found[i];
-        int ma = w->shapes[p->shape_a].geom.material, mb = w->shapes[p->shape_b].geom.material;
-        int pl = w->pair_law_of[ma * w->material_count + mb];
+        int pl = found_law(w, p);
         if (pl < 0) continue; /* finalize refused touching pairs without a law; filtered pairs land here */
-        while (old < w->contact_count && key_cmp(&w->contacts[old].geo, p) < 0) ++old;
+        for (; old < w->contact_count && key_cmp(&w->contacts[old].geo, p) < 0; ++old)
+            if (keep_others && !contact_has_island_side(w, &w->contacts[old])) w->contacts_next[n++] = w->contacts[old];
         td_contact *c = &w->contacts_next[n++];
         c->geo = *p;
         c->pair_law = pl;
@@ -75,6 +113,8 @@ void contact_update(td_world *w, int count)
         else
             memset(c->history, 0, sizeof c->history);
     }
+    for (; keep_others && old < w->contact_count; ++old)
+        if (!contact_has_island_side(w, &w->contacts[old])) w->contacts_next[n++] = w->contacts[old];
     contact_swap(w, n);
 }
 
@@ -245,14 +285,17 @@ void contact_apply(td_world *w)
     }
 }
 
+void contact_arm(const td_world *w, int i, td_vec3 *arm_a, td_vec3 *arm_b)
+{
+    const td_contact *c = &w->contacts[i];
+    int ba = w->shapes[c->geo.shape_a].body, bb = w->shapes[c->geo.shape_b].body;
+    *arm_a = ba >= 0 ? quat_rotate_inv(w->state[ba].q, v3_sub(c->geo.point, w->state[ba].x)) : c->geo.point;
+    *arm_b = bb >= 0 ? quat_rotate_inv(w->state[bb].q, v3_sub(c->geo.point, w->state[bb].x)) : c->geo.point;
+}
+
 void contact_arms(const td_world *w, td_vec3 *arm_a, td_vec3 *arm_b)
 {
-    for (int i = 0; i < w->contact_count; ++i) {
-        const td_contact *c = &w->contacts[i];
-        int ba = w->shapes[c->geo.shape_a].body, bb = w->shapes[c->geo.shape_b].body;
-        arm_a[i] = ba >= 0 ? quat_rotate_inv(w->state[ba].q, v3_sub(c->geo.point, w->state[ba].x)) : c->geo.point;
-        arm_b[i] = bb >= 0 ? quat_rotate_inv(w->state[bb].q, v3_sub(c->geo.point, w->state[bb].x)) : c->geo.point;
-    }
+    for (int i = 0; i < w->contact_count; ++i) contact_arm(w, i, &arm_a[i], &arm_b[i]);
 }
 
 /* The material point at body-frame arm r of body b (the ground: r is the world point). */

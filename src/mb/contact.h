@@ -21,6 +21,8 @@ double contact_effective_radius(const td_world *world, int shape_a, int shape_b)
    that were at the contact point at the start (normal held). */
 /* The body-frame arms of every contact point at the current (step-start) state. */
 void contact_arms(const td_world *world, td_vec3 *arm_a, td_vec3 *arm_b);
+/* Contact i's. */
+void contact_arm(const td_world *world, int i, td_vec3 *arm_a, td_vec3 *arm_b);
 /* The laws at the current (trial) state over a step dt, each point starting from its history in
    history0 (TD_HISTORY_MAX per point); applies the forces; with jac, also the laws' derivatives
    per point. A point whose depth fell to 0 or below carries no force. */

@@ -728,18 +728,15 @@ static void residual(const td_world *w, im_island *im, double hb, bool planar)
     }
 }
 
-/* Saves what a redone substep must start from again. */
+/* Saves what a redone substep must start from again: with several islands, only this island's
+   bodies, elements and contacts (the others do not move in its substeps). */
 static void substep_save(td_world *w, im_island *im)
 {
-    memcpy(im->start, w->state, (size_t)w->body_count * sizeof *w->state);
-    int ne = w->element_count;
+    int ne = w->element_count, nc = w->contact_count;
     if (ne > im->elem_capacity) {
         im->elem_state0 = td_realloc(im->elem_state0, (size_t)ne * TD_ELEMENT_STATE_MAX * sizeof(double));
         im->elem_capacity = ne;
     }
-    for (int e = 0; e < ne; ++e)
-        memcpy(im->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, w->elements[e].state, sizeof w->elements[e].state);
-    int nc = w->contact_count;
     if (nc > im->contact_capacity) {
         int cap = td_grow_capacity(im->contact_capacity, nc);
         im->hist0 = td_realloc(im->hist0, (size_t)cap * TD_HISTORY_MAX * sizeof(double));
@@ -748,18 +745,43 @@ static void substep_save(td_world *w, im_island *im)
         im->cjac = td_realloc(im->cjac, (size_t)cap * sizeof *im->cjac);
         im->contact_capacity = cap;
     }
-    for (int i = 0; i < nc; ++i)
-        memcpy(im->hist0 + (size_t)i * TD_HISTORY_MAX, w->contacts[i].history, sizeof w->contacts[i].history);
-    contact_arms(w, im->arm_a, im->arm_b);
+    if (!w->island_mask) {
+        memcpy(im->start, w->state, (size_t)w->body_count * sizeof *w->state);
+        for (int e = 0; e < ne; ++e)
+            memcpy(im->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, w->elements[e].state, sizeof w->elements[e].state);
+        for (int i = 0; i < nc; ++i)
+            memcpy(im->hist0 + (size_t)i * TD_HISTORY_MAX, w->contacts[i].history, sizeof w->contacts[i].history);
+        contact_arms(w, im->arm_a, im->arm_b);
+        return;
+    }
+    for (int k = 0; k < im->member_count; ++k) im->start[im->members[k]] = w->state[im->members[k]];
+    for (int e = 0; e < ne; ++e)
+        if (world_pair_in_island(w, w->elements[e].a, w->elements[e].b))
+            memcpy(im->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, w->elements[e].state, sizeof w->elements[e].state);
+    for (int i = 0; i < nc; ++i) {
+        const td_contact *c = &w->contacts[i];
+        int ba = w->shapes[c->geo.shape_a].body, bb = w->shapes[c->geo.shape_b].body;
+        if (!world_pair_in_island(w, ba, bb)) continue;
+        memcpy(im->hist0 + (size_t)i * TD_HISTORY_MAX, c->history, sizeof c->history);
+        contact_arm(w, i, &im->arm_a[i], &im->arm_b[i]);
+    }
 }
 
 static void substep_restore(td_world *w, im_island *im)
 {
-    memcpy(w->state, im->start, (size_t)w->body_count * sizeof *w->state);
+    if (!w->island_mask) {
+        memcpy(w->state, im->start, (size_t)w->body_count * sizeof *w->state);
+    } else {
+        for (int k = 0; k < im->member_count; ++k) w->state[im->members[k]] = im->start[im->members[k]];
+    }
     for (int e = 0; e < w->element_count; ++e)
-        memcpy(w->elements[e].state, im->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, sizeof w->elements[e].state);
-    for (int i = 0; i < w->contact_count; ++i)
+        if (world_pair_in_island(w, w->elements[e].a, w->elements[e].b))
+            memcpy(w->elements[e].state, im->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, sizeof w->elements[e].state);
+    for (int i = 0; i < w->contact_count; ++i) {
+        const td_contact *c = &w->contacts[i];
+        if (w->island_mask && !world_pair_in_island(w, w->shapes[c->geo.shape_a].body, w->shapes[c->geo.shape_b].body)) continue;
         memcpy(w->contacts[i].history, im->hist0 + (size_t)i * TD_HISTORY_MAX, sizeof w->contacts[i].history);
+    }
 }
 
 /* Newton over one substep [t, t + h] from the saved start. Returns TD_OK when converged (the
@@ -1116,7 +1138,9 @@ static td_status island_step(td_world *w, im_island *im, td_error *err)
         }
         /* accepted. With grains the bodies stay on backward Euler (no history): the impulse the
            grains give a body over a step, h F, is then exactly the one it gives them back */
-        memcpy(im->prev, im->start, (size_t)w->body_count * sizeof *im->prev);
+        if (!w->island_mask) memcpy(im->prev, im->start, (size_t)w->body_count * sizeof *im->prev);
+        else
+            for (int k = 0; k < im->member_count; ++k) im->prev[im->members[k]] = im->start[im->members[k]];
         im->h_prev = w->particles ? 0.0 : h;
         contact_update(w, found);
         /* the rates of this substep (the error control has them already) become the next one's
