@@ -611,6 +611,82 @@ static void test_islands_do_not_rattle_at_their_margin(void **state)
     world_destroy(w);
 }
 
+/* Each island's elements keep their state while the others step: two pairs of spheres, each pair
+   joined by a spring (its state is its assembled length) and oscillating, 1 m apart. The first
+   pair moves the same to the bit with the second pair there or not, and each pair keeps its
+   energy (a spring whose rest length another island overwrote would not). */
+static td_world *spring_pairs(int pairs)
+{
+    td_world_spec ws = td_world_spec_default();
+    ws.dt = 1e-3;
+    ws.gravity = v3_zero();
+    ws.integrator = TD_INTEGRATOR_IMPLICIT;
+    td_world *w = world_create(&ws);
+    td_material_spec steel = {"steel", {7850.0, 210e9, 0.3}};
+    int m = world_add_material(w, &steel);
+    td_penalty_params pp = {.k = 1e7, .e = 1, .c = 0.0, .d_ramp = 1e-4, .mu_d = 0.0, .v_s = 0.01, .v_d = 0.02, .max_depth = 5e-3,
+                            .rate_limit = TD_PENALTY_LIMIT_NONE};
+    td_contact_spec cs = {m, m, law_find("penalty"), &pp};
+    world_add_contact_law(w, &cs);
+    static td_spring_params spring[2] = {{1e3, 0.0, 0.0}, {3e3, 0.0, 0.0}};
+    for (int p = 0; p < pairs; ++p) {
+        td_body_id ids[2];
+        for (int q = 0; q < 2; ++q) {
+            td_body_spec bs = td_body_spec_default();
+            snprintf(bs.name, sizeof bs.name, "p%d%c", p, 'a' + q);
+            bs.mass = 1.0;
+            bs.inertia = m3_diag(v3(1e-3, 1e-3, 1e-3));
+            bs.position = v3(0.1 * q, 1.0 * p, 0);
+            bs.velocity = v3(q ? 0.2 : -0.2, 0, 0);
+            ids[q] = world_add_body(w, &bs);
+            td_shape_spec sh = td_shape_spec_default(TD_SHAPE_SPHERE);
+            sh.material = m;
+            sh.u.sphere.radius = 0.02;
+            world_add_shape(w, ids[q], &sh);
+        }
+        td_element_spec e;
+        memset(&e, 0, sizeof e);
+        snprintf(e.name, sizeof e.name, "spring%d", p);
+        e.kind = element_find("spring");
+        e.a = ids[0], e.b = ids[1];
+        e.axis_a = e.axis_b = v3(1, 0, 0);
+        e.params = &spring[p];
+        world_add_element(w, &e);
+    }
+    td_error err = {0};
+    assert_int_equal(world_finalize(w, &err), TD_OK);
+    return w;
+}
+
+static void test_islands_keep_each_others_elements(void **state)
+{
+    (void)state;
+    enum { N = 400 };
+    static td_body_state alone[N], both[N];
+    td_world *w1 = spring_pairs(1), *w2 = spring_pairs(2);
+    td_error err = {0};
+    double e_max[2] = {0.0, 0.0}, e_min[2] = {INFINITY, INFINITY};
+    for (int i = 0; i < N; ++i) {
+        assert_int_equal(world_step(w1, &err), TD_OK);
+        assert_int_equal(world_step(w2, &err), TD_OK);
+        alone[i] = w1->state[0], both[i] = w2->state[0];
+        for (int p = 0; p < 2; ++p) {
+            const td_body_state *a = &w2->state[2 * p], *b = &w2->state[2 * p + 1];
+            double k = p ? 3e3 : 1e3, s = (b->x.x - a->x.x) - 0.1;
+            double e = 0.5 * (v3_dot(a->v, a->v) + v3_dot(b->v, b->v)) + 0.5 * k * s * s;
+            e_max[p] = fmax(e_max[p], e), e_min[p] = fmin(e_min[p], e);
+        }
+    }
+    td_implicit_stats st = implicit_stats(w2->implicit);
+    print_message("two spring pairs in %d islands: energy within [%.6f, %.6f] and [%.6f, %.6f] J (0.04 J each at the start)\n",
+                  st.islands, e_min[0], e_max[0], e_min[1], e_max[1]);
+    assert_int_equal(st.islands, 2);
+    assert_memory_equal(alone, both, sizeof alone);
+    for (int p = 0; p < 2; ++p) assert_close(e_max[p], 0.04, 0.01, 0), assert_close(e_min[p], 0.04, 0.05, 0);
+    world_destroy(w1);
+    world_destroy(w2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -623,6 +699,7 @@ int main(void)
         cmocka_unit_test(test_unrelated_bodies_do_not_change_a_trajectory),
         cmocka_unit_test(test_a_contact_begun_between_islands_merges_them),
         cmocka_unit_test(test_islands_do_not_rattle_at_their_margin),
+        cmocka_unit_test(test_islands_keep_each_others_elements),
         cmocka_unit_test(test_error_control_keeps_an_elastic_impact_elastic_at_a_coarse_step),
     };
     return cmocka_run_group_tests_name("world_contact", tests, NULL, NULL);

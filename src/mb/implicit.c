@@ -630,7 +630,8 @@ static bool evaluate(td_world *w, im_island *im, double t1, double h, double hb,
     bool soil_fresh = true;
     body_clear_loads(w);
     for (int e = 0; e < w->element_count; ++e)
-        memcpy(w->elements[e].state, im->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, sizeof w->elements[e].state);
+        if (world_pair_in_island(w, w->elements[e].a, w->elements[e].b))  /* (substep_save saved only these) */
+            memcpy(w->elements[e].state, im->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, sizeof w->elements[e].state);
     double t0 = td_wall_time();
     contact_apply_trial(w, im->arm_a, im->arm_b, im->hist0, h, want_jac ? im->cjac : NULL);
     double t1w = td_wall_time();
