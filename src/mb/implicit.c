@@ -200,6 +200,7 @@ struct td_implicit {
     int64_t history_step;       /* world->step at which the contact set is this world's */
     bool has_history;
     td_implicit_stats retired;  /* the totals of islands that were dissolved */
+    int elements_join_all;      /* -1: not known yet; 1: the elements alone join every moving body */
 };
 
 /* ---- setup ----------------------------------------------------------------------------------- */
@@ -1187,6 +1188,7 @@ static td_status island_step(td_world *w, im_island *im, td_error *err)
 td_implicit *implicit_create(const td_world *w)
 {
     td_implicit *c = td_calloc(1, sizeof *c);
+    c->elements_join_all = -1;
     size_t nb = (size_t)(w->body_count > 0 ? w->body_count : 1);
     c->island_of = td_alloc(nb * sizeof *c->island_of);
     for (int i = 0; i < w->body_count; ++i) c->island_of[i] = -1;
@@ -1380,14 +1382,23 @@ static bool join_near(td_implicit *c, const td_world *w)
 static void islands_make(td_implicit *c, const td_world *w)
 {
     int nb = w->body_count;
+    if ((w->terrain || c->elements_join_all == 1) && c->island_count == 1 && !c->islands[0]->members) return;
     int moving = 0;
     for (int i = 0; i < nb; ++i) {
         c->parent[i] = w->bodies[i].kind == TD_BODY_FIXED ? -1 : i;
         moving += c->parent[i] >= 0;
     }
-    bool single = w->terrain != NULL || moving <= 1;
+    bool single = w->terrain != NULL || moving <= 1 || c->elements_join_all == 1;
     if (!single) {
         for (int e = 0; e < w->element_count; ++e) uf_join(c->parent, w->elements[e].a, w->elements[e].b);
+        if (c->elements_join_all < 0) {  /* once: elements do not change (a vehicle: they join all) */
+            int roots = 0;
+            for (int i = 0; i < nb; ++i) roots += c->parent[i] >= 0 && uf_find(c->parent, i) == i;
+            c->elements_join_all = roots <= 1;
+            single = roots <= 1;
+        }
+    }
+    if (!single) {
         for (int k = 0; k < w->contact_count; ++k)
             uf_join(c->parent, w->shapes[w->contacts[k].geo.shape_a].body, w->shapes[w->contacts[k].geo.shape_b].body);
         int roots = 0;
