@@ -309,7 +309,6 @@ static td_implicit_stats island_stats(const im_island *im)
     return s;
 }
 
-
 /* ---- block pattern ----------------------------------------------------------------------------- */
 
 static void need_pair(im_island *im, int r, int c)
