@@ -92,6 +92,26 @@ enum { IMPLICIT_ELEMENT_JAC_REUSE = 16 };
 enum { IMPLICIT_NOISE_LEVEL = 6 };
 static const double IMPLICIT_NOISE_FLOOR = 3.0;
 
+/* What every island indexes by world body, element or contact: one copy for all islands, since
+   each body, element and contact point belongs to one island, which alone writes its entries (the
+   islands run one after another). An island of ten bodies in a world of a thousand so holds ten
+   bodies' worth of arrays, not a thousand's. */
+typedef struct im_shared {
+    td_body_state *start;       /* per body: the state at its island's substep start (t_n) */
+    td_body_state *prev;        /* per body: the state at t_{n-1} (BDF2 history) */
+    soil_lin *soil_lin;         /* per body (with a terrain, whose world is one island) */
+    double *elem_state0;        /* per element: its state at its island's substep start */
+    int elem_capacity;
+    double *hist0;              /* per contact: its history at its island's substep start */
+    td_vec3 *arm_a, *arm_b;     /* per contact: its arms in body frames there */
+    td_contact_jacobian *cjac;  /* per contact */
+    td_pair_jacobian *pairs;    /* per element, then per contact: the last assembly's pair Jacobians
+                                   (an element's kept for later assemblies of its island) */
+    bool *pair_used;            /* which of them apply (a dynamic side, an active point) */
+    int pair_capacity;
+    int contact_capacity;
+} im_shared;
+
 /* One island's integrator: the bodies that elements, contacts or nearness join (its members:
    dynamic and prescribed), stepped with their own substeps, Newton test and error control. A
    vehicle is one island; a world with one island is stepped exactly as before islands existed. */
@@ -104,25 +124,15 @@ struct im_island {
     int32_t *body_of;           /* per block: its body */
     double *r_gyr;              /* per block: radius of gyration (m), for the angular tolerance */
 
-    td_body_state *start;       /* the state at the substep's start (t_n) */
-    td_body_state *prev;        /* the state at t_{n-1} (BDF2 history) */
+    im_shared *sc;              /* the world-sized arrays, td_implicit's (each body, element and
+                                   contact is one island's, so the islands share them) */
     double h_prev;              /* s  the last accepted substep; 0: no history (backward Euler) */
     int64_t history_step;       /* world->step at which start/prev/contacts are this world's */
     bool has_history;
 
-    double *elem_state0;        /* element states at the substep's start */
-    int elem_capacity;
-    double *hist0;              /* contact histories at the substep's start */
-    td_vec3 *arm_a, *arm_b;     /* contact arms in body frames at the substep's start */
-    td_contact_jacobian *cjac;  /* per contact */
-    td_pair_jacobian *pairs;    /* per element, then per contact: this assembly's pair Jacobians */
-    bool *pair_used;            /* which of them apply (a dynamic side, an active point) */
-    int pair_capacity;
-    int contact_capacity;
     const td_vec3 *ext_force, *ext_torque;  /* per body: loads held over the step (DEM grains; td_implicit's) */
     td_body_load *fixed_share;  /* per fixed body (td_implicit's fixed list): this island's loads on it
                                    at its accepted state, when there are several islands */
-    soil_lin *soil_lin;         /* per body (with a terrain) */
     bool has_soil_base;         /* soil_lin holds an evaluation */
 
     td_vec3 *xhat, *phihat, *vhat, *Lhat;  /* per block */
@@ -200,14 +210,15 @@ struct td_implicit {
     int64_t history_step;       /* world->step at which the contact set is this world's */
     bool has_history;
     td_implicit_stats retired;  /* the totals of islands that were dissolved */
+    im_shared sc;               /* the islands' world-sized arrays */
     int elements_join_all;      /* -1: not known yet; 1: the elements alone join every moving body */
 };
 
 /* ---- setup ----------------------------------------------------------------------------------- */
 
 /* members: the island's bodies ascending (NULL: every body of the world) */
-static im_island *island_create(const td_world *w, const int32_t *members, int member_count, const td_vec3 *ext_force,
-                                const td_vec3 *ext_torque, int fixed_count)
+static im_island *island_create(const td_world *w, const int32_t *members, int member_count, im_shared *sc,
+                                const td_vec3 *ext_force, const td_vec3 *ext_torque, int fixed_count)
 {
     im_island *im = td_calloc(1, sizeof *im);
     int n = w->body_count;
@@ -216,9 +227,10 @@ static im_island *island_create(const td_world *w, const int32_t *members, int m
         memcpy(im->members, members, (size_t)member_count * sizeof *members);
         im->member_count = member_count;
     }
+    int most = members ? member_count : n;  /* blocks at most */
     im->block_of = td_alloc((size_t)(n > 0 ? n : 1) * sizeof *im->block_of);
-    im->body_of = td_alloc((size_t)(n > 0 ? n : 1) * sizeof *im->body_of);
-    im->r_gyr = td_alloc((size_t)(n > 0 ? n : 1) * sizeof *im->r_gyr);
+    im->body_of = td_alloc((size_t)(most > 0 ? most : 1) * sizeof *im->body_of);
+    im->r_gyr = td_alloc((size_t)(most > 0 ? most : 1) * sizeof *im->r_gyr);
     for (int i = 0; i < n; ++i) im->block_of[i] = -1;
     for (int m = 0; m < (members ? member_count : n); ++m) {
         int i = members ? members[m] : m;
@@ -229,13 +241,11 @@ static im_island *island_create(const td_world *w, const int32_t *members, int m
         im->r_gyr[im->nd] = sqrt(td_fmax(tr, 1e-300) / (3.0 * b->mass));
         im->block_of[i] = im->nd++;
     }
-    size_t nb = (size_t)(n > 0 ? n : 1), nd = (size_t)(im->nd > 0 ? im->nd : 1);
-    im->start = td_alloc(nb * sizeof *im->start);
-    im->prev = td_calloc(nb, sizeof *im->prev);  /* zeroed: checkpoints write it whole */
+    size_t nd = (size_t)(im->nd > 0 ? im->nd : 1);
+    im->sc = sc;
     im->ext_force = ext_force;
     im->ext_torque = ext_torque;
     im->fixed_share = td_calloc((size_t)(fixed_count > 0 ? fixed_count : 1), sizeof *im->fixed_share);
-    im->soil_lin = td_calloc(nb, sizeof *im->soil_lin);  /* zeroed: checkpoints write it whole */
     im->xhat = td_alloc(nd * sizeof *im->xhat);
     im->phihat = td_alloc(nd * sizeof *im->phihat);
     im->vhat = td_alloc(nd * sizeof *im->vhat);
@@ -264,16 +274,6 @@ static void island_destroy(im_island *im)
     td_free(im->block_of);
     td_free(im->body_of);
     td_free(im->r_gyr);
-    td_free(im->start);
-    td_free(im->prev);
-    td_free(im->elem_state0);
-    td_free(im->hist0);
-    td_free(im->arm_a);
-    td_free(im->arm_b);
-    td_free(im->cjac);
-    td_free(im->pairs);
-    td_free(im->pair_used);
-    td_free(im->soil_lin);
     td_free(im->xhat);
     td_free(im->phihat);
     td_free(im->vhat);
@@ -546,7 +546,7 @@ static void set_trial_state(td_world *w, im_island *im, double hb, bool planar)
         s->w = v3(V[3], V[4], V[5]);
         if (planar) s->v.y = 0.0, s->w.x = 0.0, s->w.z = 0.0;
         s->x = v3_madd(im->xhat[k], s->v, hb);
-        s->q = quat_exp_mul(v3_madd(im->phihat[k], s->w, hb), im->start[i].q);
+        s->q = quat_exp_mul(v3_madd(im->phihat[k], s->w, hb), im->sc->start[i].q);
     }
 }
 
@@ -559,7 +559,7 @@ static void soil_full(td_world *w, im_island *im, double h, bool want_jac)
     for (int k = 0; k < soil_load_count(soil); ++k) {
         td_vec3 f, t;
         int i = soil_load(soil, k, &f, &t);
-        soil_lin *l = &im->soil_lin[i];
+        soil_lin *l = &im->sc->soil_lin[i];
         const td_body_state *s = &w->state[i];
         l->force = f, l->torque = t;
         l->x = s->x, l->v = s->v, l->w = s->w, l->q = s->q;
@@ -569,7 +569,7 @@ static void soil_full(td_world *w, im_island *im, double h, bool want_jac)
     if (want_jac)
         for (int k = 0; k < soil_jacobian_count(soil); ++k) {
             const td_pair_jacobian *J = soil_jacobian(soil, k);
-            soil_lin *l = &im->soil_lin[soil_jacobian_body(soil, k)];
+            soil_lin *l = &im->sc->soil_lin[soil_jacobian_body(soil, k)];
             for (int r = 0; r < 6; ++r)
                 for (int c = 0; c < 6; ++c) l->K[r][c] = J->K[r][c], l->D[r][c] = J->D[r][c];
             l->has_jac = true;
@@ -581,7 +581,7 @@ static void soil_full(td_world *w, im_island *im, double h, bool want_jac)
 static void soil_linear(td_world *w, const im_island *im)
 {
     for (int i = 0; i < w->body_count; ++i) {
-        const soil_lin *l = &im->soil_lin[i];
+        const soil_lin *l = &im->sc->soil_lin[i];
         if (!l->has_load && !l->has_jac) continue;
         const td_body_state *s = &w->state[i];
         double f[6] = {l->force.x, l->force.y, l->force.z, l->torque.x, l->torque.y, l->torque.z};
@@ -604,21 +604,26 @@ static void soil_linear(td_world *w, const im_island *im)
 static void pair_jacobian(const td_world *w, im_island *im, int k, double t1, double h)
 {
     int ne = w->element_count;
-    im->pair_used[k] = false;
     if (k < ne) {
         const td_element *el = &w->elements[k];
         int ba = el->a >= 0 ? im->block_of[el->a] : -1, bb = el->b >= 0 ? im->block_of[el->b] : -1;
-        if (ba < 0 && bb < 0) return;
+        if (ba < 0 && bb < 0) {
+            /* another island's (its kept Jacobian and flag stay), or none's */
+            if (!im->members) im->sc->pair_used[k] = false;
+            return;
+        }
+        im->sc->pair_used[k] = false;
         td_kin ka = body_kin(w, el->a), kb = body_kin(w, el->b);
-        td_elements[el->kind].jacobian(el, &ka, &kb, t1, h, &im->pairs[k]);
+        td_elements[el->kind].jacobian(el, &ka, &kb, t1, h, &im->sc->pairs[k]);
     } else {
         int i = k - ne;
+        im->sc->pair_used[k] = false;
         if (!w->trial_active[i]) return;
         int ba = w->shapes[w->contacts[i].geo.shape_a].body, bb = w->shapes[w->contacts[i].geo.shape_b].body;
         if ((ba < 0 || im->block_of[ba] < 0) && (bb < 0 || im->block_of[bb] < 0)) return;
-        contact_pair_jacobian(w, i, &im->cjac[i], &im->pairs[k]);
+        contact_pair_jacobian(w, i, &im->sc->cjac[i], &im->sc->pairs[k]);
     }
-    im->pair_used[k] = true;
+    im->sc->pair_used[k] = true;
 }
 
 /* Loads at the trial state: gravity, contacts, elements, the soil (evaluated when soil_full_now,
@@ -631,9 +636,9 @@ static bool evaluate(td_world *w, im_island *im, double t1, double h, double hb,
     body_clear_loads(w);
     for (int e = 0; e < w->element_count; ++e)
         if (world_pair_in_island(w, w->elements[e].a, w->elements[e].b))  /* (substep_save saved only these) */
-            memcpy(w->elements[e].state, im->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, sizeof w->elements[e].state);
+            memcpy(w->elements[e].state, im->sc->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, sizeof w->elements[e].state);
     double t0 = td_wall_time();
-    contact_apply_trial(w, im->arm_a, im->arm_b, im->hist0, h, want_jac ? im->cjac : NULL);
+    contact_apply_trial(w, im->sc->arm_a, im->sc->arm_b, im->sc->hist0, h, want_jac ? im->sc->cjac : NULL);
     double t1w = td_wall_time();
     element_world_apply(w, t1, h);
     double t2w = td_wall_time();
@@ -675,10 +680,13 @@ static bool evaluate(td_world *w, im_island *im, double t1, double h, double hb,
     /* the pair Jacobians are independent given the state: computed on threads, each into its own
        slot, then added in element and contact order, so the sum is the same on any thread count */
     int ne = w->element_count, nc = w->contact_count, np = ne + nc;
-    if (np > im->pair_capacity) {
-        im->pairs = td_realloc(im->pairs, (size_t)np * sizeof *im->pairs);
-        im->pair_used = td_realloc(im->pair_used, (size_t)np * sizeof *im->pair_used);
-        im->pair_capacity = np;
+    if (np > im->sc->pair_capacity) {
+        im->sc->pairs = td_realloc(im->sc->pairs, (size_t)np * sizeof *im->sc->pairs);
+        im->sc->pair_used = td_realloc(im->sc->pair_used, (size_t)np * sizeof *im->sc->pair_used);
+        /* an element no island's blocks touch (between two bodies that do not move) never gets a
+           flag from pair_jacobian: false from the start */
+        memset(im->sc->pair_used + im->sc->pair_capacity, 0, (size_t)(np - im->sc->pair_capacity) * sizeof *im->sc->pair_used);
+        im->sc->pair_capacity = np;
     }
     /* the elements' pair Jacobians from an earlier assembly while they are young enough */
     int k0 = im->has_element_jac && im->element_jac_age < IMPLICIT_ELEMENT_JAC_REUSE ? ne : 0;
@@ -691,14 +699,14 @@ static bool evaluate(td_world *w, im_island *im, double t1, double h, double hb,
         for (int k = k0; k < np; ++k) pair_jacobian(w, im, k, t1, h);
     }
     for (int k = 0; k < np; ++k) {
-        if (!im->pair_used[k]) continue;
+        if (!im->sc->pair_used[k]) continue;
         int a, b;
         if (k < ne) a = w->elements[k].a, b = w->elements[k].b;
         else {
             a = w->shapes[w->contacts[k - ne].geo.shape_a].body;
             b = w->shapes[w->contacts[k - ne].geo.shape_b].body;
         }
-        add_pair_jacobian(im, a, b, &im->pairs[k], hb);
+        add_pair_jacobian(im, a, b, &im->sc->pairs[k], hb);
     }
     /* terrain hook: each soil body's Jacobian, a pair with the fixed ground (diagonal blocks only) */
     if (w->terrain)
@@ -734,54 +742,54 @@ static void residual(const td_world *w, im_island *im, double hb, bool planar)
 static void substep_save(td_world *w, im_island *im)
 {
     int ne = w->element_count, nc = w->contact_count;
-    if (ne > im->elem_capacity) {
-        im->elem_state0 = td_realloc(im->elem_state0, (size_t)ne * TD_ELEMENT_STATE_MAX * sizeof(double));
-        im->elem_capacity = ne;
+    if (ne > im->sc->elem_capacity) {
+        im->sc->elem_state0 = td_realloc(im->sc->elem_state0, (size_t)ne * TD_ELEMENT_STATE_MAX * sizeof(double));
+        im->sc->elem_capacity = ne;
     }
-    if (nc > im->contact_capacity) {
-        int cap = td_grow_capacity(im->contact_capacity, nc);
-        im->hist0 = td_realloc(im->hist0, (size_t)cap * TD_HISTORY_MAX * sizeof(double));
-        im->arm_a = td_realloc(im->arm_a, (size_t)cap * sizeof *im->arm_a);
-        im->arm_b = td_realloc(im->arm_b, (size_t)cap * sizeof *im->arm_b);
-        im->cjac = td_realloc(im->cjac, (size_t)cap * sizeof *im->cjac);
-        im->contact_capacity = cap;
+    if (nc > im->sc->contact_capacity) {
+        int cap = td_grow_capacity(im->sc->contact_capacity, nc);
+        im->sc->hist0 = td_realloc(im->sc->hist0, (size_t)cap * TD_HISTORY_MAX * sizeof(double));
+        im->sc->arm_a = td_realloc(im->sc->arm_a, (size_t)cap * sizeof *im->sc->arm_a);
+        im->sc->arm_b = td_realloc(im->sc->arm_b, (size_t)cap * sizeof *im->sc->arm_b);
+        im->sc->cjac = td_realloc(im->sc->cjac, (size_t)cap * sizeof *im->sc->cjac);
+        im->sc->contact_capacity = cap;
     }
     if (!w->island_mask) {
-        memcpy(im->start, w->state, (size_t)w->body_count * sizeof *w->state);
+        memcpy(im->sc->start, w->state, (size_t)w->body_count * sizeof *w->state);
         for (int e = 0; e < ne; ++e)
-            memcpy(im->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, w->elements[e].state, sizeof w->elements[e].state);
+            memcpy(im->sc->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, w->elements[e].state, sizeof w->elements[e].state);
         for (int i = 0; i < nc; ++i)
-            memcpy(im->hist0 + (size_t)i * TD_HISTORY_MAX, w->contacts[i].history, sizeof w->contacts[i].history);
-        contact_arms(w, im->arm_a, im->arm_b);
+            memcpy(im->sc->hist0 + (size_t)i * TD_HISTORY_MAX, w->contacts[i].history, sizeof w->contacts[i].history);
+        contact_arms(w, im->sc->arm_a, im->sc->arm_b);
         return;
     }
-    for (int k = 0; k < im->member_count; ++k) im->start[im->members[k]] = w->state[im->members[k]];
+    for (int k = 0; k < im->member_count; ++k) im->sc->start[im->members[k]] = w->state[im->members[k]];
     for (int e = 0; e < ne; ++e)
         if (world_pair_in_island(w, w->elements[e].a, w->elements[e].b))
-            memcpy(im->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, w->elements[e].state, sizeof w->elements[e].state);
+            memcpy(im->sc->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, w->elements[e].state, sizeof w->elements[e].state);
     for (int i = 0; i < nc; ++i) {
         const td_contact *c = &w->contacts[i];
         int ba = w->shapes[c->geo.shape_a].body, bb = w->shapes[c->geo.shape_b].body;
         if (!world_pair_in_island(w, ba, bb)) continue;
-        memcpy(im->hist0 + (size_t)i * TD_HISTORY_MAX, c->history, sizeof c->history);
-        contact_arm(w, i, &im->arm_a[i], &im->arm_b[i]);
+        memcpy(im->sc->hist0 + (size_t)i * TD_HISTORY_MAX, c->history, sizeof c->history);
+        contact_arm(w, i, &im->sc->arm_a[i], &im->sc->arm_b[i]);
     }
 }
 
 static void substep_restore(td_world *w, im_island *im)
 {
     if (!w->island_mask) {
-        memcpy(w->state, im->start, (size_t)w->body_count * sizeof *w->state);
+        memcpy(w->state, im->sc->start, (size_t)w->body_count * sizeof *w->state);
     } else {
-        for (int k = 0; k < im->member_count; ++k) w->state[im->members[k]] = im->start[im->members[k]];
+        for (int k = 0; k < im->member_count; ++k) w->state[im->members[k]] = im->sc->start[im->members[k]];
     }
     for (int e = 0; e < w->element_count; ++e)
         if (world_pair_in_island(w, w->elements[e].a, w->elements[e].b))
-            memcpy(w->elements[e].state, im->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, sizeof w->elements[e].state);
+            memcpy(w->elements[e].state, im->sc->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, sizeof w->elements[e].state);
     for (int i = 0; i < w->contact_count; ++i) {
         const td_contact *c = &w->contacts[i];
         if (w->island_mask && !world_pair_in_island(w, w->shapes[c->geo.shape_a].body, w->shapes[c->geo.shape_b].body)) continue;
-        memcpy(w->contacts[i].history, im->hist0 + (size_t)i * TD_HISTORY_MAX, sizeof w->contacts[i].history);
+        memcpy(w->contacts[i].history, im->sc->hist0 + (size_t)i * TD_HISTORY_MAX, sizeof w->contacts[i].history);
     }
 }
 
@@ -799,7 +807,7 @@ static td_status substep_solve(td_world *w, im_island *im, double t, double h, t
     for (int k = 0; k < im->nd; ++k) {
         int i = im->body_of[k];
         const td_body *b = &w->bodies[i];
-        const td_body_state *s = &im->start[i], *p = &im->prev[i];
+        const td_body_state *s = &im->sc->start[i], *p = &im->sc->prev[i];
         bool hist = im->h_prev > 0.0;
         im->xhat[k] = hist ? v3_madd(s->x, v3_sub(s->x, p->x), rho) : s->x;
         im->phihat[k] = hist ? v3_scale(quat_log_vec(quat_mul(s->q, quat_conj(p->q))), rho) : v3_zero();
@@ -831,10 +839,10 @@ static td_status substep_solve(td_world *w, im_island *im, double t, double h, t
     body_apply_motion(w, t + h);
     for (int i = 0; i < w->body_count; ++i)
         if (w->bodies[i].kind == TD_BODY_PRESCRIBED && world_body_in_island(w, i)) {
-            td_vec3 v = v3_scale(v3_add(im->start[i].v, w->state[i].v), 0.5);
-            td_vec3 om = v3_scale(v3_add(im->start[i].w, w->state[i].w), 0.5);
-            w->state[i].x = v3_madd(im->start[i].x, v, h);
-            w->state[i].q = quat_integrate(im->start[i].q, om, h);
+            td_vec3 v = v3_scale(v3_add(im->sc->start[i].v, w->state[i].v), 0.5);
+            td_vec3 om = v3_scale(v3_add(im->sc->start[i].w, w->state[i].w), 0.5);
+            w->state[i].x = v3_madd(im->sc->start[i].x, v, h);
+            w->state[i].q = quat_integrate(im->sc->start[i].q, om, h);
         }
     /* the pattern this substep needs */
     im->need_count = 0;
@@ -1048,7 +1056,7 @@ static double substep_error(const td_world *w, im_island *im, double h, bool wit
     for (int k = 0; k < im->nd; ++k) {
         int i = im->body_of[k];
         const td_body *b = &w->bodies[i];
-        const td_body_state *s0 = &im->start[i], *s1 = &w->state[i];
+        const td_body_state *s0 = &im->sc->start[i], *s1 = &w->state[i];
         td_vec3 L1 = world_momentum(b, s1->q, s1->w);
         im->acc1[k] = v3_scale(v3_sub(s1->v, im->vhat[k]), 1.0 / hb);
         im->tq1[k] = v3_scale(v3_sub(L1, im->Lhat[k]), 1.0 / hb);
@@ -1139,9 +1147,9 @@ static td_status island_step(td_world *w, im_island *im, td_error *err)
         }
         /* accepted. With grains the bodies stay on backward Euler (no history): the impulse the
            grains give a body over a step, h F, is then exactly the one it gives them back */
-        if (!w->island_mask) memcpy(im->prev, im->start, (size_t)w->body_count * sizeof *im->prev);
+        if (!w->island_mask) memcpy(im->sc->prev, im->sc->start, (size_t)w->body_count * sizeof *im->sc->prev);
         else
-            for (int k = 0; k < im->member_count; ++k) im->prev[im->members[k]] = im->start[im->members[k]];
+            for (int k = 0; k < im->member_count; ++k) im->sc->prev[im->members[k]] = im->sc->start[im->members[k]];
         im->h_prev = w->particles ? 0.0 : h;
         contact_update(w, found);
         /* the rates of this substep (the error control has them already) become the next one's
@@ -1206,6 +1214,9 @@ td_implicit *implicit_create(const td_world *w)
     for (int i = 0; i < w->body_count; ++i)
         if (w->bodies[i].kind == TD_BODY_FIXED) c->fixed_list[c->fixed_count++] = i;
     c->state0 = td_alloc(nb * sizeof *c->state0);
+    c->sc.start = td_alloc(nb * sizeof *c->sc.start);
+    c->sc.prev = td_calloc(nb, sizeof *c->sc.prev);
+    if (w->terrain) c->sc.soil_lin = td_calloc(nb, sizeof *c->sc.soil_lin);  /* zeroed: checkpoints write it whole */
     c->v0 = td_alloc(nb * sizeof *c->v0);
     c->w0 = td_alloc(nb * sizeof *c->w0);
     return c;
@@ -1236,6 +1247,16 @@ void implicit_destroy(td_implicit *c)
     td_free(c->load0);
     td_free(c->fixed_list);
     td_free(c->state0);
+    td_free(c->sc.start);
+    td_free(c->sc.prev);
+    td_free(c->sc.soil_lin);
+    td_free(c->sc.elem_state0);
+    td_free(c->sc.hist0);
+    td_free(c->sc.arm_a);
+    td_free(c->sc.arm_b);
+    td_free(c->sc.cjac);
+    td_free(c->sc.pairs);
+    td_free(c->sc.pair_used);
     td_free(c->elem_state0);
     td_free(c->contacts0);
     td_free(c->done);
@@ -1417,7 +1438,7 @@ static void islands_make(td_implicit *c, const td_world *w)
         }
         islands_clear(c);
         TD_RESERVE(c->islands, c->island_capacity, 1);
-        c->islands[0] = island_create(w, NULL, 0, c->ext_force, c->ext_torque, c->fixed_count);
+        c->islands[0] = island_create(w, NULL, 0, &c->sc, c->ext_force, c->ext_torque, c->fixed_count);
         c->retired.island_starts++;
         c->island_count = 1;
         for (int i = 0; i < nb; ++i) c->island_of[i] = c->parent[i] >= 0 ? 0 : -1;
@@ -1446,7 +1467,7 @@ static void islands_make(td_implicit *c, const td_world *w)
             next[k] = c->islands[old];
             reused[old] = true;
         } else {
-            next[k] = island_create(w, c->members, m, c->ext_force, c->ext_torque, c->fixed_count);
+            next[k] = island_create(w, c->members, m, &c->sc, c->ext_force, c->ext_torque, c->fixed_count);
             c->retired.island_starts++;
         }
     }
@@ -1518,7 +1539,7 @@ static void islands_merge(td_implicit *c, td_world *w, bool *merge)
             island_destroy(c->islands[k]);
             if (first >= 0) continue;
             first = count;
-            c->islands[count] = island_create(w, c->members, m, c->ext_force, c->ext_torque, c->fixed_count);
+            c->islands[count] = island_create(w, c->members, m, &c->sc, c->ext_force, c->ext_torque, c->fixed_count);
             c->retired.island_starts++;
             c->done[count++] = false;
             continue;
@@ -1639,6 +1660,43 @@ td_status implicit_step(td_world *w, td_implicit *c, td_error *err)
 
 /* ---- checkpoints ----------------------------------------------------------------------------------- */
 
+/* The entries of a world-sized shared array that are this island's, gathered for a checkpoint or
+   scattered back: its members' (bodies), or its elements' (those with a side among its blocks);
+   every entry when it is the whole world. */
+static int island_entries(const im_island *im, const td_world *w, bool elements, int32_t *idx)
+{
+    int n = 0;
+    if (!elements) {
+        if (!im->members)
+            for (int i = 0; i < w->body_count; ++i) idx[n++] = i;
+        else
+            for (int k = 0; k < im->member_count; ++k) idx[n++] = im->members[k];
+        return n;
+    }
+    for (int e = 0; e < w->element_count; ++e) {
+        const td_element *el = &w->elements[e];
+        if (!im->members || (el->a >= 0 && im->block_of[el->a] >= 0) || (el->b >= 0 && im->block_of[el->b] >= 0)) idx[n++] = e;
+    }
+    return n;
+}
+
+static void out_gathered(td_state_out *out, const void *base, size_t elem, const int32_t *idx, int n)
+{
+    char *buf = td_alloc((size_t)(n > 0 ? n : 1) * elem);
+    for (int k = 0; k < n; ++k) memcpy(buf + (size_t)k * elem, (const char *)base + (size_t)idx[k] * elem, elem);
+    state_out_array(out, buf, elem, n);
+    td_free(buf);
+}
+
+static void in_scattered(td_state_in *in, void *base, size_t elem, const int32_t *idx, int n, const char *field)
+{
+    char *buf = td_alloc((size_t)(n > 0 ? n : 1) * elem);
+    state_in_array(in, buf, elem, n, field);
+    if (state_in_ok(in))
+        for (int k = 0; k < n; ++k) memcpy((char *)base + (size_t)idx[k] * elem, buf + (size_t)k * elem, elem);
+    td_free(buf);
+}
+
 /* What carries over from one step to the next (docs/checkpoints.md): the BDF2 history, the step the
    history belongs to, the counters, the block pattern with the substep each block was last needed
    at (its order is the matrix's and so KLU's), the last factorisation with its modified-Newton
@@ -1646,8 +1704,10 @@ td_status implicit_step(td_world *w, td_implicit *c, td_error *err)
    at every substep from the world. */
 static void island_state_write(const im_island *im, const td_world *w, td_state_out *out)
 {
+    int32_t *idx = td_alloc((size_t)(w->body_count + w->element_count + 1) * sizeof *idx);
     state_out_i64(out, im->nd);
-    state_out_array(out, im->prev, sizeof *im->prev, w->body_count);
+    int nb = island_entries(im, w, false, idx);
+    out_gathered(out, im->sc->prev, sizeof *im->sc->prev, idx, nb);
     state_out_f64(out, im->h_prev);
     state_out_i64(out, im->history_step);
     state_out_u32(out, im->has_history);
@@ -1671,20 +1731,32 @@ static void island_state_write(const im_island *im, const td_world *w, td_state_
     state_out_array(out, im->tq_m1, sizeof *im->tq_m1, im->nd);
     /* the soil's linearisation: the next substep's first iterations run on it */
     state_out_u32(out, im->has_soil_base);
-    state_out_array(out, im->soil_lin, sizeof *im->soil_lin, w->body_count);
+    state_out_array(out, im->sc->soil_lin, sizeof *im->sc->soil_lin, im->sc->soil_lin ? w->body_count : 0);
     /* the elements' pair Jacobians that the next assemblies may take again */
-    int ne = im->has_element_jac ? w->element_count : 0;
+    int ne = im->has_element_jac ? island_entries(im, w, true, idx) : 0;
     state_out_u32(out, im->has_element_jac);
     state_out_i64(out, im->element_jac_age);
-    state_out_array(out, im->pairs, sizeof *im->pairs, ne);
-    state_out_array(out, im->pair_used, sizeof *im->pair_used, ne);
+    out_gathered(out, im->sc->pairs, sizeof *im->sc->pairs, idx, ne);
+    out_gathered(out, im->sc->pair_used, sizeof *im->sc->pair_used, idx, ne);
+    td_free(idx);
 }
+
+static td_status island_state_read_rest(im_island *im, const td_world *w, td_state_in *in, int32_t *idx, td_error *err);
 
 static td_status island_state_read(im_island *im, const td_world *w, td_state_in *in, td_error *err)
 {
     if (state_in_count(in, 0, INT32_MAX, "implicit.dynamic_bodies") != im->nd && state_in_ok(in))
         state_in_fail(in, "implicit: another count of dynamic bodies than the case's %d", im->nd);
-    state_in_array(in, im->prev, sizeof *im->prev, w->body_count, "implicit.history");
+    int32_t *idx = td_alloc((size_t)(w->body_count + w->element_count + 1) * sizeof *idx);
+    int nb = island_entries(im, w, false, idx);
+    in_scattered(in, im->sc->prev, sizeof *im->sc->prev, idx, nb, "implicit.history");
+    td_status st = island_state_read_rest(im, w, in, idx, err);
+    td_free(idx);
+    return st;
+}
+
+static td_status island_state_read_rest(im_island *im, const td_world *w, td_state_in *in, int32_t *idx, td_error *err)
+{
     im->h_prev = state_in_f64(in);
     im->history_step = state_in_i64(in);
     im->has_history = state_in_u32(in) != 0;
@@ -1744,17 +1816,18 @@ static td_status island_state_read(im_island *im, const td_world *w, td_state_in
     state_in_array(in, im->acc_m1, sizeof *im->acc_m1, im->nd, "implicit.rates_before");
     state_in_array(in, im->tq_m1, sizeof *im->tq_m1, im->nd, "implicit.torques_before");
     im->has_soil_base = state_in_u32(in) != 0;
-    state_in_array(in, im->soil_lin, sizeof *im->soil_lin, w->body_count, "implicit.soil_linearisation");
+    state_in_array(in, im->sc->soil_lin, sizeof *im->sc->soil_lin, im->sc->soil_lin ? w->body_count : 0,
+                   "implicit.soil_linearisation");
     im->has_element_jac = state_in_u32(in) != 0;
     im->element_jac_age = (int)state_in_count(in, 0, IMPLICIT_ELEMENT_JAC_REUSE, "implicit.element_jacobian_age");
-    int ne = im->has_element_jac ? w->element_count : 0;
-    if (ne > im->pair_capacity) {
-        im->pairs = td_realloc(im->pairs, (size_t)ne * sizeof *im->pairs);
-        im->pair_used = td_realloc(im->pair_used, (size_t)ne * sizeof *im->pair_used);
-        im->pair_capacity = ne;
+    int ne = im->has_element_jac ? island_entries(im, w, true, idx) : 0;
+    if (w->element_count > im->sc->pair_capacity) {
+        im->sc->pairs = td_realloc(im->sc->pairs, (size_t)w->element_count * sizeof *im->sc->pairs);
+        im->sc->pair_used = td_realloc(im->sc->pair_used, (size_t)w->element_count * sizeof *im->sc->pair_used);
+        im->sc->pair_capacity = w->element_count;
     }
-    state_in_array(in, im->pairs, sizeof *im->pairs, ne, "implicit.element_jacobians");
-    state_in_array(in, im->pair_used, sizeof *im->pair_used, ne, "implicit.element_jacobians_used");
+    in_scattered(in, im->sc->pairs, sizeof *im->sc->pairs, idx, ne, "implicit.element_jacobians");
+    in_scattered(in, im->sc->pair_used, sizeof *im->sc->pair_used, idx, ne, "implicit.element_jacobians_used");
     if (!state_in_ok(in)) return TD_ERR_INPUT;
     return TD_OK;
 }
@@ -1807,7 +1880,7 @@ td_status implicit_state_read(td_implicit *c, const td_world *w, td_state_in *in
             td_free(members);
             return TD_ERR_INPUT;
         }
-        c->islands[k] = island_create(w, members, (int)(m > 0 ? m : 0), c->ext_force, c->ext_torque, c->fixed_count);
+        c->islands[k] = island_create(w, members, (int)(m > 0 ? m : 0), &c->sc, c->ext_force, c->ext_torque, c->fixed_count);
         c->island_count = k + 1;
         td_free(members);
         if (m < 0)
