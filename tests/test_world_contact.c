@@ -187,6 +187,67 @@ static void test_block_rests_on_box_plane_manifold_without_drift(void **state)
    bouncing higher than it fell and comes to rest on its 4 corners at depth m g / (4 k). The damping
    ramp is 10 nm here, not the default 0.1 mm: a lone shoe rests only 0.26 um deep, where the
    default ramp would leave 2e-5 of the dashpot and the test would not exercise it. */
+/* A spring along x between bodies a and b at their centres (the world copies params). */
+static void add_spring(td_world *w, td_body_id a, td_body_id b, const char *name, td_spring_params params)
+{
+    td_element_spec e;
+    memset(&e, 0, sizeof e);
+    snprintf(e.name, sizeof e.name, "%s", name);
+    e.kind = element_find("spring");
+    e.a = a, e.b = b;
+    e.axis_a = e.axis_b = v3(1, 0, 0);
+    e.params = &params;
+    world_add_element(w, &e);
+}
+
+/* Two bodies joined by a spring of no stiffness: one island, no force. */
+static void add_tether(td_world *w, td_body_id a, td_body_id b, const char *name)
+{
+    add_spring(w, a, b, name, (td_spring_params){0.0, 0.0, 0.0});
+}
+
+/* A world without gravity, implicit at dt (error control at error_tolerance, 0: off). */
+static td_world *implicit_world(double dt, double error_tolerance)
+{
+    td_world_spec ws = td_world_spec_default();
+    ws.dt = dt;
+    ws.gravity = v3_zero();
+    ws.integrator = TD_INTEGRATOR_IMPLICIT;
+    ws.implicit.error_tolerance = error_tolerance;
+    return world_create(&ws);
+}
+
+/* The same with steel and an undamped, frictionless penalty contact of 1e8 N/m between steel
+   shapes; *material: steel. */
+static td_world *steel_world(double dt, double error_tolerance, int *material)
+{
+    td_world *w = implicit_world(dt, error_tolerance);
+    td_material_spec steel = {"steel", {7850.0, 210e9, 0.3}};
+    int m = world_add_material(w, &steel);
+    td_penalty_params pp = {.k = 1e8, .e = 1, .c = 0.0, .d_ramp = 1e-4, .mu_d = 0.0, .v_s = 0.01, .v_d = 0.02, .max_depth = 5e-3,
+                            .rate_limit = TD_PENALTY_LIMIT_NONE};
+    td_contact_spec cs = {m, m, law_find("penalty"), &pp};
+    world_add_contact_law(w, &cs);
+    *material = m;
+    return w;
+}
+
+/* A steel sphere of radius r (mass from the density) at x moving at v. */
+static td_body_id add_sphere(td_world *w, int material, const char *name, td_vec3 x, td_vec3 v, double r)
+{
+    td_body_spec bs = td_body_spec_default();
+    snprintf(bs.name, sizeof bs.name, "%s", name);
+    bs.compute_mass = true;
+    bs.position = x;
+    bs.velocity = v;
+    td_body_id id = world_add_body(w, &bs);
+    td_shape_spec sh = td_shape_spec_default(TD_SHAPE_SPHERE);
+    sh.material = material;
+    sh.u.sphere.radius = r;
+    world_add_shape(w, id, &sh);
+    return id;
+}
+
 typedef struct shoe_drop {
     td_integrator integrator;
     double dt;       /* s */
@@ -236,18 +297,7 @@ static td_world *shoe_drop_make_with(int rate_limit, td_status expect, shoe_drop
         bs.material = m;
         bs.u.box.half = half;
         world_add_shape(w, id, &bs);
-        if (d.tether && k > 0) {
-            static td_spring_params none = {0.0, 0.0, 0.0};
-            td_element_spec e;
-            memset(&e, 0, sizeof e);
-            snprintf(e.name, sizeof e.name, "tether%d", k);
-            e.kind = element_find("spring");
-            e.a = (td_body_id){1};
-            e.b = id;
-            e.axis_a = e.axis_b = v3(1, 0, 0);
-            e.params = &none;
-            world_add_element(w, &e);
-        }
+        if (d.tether && k > 0) add_tether(w, (td_body_id){1}, id, "tether");
     }
     td_error err;
     td_error_clear(&err);
@@ -362,12 +412,7 @@ static void test_implicit_shoe_drop_rebound_converges_to_the_explicit_reference(
 static double hertz_exit_speed(double dt, double error_tolerance, td_implicit_stats *stats)
 {
     double R = 2.5e-3, v = 0.5, m = 2500.0 * 4.0 / 3.0 * TD_PI * R * R * R;
-    td_world_spec ws = td_world_spec_default();
-    ws.dt = dt;
-    ws.gravity = v3_zero();
-    ws.integrator = TD_INTEGRATOR_IMPLICIT;
-    ws.implicit.error_tolerance = error_tolerance;
-    td_world *w = world_create(&ws);
+    td_world *w = implicit_world(dt, error_tolerance);
     td_body_id ball = hertz_ball_over_floor(w, 1.0, R, 0.4 * m * R * R, v3(0, 0, R + 1e-5));
     w->state[ball.index].v = v3(0, 0, -v);
     td_error err = {0};
@@ -476,43 +521,12 @@ static void test_unrelated_bodies_do_not_change_a_trajectory(void **state)
    and the elastic collisions keep momentum and energy. */
 static double cradle(bool tether, td_implicit_stats *first, td_implicit_stats *end, double v_out[3], double *ke)
 {
-    td_world_spec ws = td_world_spec_default();
-    ws.dt = 2e-3;
-    ws.gravity = v3_zero();
-    ws.integrator = TD_INTEGRATOR_IMPLICIT;
-    ws.implicit.error_tolerance = 1e-5;
-    td_world *w = world_create(&ws);
-    td_material_spec steel = {"steel", {7850.0, 210e9, 0.3}};
-    int m = world_add_material(w, &steel);
-    td_penalty_params pp = {.k = 1e8, .e = 1, .c = 0.0, .d_ramp = 1e-4, .mu_d = 0.0, .v_s = 0.01, .v_d = 0.02, .max_depth = 5e-3,
-                            .rate_limit = TD_PENALTY_LIMIT_NONE};
-    td_contact_spec cs = {m, m, law_find("penalty"), &pp};
-    world_add_contact_law(w, &cs);
+    int m;
+    td_world *w = steel_world(2e-3, 1e-5, &m);
     const double R = 0.025, x[3] = {0.0, 2 * R + 0.25e-3, 4 * R + 0.75e-3}, v[3] = {0.0, 0.0, -1.0};
     td_body_id ids[3];
-    for (int k = 0; k < 3; ++k) {
-        td_body_spec bs = td_body_spec_default();
-        snprintf(bs.name, sizeof bs.name, "%c", 'a' + k);
-        bs.compute_mass = true;
-        bs.position = v3(x[k], 0, 0);
-        bs.velocity = v3(v[k], 0, 0);
-        ids[k] = world_add_body(w, &bs);
-        td_shape_spec sh = td_shape_spec_default(TD_SHAPE_SPHERE);
-        sh.material = m;
-        sh.u.sphere.radius = R;
-        world_add_shape(w, ids[k], &sh);
-    }
-    if (tether) {
-        static td_spring_params none = {0.0, 0.0, 0.0};
-        td_element_spec e;
-        memset(&e, 0, sizeof e);
-        snprintf(e.name, sizeof e.name, "tether");
-        e.kind = element_find("spring");
-        e.a = ids[0], e.b = ids[1];
-        e.axis_a = e.axis_b = v3(1, 0, 0);
-        e.params = &none;
-        world_add_element(w, &e);
-    }
+    for (int k = 0; k < 3; ++k) ids[k] = add_sphere(w, m, (const char[]){(char)('a' + k), 0}, v3(x[k], 0, 0), v3(v[k], 0, 0), R);
+    if (tether) add_tether(w, ids[0], ids[1], "tether");
     td_error err = {0};
     assert_int_equal(world_finalize(w, &err), TD_OK);
     double mass = w->bodies[0].mass;
@@ -555,44 +569,17 @@ static void test_a_contact_begun_between_islands_merges_them(void **state)
 static void test_islands_do_not_rattle_at_their_margin(void **state)
 {
     (void)state;
-    td_world_spec ws = td_world_spec_default();
-    ws.dt = 1e-3;
-    ws.gravity = v3_zero();
-    ws.integrator = TD_INTEGRATOR_IMPLICIT;
-    td_world *w = world_create(&ws);
-    td_material_spec steel = {"steel", {7850.0, 210e9, 0.3}};
-    int m = world_add_material(w, &steel);
-    td_penalty_params pp = {.k = 1e8, .e = 1, .c = 0.0, .d_ramp = 1e-4, .mu_d = 0.0, .v_s = 0.01, .v_d = 0.02, .max_depth = 5e-3,
-                            .rate_limit = TD_PENALTY_LIMIT_NONE};
-    td_contact_spec cs = {m, m, law_find("penalty"), &pp};
-    world_add_contact_law(w, &cs);
+    int m;
+    td_world *w = steel_world(1e-3, 0.0, &m);
     td_body_spec gs = td_body_spec_default();
     snprintf(gs.name, sizeof gs.name, "ground");
     gs.kind = TD_BODY_FIXED;
     td_body_id ground = world_add_body(w, &gs);
     const double R = 0.025, k = 1e4, amplitude = 8e-5;
     td_body_id ids[2];
-    for (int q = 0; q < 2; ++q) {
-        td_body_spec bs = td_body_spec_default();
-        snprintf(bs.name, sizeof bs.name, "%c", 'a' + q);
-        bs.compute_mass = true;
-        bs.position = v3(q * (2 * R + 0.25e-3), 0, 0);
-        ids[q] = world_add_body(w, &bs);
-        td_shape_spec sh = td_shape_spec_default(TD_SHAPE_SPHERE);
-        sh.material = m;
-        sh.u.sphere.radius = R;
-        world_add_shape(w, ids[q], &sh);
-    }
-    static td_spring_params spring = {1e4, 0.0, 0.0};
-    td_element_spec e;
-    memset(&e, 0, sizeof e);
-    snprintf(e.name, sizeof e.name, "spring");
-    e.kind = element_find("spring");
-    e.a = ground, e.b = ids[0];
-    e.anchor_b = v3(0, 0, 0);
-    e.axis_a = e.axis_b = v3(1, 0, 0);
-    e.params = &spring;
-    world_add_element(w, &e);
+    for (int q = 0; q < 2; ++q)
+        ids[q] = add_sphere(w, m, q ? "b" : "a", v3(q * (2 * R + 0.25e-3), 0, 0), v3_zero(), R);
+    add_spring(w, ground, ids[0], "spring", (td_spring_params){k, 0.0, 0.0});
     td_error err = {0};
     assert_int_equal(world_finalize(w, &err), TD_OK);
     double mass = w->bodies[1].mass, omega = sqrt(k / mass);
@@ -617,18 +604,9 @@ static void test_islands_do_not_rattle_at_their_margin(void **state)
    energy (a spring whose rest length another island overwrote would not). */
 static td_world *spring_pairs(int pairs)
 {
-    td_world_spec ws = td_world_spec_default();
-    ws.dt = 1e-3;
-    ws.gravity = v3_zero();
-    ws.integrator = TD_INTEGRATOR_IMPLICIT;
-    td_world *w = world_create(&ws);
-    td_material_spec steel = {"steel", {7850.0, 210e9, 0.3}};
-    int m = world_add_material(w, &steel);
-    td_penalty_params pp = {.k = 1e7, .e = 1, .c = 0.0, .d_ramp = 1e-4, .mu_d = 0.0, .v_s = 0.01, .v_d = 0.02, .max_depth = 5e-3,
-                            .rate_limit = TD_PENALTY_LIMIT_NONE};
-    td_contact_spec cs = {m, m, law_find("penalty"), &pp};
-    world_add_contact_law(w, &cs);
-    static td_spring_params spring[2] = {{1e3, 0.0, 0.0}, {3e3, 0.0, 0.0}};
+    int m;
+    td_world *w = steel_world(1e-3, 0.0, &m);
+    const td_spring_params spring[2] = {{1e3, 0.0, 0.0}, {3e3, 0.0, 0.0}};
     for (int p = 0; p < pairs; ++p) {
         td_body_id ids[2];
         for (int q = 0; q < 2; ++q) {
@@ -644,14 +622,7 @@ static td_world *spring_pairs(int pairs)
             sh.u.sphere.radius = 0.02;
             world_add_shape(w, ids[q], &sh);
         }
-        td_element_spec e;
-        memset(&e, 0, sizeof e);
-        snprintf(e.name, sizeof e.name, "spring%d", p);
-        e.kind = element_find("spring");
-        e.a = ids[0], e.b = ids[1];
-        e.axis_a = e.axis_b = v3(1, 0, 0);
-        e.params = &spring[p];
-        world_add_element(w, &e);
+        add_spring(w, ids[0], ids[1], p ? "spring1" : "spring0", spring[p]);
     }
     td_error err = {0};
     assert_int_equal(world_finalize(w, &err), TD_OK);
@@ -687,6 +658,55 @@ static void test_islands_keep_each_others_elements(void **state)
     world_destroy(w2);
 }
 
+/* Islands that join and part keep their bodies' BDF2 histories: a row of seven steel spheres of
+   different sizes, a little apart, struck at one end at ~1 m/s (no gravity, no damping, error
+   control 1e-5 m/s, 0.5 ms steps; a random scene of session 14's). The islands change ~20 times
+   in 0.05 s, mostly inside impacts. Each change once restarted the islands' integrators with a
+   backward Euler substep, and the row lost 56 % of its kinetic energy; now it ends as the same row
+   tethered into one island does, and its energy is the elastic collisions' (within 2 %). */
+static void sphere_row(bool tether, double v_out[7], double *ke, double *ke0, td_implicit_stats *st)
+{
+    static const double x[7] = {0.0, 0.030274, 0.060585, 0.096496, 0.140354, 0.176387, 0.211556},
+                        y[7] = {-0.000035, -0.000445, -0.000848, -0.000159, -0.000475, 0.000720, -0.000529},
+                        r[7] = {0.01065, 0.01925, 0.01069, 0.02491, 0.01843, 0.01725, 0.01750},
+                        v[7] = {0.0, 0.0, 0.0, -0.058, -0.079, -0.024, -0.987};
+    int m;
+    td_world *w = steel_world(5e-4, 1e-5, &m);
+    td_body_id ids[7];
+    for (int k = 0; k < 7; ++k) {
+        char name[8];
+        snprintf(name, sizeof name, "s%d", k);
+        ids[k] = add_sphere(w, m, name, v3(x[k], y[k], 0), v3(v[k], 0, 0), r[k]);
+        if (tether && k > 0) add_tether(w, ids[k - 1], ids[k], name);
+    }
+    td_error err = {0};
+    assert_int_equal(world_finalize(w, &err), TD_OK);
+    *ke0 = 0.0;
+    for (int k = 0; k < 7; ++k) *ke0 += 0.5 * w->bodies[k].mass * v[k] * v[k];
+    for (int i = 0; i < 100; ++i) assert_int_equal(world_step(w, &err), TD_OK);
+    *ke = 0.0;
+    for (int k = 0; k < 7; ++k) v_out[k] = w->state[k].v.x, *ke += 0.5 * w->bodies[k].mass * v3_dot(w->state[k].v, w->state[k].v);
+    *st = implicit_stats(w->implicit);
+    world_destroy(w);
+}
+
+static void test_islands_that_join_and_part_keep_their_history(void **state)
+{
+    (void)state;
+    double v[7], v1[7], ke, ke0, ke1;
+    td_implicit_stats st, st1;
+    sphere_row(false, v, &ke, &ke0, &st);
+    sphere_row(true, v1, &ke1, &ke0, &st1);
+    print_message("sphere row, 0.05 s: %lld islands begun (at most %d at once), kinetic energy %.4f of %.4f J; "
+                  "as one island %.4f J; s0 %.4f against %.4f m/s\n",
+                  (long long)st.island_starts, st.islands, ke, ke0, ke1, v[0], v1[0]);
+    assert_true(st.island_starts > 10);  /* the islands did change, often */
+    assert_int_equal(st1.islands, 1);
+    assert_close(ke, ke0, 0.02, 0);
+    assert_close(ke, ke1, 0.01, 0);
+    for (int k = 0; k < 7; ++k) assert_close(v[k], v1[k], 0, 0.01);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -700,6 +720,7 @@ int main(void)
         cmocka_unit_test(test_a_contact_begun_between_islands_merges_them),
         cmocka_unit_test(test_islands_do_not_rattle_at_their_margin),
         cmocka_unit_test(test_islands_keep_each_others_elements),
+        cmocka_unit_test(test_islands_that_join_and_part_keep_their_history),
         cmocka_unit_test(test_error_control_keeps_an_elastic_impact_elastic_at_a_coarse_step),
     };
     return cmocka_run_group_tests_name("world_contact", tests, NULL, NULL);

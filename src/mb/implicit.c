@@ -145,6 +145,11 @@ struct im_island {
     bool has_rates, has_rates_m1;
     int level_carry;
     double hb;                  /* s  the last substep's hb */
+    /* the first substep of an island made of islands whose last substeps differed: each block
+       goes on with its own BDF2 history (hp, its last substep), so its own omega, rho and hb */
+    bool mixed_history;
+    double *hp;                 /* per block: s  its last substep (when mixed_history) */
+    double *hbk;                /* per block: s  this substep's hb */
     double *V, *dV;             /* 6 nd */
 
     /* block pattern, columns in order, rows sorted in each column; sticky, but rebuilt without
@@ -256,6 +261,8 @@ static im_island *island_create(const td_world *w, const int32_t *members, int m
     im->tq1 = td_calloc(nd, sizeof *im->tq1);
     im->acc_m1 = td_calloc(nd, sizeof *im->acc_m1);
     im->tq_m1 = td_calloc(nd, sizeof *im->tq_m1);
+    im->hp = td_calloc(nd, sizeof *im->hp);
+    im->hbk = td_alloc(nd * sizeof *im->hbk);
     im->V = td_alloc(6 * nd * sizeof *im->V);
     im->dV = td_alloc(6 * nd * sizeof *im->dV);
     im->col_start = td_calloc(nd + 1, sizeof *im->col_start);
@@ -284,6 +291,8 @@ static void island_destroy(im_island *im)
     td_free(im->tq1);
     td_free(im->acc_m1);
     td_free(im->tq_m1);
+    td_free(im->hp);
+    td_free(im->hbk);
     td_free(im->V);
     td_free(im->dV);
     td_free(im->col_start);
@@ -488,16 +497,17 @@ static void add_block(im_island *im, int r, int c, const double (*M)[12], int r0
 /* The pair Jacobian J of bodies a, b into A: -(hb D + hb^2 K) on the dynamic sides, both in one
    pass; planar, only the free unknowns' entries (v_x, v_z, w_y: the reduced system reads no other,
    and the assembly zeroes them all first). */
-static void add_pair_jacobian(im_island *im, int a, int b, const td_pair_jacobian *J, double hb)
+static void add_pair_jacobian(im_island *im, int a, int b, const td_pair_jacobian *J)
 {
     static const int all[6] = {0, 1, 2, 3, 4, 5}, free_dof[3] = {0, 2, 4};
     const int *dof = im->planar ? free_dof : all, nf = im->planar ? 3 : 6;
-    const double sd = -hb, sk = -hb * hb;
     int blk[2] = {a >= 0 ? im->block_of[a] : -1, b >= 0 ? im->block_of[b] : -1};
     for (int rs = 0; rs < 2; ++rs)
         for (int cs = 0; cs < 2; ++cs) {
             if (blk[rs] < 0 || blk[cs] < 0) continue;
             int r = blk[rs], c = blk[cs], k = block_find(im, r, c);
+            /* row r's equation carries its hb, column c's position moves by its hb */
+            const double sd = -im->hbk[r], sk = -im->hbk[r] * im->hbk[c];
             TD_ASSERT(k >= 0);
             int pos = k - im->col_start[c], per_col = im->col_start[c + 1] - im->col_start[c];
             for (int jj = 0; jj < nf; ++jj) {
@@ -536,7 +546,7 @@ static td_vec3 world_momentum(const td_body *b, td_quat q, td_vec3 w)
 }
 
 /* The trial state of every dynamic body from V. */
-static void set_trial_state(td_world *w, im_island *im, double hb, bool planar)
+static void set_trial_state(td_world *w, im_island *im, bool planar)
 {
     for (int k = 0; k < im->nd; ++k) {
         int i = im->body_of[k];
@@ -545,8 +555,8 @@ static void set_trial_state(td_world *w, im_island *im, double hb, bool planar)
         s->v = v3(V[0], V[1], V[2]);
         s->w = v3(V[3], V[4], V[5]);
         if (planar) s->v.y = 0.0, s->w.x = 0.0, s->w.z = 0.0;
-        s->x = v3_madd(im->xhat[k], s->v, hb);
-        s->q = quat_exp_mul(v3_madd(im->phihat[k], s->w, hb), im->sc->start[i].q);
+        s->x = v3_madd(im->xhat[k], s->v, im->hbk[k]);
+        s->q = quat_exp_mul(v3_madd(im->phihat[k], s->w, im->hbk[k]), im->sc->start[i].q);
     }
 }
 
@@ -630,7 +640,7 @@ static void pair_jacobian(const td_world *w, im_island *im, int k, double t1, do
    for a Jacobian or without a base yet, else linearised) and the held loads; with want_jac also
    the Jacobian A into im->Ax. Returns whether the soil's loads are a fresh evaluation (true
    without a soil). */
-static bool evaluate(td_world *w, im_island *im, double t1, double h, double hb, bool want_jac, bool soil_full_now)
+static bool evaluate(td_world *w, im_island *im, double t1, double h, bool want_jac, bool soil_full_now)
 {
     bool soil_fresh = true;
     body_clear_loads(w);
@@ -668,7 +678,7 @@ static bool evaluate(td_world *w, im_island *im, double t1, double h, double hb,
         const td_body *b = &w->bodies[im->body_of[k]];
         const td_body_state *s = &w->state[im->body_of[k]];
         td_mat3 Iw = world_inertia(b, s->q);
-        td_mat3 Mr = m3_add(Iw, m3_scale(m3_sub(m3_mul(Iw, m3_skew(s->w)), m3_skew(m3_mul_v(Iw, s->w))), hb));
+        td_mat3 Mr = m3_add(Iw, m3_scale(m3_sub(m3_mul(Iw, m3_skew(s->w)), m3_skew(m3_mul_v(Iw, s->w))), im->hbk[k]));
         double M[12][12];
         memset(M, 0, sizeof M);
         for (int i = 0; i < 3; ++i) {
@@ -706,12 +716,12 @@ static bool evaluate(td_world *w, im_island *im, double t1, double h, double hb,
             a = w->shapes[w->contacts[k - ne].geo.shape_a].body;
             b = w->shapes[w->contacts[k - ne].geo.shape_b].body;
         }
-        add_pair_jacobian(im, a, b, &im->sc->pairs[k], hb);
+        add_pair_jacobian(im, a, b, &im->sc->pairs[k]);
     }
     /* terrain hook: each soil body's Jacobian, a pair with the fixed ground (diagonal blocks only) */
     if (w->terrain)
         for (int k = 0; k < soil_jacobian_count(w->terrain); ++k)
-            add_pair_jacobian(im, soil_jacobian_body(w->terrain, k), -1, soil_jacobian(w->terrain, k), hb);
+            add_pair_jacobian(im, soil_jacobian_body(w->terrain, k), -1, soil_jacobian(w->terrain, k));
     double dtj = td_wall_time() - tj;
     w->profile.seconds[TD_STAGE_JACOBIAN] += dtj;
     w->profile.calls[TD_STAGE_JACOBIAN]++;
@@ -720,13 +730,14 @@ static bool evaluate(td_world *w, im_island *im, double t1, double h, double hb,
 }
 
 /* -R per block into dV (the right-hand side of A dV = -R). */
-static void residual(const td_world *w, im_island *im, double hb, bool planar)
+static void residual(const td_world *w, im_island *im, bool planar)
 {
     for (int k = 0; k < im->nd; ++k) {
         int i = im->body_of[k];
         const td_body *b = &w->bodies[i];
         const td_body_state *s = &w->state[i];
         const td_body_load *l = &w->load[i];
+        const double hb = im->hbk[k];
         td_vec3 rl = v3_sub(v3_scale(v3_sub(s->v, im->vhat[k]), b->mass), v3_scale(l->force, hb));
         td_vec3 L = world_momentum(b, s->q, s->w);
         td_vec3 ra = v3_sub(v3_sub(L, im->Lhat[k]), v3_scale(l->torque, hb));
@@ -800,15 +811,24 @@ static td_status substep_solve(td_world *w, im_island *im, double t, double h, t
 {
     const bool planar = im->planar;
     const td_implicit_spec *sp = &w->spec.implicit;
-    double omega = im->h_prev > 0.0 ? h / im->h_prev : 0.0;
-    double rho = omega * omega / (1.0 + 2.0 * omega), hb = h * (1.0 + omega) / (1.0 + 2.0 * omega);
+    double omega0 = im->h_prev > 0.0 ? h / im->h_prev : 0.0;
+    double rho0 = omega0 * omega0 / (1.0 + 2.0 * omega0), hb = h * (1.0 + omega0) / (1.0 + 2.0 * omega0);
     im->hb = hb;
     /* predictors */
     for (int k = 0; k < im->nd; ++k) {
         int i = im->body_of[k];
         const td_body *b = &w->bodies[i];
         const td_body_state *s = &im->sc->start[i], *p = &im->sc->prev[i];
-        bool hist = im->h_prev > 0.0;
+        /* each block's own history in the first substep of a merged island (mixed_history) */
+        const double h_prev = im->mixed_history ? im->hp[k] : im->h_prev;
+        double omega = omega0, rho = rho0;
+        im->hbk[k] = hb;
+        if (im->mixed_history) {
+            omega = h_prev > 0.0 ? h / h_prev : 0.0;
+            rho = omega * omega / (1.0 + 2.0 * omega);
+            im->hbk[k] = h * (1.0 + omega) / (1.0 + 2.0 * omega);
+        }
+        bool hist = h_prev > 0.0;
         im->xhat[k] = hist ? v3_madd(s->x, v3_sub(s->x, p->x), rho) : s->x;
         im->phihat[k] = hist ? v3_scale(quat_log_vec(quat_mul(s->q, quat_conj(p->q))), rho) : v3_zero();
         im->vhat[k] = hist ? v3_madd(s->v, v3_sub(s->v, p->v), rho) : s->v;
@@ -821,7 +841,7 @@ static td_status substep_solve(td_world *w, im_island *im, double t, double h, t
         if (hist && im->has_rates) {
             td_vec3 a = im->acc0[k], T = im->tq0[k];
             if (im->has_rates_m1) {
-                double c = 0.5 * h / im->h_prev;
+                double c = 0.5 * h / h_prev;
                 a = v3_madd(a, v3_sub(im->acc0[k], im->acc_m1[k]), c);
                 T = v3_madd(T, v3_sub(im->tq0[k], im->tq_m1[k]), c);
             }
@@ -872,7 +892,8 @@ static td_status substep_solve(td_world *w, im_island *im, double t, double h, t
        contraction test below refreshes it where that is not good enough (weeder g5, 3.5 s: 29 165
        -> 11 396 factorisations, 21 % more iterations, 14 % less time) */
     double r = im->has_factor ? hb / im->factor_hb : 0.0;
-    bool kept = im->has_factor && (im->factor_hb == hb || (sp->error_tolerance > 0.0 && r >= 0.5 && r <= 2.0));
+    bool kept = im->has_factor && !im->mixed_history &&
+                (im->factor_hb == hb || (sp->error_tolerance > 0.0 && r >= 0.5 && r <= 2.0));
     bool want_jac = !kept;
     int since_jac = 0;
     /* the soil linearised (soil_lin): the iterations start from the last evaluation's loads, and
@@ -880,8 +901,8 @@ static td_status substep_solve(td_world *w, im_island *im, double t, double h, t
     const bool lag = w->terrain && sp->soil_update == TD_SOIL_UPDATE_CONVERGED;
     bool soil_now = !lag;
     for (int it = 0; it < sp->max_iterations; ++it) {
-        set_trial_state(w, im, hb, planar);
-        const bool soil_fresh = evaluate(w, im, t + h, h, hb, want_jac && im->nd > 0, soil_now);
+        set_trial_state(w, im, planar);
+        const bool soil_fresh = evaluate(w, im, t + h, h, want_jac && im->nd > 0, soil_now);
         if (im->nd == 0) return TD_OK;
         if (want_jac) {
             double tf = td_wall_time();
@@ -897,7 +918,7 @@ static td_status substep_solve(td_world *w, im_island *im, double t, double h, t
             im->factor_hb = hb;
             since_jac = 0;
         }
-        residual(w, im, hb, planar);
+        residual(w, im, planar);
         double ts = td_wall_time();
         if (solve_correction(im, err) != TD_OK) return err->status;
         double dts = td_wall_time() - ts;
@@ -933,10 +954,10 @@ static td_status substep_solve(td_world *w, im_island *im, double t, double h, t
                an error of the tolerance's order in every step, which added up over a run (a free
                body's momentum drifted by 3e-3 in 1e5 steps instead of 1e-7) */
             for (int j = 0; j < 6 * im->nd; ++j) im->V[j] += im->dV[j];
-            set_trial_state(w, im, hb, planar);
+            set_trial_state(w, im, planar);
             /* the soil linearised about this iterate's evaluation, which is also what the soil
                commits: the last correction moves a node by hb |dV| (nm) */
-            (void)evaluate(w, im, t + h, h, hb, false, !lag);
+            (void)evaluate(w, im, t + h, h, false, !lag);
             return TD_OK;
         }
         for (int j = 0; j < 6 * im->nd; ++j) im->V[j] += im->dV[j];
@@ -1052,8 +1073,9 @@ static void largest_load(const td_world *w, int body, char *out, size_t size)
    without with_error (no error control: the rates only, for the first iterate). */
 static double substep_error(const td_world *w, im_island *im, double h, bool with_error)
 {
-    double e = 0.0, hb = im->hb;
+    double e = 0.0;
     for (int k = 0; k < im->nd; ++k) {
+        const double hb = im->hbk[k];
         int i = im->body_of[k];
         const td_body *b = &w->bodies[i];
         const td_body_state *s0 = &im->sc->start[i], *s1 = &w->state[i];
@@ -1083,6 +1105,7 @@ static td_status island_step(td_world *w, im_island *im, td_error *err)
        time (or a world changed from outside between steps) starts afresh */
     if (!im->has_history || im->history_step != w->step) {
         im->h_prev = 0.0;
+        im->mixed_history = false;
         im->has_history = true;
         im->has_rates = im->has_rates_m1 = false;
         im->level_carry = 0;
@@ -1151,6 +1174,7 @@ static td_status island_step(td_world *w, im_island *im, td_error *err)
         else
             for (int k = 0; k < im->member_count; ++k) im->sc->prev[im->members[k]] = im->sc->start[im->members[k]];
         im->h_prev = w->particles ? 0.0 : h;
+        im->mixed_history = false;
         contact_update(w, found);
         /* the rates of this substep (the error control has them already) become the next one's
            start rates, for its first iterate and its error */
@@ -1393,6 +1417,40 @@ static bool join_near(td_implicit *c, const td_world *w)
     return true;
 }
 
+/* A new island made of bodies of the last step's islands goes on with their BDF2 histories, as
+   they were one island already: each block keeps its body's last substep (hp; when they differ,
+   the first substep takes each block's own omega, rho and hb: mixed_history), its rates and the
+   finest level any of them ended at. Without a history for every one of them it starts as a
+   first step does (backward Euler). Restarting every time islands joined or parted made a chain
+   of spheres lose half its energy in 0.05 s (19 restarts, each a backward Euler substep inside
+   an impact; session 14). */
+static void island_inherit(im_island *im, const td_implicit *c, const td_world *w)
+{
+    if (im->nd == 0) return;
+    bool rates = true, rates_m1 = true, mixed = false;
+    int level = 0;
+    for (int k = 0; k < im->nd; ++k) {
+        int i = im->body_of[k], o = c->island_of[i];
+        if (o < 0 || o >= c->island_count) return;
+        const im_island *old = c->islands[o];
+        int ob = old->block_of[i];
+        if (!old->has_history || old->history_step != w->step || !(old->h_prev > 0.0) || ob < 0) return;
+        im->hp[k] = old->h_prev;
+        im->acc0[k] = old->acc0[ob], im->tq0[k] = old->tq0[ob];
+        im->acc_m1[k] = old->acc_m1[ob], im->tq_m1[k] = old->tq_m1[ob];
+        rates = rates && old->has_rates, rates_m1 = rates_m1 && old->has_rates_m1;
+        if (old->level_carry > level) level = old->level_carry;
+        if (im->hp[k] != im->hp[0]) mixed = true;
+    }
+    im->has_history = true;
+    im->history_step = w->step;
+    im->h_prev = im->hp[0];
+    im->mixed_history = mixed;
+    im->has_rates = rates;
+    im->has_rates_m1 = rates && rates_m1;
+    im->level_carry = level;
+}
+
 /* The islands of this step: the moving bodies (dynamic and prescribed; fixed ones join nothing)
    joined by elements, by the contact set and by nearness. An island whose members are those of
    an island of the last step keeps its integrator (history, factorisation, error control's
@@ -1432,13 +1490,15 @@ static void islands_make(td_implicit *c, const td_world *w)
     }
     if (single) {
         if (c->island_count == 1 && !c->islands[0]->members) return;
+        im_island *one = island_create(w, NULL, 0, &c->sc, c->ext_force, c->ext_torque, c->fixed_count);
+        island_inherit(one, c, w);
         for (int k = 0; k < c->island_count; ++k) {
             td_implicit_stats a = island_stats(c->islands[k]);
             stats_add(&c->retired, &a);
         }
         islands_clear(c);
         TD_RESERVE(c->islands, c->island_capacity, 1);
-        c->islands[0] = island_create(w, NULL, 0, &c->sc, c->ext_force, c->ext_torque, c->fixed_count);
+        c->islands[0] = one;
         c->retired.island_starts++;
         c->island_count = 1;
         for (int i = 0; i < nb; ++i) c->island_of[i] = c->parent[i] >= 0 ? 0 : -1;
@@ -1468,6 +1528,7 @@ static void islands_make(td_implicit *c, const td_world *w)
             reused[old] = true;
         } else {
             next[k] = island_create(w, c->members, m, &c->sc, c->ext_force, c->ext_torque, c->fixed_count);
+            island_inherit(next[k], c, w);
             c->retired.island_starts++;
         }
     }
