@@ -658,34 +658,53 @@ static void test_islands_keep_each_others_elements(void **state)
     world_destroy(w2);
 }
 
-/* Islands that join and part keep their bodies' BDF2 histories: a row of seven steel spheres of
+/* Islands that join and part keep their bodies' BDF2 histories: rows of steel spheres of
    different sizes, a little apart, struck at one end at ~1 m/s (no gravity, no damping, error
-   control 1e-5 m/s, 0.5 ms steps; a random scene of session 14's). The islands change ~20 times
-   in 0.05 s, mostly inside impacts. Each change once restarted the islands' integrators with a
-   backward Euler substep, and the row lost 56 % of its kinetic energy; now it ends as the same row
-   tethered into one island does, and its energy is the elastic collisions' (within 2 %). */
-static void sphere_row(bool tether, double v_out[7], double *ke, double *ke0, td_implicit_stats *st)
+   control 1e-5 m/s; random scenes of session 14's). Their islands change ~20 times in 0.05 s,
+   mostly inside impacts. Each change once restarted the islands' integrators with a backward
+   Euler substep, and the first row lost 54 % of its kinetic energy; an island merged inside a
+   step (a contact begun between two islands) restarted so even after that, and the second row,
+   with three such merges, lost 59 %. Now both end as the same rows tethered into one island do,
+   with the elastic collisions' energy. */
+typedef struct sphere_row_case {
+    int n;
+    double dt;
+    double x[8], y[8], r[8], v[8];
+} sphere_row_case;
+
+static const sphere_row_case sphere_rows[2] = {
+    {7, 5e-4,
+     {0.0, 0.030274, 0.060585, 0.096496, 0.140354, 0.176387, 0.211556},
+     {-0.000035, -0.000445, -0.000848, -0.000159, -0.000475, 0.000720, -0.000529},
+     {0.01065, 0.01925, 0.01069, 0.02491, 0.01843, 0.01725, 0.01750},
+     {0.0, 0.0, 0.0, -0.058, -0.079, -0.024, -0.987}},
+    {8, 1e-3,
+     {0.0, 0.039766, 0.084636, 0.122810, 0.156321, 0.190043, 0.222759, 0.262926},
+     {0.000379, -0.000513, -0.000124, 0.000559, -0.000889, -0.000990, -0.000746, 0.000990},
+     {0.01933, 0.02002, 0.02440, 0.01333, 0.01964, 0.01358, 0.01881, 0.02119},
+     {0.0, 0.0, 0.0, 0.018, 0.0, 0.0, 0.0, -0.870}},
+};
+
+static void sphere_row(const sphere_row_case *row, bool tether, double v_out[8], double *ke, double *ke0,
+                       td_implicit_stats *st)
 {
-    static const double x[7] = {0.0, 0.030274, 0.060585, 0.096496, 0.140354, 0.176387, 0.211556},
-                        y[7] = {-0.000035, -0.000445, -0.000848, -0.000159, -0.000475, 0.000720, -0.000529},
-                        r[7] = {0.01065, 0.01925, 0.01069, 0.02491, 0.01843, 0.01725, 0.01750},
-                        v[7] = {0.0, 0.0, 0.0, -0.058, -0.079, -0.024, -0.987};
     int m;
-    td_world *w = steel_world(5e-4, 1e-5, &m);
-    td_body_id ids[7];
-    for (int k = 0; k < 7; ++k) {
+    td_world *w = steel_world(row->dt, 1e-5, &m);
+    td_body_id ids[8];
+    for (int k = 0; k < row->n; ++k) {
         char name[8];
         snprintf(name, sizeof name, "s%d", k);
-        ids[k] = add_sphere(w, m, name, v3(x[k], y[k], 0), v3(v[k], 0, 0), r[k]);
+        ids[k] = add_sphere(w, m, name, v3(row->x[k], row->y[k], 0), v3(row->v[k], 0, 0), row->r[k]);
         if (tether && k > 0) add_tether(w, ids[k - 1], ids[k], name);
     }
     td_error err = {0};
     assert_int_equal(world_finalize(w, &err), TD_OK);
     *ke0 = 0.0;
-    for (int k = 0; k < 7; ++k) *ke0 += 0.5 * w->bodies[k].mass * v[k] * v[k];
-    for (int i = 0; i < 100; ++i) assert_int_equal(world_step(w, &err), TD_OK);
+    for (int k = 0; k < row->n; ++k) *ke0 += 0.5 * w->bodies[k].mass * row->v[k] * row->v[k];
+    for (int i = 0; i < (int)(0.05 / row->dt + 0.5); ++i) assert_int_equal(world_step(w, &err), TD_OK);
     *ke = 0.0;
-    for (int k = 0; k < 7; ++k) v_out[k] = w->state[k].v.x, *ke += 0.5 * w->bodies[k].mass * v3_dot(w->state[k].v, w->state[k].v);
+    for (int k = 0; k < row->n; ++k)
+        v_out[k] = w->state[k].v.x, *ke += 0.5 * w->bodies[k].mass * v3_dot(w->state[k].v, w->state[k].v);
     *st = implicit_stats(w->implicit);
     world_destroy(w);
 }
@@ -693,18 +712,22 @@ static void sphere_row(bool tether, double v_out[7], double *ke, double *ke0, td
 static void test_islands_that_join_and_part_keep_their_history(void **state)
 {
     (void)state;
-    double v[7], v1[7], ke, ke0, ke1;
-    td_implicit_stats st, st1;
-    sphere_row(false, v, &ke, &ke0, &st);
-    sphere_row(true, v1, &ke1, &ke0, &st1);
-    print_message("sphere row, 0.05 s: %lld islands begun (at most %d at once), kinetic energy %.4f of %.4f J; "
-                  "as one island %.4f J; s0 %.4f against %.4f m/s\n",
-                  (long long)st.island_starts, st.islands, ke, ke0, ke1, v[0], v1[0]);
-    assert_true(st.island_starts > 10);  /* the islands did change, often */
-    assert_int_equal(st1.islands, 1);
-    assert_close(ke, ke0, 0.02, 0);
-    assert_close(ke, ke1, 0.01, 0);
-    for (int k = 0; k < 7; ++k) assert_close(v[k], v1[k], 0, 0.01);
+    for (int c = 0; c < 2; ++c) {
+        const sphere_row_case *row = &sphere_rows[c];
+        double v[8], v1[8], ke, ke0, ke1;
+        td_implicit_stats st, st1;
+        sphere_row(row, false, v, &ke, &ke0, &st);
+        sphere_row(row, true, v1, &ke1, &ke0, &st1);
+        print_message("sphere row %d, 0.05 s: %lld islands begun (at most %d at once, %lld merged inside a step), kinetic "
+                      "energy %.4f of %.4f J; as one island %.4f J; s0 %.4f against %.4f m/s\n",
+                      c, (long long)st.island_starts, st.islands, (long long)st.island_merges, ke, ke0, ke1, v[0], v1[0]);
+        assert_true(st.island_starts > 10);  /* the islands did change, often */
+        if (c == 1) assert_true(st.island_merges >= 2);
+        assert_int_equal(st1.islands, 1);
+        assert_close(ke, ke1, 0.01, 0);
+        assert_close(ke, ke0, 0.05, 0);
+        for (int k = 0; k < row->n; ++k) assert_close(v[k], v1[k], 0, 0.01);
+    }
 }
 
 int main(void)

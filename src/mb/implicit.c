@@ -149,6 +149,15 @@ struct im_island {
        goes on with its own BDF2 history (hp, its last substep), so its own omega, rho and hb */
     bool mixed_history;
     double *hp;                 /* per block: s  its last substep (when mixed_history) */
+    /* the history as the step began, for an island merged inside the step (islands_merge) */
+    struct {
+        double h_prev;
+        int64_t history_step;
+        bool has_history, has_rates, has_rates_m1, mixed_history;
+        int level_carry;
+        double *hp;                             /* per block */
+        td_vec3 *acc0, *tq0, *acc_m1, *tq_m1;  /* per block */
+    } snap;
     double *hbk;                /* per block: s  this substep's hb */
     double *V, *dV;             /* 6 nd */
 
@@ -206,6 +215,7 @@ struct td_implicit {
     int32_t *fixed_list;        /* the fixed bodies */
     int fixed_count;
     td_body_state *state0;      /* per body: the state at the step's start (an island redone) */
+    td_body_state *prev0;       /* per body: its BDF2 history there */
     double *elem_state0;        /* per element: its state at the step's start */
     td_contact *contacts0;      /* the contact set at the step's start */
     int contacts0_count, contacts0_capacity;
@@ -262,6 +272,11 @@ static im_island *island_create(const td_world *w, const int32_t *members, int m
     im->acc_m1 = td_calloc(nd, sizeof *im->acc_m1);
     im->tq_m1 = td_calloc(nd, sizeof *im->tq_m1);
     im->hp = td_calloc(nd, sizeof *im->hp);
+    im->snap.hp = td_alloc(nd * sizeof *im->snap.hp);
+    im->snap.acc0 = td_alloc(nd * sizeof *im->snap.acc0);
+    im->snap.tq0 = td_alloc(nd * sizeof *im->snap.tq0);
+    im->snap.acc_m1 = td_alloc(nd * sizeof *im->snap.acc_m1);
+    im->snap.tq_m1 = td_alloc(nd * sizeof *im->snap.tq_m1);
     im->hbk = td_alloc(nd * sizeof *im->hbk);
     im->V = td_alloc(6 * nd * sizeof *im->V);
     im->dV = td_alloc(6 * nd * sizeof *im->dV);
@@ -292,6 +307,11 @@ static void island_destroy(im_island *im)
     td_free(im->acc_m1);
     td_free(im->tq_m1);
     td_free(im->hp);
+    td_free(im->snap.hp);
+    td_free(im->snap.acc0);
+    td_free(im->snap.tq0);
+    td_free(im->snap.acc_m1);
+    td_free(im->snap.tq_m1);
     td_free(im->hbk);
     td_free(im->V);
     td_free(im->dV);
@@ -1238,6 +1258,7 @@ td_implicit *implicit_create(const td_world *w)
     for (int i = 0; i < w->body_count; ++i)
         if (w->bodies[i].kind == TD_BODY_FIXED) c->fixed_list[c->fixed_count++] = i;
     c->state0 = td_alloc(nb * sizeof *c->state0);
+    c->prev0 = td_alloc(nb * sizeof *c->prev0);
     c->sc.start = td_alloc(nb * sizeof *c->sc.start);
     c->sc.prev = td_calloc(nb, sizeof *c->sc.prev);
     if (w->terrain) c->sc.soil_lin = td_calloc(nb, sizeof *c->sc.soil_lin);  /* zeroed: checkpoints write it whole */
@@ -1271,6 +1292,7 @@ void implicit_destroy(td_implicit *c)
     td_free(c->load0);
     td_free(c->fixed_list);
     td_free(c->state0);
+    td_free(c->prev0);
     td_free(c->sc.start);
     td_free(c->sc.prev);
     td_free(c->sc.soil_lin);
@@ -1424,7 +1446,7 @@ static bool join_near(td_implicit *c, const td_world *w)
    first step does (backward Euler). Restarting every time islands joined or parted made a chain
    of spheres lose half its energy in 0.05 s (19 restarts, each a backward Euler substep inside
    an impact; session 14). */
-static void island_inherit(im_island *im, const td_implicit *c, const td_world *w)
+static void island_inherit(im_island *im, td_implicit *c, const td_world *w, bool from_snapshot)
 {
     if (im->nd == 0) return;
     bool rates = true, rates_m1 = true, mixed = false;
@@ -1434,14 +1456,28 @@ static void island_inherit(im_island *im, const td_implicit *c, const td_world *
         if (o < 0 || o >= c->island_count) return;
         const im_island *old = c->islands[o];
         int ob = old->block_of[i];
-        if (!old->has_history || old->history_step != w->step || !(old->h_prev > 0.0) || ob < 0) return;
-        im->hp[k] = old->h_prev;
-        im->acc0[k] = old->acc0[ob], im->tq0[k] = old->tq0[ob];
-        im->acc_m1[k] = old->acc_m1[ob], im->tq_m1[k] = old->tq_m1[ob];
-        rates = rates && old->has_rates, rates_m1 = rates_m1 && old->has_rates_m1;
-        if (old->level_carry > level) level = old->level_carry;
+        if (ob < 0) return;
+        double h_prev = from_snapshot ? (old->snap.mixed_history ? old->snap.hp[ob] : old->snap.h_prev) : old->h_prev;
+        bool has = from_snapshot ? old->snap.has_history && old->snap.history_step == w->step
+                                 : old->has_history && old->history_step == w->step;
+        if (!has || !(h_prev > 0.0)) return;
+        im->hp[k] = h_prev;
+        if (from_snapshot) {
+            im->acc0[k] = old->snap.acc0[ob], im->tq0[k] = old->snap.tq0[ob];
+            im->acc_m1[k] = old->snap.acc_m1[ob], im->tq_m1[k] = old->snap.tq_m1[ob];
+            rates = rates && old->snap.has_rates, rates_m1 = rates_m1 && old->snap.has_rates_m1;
+            if (old->snap.level_carry > level) level = old->snap.level_carry;
+        } else {
+            im->acc0[k] = old->acc0[ob], im->tq0[k] = old->tq0[ob];
+            im->acc_m1[k] = old->acc_m1[ob], im->tq_m1[k] = old->tq_m1[ob];
+            rates = rates && old->has_rates, rates_m1 = rates_m1 && old->has_rates_m1;
+            if (old->level_carry > level) level = old->level_carry;
+        }
         if (im->hp[k] != im->hp[0]) mixed = true;
     }
+    /* the members' previous states as the step began (a stepped island has moved them on) */
+    if (from_snapshot)
+        for (int k = 0; k < im->nd; ++k) c->sc.prev[im->body_of[k]] = c->prev0[im->body_of[k]];
     im->has_history = true;
     im->history_step = w->step;
     im->h_prev = im->hp[0];
@@ -1491,7 +1527,7 @@ static void islands_make(td_implicit *c, const td_world *w)
     if (single) {
         if (c->island_count == 1 && !c->islands[0]->members) return;
         im_island *one = island_create(w, NULL, 0, &c->sc, c->ext_force, c->ext_torque, c->fixed_count);
-        island_inherit(one, c, w);
+        island_inherit(one, c, w, false);
         for (int k = 0; k < c->island_count; ++k) {
             td_implicit_stats a = island_stats(c->islands[k]);
             stats_add(&c->retired, &a);
@@ -1528,7 +1564,7 @@ static void islands_make(td_implicit *c, const td_world *w)
             reused[old] = true;
         } else {
             next[k] = island_create(w, c->members, m, &c->sc, c->ext_force, c->ext_torque, c->fixed_count);
-            island_inherit(next[k], c, w);
+            island_inherit(next[k], c, w, false);
             c->retired.island_starts++;
         }
     }
@@ -1591,7 +1627,11 @@ static void islands_merge(td_implicit *c, td_world *w, bool *merge)
             w->contacts_next[n++] = c->contacts0[j++];
     }
     contact_swap(w, n);
-    /* the island list: the merged ones out, the new one at the first one's place */
+    /* the new island goes on from its islands' histories as the step began; then the island
+       list: the merged ones out, the new one at the first one's place */
+    im_island *merged = island_create(w, c->members, m, &c->sc, c->ext_force, c->ext_torque, c->fixed_count);
+    island_inherit(merged, c, w, true);
+    c->retired.island_starts++;
     int first = -1, count = 0;
     for (int k = 0; k < c->island_count; ++k) {
         if (merge[k]) {
@@ -1600,8 +1640,7 @@ static void islands_merge(td_implicit *c, td_world *w, bool *merge)
             island_destroy(c->islands[k]);
             if (first >= 0) continue;
             first = count;
-            c->islands[count] = island_create(w, c->members, m, &c->sc, c->ext_force, c->ext_torque, c->fixed_count);
-            c->retired.island_starts++;
+            c->islands[count] = merged;
             c->done[count++] = false;
             continue;
         }
@@ -1665,6 +1704,19 @@ td_status implicit_step(td_world *w, td_implicit *c, td_error *err)
         c->contacts0_count = w->contact_count;
         TD_RESERVE(c->done, c->done_capacity, c->island_count);
         memset(c->done, 0, (size_t)c->island_count * sizeof *c->done);
+        memcpy(c->prev0, c->sc.prev, (size_t)w->body_count * sizeof *c->prev0);
+        for (int k = 0; k < c->island_count; ++k) {
+            im_island *im = c->islands[k];
+            im->snap.h_prev = im->h_prev, im->snap.history_step = im->history_step;
+            im->snap.has_history = im->has_history, im->snap.has_rates = im->has_rates;
+            im->snap.has_rates_m1 = im->has_rates_m1, im->snap.level_carry = im->level_carry;
+            im->snap.mixed_history = im->mixed_history;
+            size_t bytes = (size_t)im->nd * sizeof(td_vec3);
+            if (bytes == 0) continue;
+            memcpy(im->snap.hp, im->hp, (size_t)im->nd * sizeof *im->hp);
+            memcpy(im->snap.acc0, im->acc0, bytes), memcpy(im->snap.tq0, im->tq0, bytes);
+            memcpy(im->snap.acc_m1, im->acc_m1, bytes), memcpy(im->snap.tq_m1, im->tq_m1, bytes);
+        }
     }
     for (;;) {
         int k = 0;
