@@ -692,7 +692,7 @@ static void sphere_row(const sphere_row_case *row, bool tether, double v_out[8],
     td_world *w = steel_world(row->dt, 1e-5, &m);
     td_body_id ids[8];
     for (int k = 0; k < row->n; ++k) {
-        char name[8];
+        char name[16];
         snprintf(name, sizeof name, "s%d", k);
         ids[k] = add_sphere(w, m, name, v3(row->x[k], row->y[k], 0), v3(row->v[k], 0, 0), row->r[k]);
         if (tether && k > 0) add_tether(w, ids[k - 1], ids[k], name);
