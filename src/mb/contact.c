@@ -58,7 +58,8 @@ double contact_effective_radius(const td_world *w, int shape_a, int shape_b)
    pass finds again (or loses). */
 static bool contact_has_island_side(const td_world *w, const td_contact *c)
 {
-    return world_body_in_island(w, w->shapes[c->geo.shape_a].body) || world_body_in_island(w, w->shapes[c->geo.shape_b].body);
+    int a = w->shapes[c->geo.shape_a].body, b = w->shapes[c->geo.shape_b].body;
+    return world_body_in_island(w, a) || world_body_in_island(w, b);
 }
 
 static int found_law(const td_world *w, const td_contact_point *p)

@@ -82,7 +82,8 @@ void element_world_apply(td_world *w, double t, double dt)
     for (int i = 0; i < n; ++i) {
         const td_element *e = &w->elements[i];
         if (!element_in_island(w, i)) continue;
-        element_load_sides(w, i, world_body_takes_loads(w, e->a) ? e->a : -1, world_body_takes_loads(w, e->b) ? e->b : -1);
+        int a = world_body_takes_loads(w, e->a) ? e->a : -1, b = world_body_takes_loads(w, e->b) ? e->b : -1;
+        element_load_sides(w, i, a, b);
     }
 }
 

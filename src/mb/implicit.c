@@ -112,6 +112,9 @@ typedef struct im_shared {
     int contact_capacity;
 } im_shared;
 
+/* Element e's saved state in a world-sized buffer of TD_ELEMENT_STATE_MAX doubles per element. */
+static double *elem_slot(double *buf, int e) { return buf + (size_t)e * TD_ELEMENT_STATE_MAX; }
+
 /* One island's integrator: the bodies that elements, contacts or nearness join (its members:
    dynamic and prescribed), stepped with their own substeps, Newton test and error control. A
    vehicle is one island; a world with one island is stepped exactly as before islands existed. */
@@ -666,7 +669,7 @@ static bool evaluate(td_world *w, im_island *im, double t1, double h, bool want_
     body_clear_loads(w);
     for (int e = 0; e < w->element_count; ++e)
         if (world_pair_in_island(w, w->elements[e].a, w->elements[e].b))  /* (substep_save saved only these) */
-            memcpy(w->elements[e].state, im->sc->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, sizeof w->elements[e].state);
+            memcpy(w->elements[e].state, elem_slot(im->sc->elem_state0, e), sizeof w->elements[e].state);
     double t0 = td_wall_time();
     contact_apply_trial(w, im->sc->arm_a, im->sc->arm_b, im->sc->hist0, h, want_jac ? im->sc->cjac : NULL);
     double t1w = td_wall_time();
@@ -715,7 +718,8 @@ static bool evaluate(td_world *w, im_island *im, double t1, double h, bool want_
         im->sc->pair_used = td_realloc(im->sc->pair_used, (size_t)np * sizeof *im->sc->pair_used);
         /* an element no island's blocks touch (between two bodies that do not move) never gets a
            flag from pair_jacobian: false from the start */
-        memset(im->sc->pair_used + im->sc->pair_capacity, 0, (size_t)(np - im->sc->pair_capacity) * sizeof *im->sc->pair_used);
+        size_t fresh = (size_t)(np - im->sc->pair_capacity);
+        memset(im->sc->pair_used + im->sc->pair_capacity, 0, fresh * sizeof *im->sc->pair_used);
         im->sc->pair_capacity = np;
     }
     /* the elements' pair Jacobians from an earlier assembly while they are young enough */
@@ -788,7 +792,7 @@ static void substep_save(td_world *w, im_island *im)
     if (!w->island_mask) {
         memcpy(im->sc->start, w->state, (size_t)w->body_count * sizeof *w->state);
         for (int e = 0; e < ne; ++e)
-            memcpy(im->sc->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, w->elements[e].state, sizeof w->elements[e].state);
+            memcpy(elem_slot(im->sc->elem_state0, e), w->elements[e].state, sizeof w->elements[e].state);
         for (int i = 0; i < nc; ++i)
             memcpy(im->sc->hist0 + (size_t)i * TD_HISTORY_MAX, w->contacts[i].history, sizeof w->contacts[i].history);
         contact_arms(w, im->sc->arm_a, im->sc->arm_b);
@@ -797,7 +801,7 @@ static void substep_save(td_world *w, im_island *im)
     for (int k = 0; k < im->member_count; ++k) im->sc->start[im->members[k]] = w->state[im->members[k]];
     for (int e = 0; e < ne; ++e)
         if (world_pair_in_island(w, w->elements[e].a, w->elements[e].b))
-            memcpy(im->sc->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, w->elements[e].state, sizeof w->elements[e].state);
+            memcpy(elem_slot(im->sc->elem_state0, e), w->elements[e].state, sizeof w->elements[e].state);
     for (int i = 0; i < nc; ++i) {
         const td_contact *c = &w->contacts[i];
         int ba = w->shapes[c->geo.shape_a].body, bb = w->shapes[c->geo.shape_b].body;
@@ -816,10 +820,11 @@ static void substep_restore(td_world *w, im_island *im)
     }
     for (int e = 0; e < w->element_count; ++e)
         if (world_pair_in_island(w, w->elements[e].a, w->elements[e].b))
-            memcpy(w->elements[e].state, im->sc->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, sizeof w->elements[e].state);
+            memcpy(w->elements[e].state, elem_slot(im->sc->elem_state0, e), sizeof w->elements[e].state);
     for (int i = 0; i < w->contact_count; ++i) {
         const td_contact *c = &w->contacts[i];
-        if (w->island_mask && !world_pair_in_island(w, w->shapes[c->geo.shape_a].body, w->shapes[c->geo.shape_b].body)) continue;
+        int ba = w->shapes[c->geo.shape_a].body, bb = w->shapes[c->geo.shape_b].body;
+        if (w->island_mask && !world_pair_in_island(w, ba, bb)) continue;
         memcpy(w->contacts[i].history, im->sc->hist0 + (size_t)i * TD_HISTORY_MAX, sizeof w->contacts[i].history);
     }
 }
@@ -1370,10 +1375,10 @@ static int body_key_cmp(const void *pa, const void *pb)
 /* Joins the moving bodies that may touch within the step: their AABBs grown by their reach, twice
    what they can travel in it (speed, turning at the AABB's half diagonal, the last step's
    acceleration and gravity; a prescribed body's speed at the step's end too) and 0.1 mm; bodies
-   of one island stay joined within twice that.
-   A contact that still begins between two islands inside the step merges them, and the step is
-   redone for the merged island (implicit_step; counted: island_merges). Returns false when a body has a shape
-   without a bounded AABB (a moving half-space): then everything is one island. */
+   of one island stay joined within twice that. A contact that still begins between two islands
+   inside the step merges them, and the step is redone for the merged island (implicit_step;
+   counted: island_merges). Returns false when a body has a shape without a bounded AABB (a
+   moving half-space): then everything is one island. */
 static bool join_near(td_implicit *c, const td_world *w)
 {
     const double H = w->spec.dt, g = v3_len(w->spec.gravity);
@@ -1406,8 +1411,10 @@ static bool join_near(td_implicit *c, const td_world *w)
         if (b->kind == TD_BODY_PRESCRIBED) {  /* its speed at the step's end is known */
             const td_motion_spec *m = &b->motion;
             double t1 = w->time + H;
-            if (m->has_linear) v = td_fmax(v, fabs(td_step(t1, m->v_t0, m->v_v0, m->v_t1, m->v_v1)) * v3_len(m->direction));
-            if (m->has_angular) om = td_fmax(om, fabs(td_step(t1, m->w_t0, m->w_v0, m->w_t1, m->w_v1)) * v3_len(m->axis));
+            if (m->has_linear)
+                v = td_fmax(v, fabs(td_step(t1, m->v_t0, m->v_v0, m->v_t1, m->v_v1)) * v3_len(m->direction));
+            if (m->has_angular)
+                om = td_fmax(om, fabs(td_step(t1, m->w_t0, m->w_v0, m->w_t1, m->w_v1)) * v3_len(m->axis));
         }
         double reach = 2.0 * H * (v + om * half) + 2.0 * acc * H * H + 1e-4;
         if (!(reach < INFINITY)) return false;
@@ -1422,7 +1429,8 @@ static bool join_near(td_implicit *c, const td_world *w)
         int a = key[k].body;
         for (int j = k + 1; j < n && key[j].x <= c->hi[a].x; ++j) {
             int b = key[j].body;
-            if (c->lo[b].y > c->hi[a].y || c->hi[b].y < c->lo[a].y || c->lo[b].z > c->hi[a].z || c->hi[b].z < c->lo[a].z)
+            if (c->lo[b].y > c->hi[a].y || c->hi[b].y < c->lo[a].y || c->lo[b].z > c->hi[a].z ||
+                c->hi[b].z < c->lo[a].z)
                 continue;
             /* within twice the reach: kept together if they were (two bodies rattling at the
                margin would otherwise join and part every few steps, each time restarting their
@@ -1490,9 +1498,9 @@ static void island_inherit(im_island *im, td_implicit *c, const td_world *w, boo
 /* The islands of this step: the moving bodies (dynamic and prescribed; fixed ones join nothing)
    joined by elements, by the contact set and by nearness. An island whose members are those of
    an island of the last step keeps its integrator (history, factorisation, error control's
-   level); a new one starts as a first step does. One island is the whole world, stepped
-   exactly as without islands; so is every world with a continuum soil, whose ground remembers
-   every body's passage (its ruts join them). */
+   level); a new one goes on with its bodies' histories (island_inherit). One island is the
+   whole world, stepped exactly as without islands; so is every world with a continuum soil,
+   whose ground remembers every body's passage (its ruts join them). */
 static void islands_make(td_implicit *c, const td_world *w)
 {
     int nb = w->body_count;
@@ -1590,10 +1598,14 @@ static int contact_key_cmp(const td_contact *a, const td_contact *b)
     return a->geo.feature < b->geo.feature ? -1 : (a->geo.feature > b->geo.feature);
 }
 
+static bool merging(const td_implicit *c, const bool *merge, int b)
+{
+    return b >= 0 && c->island_of[b] >= 0 && merge[c->island_of[b]];
+}
+
 static bool contact_touches(const td_implicit *c, const td_world *w, const td_contact *ct, const bool *merge)
 {
-    int a = w->shapes[ct->geo.shape_a].body, b = w->shapes[ct->geo.shape_b].body;
-    return (a >= 0 && c->island_of[a] >= 0 && merge[c->island_of[a]]) || (b >= 0 && c->island_of[b] >= 0 && merge[c->island_of[b]]);
+    return merging(c, merge, w->shapes[ct->geo.shape_a].body) || merging(c, merge, w->shapes[ct->geo.shape_b].body);
 }
 
 /* The islands flagged in merge (stepped this step or not) become one island, put back at the
@@ -1610,8 +1622,8 @@ static void islands_merge(td_implicit *c, td_world *w, bool *merge)
         }
     for (int e = 0; e < w->element_count; ++e) {
         int a = w->elements[e].a, b = w->elements[e].b;
-        if ((a >= 0 && c->island_of[a] >= 0 && merge[c->island_of[a]]) || (b >= 0 && c->island_of[b] >= 0 && merge[c->island_of[b]]))
-            memcpy(w->elements[e].state, c->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, sizeof w->elements[e].state);
+        if (merging(c, merge, a) || merging(c, merge, b))
+            memcpy(w->elements[e].state, elem_slot(c->elem_state0, e), sizeof w->elements[e].state);
     }
     /* the contact set: the others' as they are now, the merged islands' as the step began (the
        contact that began between them is found again inside the redone step), in key order */
@@ -1698,7 +1710,7 @@ td_status implicit_step(td_world *w, td_implicit *c, td_error *err)
         int ne = w->element_count;
         c->elem_state0 = td_realloc(c->elem_state0, (size_t)(ne > 0 ? ne : 1) * TD_ELEMENT_STATE_MAX * sizeof(double));
         for (int e = 0; e < ne; ++e)
-            memcpy(c->elem_state0 + (size_t)e * TD_ELEMENT_STATE_MAX, w->elements[e].state, sizeof w->elements[e].state);
+            memcpy(elem_slot(c->elem_state0, e), w->elements[e].state, sizeof w->elements[e].state);
         TD_RESERVE(c->contacts0, c->contacts0_capacity, w->contact_count);
         if (w->contact_count > 0) memcpy(c->contacts0, w->contacts, (size_t)w->contact_count * sizeof *c->contacts0);
         c->contacts0_count = w->contact_count;
@@ -1788,7 +1800,8 @@ static int island_entries(const im_island *im, const td_world *w, bool elements,
     }
     for (int e = 0; e < w->element_count; ++e) {
         const td_element *el = &w->elements[e];
-        if (!im->members || (el->a >= 0 && im->block_of[el->a] >= 0) || (el->b >= 0 && im->block_of[el->b] >= 0)) idx[n++] = e;
+        bool mine = (el->a >= 0 && im->block_of[el->a] >= 0) || (el->b >= 0 && im->block_of[el->b] >= 0);
+        if (!im->members || mine) idx[n++] = e;
     }
     return n;
 }
@@ -1985,7 +1998,8 @@ td_status implicit_state_read(td_implicit *c, const td_world *w, td_state_in *in
                      (j == 0 || b > members[j - 1]);
                 if (ok) c->island_of[b] = k;
             }
-            if (!ok && state_in_ok(in)) state_in_fail(in, "implicit: island %d's members are not bodies of this case", k);
+            if (!ok && state_in_ok(in))
+                state_in_fail(in, "implicit: island %d's members are not bodies of this case", k);
         } else if (state_in_ok(in) && (m != -1 || count != 1)) {
             state_in_fail(in, "implicit: island %d has no member list", k);
         }
@@ -1993,7 +2007,8 @@ td_status implicit_state_read(td_implicit *c, const td_world *w, td_state_in *in
             td_free(members);
             return TD_ERR_INPUT;
         }
-        c->islands[k] = island_create(w, members, (int)(m > 0 ? m : 0), &c->sc, c->ext_force, c->ext_torque, c->fixed_count);
+        c->islands[k] =
+            island_create(w, members, (int)(m > 0 ? m : 0), &c->sc, c->ext_force, c->ext_torque, c->fixed_count);
         c->island_count = k + 1;
         td_free(members);
         if (m < 0)
