@@ -2,12 +2,12 @@
  * state reader behind it (world, implicit integrator and KLU, DEM grains and lists, continuum soil,
  * sensors: src/cli/run_checkpoint.c) on arbitrary bytes.
  *
- * Three worlds are built once from the checkpoint test cases (tests/ckpt/: the roller, a DEM soil
- * bin, the miner on soil; paths from $TD_FUZZ_ROOT, else the working folder), and each input is
- * read into all three: the container first (with the build check off, and the checksums off for
+ * Four worlds are built once from the checkpoint test cases (tests/ckpt/: the roller, a DEM soil
+ * bin, the miner on soil, four plates in islands; paths from $TD_FUZZ_ROOT, else the working
+ * folder), and each input is read into all four: the container first (with the build check off, and the checksums off for
  * inputs of even length, so that mutations reach the sections behind them), then every section.
  * A refusal must come with a message; nothing may crash, leak or read out of bounds. With
- * TD_FUZZ_SEED_DIR set (scripts/fuzz.sh), real checkpoints of the three worlds after a few steps
+ * TD_FUZZ_SEED_DIR set (scripts/fuzz.sh), real checkpoints of the four worlds after a few steps
  * are written there first as seeds.
  */
 #include "cli/run_checkpoint.h"
@@ -30,8 +30,10 @@ typedef struct fuzz_world {
     bool ok;
 } fuzz_world;
 
-static fuzz_world worlds[3];
-static const char *const case_files[3] = {"tests/ckpt/small.json", "tests/ckpt/dem.json", "tests/ckpt/soil.json"};
+enum { FUZZ_WORLDS = 4 };
+static fuzz_world worlds[FUZZ_WORLDS];
+static const char *const case_files[FUZZ_WORLDS] = {"tests/ckpt/small.json", "tests/ckpt/dem.json", "tests/ckpt/soil.json",
+                                                    "tests/ckpt/islands.json"};
 /* the roller starts touching the plate, so its seeds have contacts and a Jacobian pattern */
 static const char *const roller_set[] = {"bodies[1].position[2]=0.0999"};
 
@@ -73,7 +75,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
     (void)argc, (void)argv;
     const char *root = getenv("TD_FUZZ_ROOT") ? getenv("TD_FUZZ_ROOT") : ".";
     const char *dir = getenv("TD_FUZZ_SEED_DIR");
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k < FUZZ_WORLDS; ++k) {
         fuzz_build(k, root);
         if (!dir || !worlds[k].ok) continue;
         /* a few steps, so that the seed has histories, a pattern, records */
@@ -113,7 +115,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     td_error cerr = {0};
     if (run_checkpoint_case(&ck, path, sizeof path, &ov, &count, &cerr) == TD_OK) run_checkpoint_free_overrides(ov, count);
     else if (!cerr.msg[0]) abort();
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k < FUZZ_WORLDS; ++k) {
         if (!worlds[k].ok) continue;
         td_error rerr = {0};
         td_run_position pos;
