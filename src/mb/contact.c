@@ -207,7 +207,8 @@ static void contact_run_laws(td_world *w, const bool *is_active, td_contact_jaco
     }
 }
 
-void contact_load_sides(td_world *w, const td_contact *c, int ba, int bb)
+/* Contact c's output (force, couple) onto bodies ba and bb (-1: not that side). */
+static void contact_load_sides(td_world *w, const td_contact *c, int ba, int bb)
 {
     body_apply_force(w, bb, c->out.force, c->point_b);
     body_apply_force(w, ba, v3_neg(c->out.force), c->point_a);

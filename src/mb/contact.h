@@ -29,9 +29,6 @@ void contact_arm(const td_world *world, int i, td_vec3 *arm_a, td_vec3 *arm_b);
 void contact_apply_trial(td_world *world, const td_vec3 *arm_a, const td_vec3 *arm_b, const double *history0,
                          double dt, td_contact_jacobian *jac);
 /* Point i's law derivatives chained to the derivatives of the wrenches on its two bodies. */
-/* Contact c's output (force, couple) onto bodies ba and bb (-1: not that side): what
-   contact_apply_trial adds for each point. */
-void contact_load_sides(td_world *world, const td_contact *c, int ba, int bb);
 void contact_pair_jacobian(const td_world *world, int i, const td_contact_jacobian *jac, td_pair_jacobian *J);
 
 #endif

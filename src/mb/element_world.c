@@ -18,6 +18,20 @@ static bool element_in_island(const td_world *w, int i)
     return world_pair_in_island(w, w->elements[i].a, w->elements[i].b);
 }
 
+/* Element i's wrenches (world->element_wrench) onto bodies a and b (-1: not that side). */
+static void element_load_sides(td_world *w, int i, int a, int b)
+{
+    const td_wrench *wr = w->element_wrench;
+    if (a >= 0) {
+        w->load[a].force = v3_add(w->load[a].force, wr[2 * i].force);
+        w->load[a].torque = v3_add(w->load[a].torque, wr[2 * i].torque);
+    }
+    if (b >= 0) {
+        w->load[b].force = v3_add(w->load[b].force, wr[2 * i + 1].force);
+        w->load[b].torque = v3_add(w->load[b].torque, wr[2 * i + 1].torque);
+    }
+}
+
 static void element_wrench(td_world *w, int i, double t, double dt, td_wrench *wr)
 {
     td_element *e = &w->elements[i];
@@ -86,17 +100,3 @@ void element_world_apply(td_world *w, double t, double dt)
         element_load_sides(w, i, a, b);
     }
 }
-
-void element_load_sides(td_world *w, int i, int a, int b)
-{
-    const td_wrench *wr = w->element_wrench;
-    if (a >= 0) {
-        w->load[a].force = v3_add(w->load[a].force, wr[2 * i].force);
-        w->load[a].torque = v3_add(w->load[a].torque, wr[2 * i].torque);
-    }
-    if (b >= 0) {
-        w->load[b].force = v3_add(w->load[b].force, wr[2 * i + 1].force);
-        w->load[b].torque = v3_add(w->load[b].torque, wr[2 * i + 1].torque);
-    }
-}
-

@@ -11,7 +11,5 @@
 /* Every element's wrenches at time t (s) over a step dt (s), summed onto the bodies in element
    order (those of the island being stepped, world->island_mask). */
 void element_world_apply(td_world *world, double t, double dt);
-/* Element i's last wrenches (world->element_wrench) onto bodies a and b (-1: not that side). */
-void element_load_sides(td_world *world, int i, int a, int b);
 
 #endif

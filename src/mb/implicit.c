@@ -224,6 +224,8 @@ struct td_implicit {
     int contacts0_count, contacts0_capacity;
     bool *done;                 /* per island: stepped this step */
     int done_capacity;
+    bool *merge;                /* per island: scratch, merged with the island just stepped */
+    int merge_capacity;
     td_vec3 *v0, *w0;           /* per body: velocities at the step's start (sensor accelerations) */
     int64_t history_step;       /* world->step at which the contact set is this world's */
     bool has_history;
@@ -1263,6 +1265,7 @@ td_implicit *implicit_create(const td_world *w)
     for (int i = 0; i < w->body_count; ++i)
         if (w->bodies[i].kind == TD_BODY_FIXED) c->fixed_list[c->fixed_count++] = i;
     c->state0 = td_alloc(nb * sizeof *c->state0);
+    c->elem_state0 = td_alloc((size_t)(w->element_count > 0 ? w->element_count : 1) * TD_ELEMENT_STATE_MAX * sizeof(double));
     c->prev0 = td_alloc(nb * sizeof *c->prev0);
     c->sc.start = td_alloc(nb * sizeof *c->sc.start);
     c->sc.prev = td_calloc(nb, sizeof *c->sc.prev);
@@ -1311,6 +1314,7 @@ void implicit_destroy(td_implicit *c)
     td_free(c->elem_state0);
     td_free(c->contacts0);
     td_free(c->done);
+    td_free(c->merge);
     td_free(c->v0);
     td_free(c->w0);
     td_free(c);
@@ -1333,6 +1337,14 @@ static void stats_add(td_implicit_stats *s, const td_implicit_stats *a)
     if (a->islands > s->islands) s->islands = a->islands;
     s->max_correction = td_fmax(s->max_correction, a->max_correction);
     s->max_error = td_fmax(s->max_error, a->max_error);
+}
+
+/* An island dissolved: its totals kept in the retired ones. */
+static void island_retire(td_implicit *c, im_island *im)
+{
+    td_implicit_stats st = island_stats(im);
+    stats_add(&c->retired, &st);
+    island_destroy(im);
 }
 
 /* Totals over the islands, those dissolved included. Substeps, iterations and the like are
@@ -1536,11 +1548,8 @@ static void islands_make(td_implicit *c, const td_world *w)
         if (c->island_count == 1 && !c->islands[0]->members) return;
         im_island *one = island_create(w, NULL, 0, &c->sc, c->ext_force, c->ext_torque, c->fixed_count);
         island_inherit(one, c, w, false);
-        for (int k = 0; k < c->island_count; ++k) {
-            td_implicit_stats a = island_stats(c->islands[k]);
-            stats_add(&c->retired, &a);
-        }
-        islands_clear(c);
+        for (int k = 0; k < c->island_count; ++k) island_retire(c, c->islands[k]);
+        c->island_count = 0;
         TD_RESERVE(c->islands, c->island_capacity, 1);
         c->islands[0] = one;
         c->retired.island_starts++;
@@ -1577,11 +1586,7 @@ static void islands_make(td_implicit *c, const td_world *w)
         }
     }
     for (int k = 0; k < c->island_count; ++k)
-        if (!reused[k]) {
-            td_implicit_stats a = island_stats(c->islands[k]);
-            stats_add(&c->retired, &a);
-            island_destroy(c->islands[k]);
-        }
+        if (!reused[k]) island_retire(c, c->islands[k]);
     td_free(reused);
     TD_RESERVE(c->islands, c->island_capacity, count);
     memcpy(c->islands, next, (size_t)count * sizeof *next);
@@ -1647,9 +1652,7 @@ static void islands_merge(td_implicit *c, td_world *w, bool *merge)
     int first = -1, count = 0;
     for (int k = 0; k < c->island_count; ++k) {
         if (merge[k]) {
-            td_implicit_stats st = island_stats(c->islands[k]);
-            stats_add(&c->retired, &st);
-            island_destroy(c->islands[k]);
+            island_retire(c, c->islands[k]);
             if (first >= 0) continue;
             first = count;
             c->islands[count] = merged;
@@ -1665,6 +1668,20 @@ static void islands_merge(td_implicit *c, td_world *w, bool *merge)
         for (int q = 0; q < im->member_count; ++q) c->island_of[im->members[q]] = k;
     }
     c->retired.island_merges++;
+}
+
+/* The island's history as the step begins, for island_inherit if it is merged inside the step. */
+static void island_snapshot(im_island *im)
+{
+    im->snap.h_prev = im->h_prev, im->snap.history_step = im->history_step;
+    im->snap.has_history = im->has_history, im->snap.has_rates = im->has_rates;
+    im->snap.has_rates_m1 = im->has_rates_m1, im->snap.level_carry = im->level_carry;
+    im->snap.mixed_history = im->mixed_history;
+    if (im->nd == 0) return;
+    size_t bytes = (size_t)im->nd * sizeof(td_vec3);
+    memcpy(im->snap.hp, im->hp, (size_t)im->nd * sizeof *im->hp);
+    memcpy(im->snap.acc0, im->acc0, bytes), memcpy(im->snap.tq0, im->tq0, bytes);
+    memcpy(im->snap.acc_m1, im->acc_m1, bytes), memcpy(im->snap.tq_m1, im->tq_m1, bytes);
 }
 
 td_status implicit_step(td_world *w, td_implicit *c, td_error *err)
@@ -1707,34 +1724,21 @@ td_status implicit_step(td_world *w, td_implicit *c, td_error *err)
     if (several) {
         /* what an island redone after a merge starts from again */
         memcpy(c->state0, w->state, (size_t)w->body_count * sizeof *c->state0);
-        int ne = w->element_count;
-        c->elem_state0 = td_realloc(c->elem_state0, (size_t)(ne > 0 ? ne : 1) * TD_ELEMENT_STATE_MAX * sizeof(double));
-        for (int e = 0; e < ne; ++e)
+        for (int e = 0; e < w->element_count; ++e)
             memcpy(elem_slot(c->elem_state0, e), w->elements[e].state, sizeof w->elements[e].state);
         TD_RESERVE(c->contacts0, c->contacts0_capacity, w->contact_count);
         if (w->contact_count > 0) memcpy(c->contacts0, w->contacts, (size_t)w->contact_count * sizeof *c->contacts0);
         c->contacts0_count = w->contact_count;
         TD_RESERVE(c->done, c->done_capacity, c->island_count);
         memset(c->done, 0, (size_t)c->island_count * sizeof *c->done);
+        TD_RESERVE(c->merge, c->merge_capacity, c->island_count);
         memcpy(c->prev0, c->sc.prev, (size_t)w->body_count * sizeof *c->prev0);
-        for (int k = 0; k < c->island_count; ++k) {
-            im_island *im = c->islands[k];
-            im->snap.h_prev = im->h_prev, im->snap.history_step = im->history_step;
-            im->snap.has_history = im->has_history, im->snap.has_rates = im->has_rates;
-            im->snap.has_rates_m1 = im->has_rates_m1, im->snap.level_carry = im->level_carry;
-            im->snap.mixed_history = im->mixed_history;
-            size_t bytes = (size_t)im->nd * sizeof(td_vec3);
-            if (bytes == 0) continue;
-            memcpy(im->snap.hp, im->hp, (size_t)im->nd * sizeof *im->hp);
-            memcpy(im->snap.acc0, im->acc0, bytes), memcpy(im->snap.tq0, im->tq0, bytes);
-            memcpy(im->snap.acc_m1, im->acc_m1, bytes), memcpy(im->snap.tq_m1, im->tq_m1, bytes);
-        }
+        for (int k = 0; k < c->island_count; ++k) island_snapshot(c->islands[k]);
     }
     for (;;) {
-        int k = 0;
-        if (several)
-            while (k < c->island_count && c->done[k]) ++k;
-        if (k >= c->island_count || (!several && k > 0)) break;
+        int k = 0;  /* the first island not stepped yet (one island: the world's, once) */
+        while (several && k < c->island_count && c->done[k]) ++k;
+        if (k >= c->island_count) break;
         im_island *im = c->islands[k];
         if (several) {
             memset(c->mask, 0, (size_t)w->body_count * sizeof *c->mask);
@@ -1749,15 +1753,14 @@ td_status implicit_step(td_world *w, td_implicit *c, td_error *err)
         for (int j = 0; j < c->fixed_count; ++j) im->fixed_share[j] = w->load[c->fixed_list[j]];
         /* a contact that began inside the step between this island and another: the two were
            one island all along, and are redone as one from the step's start */
-        bool any = false;
-        bool *merge = td_calloc((size_t)c->island_count, sizeof *merge);
+        bool any = false, *merge = c->merge;
+        memset(merge, 0, (size_t)c->island_count * sizeof *merge);
         for (int q = 0; q < w->contact_count; ++q) {
             int a = w->shapes[w->contacts[q].geo.shape_a].body, b = w->shapes[w->contacts[q].geo.shape_b].body;
             int ia = a >= 0 ? c->island_of[a] : -1, ib = b >= 0 ? c->island_of[b] : -1;
             if (ia >= 0 && ib >= 0 && ia != ib && (ia == k || ib == k)) merge[ia] = merge[ib] = any = true;
         }
         if (any) islands_merge(c, w, merge);
-        td_free(merge);
     }
     if (several && st == TD_OK)
         /* the fixed bodies: the grains' loads, then each island's share in island order */

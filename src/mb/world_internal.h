@@ -157,7 +157,7 @@ static inline bool world_body_in_island(const td_world *world, int b)
 }
 
 /* Whether the island being stepped puts its loads on body b: its own bodies, and the fixed ones,
-   which carry every island's share (implicit.c hands each island what the ones before left). */
+   which carry every island's share (implicit.c keeps each island's and sums them after the step). */
 static inline bool world_body_takes_loads(const td_world *world, int b)
 {
     return !world->island_mask || (b >= 0 && (world->island_mask[b] || world->bodies[b].kind == TD_BODY_FIXED));
