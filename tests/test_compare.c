@@ -471,6 +471,58 @@ static void test_sweep_file(void **state)
     free(text);
 }
 
+/* --jobs 2: the runs as processes two at a time give the same table, byte for byte, as one after
+   another in this process, and a failed run still fills its rows with its own message */
+static void test_jobs_same_table(void **state)
+{
+    (void)state;
+    write_fall_case("a.json", "fall_a", "0 0 -9.81 m/s^2", "rear_roller_az", one_group);
+    write_fall_case("b.json", "fall_b", "0 0 -4.905 m/s^2", "rear_roller_az", one_group);
+    write_fall_case("blow.json", "blow", "0 0 -1e5 m/s^2", "rear_roller_az", one_group);
+    write_fall_case("c.json", "fall_c", "0 0 -2 m/s^2", "rear_roller_az", one_group);
+    assert_int_equal(compare("a.json blow.json b.json c.json --out one --quiet"), 1);
+    assert_int_equal(compare("a.json blow.json b.json c.json --out two --jobs 2 --threads 1"), 1);
+    char *one = slurp("one/compare.csv"), *two = slurp("two/compare.csv");
+    assert_non_null(one);
+    assert_non_null(two);
+    assert_string_equal(one, two);
+    csv_row rows[64];
+    int n = csv_rows(two, rows, 64);
+    assert_int_equal(n, 3 * (8 + 3) + 8);
+    assert_close(number(row_of(rows, n, "fall_c", "a_y_min_eq2_raw")->resolved), -2.0, 1e-9, 0.0);
+    const csv_row *failed = row_of(rows, n, "blow", "a_y_min_eq2_raw");
+    assert_non_null(failed);
+    assert_true(strncmp(failed->status, "failed: ", 8) == 0);
+    assert_non_null(strstr(failed->status, "roller"));  /* the run's own message, from its run.log */
+    const char *names[] = {"fall_a", "fall_b", "fall_c", "blow"};
+    for (int i = 0; i < 4; ++i) {
+        char a[128], b[128];
+        snprintf(a, sizeof a, "one/%s/series.csv", names[i]);
+        snprintf(b, sizeof b, "two/%s/series.csv", names[i]);
+        char *sa = slurp(a), *sb = slurp(b);
+        assert_non_null(sa);
+        assert_non_null(sb);
+        assert_string_equal(sa, sb);
+        free(sa);
+        free(sb);
+        snprintf(b, sizeof b, "two/%s/run.log", names[i]);
+        assert_true(exists(b));
+    }
+    char *err = slurp("err.txt");
+    assert_non_null(strstr(err, "blow.json: the resolved run failed"));
+    assert_non_null(strstr(err, "compare 4/4"));
+    free(err);
+    free(one);
+    free(two);
+    /* bad counts are usage errors, nothing written */
+    assert_int_equal(compare("a.json b.json --jobs 0 --out three"), 2);
+    err = slurp("err.txt");
+    assert_non_null(strstr(err, "--jobs"));
+    free(err);
+    assert_int_equal(compare("a.json b.json --jobs two --out three"), 2);
+    assert_false(exists("three"));
+}
+
 static void test_help(void **state)
 {
     (void)state;
@@ -478,6 +530,7 @@ static void test_help(void **state)
     char *out = slurp("out.txt");
     assert_non_null(strstr(out, "compare.csv"));
     assert_non_null(strstr(out, "exit codes"));
+    assert_non_null(strstr(out, "--jobs N"));
     free(out);
 }
 
@@ -495,6 +548,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_several_cases, setup, teardown),
         cmocka_unit_test_setup_teardown(test_harvester_amplitudes, setup, teardown),
         cmocka_unit_test_setup_teardown(test_sweep_file, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_jobs_same_table, setup, teardown),
         cmocka_unit_test_setup_teardown(test_help, setup, teardown),
     };
     return cmocka_run_group_tests_name("compare", tests, NULL, NULL);

@@ -8,7 +8,8 @@
  *     checked against what the model needs. Any problem: exit 2, nothing written.
  *  2. every case with a resolved part runs through run_case (src/cli/run.h): its outputs land in DIR
  *     (one case) or DIR/<case name> (several; DIR/runs/run_NNN for a sweep's runs), and its
- *     statistics are read back from the summary.json it wrote.
+ *     statistics are read back from the summary.json it wrote. With --jobs N the runs are N
+ *     `trackdem run` processes at a time (compare_run_jobs), the rows made afterwards in case order.
  *  3. compare.csv, the table on stdout and the overlay plots.
  * A failed run does not stop the others: its rows say "failed: ..." and the exit code is 1.
  */
@@ -18,6 +19,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "cli/cli.h"
 #include "cli/run.h"
@@ -26,6 +31,8 @@
 #include "io/output.h"
 #include "io/sweep_file.h"
 #include "mb/world.h"
+
+extern char **environ;  /* the runs of --jobs get this process's environment (OMP_*, TRACKDEM_*) */
 
 /* Strings made here (a sweep run's overrides), freed at the end. */
 typedef struct td_compare_pool {
@@ -206,41 +213,21 @@ static void case_note(td_compare_case *c, const td_compare_summary *sum)
     }
 }
 
-/* Runs case c into dir and adds its rows; returns the exit code it contributes. */
-static int case_run(td_compare_case *c, const char *dir, const td_compare_options *opt, td_compare_table *t)
+/* The rows of case c once its resolved run into dir has ended with st (msg: why, when it failed);
+   returns the exit code it contributes. The same for a run in this process and for one of --jobs. */
+static int case_finish(td_compare_case *c, const char *dir, td_status st, const char *msg, td_compare_table *t)
 {
     td_error err;
     td_error_clear(&err);
-    if (!c->has_resolved) {
-        char why[900];
-        if (c->analytic_sweep)
-            snprintf(why, sizeof why, "no resolved run: the sweep is analytic (\"mode\": \"analytic\": its factors "
-                     "set only the model)");
-        else
-            snprintf(why, sizeof why, "no resolved run: %s has only an analytic section", c->path);
-        case_rows(c, NULL, why, t, &err);
-        return TD_EXIT_OK;
-    }
-    td_run_options ro = td_run_options_default();
-    ro.case_path = c->path;
-    ro.overrides = c->overrides;
-    ro.override_count = c->override_count;
-    ro.out_dir = dir;
-    ro.threads = opt->threads;
-    ro.quiet = opt->quiet;
-    td_run_result res;
-    td_status st = run_case(&ro, &res, &err);
-    run_result_free(&res);
     if (st == TD_ERR_INPUT) {
-        fprintf(stderr, "trackdem: error: %s\n", err.msg);
+        fprintf(stderr, "trackdem: error: %s\n", msg);
         return TD_EXIT_INPUT;
     }
     if (st != TD_OK) {
-        char why[1100];
-        snprintf(why, sizeof why, "failed: %s", err.msg);
+        char why[1200];
+        snprintf(why, sizeof why, "failed: %.1100s", msg);
         fprintf(stderr, "trackdem: error: %s: the resolved run failed: %s (outputs up to the failure in %s)\n", c->path,
-                err.msg, dir);
-        td_error_clear(&err);
+                msg, dir);
         case_rows(c, NULL, why, t, &err);
         return TD_EXIT_RUNTIME;
     }
@@ -270,6 +257,169 @@ static int case_run(td_compare_case *c, const char *dir, const td_compare_option
         compare_table_add(t, c->name, "newton_max_correction", NAN, sum.max_correction, "m/s", how);
     if (!isnan(sum.redone)) compare_table_add(t, c->name, "substeps_redone", NAN, sum.redone, "1", how);
     compare_summary_free(&sum);
+    return rc;
+}
+
+/* The rows of a case without a resolved run. */
+static void case_no_run(const td_compare_case *c, td_compare_table *t)
+{
+    td_error err;
+    td_error_clear(&err);
+    char why[900];
+    if (c->analytic_sweep)
+        snprintf(why, sizeof why, "no resolved run: the sweep is analytic (\"mode\": \"analytic\": its factors "
+                 "set only the model)");
+    else
+        snprintf(why, sizeof why, "no resolved run: %s has only an analytic section", c->path);
+    case_rows(c, NULL, why, t, &err);
+}
+
+/* Runs case c into dir in this process and adds its rows; returns the exit code it contributes. */
+static int case_run(td_compare_case *c, const char *dir, const td_compare_options *opt, td_compare_table *t)
+{
+    if (!c->has_resolved) {
+        case_no_run(c, t);
+        return TD_EXIT_OK;
+    }
+    td_error err;
+    td_error_clear(&err);
+    td_run_options ro = td_run_options_default();
+    ro.case_path = c->path;
+    ro.overrides = c->overrides;
+    ro.override_count = c->override_count;
+    ro.out_dir = dir;
+    ro.threads = opt->threads;
+    ro.quiet = opt->quiet;
+    td_run_result res;
+    td_status st = run_case(&ro, &res, &err);
+    run_result_free(&res);
+    return case_finish(c, dir, st, err.msg, t);
+}
+
+/* ---- --jobs: the resolved runs as `trackdem run` processes, N at a time ---------------------- */
+
+/* A vehicle is one island and its Newton steps are too fine-grained for a second core on these
+   machines (docs/integrator.md), so on two cores two rows at a time are what halves a table's
+   wall time. Each run is this binary's own `run` command (the code path run_case is), with its
+   stdout and stderr in DIR/run.log; the table is made afterwards in case order from the
+   summaries, so it is the same as one run after another gives. */
+typedef struct td_compare_child {
+    pid_t pid;      /* 0: not started (no resolved run, or never reached) */
+    td_status st;   /* how it ended */
+    char msg[1100]; /* why it failed: its "trackdem: error: " line */
+    bool done;
+} td_compare_child;
+
+/* The message of a failed child: the first "trackdem: error: " line of its log. */
+static void child_message(const char *log, int code, td_compare_child *ch)
+{
+    static const char tag[] = "trackdem: error: ";
+    snprintf(ch->msg, sizeof ch->msg, "the run exited with status %d (its messages: %s)", code, log);
+    FILE *f = fopen(log, "r");
+    if (!f) return;
+    char line[1000];
+    while (fgets(line, sizeof line, f)) {
+        if (strncmp(line, tag, sizeof tag - 1) != 0) continue;
+        line[strcspn(line, "\n")] = 0;
+        snprintf(ch->msg, sizeof ch->msg, "%s", line + sizeof tag - 1);
+        break;
+    }
+    fclose(f);
+}
+
+static pid_t child_spawn(const td_compare_case *c, const char *dir, const td_compare_options *opt, td_error *err)
+{
+    char exe[4096];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n <= 0) {
+        td_error_set(err, TD_ERR_RUNTIME, "--jobs: cannot find this program (/proc/self/exe) to start the runs");
+        return -1;
+    }
+    exe[n] = 0;
+    char threads[32], log[600];
+    snprintf(threads, sizeof threads, "%d", opt->threads);
+    snprintf(log, sizeof log, "%.512s/run.log", dir);
+    const char **argv = td_calloc((size_t)(10 + 2 * c->override_count), sizeof *argv);
+    int a = 0;
+    argv[a++] = exe, argv[a++] = "run", argv[a++] = c->path, argv[a++] = "--out", argv[a++] = dir, argv[a++] = "--quiet";
+    if (opt->threads > 0) argv[a++] = "--threads", argv[a++] = threads;
+    for (int i = 0; i < c->override_count; ++i) argv[a++] = "--set", argv[a++] = c->overrides[i];
+    argv[a] = NULL;
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&fa, 1, 2);
+    pid_t pid = -1;
+    int e = posix_spawn(&pid, exe, &fa, NULL, (char *const *)argv, environ);
+    posix_spawn_file_actions_destroy(&fa);
+    td_free(argv);
+    if (e != 0) {
+        td_error_set(err, TD_ERR_RUNTIME, "--jobs: could not start '%s run %s': %s", exe, c->path, strerror(e));
+        return -1;
+    }
+    return pid;
+}
+
+/* Every case's run, opt->jobs at a time; then the rows in case order. Returns the exit code. */
+static int compare_run_jobs(td_compare_job *job, const td_compare_options *opt, td_compare_table *t)
+{
+    td_compare_child *ch = td_calloc((size_t)job->count, sizeof *ch);
+    int next = 0, running = 0, finished = 0, resolved = 0, rc = TD_EXIT_OK;
+    bool stop = false;
+    for (int i = 0; i < job->count; ++i) resolved += job->cases[i].has_resolved;
+    double t0 = td_wall_time();
+    for (;;) {
+        while (!stop && running < opt->jobs && next < job->count) {
+            td_compare_case *c = &job->cases[next];
+            td_compare_child *k = &ch[next++];
+            if (!c->has_resolved) continue;
+            td_error err;
+            td_error_clear(&err);
+            if (make_dir(c->out_dir, &err) != TD_OK || (k->pid = child_spawn(c, c->out_dir, opt, &err)) < 0) {
+                k->pid = 0, k->done = true, k->st = err.status == TD_ERR_INPUT ? TD_ERR_INPUT : TD_ERR_RUNTIME;
+                snprintf(k->msg, sizeof k->msg, "%s", err.msg);
+                if (k->st == TD_ERR_INPUT) stop = true;
+                continue;
+            }
+            running++;
+            if (!opt->quiet) fprintf(stderr, "trackdem: compare: started %s (%s)\n", c->path, c->out_dir);
+        }
+        if (running == 0) break;
+        int ws = 0;
+        pid_t pid = waitpid(-1, &ws, 0);
+        if (pid < 0) break;
+        int i = 0;
+        while (i < job->count && ch[i].pid != pid) ++i;
+        if (i == job->count) continue;  /* not one of ours */
+        td_compare_child *k = &ch[i];
+        const td_compare_case *c = &job->cases[i];
+        running--, finished++;
+        k->done = true;
+        char log[600];
+        snprintf(log, sizeof log, "%.512s/run.log", c->out_dir);
+        if (WIFEXITED(ws) && WEXITSTATUS(ws) == TD_EXIT_OK) {
+            k->st = TD_OK;
+        } else if (WIFEXITED(ws)) {
+            k->st = WEXITSTATUS(ws) == TD_EXIT_INPUT ? TD_ERR_INPUT : TD_ERR_RUNTIME;
+            child_message(log, WEXITSTATUS(ws), k);
+            if (k->st == TD_ERR_INPUT) stop = true;  /* the other cases would meet it too */
+        } else {
+            k->st = TD_ERR_RUNTIME;
+            snprintf(k->msg, sizeof k->msg, "the run was stopped by signal %d (its messages: %s)",
+                     WIFSIGNALED(ws) ? WTERMSIG(ws) : 0, log);
+        }
+        if (!opt->quiet)
+            fprintf(stderr, "trackdem: compare %d/%d: %s %s after %.1f s\n", finished, resolved, c->path,
+                    k->st == TD_OK ? "done" : "failed", td_wall_time() - t0);
+    }
+    for (int i = 0; i < job->count; ++i) {
+        td_compare_case *c = &job->cases[i];
+        int r = TD_EXIT_OK;
+        if (!c->has_resolved) case_no_run(c, t);
+        else if (ch[i].done) r = case_finish(c, c->out_dir, ch[i].st, ch[i].msg, t);
+        if (r > rc) rc = r;
+    }
+    td_free(ch);
     return rc;
 }
 
@@ -316,12 +466,19 @@ int compare_main(const td_compare_options *opt)
         if (job.count == 1) snprintf(dir, sizeof dir, "%s", out);
         else snprintf(dir, sizeof dir, "%.300s/%.200s", out, c->out_dir[0] ? c->out_dir : c->name);
         snprintf(c->out_dir, sizeof c->out_dir, "%s", dir);
-        if (job.count > 1 && !opt->quiet)
-            fprintf(stderr, "trackdem: compare %d/%d: %s%s\n", i + 1, job.count, c->path,
-                    c->has_resolved ? "" : " (analytic only)");
-        int r = case_run(c, dir, opt, &table);
-        if (r > rc) rc = r;  /* 2 (input) over 1 (a failed run) over 0 */
-        if (r == TD_EXIT_INPUT) break;  /* bad input found by the run: the other cases would meet it too */
+    }
+    if (opt->jobs > 1 && job.count > 1) {
+        rc = compare_run_jobs(&job, opt, &table);
+    } else {
+        for (int i = 0; i < job.count; ++i) {
+            td_compare_case *c = &job.cases[i];
+            if (job.count > 1 && !opt->quiet)
+                fprintf(stderr, "trackdem: compare %d/%d: %s%s\n", i + 1, job.count, c->path,
+                        c->has_resolved ? "" : " (analytic only)");
+            int r = case_run(c, c->out_dir, opt, &table);
+            if (r > rc) rc = r;  /* 2 (input) over 1 (a failed run) over 0 */
+            if (r == TD_EXIT_INPUT) break;  /* bad input found by the run: the other cases would meet it too */
+        }
     }
 
     char csv[1100];
@@ -348,7 +505,8 @@ int compare_main(const td_compare_options *opt)
 static void compare_help(FILE *f)
 {
     fprintf(f,
-            "usage: trackdem compare CASE.json|SWEEP.json... [--out DIR] [--set key.path=value]... [--threads N] [--quiet]\n\n"
+            "usage: trackdem compare CASE.json|SWEEP.json... [--out DIR] [--set key.path=value]... [--threads N] [--jobs N]\n"
+            "       [--quiet]\n\n"
             "Runs each case (as `trackdem run`) and the paper's analytic model named in its \"analytic\" section on\n"
             "the same case file, and sets them side by side:\n"
             "  analytic.tcpca     (weeder)    predicted a_y interval (eq 6, a_c from eq 2 and from Table 2) vs\n"
@@ -369,6 +527,10 @@ static void compare_help(FILE *f)
             "  --set a.b=value  override a case value for every case (repeatable); keys under analytic. reach the\n"
             "                   model too, the others only the resolved run\n"
             "  --threads N      OpenMP threads of the resolved runs\n"
+            "  --jobs N         N resolved runs at once, each its own `trackdem run` process (default 1: one after\n"
+            "                   another in this process); its messages go to the case's folder, run.log. On 2 cores\n"
+            "                   `--jobs 2 --threads 1` halves the wall time of a table of vehicle rows (a vehicle\n"
+            "                   gains nothing from a second thread); the table is the same as with --jobs 1\n"
             "  --quiet          no progress line and no table\n\n"
             "exit codes: 0 success, 1 a resolved run failed (its rows say so; the others are still compared),\n"
             "            2 bad input: a case, a missing analytic section, or a sensor the model needs (nothing written);\n"
@@ -379,6 +541,7 @@ int cmd_compare(int argc, char **argv)
 {
     td_compare_options opt;
     memset(&opt, 0, sizeof opt);
+    opt.jobs = 1;
     const char **inputs = td_calloc((size_t)argc + 1, sizeof *inputs);
     const char **sets = td_calloc((size_t)argc + 1, sizeof *sets);
     int ni = 0, ns = 0, rc = TD_EXIT_OK;
@@ -394,6 +557,11 @@ int cmd_compare(int argc, char **argv)
         } else if (strcmp(a, "--threads") == 0 && i + 1 < argc) {
             if (!cli_parse_int(argv[++i], &opt.threads) || opt.threads < 1) {
                 rc = cli_usage_error("--threads: expected a positive whole number, got '%s'", argv[i]);
+                goto done;
+            }
+        } else if (strcmp(a, "--jobs") == 0 && i + 1 < argc) {
+            if (!cli_parse_int(argv[++i], &opt.jobs) || opt.jobs < 1) {
+                rc = cli_usage_error("--jobs: expected a positive whole number of runs at once, got '%s'", argv[i]);
                 goto done;
             }
         } else if (strcmp(a, "--quiet") == 0) {

@@ -80,6 +80,8 @@ typedef struct td_compare_options {
     const char *const *overrides;  /* --set for every input: "analytic.*" go to the model too */
     int override_count;
     int threads;                   /* 0: the case's */
+    int jobs;                      /* resolved runs at once, each a `trackdem run` process (1: one
+                                      after another, in this process) */
     bool quiet;                    /* no progress line, no table on stdout */
 } td_compare_options;
 
