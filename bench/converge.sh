@@ -25,11 +25,25 @@ run_at() {
     if [ -n "${CONVERGE_DURATION:-}" ]; then set -- "$@" --set duration="$CONVERGE_DURATION"; fi
     "$trackdem" run "$case_file" --out "$d" --set dt="$step" "$@" --threads "$threads" --quiet
 }
-run_at "$out/a" "$dt"
-if [ -n "${CONVERGE_QUARTER_SET:-}" ]; then
-    run_at "$out/b" "$quarter" --set "$CONVERGE_QUARTER_SET"
+# CONVERGE_JOBS=2: the two runs side by side (one per core with THREADS 1), in the wall time of
+# the quarter step's alone
+quarter_run() {
+    if [ -n "${CONVERGE_QUARTER_SET:-}" ]; then
+        run_at "$out/b" "$quarter" --set "$CONVERGE_QUARTER_SET"
+    else
+        run_at "$out/b" "$quarter"
+    fi
+}
+if [ "${CONVERGE_JOBS:-1}" -gt 1 ]; then
+    { run_at "$out/a" "$dt" || touch "$out/a.failed"; } &
+    quarter_run || touch "$out/b.failed"
+    wait
+    for w in a b; do
+        if [ -f "$out/$w.failed" ]; then echo "converge: the run $w failed (its message above)" >&2; exit 1; fi
+    done
 else
-    run_at "$out/b" "$quarter"
+    run_at "$out/a" "$dt"
+    quarter_run
 fi
 python3 - "$out/a/summary.json" "$out/b/summary.json" <<'PY'
 import json, sys

@@ -9,7 +9,7 @@
 # the standard deviation over each ensemble, the difference of the two means in % and over its
 # standard error (sd_a^2/N + sd_b^2/N)^(1/2). ENSEMBLE_QUARTER_SET: one more --set key=value for
 # the dt/4 runs only (the harvester's quarter step needs Newton at 1e-7 m/s: docs/integrator.md,
-# session 12). The step is converged for a statistic when the
+# session 12). ENSEMBLE_JOBS=2 runs two at a time. The step is converged for a statistic when the
 # ensembles agree: within 5 % and within about 2 standard errors. A benchmark: asserts nothing.
 set -eu
 case_file=${1:?usage: bench/ensemble.sh CASE.json N [DT_seconds] [THREADS]}
@@ -23,21 +23,42 @@ dt=${3:-}
 [ -n "$dt" ] || dt=$(sh "$(dirname "$0")/case_dt.sh" "$case_file" "$trackdem")
 quarter=$(python3 -c "print($dt / 4)")
 echo "ensemble: $case_file, $n runs at dt = $dt s and $n at dt/4 = $quarter s, $threads thread(s), '$set_tpl'" >&2
-k=0
+# ENSEMBLE_JOBS=2: two runs at a time (one per core with THREADS 1; a vehicle gains nothing from
+# a second thread, docs/integrator.md), the same statistics in half the wall time
+jobs=${ENSEMBLE_JOBS:-1}
+one_run() {  # which k
+    s=$(echo "$set_tpl" | sed "s/K/$2/g")
+    step=$dt
+    [ "$1" = b ] && step=$quarter
+    if [ "$1" = b ] && [ -n "${ENSEMBLE_QUARTER_SET:-}" ]; then
+        "$trackdem" run "$case_file" --out "$out/$1$2" --set dt="$step" --set "$s" --set "$ENSEMBLE_QUARTER_SET" \
+            --threads "$threads" --quiet
+    else
+        "$trackdem" run "$case_file" --out "$out/$1$2" --set dt="$step" --set "$s" --threads "$threads" --quiet
+    fi
+}
+k=0 running=0
 while [ "$k" -lt "$n" ]; do
-    s=$(echo "$set_tpl" | sed "s/K/$k/g")
     for which in a b; do
-        step=$dt
-        [ "$which" = b ] && step=$quarter
-        if [ "$which" = b ] && [ -n "${ENSEMBLE_QUARTER_SET:-}" ]; then
-            "$trackdem" run "$case_file" --out "$out/$which$k" --set dt="$step" --set "$s" --set "$ENSEMBLE_QUARTER_SET" \
-                --threads "$threads" --quiet
+        if [ "$jobs" -gt 1 ]; then
+            { one_run "$which" "$k" || touch "$out/$which$k.failed"; } &
+            running=$((running + 1))
+            if [ "$running" -ge "$jobs" ]; then wait; running=0; fi
         else
-            "$trackdem" run "$case_file" --out "$out/$which$k" --set dt="$step" --set "$s" --threads "$threads" --quiet
+            one_run "$which" "$k"
         fi
     done
-    echo "  copy $k done" >&2
+    if [ "$jobs" -gt 1 ]; then echo "  copy $k started" >&2; else echo "  copy $k done" >&2; fi
     k=$((k + 1))
+done
+wait
+for k in $(seq 0 $((n - 1))); do
+    for which in a b; do
+        if [ -f "$out/$which$k.failed" ] || [ ! -f "$out/$which$k/summary.json" ]; then
+            echo "ensemble: run $which$k failed (its message above)" >&2
+            exit 1
+        fi
+    done
 done
 python3 - "$out" "$n" "$dt" <<'PY'
 import json, sys, math
