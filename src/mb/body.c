@@ -125,37 +125,5 @@ double body_effective_mass(const td_world *w, int a, int b)
     return INFINITY;
 }
 
-td_kin body_kin(const td_world *world, int body)
-{
-    td_kin k;
-    if (body < 0) {
-        k.x = v3_zero();
-        k.q = quat_identity();
-        k.v = v3_zero();
-        k.w = v3_zero();
-        return k;
-    }
-    const td_body_state *s = &world->state[body];
-    k.x = s->x;
-    k.q = s->q;
-    k.v = s->v;
-    k.w = s->w;
-    return k;
-}
 
-td_vec3 body_point_velocity(const td_world *world, int body, td_vec3 p)
-{
-    if (body < 0) return v3_zero();
-    const td_body_state *s = &world->state[body];
-    return v3_add(s->v, v3_cross(s->w, v3_sub(p, s->x)));
-}
 
-void body_apply_force(td_world *world, int body, td_vec3 force, td_vec3 p)
-{
-    /* fixed and prescribed bodies accumulate too: their load is the reaction that sensors report
-       (the force on a dragged blade); only dynamic bodies are moved by it */
-    if (body < 0) return;
-    td_body_load *l = &world->load[body];
-    l->force = v3_add(l->force, force);
-    l->torque = v3_add(l->torque, v3_cross(v3_sub(p, world->state[body].x), force));
-}

@@ -16,13 +16,47 @@ td_status body_integrate(td_world *world, td_error *err);
 /* Inverse mass and inertia from mass and inertia (zero unless dynamic). */
 void body_update_inverse(td_body *body);
 
+/* The three below are inline: every contact point and element calls them once or twice per
+   evaluation, and as calls into body.c each passed and returned its 24-byte vectors through the
+   stack (the harvester spent 5 % of its time in them, weeder g5 3.5 %). */
+
 /* The kinematic state of body index i as elements and laws see it (the ground for i < 0). */
-td_kin body_kin(const td_world *world, int body);
+static inline td_kin body_kin(const td_world *world, int body)
+{
+    td_kin k;
+    if (body < 0) {
+        k.x = v3_zero();
+        k.q = quat_identity();
+        k.v = v3_zero();
+        k.w = v3_zero();
+        return k;
+    }
+    const td_body_state *s = &world->state[body];
+    k.x = s->x;
+    k.q = s->q;
+    k.v = s->v;
+    k.w = s->w;
+    return k;
+}
+
 /* Velocity of the material point of body i at world point p (zero for the ground). */
-td_vec3 body_point_velocity(const td_world *world, int body, td_vec3 p);
+static inline td_vec3 body_point_velocity(const td_world *world, int body, td_vec3 p)
+{
+    if (body < 0) return v3_zero();
+    const td_body_state *s = &world->state[body];
+    return v3_add(s->v, v3_cross(s->w, v3_sub(p, s->x)));
+}
+
 /* Adds a force at world point p on body i (no-op for the ground). Fixed and prescribed bodies
-   accumulate it as their reaction load but are not moved by it. */
-void body_apply_force(td_world *world, int body, td_vec3 force, td_vec3 p);
+   accumulate it as their reaction load (the force on a dragged blade, which sensors report); only
+   dynamic bodies are moved by it. */
+static inline void body_apply_force(td_world *world, int body, td_vec3 force, td_vec3 p)
+{
+    if (body < 0) return;
+    td_body_load *l = &world->load[body];
+    l->force = v3_add(l->force, force);
+    l->torque = v3_add(l->torque, v3_cross(v3_sub(p, world->state[body].x), force));
+}
 /* Effective mass of bodies a and b (kg): the reduced mass of two dynamic bodies, the dynamic one's
    mass against a non-dynamic one or the ground, inf when neither is dynamic. */
 double body_effective_mass(const td_world *world, int body_a, int body_b);
