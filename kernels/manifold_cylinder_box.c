@@ -221,7 +221,11 @@ static void cb_circles(const cb_geom *g, double *best, td_vec3 *n, bool prune)
     const double margin = 1e-14 * (g->R + g->hc + g->h[0] + g->h[1] + g->h[2]);
     bool can_win = !prune;
     for (int j = 0; j < CB_LANES; ++j) {
-        int jj = j < 3 ? j : 0, iu = (jj + 1) % 3, iw = (jj + 2) % 3;
+        if (j == 3) {  /* the fourth lane repeats circle 0: its plane and best sample as they are */
+            q[3] = q[0], c0[3] = c0[0], s0[3] = s0[0];
+            break;
+        }
+        int iu = (j + 1) % 3, iw = (j + 2) % 3;
         q[j] = (cb_plane){comp(g->p, iu), comp(g->p, iw), comp(g->a, iu), comp(g->a, iw), g->h[iu], g->h[iw], g->hc, g->R};
         double o[SAMPLES];
         for (int k = 0; k < SAMPLES; ++k) o[k] = cb_overlap_2d(&q[j], cs[k][0], cs[k][1]);
@@ -231,7 +235,7 @@ static void cb_circles(const cb_geom *g, double *best, td_vec3 *n, bool prune)
             if (o[k] < o_best) o_best = o[k], k_best = k;
         /* u0 = the best sample, w0 = u0 turned by +90 degrees; d(t) ~ u0 + t w0 */
         c0[j] = cs[k_best][0], s0[j] = cs[k_best][1];
-        if (j < 3 && !can_win) can_win = !(cb_bracket_bound(&q[j], c0[j], s0[j]) >= *best - margin);
+        if (!can_win) can_win = !(cb_bracket_bound(&q[j], c0[j], s0[j]) >= *best - margin);
     }
     if (!can_win) return;
     const double gr = 0.6180339887498949, tmax = 0.41421356237309503;  /* tan(22.5 degrees) */
@@ -515,10 +519,11 @@ static int cb_reduce(const cb_list *l, double scale, int *keep)
    angle) intersected in the plane perpendicular to n. Returns the candidate count. */
 static int cb_points(const cb_geom *gp, td_vec3 n, double depth, double align, cb_list *lp)
 {
+    /* into *lp itself: a local list copied out at the end moved its 1.5 KB at every call */
     const cb_geom g = *gp;
-    cb_list l;
-    l.count = 0;
-    l.n = n;
+    cb_list *l = lp;
+    l->count = 0;
+    l->n = n;
     /* the box's lowest (min n.x) feature, the cylinder's highest (max n.x) */
     int free_count = 0, free_ax[3];
     double sgn[3];
@@ -538,12 +543,12 @@ static int cb_points(const cb_geom *gp, td_vec3 n, double depth, double align, c
     if (!is_disc && !is_line) {
         /* a rim point: one contact at the global depth */
         td_vec3 xc = v3_madd(cap_centre(&g, cap), u, g.R);
-        l.c[0] = (cb_cand){v3_madd(xc, n, -depth), xc, depth, 8u << 8 | (32 + (uint32_t)cap)};
-        l.count = 1;
+        l->c[0] = (cb_cand){v3_madd(xc, n, -depth), xc, depth, 8u << 8 | (32 + (uint32_t)cap)};
+        l->count = 1;
     } else if (free_count == 0) {
         td_vec3 xb = box_vertex(&g, v_low);
-        l.c[0] = (cb_cand){xb, v3_madd(xb, n, depth), depth, (1 + (uint32_t)v_low) << 8};
-        l.count = 1;
+        l->c[0] = (cb_cand){xb, v3_madd(xb, n, depth), depth, (1 + (uint32_t)v_low) << 8};
+        l->count = 1;
     } else if (free_count == 1) {
         int ax = free_ax[0];
         int v0 = v_low & ~(1 << ax), v1 = v0 | (1 << ax);
@@ -551,23 +556,22 @@ static int cb_points(const cb_geom *gp, td_vec3 n, double depth, double align, c
         uint32_t edge_id = 4 * (uint32_t)ax + ((v_low >> lo_ax) & 1) + 2 * ((v_low >> hi_ax) & 1);
         td_vec3 b0 = box_vertex(&g, v0), b1 = box_vertex(&g, v1);
         if (is_disc) {
-            edge_disc(&g, &l, b0, b1, (uint32_t)v0, (uint32_t)v1, edge_id, cap);
+            edge_disc(&g, l, b0, b1, (uint32_t)v0, (uint32_t)v1, edge_id, cap);
         } else {
             td_vec3 c0 = v3_madd(g.p, u, g.R);
-            edge_line(&l, b0, b1, (uint32_t)v0, (uint32_t)v1, edge_id, v3_madd(c0, g.a, g.hc), v3_madd(c0, g.a, -g.hc));
+            edge_line(l, b0, b1, (uint32_t)v0, (uint32_t)v1, edge_id, v3_madd(c0, g.a, g.hc), v3_madd(c0, g.a, -g.hc));
         }
     } else {
         int i = 3 - free_ax[0] - free_ax[1];
         cb_face f = {i, free_ax[0], free_ax[1], sgn[i], 2 * (uint32_t)i + (sgn[i] > 0 ? 1u : 0u)};
         if (is_disc) {
-            face_disc(&g, &l, f, cap, u);
+            face_disc(&g, l, f, cap, u);
         } else {
             td_vec3 c0 = v3_madd(g.p, u, g.R);
-            line_face(&g, &l, v3_madd(c0, g.a, g.hc), v3_madd(c0, g.a, -g.hc), f);
+            line_face(&g, l, v3_madd(c0, g.a, g.hc), v3_madd(c0, g.a, -g.hc), f);
         }
     }
-    *lp = l;
-    return l.count;
+    return l->count;
 }
 
 static int cb_manifold(td_pose cylinder, double radius, double half_length, td_pose box, td_vec3 half,
@@ -604,16 +608,37 @@ static int cb_manifold(td_pose cylinder, double radius, double half_length, td_p
     cand.count = 0;
     cb_push(&cand, g.a);
     cb_push(&cand, v3_neg(g.a));
+    /* per box vertex: the radial direction from the axis, and from the nearest rim point of each cap
+       to the vertex (never the minimum when they overlap, a rim being a ridge of the Minkowski
+       difference, but the separating axis of a corner just off a rim). The eight vertices in lanes,
+       each lane box_vertex, v3_reject, cap_centre, v3_len and v3_madd written out in their own
+       order (the same values: the roller-on-plate contacts of weeder g5 give the same points to the
+       bit), then pushed in the order one vertex after another gave, a rim candidate only where its
+       rim point is off the axis */
+    double rad[3][8], rim[2][3][8], rim_len[2][8];
+    const td_vec3 cap[2] = {cap_centre(&g, 0), cap_centre(&g, 1)};
+    const double ax = g.a.x, ay = g.a.y, az = g.a.z;
+#pragma omp simd
     for (int v = 0; v < 8; ++v) {
-        td_vec3 bv = box_vertex(&g, v);
-        cb_push(&cand, v3_reject(v3_sub(bv, g.p), g.a));
-        /* from the nearest rim point to the vertex: never the minimum when they overlap (a rim is a
-           ridge of the Minkowski difference), but the separating axis of a corner just off a rim */
+        double bx = (v & 1) ? g.h[0] : -g.h[0], by = (v & 2) ? g.h[1] : -g.h[1], bz = (v & 4) ? g.h[2] : -g.h[2];
+        double dx = bx - g.p.x, dy = by - g.p.y, dz = bz - g.p.z;
+        double s = -(dx * ax + dy * ay + dz * az);
+        rad[0][v] = dx + s * ax, rad[1][v] = dy + s * ay, rad[2][v] = dz + s * az;
         for (int c = 0; c < 2; ++c) {
-            td_vec3 e = cap_centre(&g, c), rv = v3_reject(v3_sub(bv, e), g.a);
-            double l = v3_len(rv);
-            if (l > 0.0) cb_push(&cand, v3_sub(bv, v3_madd(e, rv, g.R / l)));
+            double fx = bx - cap[c].x, fy = by - cap[c].y, fz = bz - cap[c].z;
+            double t = -(fx * ax + fy * ay + fz * az);
+            double qx = fx + t * ax, qy = fy + t * ay, qz = fz + t * az;
+            double l = sqrt(qx * qx + qy * qy + qz * qz);
+            double k = g.R / l;
+            rim[c][0][v] = bx - (cap[c].x + k * qx), rim[c][1][v] = by - (cap[c].y + k * qy);
+            rim[c][2][v] = bz - (cap[c].z + k * qz);
+            rim_len[c][v] = l;
         }
+    }
+    for (int v = 0; v < 8; ++v) {
+        cb_push(&cand, v3(rad[0][v], rad[1][v], rad[2][v]));
+        for (int c = 0; c < 2; ++c)
+            if (rim_len[c][v] > 0.0) cb_push(&cand, v3(rim[c][0][v], rim[c][1][v], rim[c][2][v]));
     }
     for (int j = 0; j < 3; ++j) {
         td_vec3 c = v3_cross(g.a, axis_vec(j, 1.0));
