@@ -165,14 +165,7 @@ static td_fcl_object *sphere_fcl(const td_shape_spec *s, const td_vec3 *pt, cons
 static void box_aabb(const td_shape_spec *s, const td_vec3 *pt, const td_mesh *m, td_pose w, td_vec3 *lo, td_vec3 *hi)
 {
     (void)pt, (void)m;
-    td_mat3 R = quat_to_mat3(w.q);
-    td_vec3 h = s->u.box.half, e;
-    /* extent along world axis i: sum_j |R_ij| h_j */
-    e.x = fabs(R.m[0][0]) * h.x + fabs(R.m[0][1]) * h.y + fabs(R.m[0][2]) * h.z;
-    e.y = fabs(R.m[1][0]) * h.x + fabs(R.m[1][1]) * h.y + fabs(R.m[1][2]) * h.z;
-    e.z = fabs(R.m[2][0]) * h.x + fabs(R.m[2][1]) * h.y + fabs(R.m[2][2]) * h.z;
-    *lo = v3_sub(w.p, e);
-    *hi = v3_add(w.p, e);
+    shape_box_aabb(s->u.box.half, &w, lo, hi);
 }
 
 static void box_mass(const td_shape_spec *s, const td_vec3 *pt, const td_mesh *m, double rho, double *mass,

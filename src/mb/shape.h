@@ -44,6 +44,20 @@ void shape_mass_properties(const td_shape_spec *s, const td_vec3 *points, const 
 /* World AABB (m) of the shape whose local frame is at the world pose `world`. */
 void shape_aabb(const td_shape_spec *s, const td_vec3 *points, const td_mesh *mesh, td_pose world, td_vec3 *lo,
                 td_vec3 *hi);
+/* A box's world AABB (half extents h at pose w), inline for the collision pass: its ~180 shoe
+   parts a pass on a vehicle went through the table with the pose copied to the stack, and the copy
+   waited on the stores that had just written it (a tenth of collide_find's own time). */
+static inline void shape_box_aabb(td_vec3 h, const td_pose *w, td_vec3 *lo, td_vec3 *hi)
+{
+    td_mat3 R = quat_to_mat3(w->q);
+    td_vec3 e;
+    /* extent along world axis i: sum_j |R_ij| h_j */
+    e.x = fabs(R.m[0][0]) * h.x + fabs(R.m[0][1]) * h.y + fabs(R.m[0][2]) * h.z;
+    e.y = fabs(R.m[1][0]) * h.x + fabs(R.m[1][1]) * h.y + fabs(R.m[1][2]) * h.z;
+    e.z = fabs(R.m[2][0]) * h.x + fabs(R.m[2][1]) * h.y + fabs(R.m[2][2]) * h.z;
+    *lo = v3_sub(w->p, e);
+    *hi = v3_add(w->p, e);
+}
 /* Radius (m) about the local origin enclosing the shape (inf for a half-space). */
 double shape_bound_radius(const td_shape_spec *s, const td_vec3 *points, const td_mesh *mesh);
 /* The FCL object for the shape (local frame; set its pose before queries), or NULL. */
