@@ -512,6 +512,17 @@ static void test_jobs_same_table(void **state)
     assert_non_null(strstr(err, "blow.json: the resolved run failed"));
     assert_non_null(strstr(err, "compare 4/4"));
     free(err);
+    /* without --threads the runs share the cores: one thread each for two jobs on two cores, more on
+       more (OMP_NUM_THREADS of the children, unless the user set it) */
+    unsetenv("OMP_NUM_THREADS");
+    assert_int_equal(compare("a.json b.json --out four --jobs 2 --quiet"), 0);
+    char *sum = slurp("four/fall_a/summary.json");
+    assert_non_null(sum);
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    char want[64];
+    snprintf(want, sizeof want, "\"threads\":\t%ld,", cores / 2 > 0 ? cores / 2 : 1);
+    assert_non_null(strstr(sum, want));
+    free(sum);
     free(one);
     free(two);
     /* bad counts are usage errors, nothing written */

@@ -23,6 +23,9 @@
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "cli/cli.h"
 #include "cli/run.h"
@@ -345,13 +348,31 @@ static pid_t child_spawn(const td_compare_case *c, const char *dir, const td_com
     if (opt->threads > 0) argv[a++] = "--threads", argv[a++] = threads;
     for (int i = 0; i < c->override_count; ++i) argv[a++] = "--set", argv[a++] = c->overrides[i];
     argv[a] = NULL;
+    /* without --threads (and without the user's own OMP_NUM_THREADS) the runs share the cores:
+       OMP_NUM_THREADS = cores / jobs, at least 1, which a case's own "threads" still overrides */
+    int ne = 0;
+    while (environ[ne]) ++ne;
+    char **envp = td_calloc((size_t)ne + 2, sizeof *envp);
+    for (int i = 0; i < ne; ++i) envp[i] = environ[i];
+    char omp[48];
+    if (opt->threads <= 0 && !getenv("OMP_NUM_THREADS")) {
+        int cores = 1;
+#ifdef _OPENMP
+        cores = omp_get_num_procs();
+#endif
+        int each = cores / opt->jobs;
+        snprintf(omp, sizeof omp, "OMP_NUM_THREADS=%d", each > 0 ? each : 1);
+        envp[ne++] = omp;
+    }
+    envp[ne] = NULL;
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&fa, 1, 2);
     pid_t pid = -1;
-    int e = posix_spawn(&pid, exe, &fa, NULL, (char *const *)argv, environ);
+    int e = posix_spawn(&pid, exe, &fa, NULL, (char *const *)argv, envp);
     posix_spawn_file_actions_destroy(&fa);
+    td_free(envp);
     td_free(argv);
     if (e != 0) {
         td_error_set(err, TD_ERR_RUNTIME, "--jobs: could not start '%s run %s': %s", exe, c->path, strerror(e));
@@ -528,9 +549,10 @@ static void compare_help(FILE *f)
             "                   model too, the others only the resolved run\n"
             "  --threads N      OpenMP threads of the resolved runs\n"
             "  --jobs N         N resolved runs at once, each its own `trackdem run` process (default 1: one after\n"
-            "                   another in this process); its messages go to the case's folder, run.log. On 2 cores\n"
-            "                   `--jobs 2 --threads 1` halves the wall time of a table of vehicle rows (a vehicle\n"
-            "                   gains nothing from a second thread); the table is the same as with --jobs 1\n"
+            "                   another in this process); its messages go to the case's folder, run.log. Without\n"
+            "                   --threads each run gets cores / N threads (OMP_NUM_THREADS, unless set). On 2 cores\n"
+            "                   `--jobs 2` halves the wall time of a table of vehicle rows (a vehicle gains nothing\n"
+            "                   from a second thread); the table is the same as with --jobs 1\n"
             "  --quiet          no progress line and no table\n\n"
             "exit codes: 0 success, 1 a resolved run failed (its rows say so; the others are still compared),\n"
             "            2 bad input: a case, a missing analytic section, or a sensor the model needs (nothing written);\n"
