@@ -269,6 +269,46 @@ static void cb_circles(const cb_geom *g, double *best, td_vec3 *n, bool prune)
     }
 }
 
+/* Whether the candidates' winner n, one of the box's face normals, is the least overlap over all
+   directions, so that the circles need not be searched (in weeder g5's and harvester v10's wheel
+   contacts the winner is the face normal -e_z in 98 and 80 %, and the circles, when searched there,
+   changed none of 375 850 of them). With e = n = s e_i and o its overlap (the depth), h_C(e) + h_i,
+   and M = C + B the Minkowski sum, whose support function is the overlap:
+   - M holds F = c* + (the box's face along e), c* a point of the cylinder farthest along e, so at an
+     angle theta from e the overlap is at least o cos(theta) + rho sin(theta), rho the least of
+     h_j - |c*_j| over the face's two axes (how deep the origin's foot lies inside F): >= o over the
+     front half when rho >= o;
+   - M holds p + B, so at an angle phi from -e it is at least H cos(phi) + rho_p sin(phi), H = h_i -
+     e.p, rho_p the least of h_j - |p_j|; with rho_p >= 0, at every phi of the back half one of
+     the two bounds is >= o when (o / H)^2 + (2 o / rho)^2 <= 1 (the first where sin(phi) >= 2 o /
+     rho, the second where cos(phi) >= o / H).
+   Both conditions are asked with a factor of two to spare (rounding). Where they hold the circles'
+   searches could only find a direction whose overlap rounds below o, as the pruned search accepts
+   anyway (cb_circles: its margin); tests/test_collide.c holds the result to the full search's bit
+   for bit. */
+static bool cb_face_is_minimum(const cb_geom *g, td_vec3 n, double depth)
+{
+    int i;
+    if (n.y == 0.0 && n.z == 0.0 && fabs(n.x) == 1.0) i = 0;
+    else if (n.x == 0.0 && n.z == 0.0 && fabs(n.y) == 1.0) i = 1;
+    else if (n.x == 0.0 && n.y == 0.0 && fabs(n.z) == 1.0) i = 2;
+    else return false;
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    const double s = comp(n, i), ea = s * comp(g->a, i), o = depth;
+    /* c*: the cap farthest along e, then the rim point farthest along e (the cap's centre when the
+       axis is along e) */
+    td_vec3 c = v3_madd(g->p, g->a, ea >= 0.0 ? g->hc : -g->hc);
+    td_vec3 rej = v3_madd(n, g->a, -ea);
+    double rl = v3_len(rej);
+    if (rl > 1e-12) c = v3_madd(c, rej, g->R / rl);
+    double rho = td_fmin(half_along(g->h, j) - fabs(comp(c, j)), half_along(g->h, k) - fabs(comp(c, k)));
+    double rho_p = td_fmin(half_along(g->h, j) - fabs(comp(g->p, j)), half_along(g->h, k) - fabs(comp(g->p, k)));
+    double H = half_along(g->h, i) - s * comp(g->p, i);
+    if (!(rho >= 2.0 * o) || !(rho_p >= 0.0) || !(H > 0.0)) return false;
+    double a = o / H, b = 2.0 * o / rho;
+    return a * a + b * b <= 0.5;
+}
+
 static td_vec3 box_vertex(const cb_geom *g, int v)
 {
     return v3((v & 1) ? g->h[0] : -g->h[0], (v & 2) ? g->h[1] : -g->h[1], (v & 4) ? g->h[2] : -g->h[2]);
@@ -649,7 +689,7 @@ static int cb_manifold(td_pose cylinder, double radius, double half_length, td_p
     }
     cb_try_batch(&g, &cand, &depth, &n);
     if (!(depth > 0.0)) return 0;  /* separated along a closed-form axis: most misses end here */
-    cb_circles(&g, &depth, &n, prune);
+    if (!prune || !cb_face_is_minimum(&g, n, depth)) cb_circles(&g, &depth, &n, prune);
     if (!(depth > 0.0)) return 0;
 
     /* 2. points: aligned features first; a near-alignment whose features do not meet (a roller

@@ -730,6 +730,47 @@ static void test_cylinder_box_pruned_search_is_exact(void **state)
     assert_true(contacts > 3000);
 }
 
+/* The circles are not searched where the candidates' winner is a face normal certified to be the
+   least overlap (cb_face_is_minimum): rollers resting on plates as on a track (0 ... 2 mm deep,
+   above and below the plate), axes along the plate's y turned by 0 ... 1e-3 rad, anywhere over the
+   face and up to 30 % past its edges, where the certificate must refuse. The result must be the
+   full search's to the bit, every field of every point. (Taking every face-normal winner without
+   the certificate fails this test; with it, some 5700 of the contacts skip the circles.) */
+static void test_cylinder_box_face_certificate_is_exact(void **state)
+{
+    (void)state;
+    td_rng rng = td_rng_seed(77);
+    const double turns[5] = {0.0, 1e-9, 1e-6, 1e-4, 1e-3};
+    const td_quat along_y = quat_from_axis_angle(v3(1, 0, 0), -TD_PI / 2);
+    int contacts = 0, identical = 0;
+    for (int i = 0; i < 20000; ++i) {
+        double R = td_rng_uniform(&rng, 0.02, 0.08), hl = td_rng_uniform(&rng, 0.01, 0.08);
+        td_vec3 half = v3(td_rng_uniform(&rng, 0.01, 0.06), td_rng_uniform(&rng, 0.02, 0.1), td_rng_uniform(&rng, 0.003, 0.01));
+        double depth = td_rng_uniform(&rng, 0.0, 0.002);
+        td_vec3 p = v3(td_rng_uniform(&rng, -1.3, 1.3) * half.x, td_rng_uniform(&rng, -1.3, 1.3) * half.y, half.z + R - depth);
+        if (i & 1) p.z = -p.z;
+        td_quat q = quat_mul(quat_from_axis_angle(random_unit(&rng), turns[i % 5]), along_y);
+        td_pose box = pose(v3(0.3, -0.2, 0.1), quat_from_axis_angle(v3(0.6, 0, 0.8), 0.3));
+        td_pose cyl = pose(pose_apply(box, p), quat_mul(box.q, q));
+        td_manifold_point a[TD_MANIFOLD_MAX], b[TD_MANIFOLD_MAX];
+        int na = cylinder_box_manifold(cyl, R, hl, box, half, a);
+        int nb = cylinder_box_manifold_unpruned(cyl, R, hl, box, half, b);
+        assert_int_equal(na, nb);
+        if (na == 0) continue;
+        ++contacts;
+        bool same = true;
+        for (int m = 0; m < na; ++m)
+            same = same && a[m].depth == b[m].depth && a[m].feature == b[m].feature &&
+                   memcmp(&a[m].point, &b[m].point, sizeof a[m].point) == 0 &&
+                   memcmp(&a[m].normal, &b[m].normal, sizeof a[m].normal) == 0;
+        identical += same;
+    }
+    print_message("  cylinder-box face certificate: %d rollers on plates in contact, %d identical to the full search\n",
+                  contacts, identical);
+    assert_true(contacts > 10000);
+    assert_int_equal(identical, contacts);
+}
+
 /* box_box_apart lets collide skip FCL for box pairs: where it says apart FCL must find no contact
    of positive depth, and a gap FCL measures (more than its own accuracy) must be found. Random
    poses, and a track's neighbouring plates (same attitude, a small turn, a gap of -2 ... 2 mm). */
@@ -996,6 +1037,7 @@ int main(void)
         cmocka_unit_test(test_sphere_triangle_regions),
         cmocka_unit_test(test_tube_along_a_plate_edge_is_continuous),
         cmocka_unit_test(test_cylinder_box_pruned_search_is_exact),
+        cmocka_unit_test(test_cylinder_box_face_certificate_is_exact),
         cmocka_unit_test(test_box_box_apart_agrees_with_fcl),
         cmocka_unit_test(test_cylinder_box_cost),
         cmocka_unit_test(test_collide_find_order_and_filters),
