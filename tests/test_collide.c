@@ -681,6 +681,27 @@ static void test_tube_along_a_plate_edge_is_continuous(void **state)
     assert_int_equal(checked, 54);
 }
 
+/* The pruned and the full cylinder-box search for a cylinder at (p, q) in the frame of one turned
+   box: the point counts must agree; returns the count, with *same whether every field of every
+   point agrees bit for bit and *depth_gap the largest difference in depth. */
+static int pruned_vs_full(td_vec3 p, td_quat q, double R, double hl, td_vec3 half, bool *same, double *depth_gap)
+{
+    td_pose box = pose(v3(0.3, -0.2, 0.1), quat_from_axis_angle(v3(0.6, 0, 0.8), 0.3));
+    td_pose cyl = pose(pose_apply(box, p), quat_mul(box.q, q));
+    td_manifold_point a[TD_MANIFOLD_MAX], b[TD_MANIFOLD_MAX];
+    int na = cylinder_box_manifold(cyl, R, hl, box, half, a);
+    int nb = cylinder_box_manifold_unpruned(cyl, R, hl, box, half, b);
+    assert_int_equal(na, nb);
+    *same = true, *depth_gap = 0.0;
+    for (int m = 0; m < na; ++m) {
+        *depth_gap = fmax(*depth_gap, fabs(a[m].depth - b[m].depth));
+        *same = *same && a[m].depth == b[m].depth && a[m].feature == b[m].feature &&
+                memcmp(&a[m].point, &b[m].point, sizeof a[m].point) == 0 &&
+                memcmp(&a[m].normal, &b[m].normal, sizeof a[m].normal) == 0;
+    }
+    return na;
+}
+
 /* The 1-D searches of the cylinder-box normal are skipped where a lower bound of the overlap over
    their brackets shows they cannot win (kernels/manifold_cylinder_box.c, cb_bracket_bound): the
    result must be the full search's, to the bound's margin of 1e-14 of the shapes' size in depth,
@@ -706,23 +727,14 @@ static void test_cylinder_box_pruned_search_is_exact(void **state)
             q = quat_mul(quat_from_axis_angle(random_unit(&rng), turns[i % 6]), along);
         }
         td_vec3 p = v3(td_rng_uniform(&rng, -0.15, 0.15), td_rng_uniform(&rng, -0.15, 0.15), td_rng_uniform(&rng, -0.15, 0.15));
-        td_pose box = pose(v3(0.3, -0.2, 0.1), quat_from_axis_angle(v3(0.6, 0, 0.8), 0.3));
-        td_pose cyl = pose(pose_apply(box, p), quat_mul(box.q, q));
-        td_manifold_point a[TD_MANIFOLD_MAX], b[TD_MANIFOLD_MAX];
-        int na = cylinder_box_manifold(cyl, R, hl, box, half, a);
-        int nb = cylinder_box_manifold_unpruned(cyl, R, hl, box, half, b);
-        assert_int_equal(na, nb);
+        bool same;
+        double gap;
+        int na = pruned_vs_full(p, q, R, hl, half, &same, &gap);
         ++compared;
         if (na == 0) continue;
         ++contacts;
         double margin = 1e-14 * (R + hl + half.x + half.y + half.z);
-        bool same = true;
-        for (int m = 0; m < na; ++m) {
-            assert_close(a[m].depth, b[m].depth, 0, 2.0 * margin);
-            same = same && a[m].depth == b[m].depth && a[m].feature == b[m].feature &&
-                   memcmp(&a[m].point, &b[m].point, sizeof a[m].point) == 0 &&
-                   memcmp(&a[m].normal, &b[m].normal, sizeof a[m].normal) == 0;
-        }
+        assert_true(gap <= 2.0 * margin);
         identical += same;
     }
     print_message("  cylinder-box pruned against full search: %d poses, %d in contact, %d identical to the bit\n",
@@ -750,19 +762,10 @@ static void test_cylinder_box_face_certificate_is_exact(void **state)
         td_vec3 p = v3(td_rng_uniform(&rng, -1.3, 1.3) * half.x, td_rng_uniform(&rng, -1.3, 1.3) * half.y, half.z + R - depth);
         if (i & 1) p.z = -p.z;
         td_quat q = quat_mul(quat_from_axis_angle(random_unit(&rng), turns[i % 5]), along_y);
-        td_pose box = pose(v3(0.3, -0.2, 0.1), quat_from_axis_angle(v3(0.6, 0, 0.8), 0.3));
-        td_pose cyl = pose(pose_apply(box, p), quat_mul(box.q, q));
-        td_manifold_point a[TD_MANIFOLD_MAX], b[TD_MANIFOLD_MAX];
-        int na = cylinder_box_manifold(cyl, R, hl, box, half, a);
-        int nb = cylinder_box_manifold_unpruned(cyl, R, hl, box, half, b);
-        assert_int_equal(na, nb);
-        if (na == 0) continue;
+        bool same;
+        double gap;
+        if (pruned_vs_full(p, q, R, hl, half, &same, &gap) == 0) continue;
         ++contacts;
-        bool same = true;
-        for (int m = 0; m < na; ++m)
-            same = same && a[m].depth == b[m].depth && a[m].feature == b[m].feature &&
-                   memcmp(&a[m].point, &b[m].point, sizeof a[m].point) == 0 &&
-                   memcmp(&a[m].normal, &b[m].normal, sizeof a[m].normal) == 0;
         identical += same;
     }
     print_message("  cylinder-box face certificate: %d rollers on plates in contact, %d identical to the full search\n",
