@@ -747,7 +747,7 @@ static void test_cylinder_box_pruned_search_is_exact(void **state)
    above and below the plate), axes along the plate's y turned by 0 ... 1e-3 rad, anywhere over the
    face and up to 30 % past its edges, where the certificate must refuse. The result must be the
    full search's to the bit, every field of every point. (Taking every face-normal winner without
-   the certificate fails this test; with it, some 5700 of the contacts skip the circles.) */
+   the certificate fails this test; with it, some 5600 of the contacts skip the circles.) */
 static void test_cylinder_box_face_certificate_is_exact(void **state)
 {
     (void)state;
