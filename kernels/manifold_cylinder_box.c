@@ -295,12 +295,12 @@ static bool cb_face_is_minimum(const cb_geom *g, td_vec3 n, double depth)
     else return false;
     const int j = (i + 1) % 3, k = (i + 2) % 3;
     const double s = comp(n, i), ea = s * comp(g->a, i), o = depth;
-    /* c*: the cap farthest along e, then the rim point farthest along e (the cap's centre when the
-       axis is along e) */
+    /* c*: the cap farthest along e, then the rim point farthest along e (the cap's centre only when
+       the axis is exactly along e: a nearer point would put the face below o and prove less) */
     td_vec3 c = v3_madd(g->p, g->a, ea >= 0.0 ? g->hc : -g->hc);
     td_vec3 rej = v3_madd(n, g->a, -ea);
     double rl = v3_len(rej);
-    if (rl > 1e-12) c = v3_madd(c, rej, g->R / rl);
+    if (rl > 0.0) c = v3_madd(c, rej, g->R / rl);
     double rho = td_fmin(half_along(g->h, j) - fabs(comp(c, j)), half_along(g->h, k) - fabs(comp(c, k)));
     double rho_p = td_fmin(half_along(g->h, j) - fabs(comp(g->p, j)), half_along(g->h, k) - fabs(comp(g->p, k)));
     double H = half_along(g->h, i) - s * comp(g->p, i);
