@@ -253,7 +253,7 @@ static void test_aabb_encloses_and_touches(void **state)
             if (kinds[k] == TD_SHAPE_CYLINDER) s.u.cylinder.radius = r, s.u.cylinder.half_length = h;
             if (kinds[k] == TD_SHAPE_CAPSULE) s.u.capsule.radius = r, s.u.capsule.half_length = h;
             td_vec3 lo, hi;
-            shape_aabb(&s, NULL, NULL, w, &lo, &hi);
+            shape_aabb(&s, NULL, NULL, &w, &lo, &hi);
             /* sample the surface's extreme candidates: box corners, cylinder rims, capsule spheres */
             td_vec3 slo = v3(INFINITY, INFINITY, INFINITY), shi = v3_neg(slo);
             for (int i = 0; i < 4000; ++i) {
@@ -287,7 +287,8 @@ static void test_aabb_encloses_and_touches(void **state)
     td_shape_spec hs = td_shape_spec_default(TD_SHAPE_HALFSPACE);
     hs.u.halfspace.offset = 0.25;
     td_vec3 lo, hi;
-    shape_aabb(&hs, NULL, NULL, pose(v3(0, 0, 1), quat_identity()), &lo, &hi);
+    const td_pose up = pose(v3(0, 0, 1), quat_identity());
+    shape_aabb(&hs, NULL, NULL, &up, &lo, &hi);
     assert_close(hi.z, 1.25, 0, 1e-15);
     assert_true(isinf(lo.z) && isinf(hi.x) && isinf(lo.x));
     assert_true(isinf(shape_bound_radius(&hs, NULL, NULL)));

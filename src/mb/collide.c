@@ -448,9 +448,8 @@ int collide_find(td_collide *c, const td_world *w, td_contact_point **points, in
         const td_shape *s = &w->shapes[i];
         if (!world_body_in_island(w, s->body) && c->calls > 1) continue;
         c->poses[i] = pose_mul(pose(w->state[s->body].x, w->state[s->body].q), s->geom.local);
-        if (s->geom.kind == TD_SHAPE_BOX) shape_box_aabb(s->geom.u.box.half, &c->poses[i], &c->lo[i], &c->hi[i]);
-        else if (s->geom.kind != TD_SHAPE_HALFSPACE)
-            shape_aabb(&s->geom, s->points, shape_mesh(w, s), c->poses[i], &c->lo[i], &c->hi[i]);
+        if (s->geom.kind != TD_SHAPE_HALFSPACE)
+            shape_aabb(&s->geom, s->points, shape_mesh(w, s), &c->poses[i], &c->lo[i], &c->hi[i]);
     }
     /* 2. broadphase: sweep and prune, then every half-space against the AABBs; a small island's
        few shapes against every shape directly (a sweep would pass over every other island's) */

@@ -25,7 +25,8 @@ void fault_prepare(td_world *w)
         td_vec3 lo, hi;
         /* the extents at the identity pose: 2r for a sphere or capsule, min(2r, length) for a
            cylinder, the smallest side of a box, of a convex hull's box */
-        td_shape_ops_table[s->geom.kind].aabb(&s->geom, s->points, mesh, pose(v3_zero(), quat_identity()), &lo, &hi);
+        const td_pose local = pose_identity();
+        td_shape_ops_table[s->geom.kind].aabb(&s->geom, s->points, mesh, &local, &lo, &hi);
         double t = fmin(hi.x - lo.x, fmin(hi.y - lo.y, hi.z - lo.z));
         if (t > 0.0 && isfinite(t)) w->shape_thickness[i] = t;
     }

@@ -1406,8 +1406,8 @@ static bool join_near(td_implicit *c, const td_world *w)
         if (b < 0 || c->parent[b] < 0) continue;
         if (sh->geom.kind == TD_SHAPE_HALFSPACE) return false;
         td_vec3 lo, hi;
-        shape_aabb(&sh->geom, sh->points, world_shape_mesh(w, k),
-                   pose_mul(pose(w->state[b].x, w->state[b].q), sh->geom.local), &lo, &hi);
+        const td_pose at = pose_mul(pose(w->state[b].x, w->state[b].q), sh->geom.local);
+        shape_aabb(&sh->geom, sh->points, world_shape_mesh(w, k), &at, &lo, &hi);
         c->lo[b] = v3(td_fmin(c->lo[b].x, lo.x), td_fmin(c->lo[b].y, lo.y), td_fmin(c->lo[b].z, lo.z));
         c->hi[b] = v3(td_fmax(c->hi[b].x, hi.x), td_fmax(c->hi[b].y, hi.y), td_fmax(c->hi[b].z, hi.z));
     }

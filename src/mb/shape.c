@@ -92,12 +92,12 @@ static void mass_polyhedron(const td_vec3 *v, const int32_t *tri, int n, double 
 }
 
 /* AABB of points under a pose. */
-static void aabb_points(const td_vec3 *p, int n, td_pose world, td_vec3 *lo, td_vec3 *hi)
+static void aabb_points(const td_vec3 *p, int n, const td_pose *world, td_vec3 *lo, td_vec3 *hi)
 {
     *lo = v3(INFINITY, INFINITY, INFINITY);
     *hi = v3(-INFINITY, -INFINITY, -INFINITY);
     for (int i = 0; i < n; ++i) {
-        td_vec3 w = pose_apply(world, p[i]);
+        td_vec3 w = pose_apply(*world, p[i]);
         *lo = v3_min(*lo, w);
         *hi = v3_max(*hi, w);
     }
@@ -112,9 +112,9 @@ static double bound_points(const td_vec3 *p, int n)
 
 /* AABB of a segment of half length h along the pose's z axis, swept by a sphere of radius r
    (capsule), or by a disc of radius r perpendicular to it (cylinder). */
-static void aabb_axial(td_pose world, double r, double h, bool is_disc, td_vec3 *lo, td_vec3 *hi)
+static void aabb_axial(const td_pose *world, double r, double h, bool is_disc, td_vec3 *lo, td_vec3 *hi)
 {
-    td_vec3 a = quat_rotate(world.q, v3(0.0, 0.0, 1.0));
+    td_vec3 a = quat_rotate(world->q, v3(0.0, 0.0, 1.0));
     double e[3];
     for (int i = 0; i < 3; ++i) {
         double ai = v3_comp(a, i);
@@ -122,19 +122,19 @@ static void aabb_axial(td_pose world, double r, double h, bool is_disc, td_vec3 
         e[i] = fabs(ai) * h + (is_disc ? r * sqrt(td_fmax(0.0, 1.0 - ai * ai)) : r);
     }
     td_vec3 ext = v3(e[0], e[1], e[2]);
-    *lo = v3_sub(world.p, ext);
-    *hi = v3_add(world.p, ext);
+    *lo = v3_sub(world->p, ext);
+    *hi = v3_add(world->p, ext);
 }
 
 /* ---- sphere --------------------------------------------------------------------------------- */
 
-static void sphere_aabb(const td_shape_spec *s, const td_vec3 *pt, const td_mesh *m, td_pose w, td_vec3 *lo,
+static void sphere_aabb(const td_shape_spec *s, const td_vec3 *pt, const td_mesh *m, const td_pose *w, td_vec3 *lo,
                         td_vec3 *hi)
 {
     (void)pt, (void)m;
     double r = s->u.sphere.radius;
-    *lo = v3_sub(w.p, v3(r, r, r));
-    *hi = v3_add(w.p, v3(r, r, r));
+    *lo = v3_sub(w->p, v3(r, r, r));
+    *hi = v3_add(w->p, v3(r, r, r));
 }
 
 static void sphere_mass(const td_shape_spec *s, const td_vec3 *pt, const td_mesh *m, double rho, double *mass,
@@ -162,10 +162,17 @@ static td_fcl_object *sphere_fcl(const td_shape_spec *s, const td_vec3 *pt, cons
 
 /* ---- box ------------------------------------------------------------------------------------ */
 
-static void box_aabb(const td_shape_spec *s, const td_vec3 *pt, const td_mesh *m, td_pose w, td_vec3 *lo, td_vec3 *hi)
+static void box_aabb(const td_shape_spec *s, const td_vec3 *pt, const td_mesh *m, const td_pose *w, td_vec3 *lo, td_vec3 *hi)
 {
     (void)pt, (void)m;
-    shape_box_aabb(s->u.box.half, &w, lo, hi);
+    td_mat3 R = quat_to_mat3(w->q);
+    td_vec3 h = s->u.box.half, e;
+    /* extent along world axis i: sum_j |R_ij| h_j */
+    e.x = fabs(R.m[0][0]) * h.x + fabs(R.m[0][1]) * h.y + fabs(R.m[0][2]) * h.z;
+    e.y = fabs(R.m[1][0]) * h.x + fabs(R.m[1][1]) * h.y + fabs(R.m[1][2]) * h.z;
+    e.z = fabs(R.m[2][0]) * h.x + fabs(R.m[2][1]) * h.y + fabs(R.m[2][2]) * h.z;
+    *lo = v3_sub(w->p, e);
+    *hi = v3_add(w->p, e);
 }
 
 static void box_mass(const td_shape_spec *s, const td_vec3 *pt, const td_mesh *m, double rho, double *mass,
@@ -194,7 +201,7 @@ static td_fcl_object *box_fcl(const td_shape_spec *s, const td_vec3 *pt, const t
 
 /* ---- cylinder ------------------------------------------------------------------------------- */
 
-static void cylinder_aabb(const td_shape_spec *s, const td_vec3 *pt, const td_mesh *m, td_pose w, td_vec3 *lo,
+static void cylinder_aabb(const td_shape_spec *s, const td_vec3 *pt, const td_mesh *m, const td_pose *w, td_vec3 *lo,
                           td_vec3 *hi)
 {
     (void)pt, (void)m;
@@ -227,7 +234,7 @@ static td_fcl_object *cylinder_fcl(const td_shape_spec *s, const td_vec3 *pt, co
 
 /* ---- capsule -------------------------------------------------------------------------------- */
 
-static void capsule_aabb(const td_shape_spec *s, const td_vec3 *pt, const td_mesh *m, td_pose w, td_vec3 *lo,
+static void capsule_aabb(const td_shape_spec *s, const td_vec3 *pt, const td_mesh *m, const td_pose *w, td_vec3 *lo,
                          td_vec3 *hi)
 {
     (void)pt, (void)m;
@@ -264,7 +271,7 @@ static td_fcl_object *capsule_fcl(const td_shape_spec *s, const td_vec3 *pt, con
 
 /* ---- convex hull ---------------------------------------------------------------------------- */
 
-static void convex_aabb(const td_shape_spec *s, const td_vec3 *pt, const td_mesh *m, td_pose w, td_vec3 *lo,
+static void convex_aabb(const td_shape_spec *s, const td_vec3 *pt, const td_mesh *m, const td_pose *w, td_vec3 *lo,
                         td_vec3 *hi)
 {
     (void)m;
@@ -316,15 +323,15 @@ static td_fcl_object *convex_fcl(const td_shape_spec *s, const td_vec3 *pt, cons
 
 /* ---- half-space ----------------------------------------------------------------------------- */
 
-static void halfspace_aabb(const td_shape_spec *s, const td_vec3 *pt, const td_mesh *m, td_pose w, td_vec3 *lo,
+static void halfspace_aabb(const td_shape_spec *s, const td_vec3 *pt, const td_mesh *m, const td_pose *w, td_vec3 *lo,
                            td_vec3 *hi)
 {
     (void)pt, (void)m;
     *lo = v3(-INFINITY, -INFINITY, -INFINITY);
     *hi = v3(INFINITY, INFINITY, INFINITY);
     /* bounded on one side only when the world normal is a coordinate axis */
-    td_vec3 n = quat_rotate(w.q, s->u.halfspace.normal);
-    double off = s->u.halfspace.offset + v3_dot(n, w.p);
+    td_vec3 n = quat_rotate(w->q, s->u.halfspace.normal);
+    double off = s->u.halfspace.offset + v3_dot(n, w->p);
     double c[3] = {n.x, n.y, n.z};
     for (int i = 0; i < 3; ++i) {
         if (c[(i + 1) % 3] != 0.0 || c[(i + 2) % 3] != 0.0 || c[i] == 0.0) continue;
@@ -356,7 +363,7 @@ static td_fcl_object *halfspace_fcl(const td_shape_spec *s, const td_vec3 *pt, c
 
 /* ---- mesh ----------------------------------------------------------------------------------- */
 
-static void mesh_aabb(const td_shape_spec *s, const td_vec3 *pt, const td_mesh *m, td_pose w, td_vec3 *lo, td_vec3 *hi)
+static void mesh_aabb(const td_shape_spec *s, const td_vec3 *pt, const td_mesh *m, const td_pose *w, td_vec3 *lo, td_vec3 *hi)
 {
     (void)s, (void)pt;
     aabb_points(m->vertices, m->vertex_count, w, lo, hi);
@@ -401,7 +408,7 @@ void shape_mass_properties(const td_shape_spec *s, const td_vec3 *points, const 
     td_shape_ops_table[s->kind].mass(s, points, mesh, density, mass, com_local, inertia_about_com);
 }
 
-void shape_aabb(const td_shape_spec *s, const td_vec3 *points, const td_mesh *mesh, td_pose world, td_vec3 *lo,
+void shape_aabb(const td_shape_spec *s, const td_vec3 *points, const td_mesh *mesh, const td_pose *world, td_vec3 *lo,
                 td_vec3 *hi)
 {
     td_shape_ops_table[s->kind].aabb(s, points, mesh, world, lo, hi);

@@ -22,7 +22,7 @@ typedef struct td_fcl_object td_fcl_object;
 typedef struct td_shape_ops {
     const char *name;
     /* world AABB of the shape at the world pose of its local frame (m); +-inf where unbounded */
-    void (*aabb)(const td_shape_spec *s, const td_vec3 *points, const td_mesh *mesh, td_pose world, td_vec3 *lo,
+    void (*aabb)(const td_shape_spec *s, const td_vec3 *points, const td_mesh *mesh, const td_pose *world, td_vec3 *lo,
                  td_vec3 *hi);
     /* mass (kg), centre of mass (m, local) and inertia about it (kg*m^2, local axes) */
     void (*mass)(const td_shape_spec *s, const td_vec3 *points, const td_mesh *mesh, double density, double *mass,
@@ -41,23 +41,12 @@ extern const td_shape_ops td_shape_ops_table[TD_SHAPE_COUNT];
    massless: mass 0, centre at the origin, zero inertia. */
 void shape_mass_properties(const td_shape_spec *s, const td_vec3 *points, const td_mesh *mesh, double density,
                            double *mass, td_vec3 *com_local, td_mat3 *inertia_about_com);
-/* World AABB (m) of the shape whose local frame is at the world pose `world`. */
-void shape_aabb(const td_shape_spec *s, const td_vec3 *points, const td_mesh *mesh, td_pose world, td_vec3 *lo,
+/* World AABB (m) of the shape whose local frame is at the world pose *world. The pose goes by
+   pointer: the collision pass writes each shape's pose and at once asks for its AABB, and a copy of
+   it to the stack waited on the stores that had just written it (a 16-byte load is not forwarded
+   from two 8-byte stores: a tenth of collide_find's own time on the weeder). */
+void shape_aabb(const td_shape_spec *s, const td_vec3 *points, const td_mesh *mesh, const td_pose *world, td_vec3 *lo,
                 td_vec3 *hi);
-/* A box's world AABB (half extents h at pose w), inline for the collision pass: its ~180 shoe
-   parts a pass on a vehicle went through the table with the pose copied to the stack, and the copy
-   waited on the stores that had just written it (a tenth of collide_find's own time). */
-static inline void shape_box_aabb(td_vec3 h, const td_pose *w, td_vec3 *lo, td_vec3 *hi)
-{
-    td_mat3 R = quat_to_mat3(w->q);
-    td_vec3 e;
-    /* extent along world axis i: sum_j |R_ij| h_j */
-    e.x = fabs(R.m[0][0]) * h.x + fabs(R.m[0][1]) * h.y + fabs(R.m[0][2]) * h.z;
-    e.y = fabs(R.m[1][0]) * h.x + fabs(R.m[1][1]) * h.y + fabs(R.m[1][2]) * h.z;
-    e.z = fabs(R.m[2][0]) * h.x + fabs(R.m[2][1]) * h.y + fabs(R.m[2][2]) * h.z;
-    *lo = v3_sub(w->p, e);
-    *hi = v3_add(w->p, e);
-}
 /* Radius (m) about the local origin enclosing the shape (inf for a half-space). */
 double shape_bound_radius(const td_shape_spec *s, const td_vec3 *points, const td_mesh *mesh);
 /* The FCL object for the shape (local frame; set its pose before queries), or NULL. */

@@ -310,15 +310,16 @@ typedef struct td_compare_child {
     pid_t pid;      /* 0: not started (no resolved run, or never reached) */
     td_status st;   /* how it ended */
     char msg[1100]; /* why it failed: its "trackdem: error: " line */
+    char log[600];  /* DIR/run.log: its stdout and stderr */
     bool done;
 } td_compare_child;
 
 /* The message of a failed child: the first "trackdem: error: " line of its log. */
-static void child_message(const char *log, int code, td_compare_child *ch)
+static void child_message(int code, td_compare_child *ch)
 {
     static const char tag[] = "trackdem: error: ";
-    snprintf(ch->msg, sizeof ch->msg, "the run exited with status %d (its messages: %s)", code, log);
-    FILE *f = fopen(log, "r");
+    snprintf(ch->msg, sizeof ch->msg, "the run exited with status %d (its messages: %s)", code, ch->log);
+    FILE *f = fopen(ch->log, "r");
     if (!f) return;
     char line[1000];
     while (fgets(line, sizeof line, f)) {
@@ -330,7 +331,8 @@ static void child_message(const char *log, int code, td_compare_child *ch)
     fclose(f);
 }
 
-static pid_t child_spawn(const td_compare_case *c, const char *dir, const td_compare_options *opt, td_error *err)
+static pid_t child_spawn(const td_compare_case *c, const char *dir, const char *log, const td_compare_options *opt,
+                         td_error *err)
 {
     char exe[4096];
     ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
@@ -339,9 +341,8 @@ static pid_t child_spawn(const td_compare_case *c, const char *dir, const td_com
         return -1;
     }
     exe[n] = 0;
-    char threads[32], log[600];
+    char threads[32];
     snprintf(threads, sizeof threads, "%d", opt->threads);
-    snprintf(log, sizeof log, "%.512s/run.log", dir);
     const char **argv = td_calloc((size_t)(10 + 2 * c->override_count), sizeof *argv);
     int a = 0;
     argv[a++] = exe, argv[a++] = "run", argv[a++] = c->path, argv[a++] = "--out", argv[a++] = dir, argv[a++] = "--quiet";
@@ -396,7 +397,8 @@ static int compare_run_jobs(td_compare_job *job, const td_compare_options *opt, 
             if (!c->has_resolved) continue;
             td_error err;
             td_error_clear(&err);
-            if (make_dir(c->out_dir, &err) != TD_OK || (k->pid = child_spawn(c, c->out_dir, opt, &err)) < 0) {
+            snprintf(k->log, sizeof k->log, "%.512s/run.log", c->out_dir);
+            if (make_dir(c->out_dir, &err) != TD_OK || (k->pid = child_spawn(c, c->out_dir, k->log, opt, &err)) < 0) {
                 k->pid = 0, k->done = true, k->st = err.status == TD_ERR_INPUT ? TD_ERR_INPUT : TD_ERR_RUNTIME;
                 snprintf(k->msg, sizeof k->msg, "%s", err.msg);
                 if (k->st == TD_ERR_INPUT) stop = true;
@@ -416,18 +418,16 @@ static int compare_run_jobs(td_compare_job *job, const td_compare_options *opt, 
         const td_compare_case *c = &job->cases[i];
         running--, finished++;
         k->done = true;
-        char log[600];
-        snprintf(log, sizeof log, "%.512s/run.log", c->out_dir);
         if (WIFEXITED(ws) && WEXITSTATUS(ws) == TD_EXIT_OK) {
             k->st = TD_OK;
         } else if (WIFEXITED(ws)) {
             k->st = WEXITSTATUS(ws) == TD_EXIT_INPUT ? TD_ERR_INPUT : TD_ERR_RUNTIME;
-            child_message(log, WEXITSTATUS(ws), k);
+            child_message(WEXITSTATUS(ws), k);
             if (k->st == TD_ERR_INPUT) stop = true;  /* the other cases would meet it too */
         } else {
             k->st = TD_ERR_RUNTIME;
             snprintf(k->msg, sizeof k->msg, "the run was stopped by signal %d (its messages: %s)",
-                     WIFSIGNALED(ws) ? WTERMSIG(ws) : 0, log);
+                     WIFSIGNALED(ws) ? WTERMSIG(ws) : 0, k->log);
         }
         if (!opt->quiet)
             fprintf(stderr, "trackdem: compare %d/%d: %s %s after %.1f s\n", finished, resolved, c->path,
