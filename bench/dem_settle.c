@@ -125,17 +125,15 @@ static td_status settle_csv_read(td_settle_bed *bed, const char *path, td_error 
     return TD_OK;
 }
 
-/* bed.in's recipe with our engine: 40 x 40 x 16 sites of a 6 mm lattice (origin at half a site),
-   each jittered uniformly by up to 0.4 mm per axis, 30 000 steps of 1e-5 s under gravity. */
-static void settle_bed_make(td_settle_bed *bed, int threads)
+td_particles *settle_lattice_create(int nl, int threads)
 {
-    double L = TD_SETTLE_BASE_L, a = 0.006;
-    td_particles *ps = settle_system_create(L, 16 * a + 0.01, threads);
+    const double a = 0.006;
+    td_particles *ps = settle_system_create(nl * a, 16 * a + 0.01, threads);
     td_error err = {0};
     uint64_t s = 15485863;
     for (int k = 0; k < 16; ++k)
-        for (int j = 0; j < 40; ++j)
-            for (int i = 0; i < 40; ++i) {
+        for (int j = 0; j < nl; ++j)
+            for (int i = 0; i < nl; ++i) {
                 double q[3];
                 for (int c = 0; c < 3; ++c) {
                     s ^= s >> 12, s ^= s << 25, s ^= s >> 27;
@@ -145,6 +143,14 @@ static void settle_bed_make(td_settle_bed *bed, int threads)
                                       .radius = TD_SETTLE_RADIUS};
                 particles_add(ps, &p, &err);
             }
+    return ps;
+}
+
+/* bed.in's recipe with our engine: the 40 x 40 lattice, 30 000 steps of 1e-5 s under gravity. */
+static void settle_bed_make(td_settle_bed *bed, int threads)
+{
+    td_particles *ps = settle_lattice_create(40, threads);
+    td_error err = {0};
     for (int chunk = 0; chunk < 30; ++chunk) {
         dem_step(ps, 1000, &err);
         fprintf(stderr, "\rtrackdem: bench: settling the bed, %.2f of 0.30 s, KE %.3g J", (chunk + 1) * 0.01,

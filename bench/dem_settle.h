@@ -33,5 +33,9 @@ void settle_bed_free(td_settle_bed *bed);
 td_particles *settle_scene_create(const td_settle_bed *bed, int k, int threads);
 /* The peer physics over an empty box of lateral size l (m) and height h (m). */
 td_particles *settle_system_create(double l, double h, int threads);
+/* bed.in's lattice, unsettled: nl x nl x 16 sites of 6 mm (origin at half a site), each jittered
+   uniformly by up to 0.4 mm per axis, in the peer physics over a periodic box nl x 6 mm a side
+   (nl = 40: the base bed's 25 600 before its settling). */
+td_particles *settle_lattice_create(int nl, int threads);
 
 #endif

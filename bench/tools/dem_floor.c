@@ -13,23 +13,10 @@
 #include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
 
 #include "dem/dem.h"
 #include "dem_settle.h"
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
+#include "tool_time.h"
 
 int main(int argc, char **argv)
 {
@@ -40,25 +27,8 @@ int main(int argc, char **argv)
         return 2;
     }
     omp_set_num_threads(threads);
-    const double a = 0.006;
-    td_particles *ps = settle_system_create(nl * a, 16 * a + 0.01, threads);
+    td_particles *ps = settle_lattice_create(nl, threads);
     td_error err = {0};
-    uint64_t s = 15485863;  /* settle_bed_make's jitter */
-    for (int k = 0; k < 16; ++k)
-        for (int j = 0; j < nl; ++j)
-            for (int i = 0; i < nl; ++i) {
-                double q[3];
-                for (int c = 0; c < 3; ++c) {
-                    s ^= s >> 12, s ^= s << 25, s ^= s >> 27;
-                    q[c] = 0.0004 * (2.0 * (double)((s * 0x2545F4914F6CDD1Dull) >> 11) / 9007199254740992.0 - 1.0);
-                }
-                td_particle_spec p = {.position = v3((i + 0.5) * a + q[0], (j + 0.5) * a + q[1], (k + 0.5) * a + q[2]),
-                                      .radius = TD_SETTLE_RADIUS};
-                if (particles_add(ps, &p, &err) < 0) {
-                    fprintf(stderr, "dem_floor: %s\n", err.msg);
-                    return 1;
-                }
-            }
     if (dem_step(ps, 30000, &err) != TD_OK || dem_step(ps, 300, &err) != TD_OK) {
         fprintf(stderr, "dem_floor: %s\n", err.msg);
         return 1;
@@ -67,12 +37,12 @@ int main(int argc, char **argv)
     int64_t r0 = particles_stats(ps).rebuilds;
     double *t = malloc(sizeof *t * (size_t)steps);
     for (int q = 0; q < steps; ++q) {
-        double t0 = now();
+        double t0 = tool_now();
         dem_set_forces_needed(ps, false);  /* as inside dem_step */
         dem_forces_and_move(ps);
-        t[q] = (now() - t0) / n;
+        t[q] = (tool_now() - t0) / n;
     }
-    qsort(t, (size_t)steps, sizeof *t, cmp);
+    qsort(t, (size_t)steps, sizeof *t, tool_cmp_double);
     printf("N %d, %d threads, %d steps (%lld rebuilds), %.3f contacts a grain: ns per particle-step min %.2f p10 %.2f "
            "median %.2f\n",
            n, threads, steps, (long long)(particles_stats(ps).rebuilds - r0), 2.0 * particles_contact_count(ps) / n,

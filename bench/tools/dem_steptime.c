@@ -10,23 +10,10 @@
 #include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
 
 #include "dem/dem.h"
 #include "dem_settle.h"
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
+#include "tool_time.h"
 
 int main(int argc, char **argv)
 {
@@ -47,12 +34,12 @@ int main(int argc, char **argv)
     if (dem_step(ps, 100, &err) != TD_OK) return 1;
     double *t = malloc(sizeof *t * (size_t)steps);
     for (int s = 0; s < steps; ++s) {
-        double t0 = now();
+        double t0 = tool_now();
         dem_set_forces_needed(ps, false);  /* as inside dem_step */
         dem_forces_and_move(ps);
-        t[s] = (now() - t0) / particles_count(ps);
+        t[s] = (tool_now() - t0) / particles_count(ps);
     }
-    qsort(t, (size_t)steps, sizeof *t, cmp);
+    qsort(t, (size_t)steps, sizeof *t, tool_cmp_double);
     printf("ns per particle-step, %d threads, %d steps: min %.2f p10 %.2f median %.2f\n", threads, steps, 1e9 * t[0],
            1e9 * t[steps / 10], 1e9 * t[steps / 2]);
     free(t);
