@@ -3,7 +3,9 @@
  * intervals hold the truth under noise; bad SOIL.json files give exit 2 naming the file and the
  * JSON path, writing nothing; and a tiny end-to-end calibration (--quick) writes a preset that a
  * case reads as its terrain.soil, with physically sane values; the 5-shoe segment under a wheel on
- * the continuum balances its loads and pulls Wong's closed form, and its bad options give exit 2.
+ * the continuum balances its loads and pulls Wong's closed form, and its bad options give exit 2;
+ * the grousered shear plate on the continuum gives its preset's c, phi and K back through both of
+ * its fits, and a bed of another design is refused by --reuse-beds.
  */
 #include "test_scratch.h"
 #include "test_util.h"
@@ -20,6 +22,7 @@
 #include "io/case.h"
 #include "study/calibrate_fit.h"
 #include "study/calibrate_segment.h"
+#include "study/calibrate_shear_plate.h"
 #include "terrain/terrain.h"
 
 #define DEG (TD_PI / 180.0)
@@ -177,6 +180,43 @@ static void test_calibrate_janosi_recovers_K(void **state)
     assert_true(hold >= 0.88 * sets && hold <= 0.99 * sets);
 }
 
+/* The Bevameter's joint fit: exact curves tau = (c + sigma tan phi)(1 - e^(-j/K)) at three normal
+   stresses (sigma varying along each curve as a servo's measured load does) give c, phi and K back;
+   with noise the 95 % intervals hold each in 88-99 % of 200 data sets, as the other fits'. */
+static void test_calibrate_shear_plate_fit_recovers_c_phi_K(void **state)
+{
+    (void)state;
+    enum { N = 3 * 60 };
+    double j[N], tau[N], sg[N];
+    const double sig0[3] = {1500.0, 3000.0, 4500.0}, c = 450.0, phi = 12.0 * DEG, K = 5e-3;
+    td_rng r = td_rng_seed(7);
+    int hold[3] = {0, 0, 0};
+    const int sets = 200;
+    for (int pass = 0; pass <= sets; ++pass) {
+        for (int k = 0; k < 3; ++k)
+            for (int i = 0; i < 60; ++i) {
+                int m = 60 * k + i;
+                j[m] = 60e-3 * (i + 0.5) / 60.0;
+                sg[m] = sig0[k] * (0.9 + 0.1 * cos(0.3 * i));
+                tau[m] = calibrate_janosi(c + sg[m] * tan(phi), K, j[m]) + (pass ? 40.0 * gauss(&r) : 0.0);
+            }
+        td_fit_result f;
+        td_error err = {0};
+        assert_int_equal(calibrate_fit_shear_plate(j, tau, sg, N, &f, &err), TD_OK);
+        if (pass == 0) {
+            assert_close(f.x[0], c, 1e-6, 0.0);
+            assert_close(f.x[1], phi, 1e-6, 0.0);
+            assert_close(f.x[2], K, 1e-6, 0.0);
+        } else {
+            const double truth[3] = {c, phi, K};
+            for (int q = 0; q < 3; ++q) hold[q] += fabs(f.x[q] - truth[q]) <= f.ci95[q];
+        }
+    }
+    print_message("coverage c %.3f phi %.3f K %.3f\n", hold[0] / (double)sets, hold[1] / (double)sets,
+                  hold[2] / (double)sets);
+    for (int q = 0; q < 3; ++q) assert_true(hold[q] >= 0.88 * sets && hold[q] <= 0.99 * sets);
+}
+
 /* tests/bad/calibrate/<name>.json: exit 2, stderr names the file and the message after "expect: "
    of its why, and the --out folder is not made. */
 static void test_calibrate_bad_soil_files_exit_2(void **state)
@@ -222,7 +262,7 @@ static void test_calibrate_bad_soil_files_exit_2(void **state)
    sane values for a cohesionless bed of mu = 0.5 spheres. The bounds are physics, not this run's
    numbers: phi of frictional sphere packings (mu = 0.5) is 20-40 deg in shear tests (Chung & Ooi,
    LIGGGHTS' and EDEM's calibrations report 22-35), no cohesion beyond a small fraction of the
-   stresses tested (the grains have none), K of the order of a grain size (0.1-10 mm), n in
+   stresses tested (the grains have none), the box's K of the order of a grain size (0.1-10 mm), n in
    (0.2, 2), and a plate pressure at 8 mm on a 30 mm strip (from the preset) between 0.3 and 30 kPa. */
 static void test_calibrate_quick_end_to_end_preset_loads(void **state)
 {
@@ -265,18 +305,67 @@ static void test_calibrate_quick_end_to_end_preset_loads(void **state)
     assert_true(s->n > 0.2 && s->n < 2.0);
     assert_true(s->phi > 20.0 * DEG && s->phi < 40.0 * DEG);
     assert_true(s->c >= 0.0 && s->c < 0.3 * 1e3);
-    assert_true(s->K > 1e-4 && s->K < 1e-2);
     double p8 = calibrate_bekker(s->k_c, s->k_phi, s->n, 0.03, 0.008);
     assert_true(p8 > 300.0 && p8 < 30e3);
+    /* the box's K: a confined sample on its imposed plane mobilises within a few grain diameters */
+    char jp[700];
+    snprintf(jp, sizeof jp, "%s/calibrate.json", outd);
+    char *jtext = scratch_slurp(jp);
+    assert_non_null(jtext);
+    cJSON *root = cJSON_Parse(jtext);
+    free(jtext);
+    assert_non_null(root);
+    const cJSON *fits = cJSON_GetObjectItemCaseSensitive(root, "fits");
+    const cJSON *kb = cJSON_GetObjectItemCaseSensitive(
+        cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(fits, "janosi"), "shear_modulus_K"), "value");
+    assert_true(cJSON_IsNumber(kb));
+    assert_true(kb->valuedouble > 1e-4 && kb->valuedouble < 1e-2);
+    assert_true(fabs(s->K - kb->valuedouble) <= 1e-8 * kb->valuedouble);  /* soil_preset.json's is the box's */
+    /* the shear plate's preset loads as a terrain too: its Bekker is the plate test's, its strength
+       that of a grousered plate on the grains (not above the soil's own at the stresses tested), its
+       K of the scale of centimetres at most (--quick's short, fast drag resolves it poorly) */
+    snprintf(casep, sizeof casep, "%s/plate_on_shear_plate_preset.json", scratch);
+    f = fopen(casep, "w");
+    assert_non_null(f);
+    fprintf(f, "{\"name\": \"plate_on_preset2\", \"include\": \"quick/soil_preset_shear_plate.json\", "
+               "\"dt\": \"1e-4 s\", \"duration\": \"0.01 s\"}\n");
+    fclose(f);
+    td_case c2;
+    if (case_load(casep, NULL, 0, &c2, &err) != TD_OK) {
+        print_error("%s\n", err.msg);
+        fail();
+    }
+    const td_soil_params *s2 = &c2.terrain->soil.params;
+    print_message("shear plate preset: c %.4g Pa phi %.2f deg K %.3g mm (the box's: c %.4g phi %.2f K %.3g mm)\n", s2->c,
+                  s2->phi / DEG, 1e3 * s2->K, s->c, s->phi / DEG, 1e3 * s->K);
+    assert_true(s2->k_phi == s->k_phi && s2->n == s->n && s2->k_c == s->k_c);
+    assert_true(s2->c >= 0.0 && s2->phi >= 0.0 && s2->phi < 40.0 * DEG);
+    assert_true(s2->c + 3e3 * tan(s2->phi) <= 1.1 * (s->c + 3e3 * tan(s->phi)));
+    assert_true(s2->K > 1e-4 && s2->K < 0.1);
+    case_free(&c2);
+    cJSON_Delete(root);
     case_free(&c);
     /* the outputs named in --help */
-    const char *files[] = {"calibrate.json", "plate.csv", "shear.csv", "plate.bed", "shear.bed"};
+    const char *files[] = {"calibrate.json", "plate.csv", "shear.csv", "shear_plate.csv", "plate.bed", "shear.bed",
+                           "shear_plate.bed"};
     for (size_t i = 0; i < sizeof files / sizeof files[0]; ++i) {
         char p[800];
         struct stat st;
         snprintf(p, sizeof p, "%s/%s", outd, files[i]);
         assert_int_equal(stat(p, &st), 0);
     }
+    /* the default design with --reuse-beds in the quick run's folder: its beds are another bin's,
+       refused (exit 2, naming the bed and both bins) instead of run */
+    snprintf(args, sizeof args, "calibrate cases/calibrate/soilbin_sand.json --reuse-beds --quiet --out '%s'", outd);
+    assert_int_equal(scratch_trackdem(args), 2);
+    char errp[600];
+    snprintf(errp, sizeof errp, "%s/err.txt", scratch);
+    char *msg = scratch_slurp(errp);
+    assert_non_null(msg);
+    print_message("%s", msg);
+    assert_non_null(strstr(msg, "plate.bed: --reuse-beds: this bed was made in a 0.12 x 0.03 m bin, this test's is 0.2 x "
+                                "0.05 m"));
+    free(msg);
 }
 
 /* The committed preset (cases/calibrate/soilbin_sand_preset.json, from the default calibration) in
@@ -324,6 +413,20 @@ static void test_calibrate_committed_preset_plate_case(void **state)
      load, (A c + W tan phi)[1 - K/(i l)(1 - exp(-i l/K))], within 6 % (the shoes cross the 2.5 mm
      nodes, 32 or 33 under each 80 mm plate, and the grousers' faces add some: measured +2-3 %);
    * pull and sinkage grow with the slip. */
+/* The committed preset copied into the scratch folder (a cross-validation run writes its terrain
+   case beside its preset); its path into preset. */
+static void committed_preset_in_scratch(char *preset, size_t size)
+{
+    snprintf(preset, size, "%s/soil_preset.json", scratch);
+    char *text = scratch_slurp("cases/calibrate/soilbin_sand_preset.json");
+    assert_non_null(text);
+    FILE *f = fopen(preset, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+    free(text);
+}
+
 static void test_calibrate_segment_continuum_balances_and_wong(void **state)
 {
     (void)state;
@@ -334,16 +437,8 @@ static void test_calibrate_segment_continuum_balances_and_wong(void **state)
     td_segment_spec g = td_segment_spec_default(s.plate.bin_width, g_z);
     g.shoe.contact_length = 0.1;
     td_lab_options o = {.threads = 1, .quiet = true};
-    /* the preset in the scratch folder: the run writes its terrain case beside it */
     char preset[600];
-    snprintf(preset, sizeof preset, "%s/soil_preset.json", scratch);
-    char *text = scratch_slurp("cases/calibrate/soilbin_sand_preset.json");
-    assert_non_null(text);
-    FILE *f = fopen(preset, "w");
-    assert_non_null(f);
-    fputs(text, f);
-    fclose(f);
-    free(text);
+    committed_preset_in_scratch(preset, sizeof preset);
     td_shoe_result r;
     td_status st = calibrate_segment_run(&s, &o, preset, &g, TD_SEGMENT_CONTINUUM, &r, &err);
     if (st != TD_OK) print_error("%s\n", err.msg);
@@ -364,6 +459,53 @@ static void test_calibrate_segment_continuum_balances_and_wong(void **state)
 }
 
 /* Bad segment options: exit 2, one message naming the option and what it expects, nothing made. */
+/* The grousered shear plate on the continuum of the committed preset: its servo holds each normal
+   stress, and Janosi's K fitted to its curves (the fit calibrate runs on the grains' curves, with
+   the preset's c and phi) is the preset's own K back. A plate area, load or asymptote taken wrongly
+   (the soil's width, the target instead of the measured load, another phi) moves the fitted K. */
+static void test_calibrate_shear_plate_continuum_recovers_K(void **state)
+{
+    (void)state;
+    td_calibrate_spec s;
+    td_error err = {0};
+    assert_int_equal(calibrate_file_load("cases/calibrate/soilbin_sand.json", &s, &err), TD_OK);
+    assert_true(s.shear_plate.enabled && s.shear_plate.stress_count >= 3);
+    s.shear_plate.displacement = 0.04;
+    char preset[600];
+    committed_preset_in_scratch(preset, sizeof preset);
+    td_shoe_test_spec S = calibrate_shear_plate_shoe(&s.shear_plate, 3e3);
+    td_case c;
+    assert_int_equal(calibrate_shoe_terrain(&s, &S, preset, 0.5, &c, &err), TD_OK);
+    td_soil_params sp = c.terrain->soil.params;
+    case_free(&c);
+    td_lab_options o = {.threads = 1, .quiet = true};
+    td_shear_plate_record rec[TD_CALIB_STRESSES_MAX];
+    td_status st = calibrate_shear_plate_continuum(&s, &o, preset, rec, &err);
+    if (st != TD_OK) print_error("%s\n", err.msg);
+    assert_int_equal(st, TD_OK);
+    for (int k = 0; k < s.shear_plate.stress_count; ++k) {
+        const td_shoe_run *u = &rec[k].run;
+        print_message("plate at %.4g Pa: mean load %.4g Pa, tau %.4g Pa at %.3g mm, sinkage %.2f mm\n",
+                      rec[k].sigma_target, rec[k].sigma_mean, u->pull[u->count - 1] / rec[k].area, 1e3 * u->j[u->count - 1],
+                      1e3 * u->sinkage[u->count - 1]);
+        assert_close(rec[k].sigma_mean, rec[k].sigma_target, 0.10, 0.0);
+    }
+    td_fit_result fit;
+    assert_int_equal(calibrate_shear_plate_fit_K(rec, s.shear_plate.stress_count, sp.c, sp.phi, &fit, &err), TD_OK);
+    print_message("K fitted %.4g mm (95 %% +- %.2g), the preset's %.4g mm; R^2 %.4f\n", 1e3 * fit.x[0], 1e3 * fit.ci95[0],
+                  1e3 * sp.K, fit.r2);
+    assert_close(fit.x[0], sp.K, 0.05, 0.0);
+    /* the Bevameter's fit of the same curves: the preset's strength and K, all three from the plate */
+    td_fit_result bev;
+    assert_int_equal(calibrate_shear_plate_fit_bevameter(rec, s.shear_plate.stress_count, &bev, &err), TD_OK);
+    print_message("Bevameter fit: c %.4g Pa, phi %.3f deg, K %.4g mm; the preset's c %.4g Pa, phi %.3f deg\n", bev.x[0],
+                  bev.x[1] / DEG, 1e3 * bev.x[2], sp.c, sp.phi / DEG);
+    assert_true(fabs(bev.x[0] - sp.c) < 0.02 * 3e3 * tan(sp.phi));  /* 2 % of the strength at 3 kPa */
+    assert_close(bev.x[1], sp.phi, 0.02, 0.0);
+    assert_close(bev.x[2], sp.K, 0.05, 0.0);
+    calibrate_shear_plate_free(rec, s.shear_plate.stress_count);
+}
+
 static void test_calibrate_segment_bad_options_exit_2(void **state)
 {
     (void)state;
@@ -407,10 +549,12 @@ int main(void)
         cmocka_unit_test(test_calibrate_bekker_kc_held_at_zero),
         cmocka_unit_test(test_calibrate_mohr_coulomb_recovers_c_phi),
         cmocka_unit_test(test_calibrate_janosi_recovers_K),
+        cmocka_unit_test(test_calibrate_shear_plate_fit_recovers_c_phi_K),
         cmocka_unit_test(test_calibrate_bad_soil_files_exit_2),
         cmocka_unit_test(test_calibrate_quick_end_to_end_preset_loads),
         cmocka_unit_test(test_calibrate_committed_preset_plate_case),
         cmocka_unit_test(test_calibrate_segment_continuum_balances_and_wong),
+        cmocka_unit_test(test_calibrate_shear_plate_continuum_recovers_K),
         cmocka_unit_test(test_calibrate_segment_bad_options_exit_2),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -1,6 +1,6 @@
 /* src/cli/calibrate_cmd.c: `trackdem calibrate SOIL.json [--out DIR] [--threads N] [--quick]
  * [--reuse-beds] [--shoe | --segment [--shoes N] [--wheel-load F] [--bed-height H] [--continuum-only]]
- * [--quiet]`
+ * [--preset FILE] [--quiet]`
  * (src/study/calibrate.h, docs/calibrate.md). */
 #include <math.h>
 #include <omp.h>
@@ -19,7 +19,7 @@ static void calibrate_help(FILE *f)
     fprintf(f,
             "usage: trackdem calibrate SOIL.json [--out DIR] [--threads N] [--quick] [--reuse-beds]\n"
             "                          [--shoe | --segment [--shoes N] [--wheel-load F] [--bed-height H]\n"
-            "                           [--continuum-only]] [--quiet]\n\n"
+            "                           [--continuum-only]] [--preset FILE] [--quiet]\n\n"
             "Virtual soil tests on a DEM soil, fitted to the continuum terrain's parameters (docs/calibrate.md):\n"
             "  plate sinkage  a rigid strip plate pressed at constant speed into a bed, at 3 or more widths\n"
             "                 (plane strain: the bin is periodic across the plate); Bekker p = (k_c/b + k_phi) z^n\n"
@@ -27,6 +27,10 @@ static void calibrate_help(FILE *f)
             "  direct shear   lower box fixed, ring and lid moved along x, the lid force-controlled (a servo) at\n"
             "                 3 or more normal stresses; Mohr-Coulomb c, phi through the peak stresses, Janosi K\n"
             "                 of tau = (c + sigma tan phi)(1 - exp(-j/K)) over all curves\n"
+            "  shear plate    (optional \"shear_plate\") a rigid plate with grousers pressed by a servo to each of 3 or\n"
+            "                 more normal stresses and dragged: the Bevameter's shear test; c, phi and K of its curves\n"
+            "                 jointly go to a second preset, DIR/soil_preset_shear_plate.json (soil_preset.json keeps\n"
+            "                 the box's), and calibrate.json has K with the box's c and phi too\n"
             "Fits by GSL nonlinear least squares; 95 %% intervals from the covariance scaled by the residual\n"
             "variance (lower bounds: the records of one test are correlated).\n\n"
             "SOIL.json names a soil-bin case (\"soil\": its materials, soil_bin and dt are the grains tested),\n"
@@ -37,8 +41,10 @@ static void calibrate_help(FILE *f)
             "  --threads N    OpenMP threads of the DEM steps (default 1: the beds hold 1-5 thousand grains, and on a\n"
             "                 busy 2-core machine 2 threads ran a plate test 25 times slower than 1)\n"
             "  --quick        a tiny design for tests (seconds, not physics): plate bin 0.12 x 0.03 m, bed 30 mm,\n"
-            "                 widths 15/20/30 mm to 8 mm; shear box 40 x 30 x 30 mm to 4 mm; shorter settling\n"
-            "  --reuse-beds   load DIR/plate.bed and DIR/shear.bed when present instead of raining new beds\n"
+            "                 widths 15/20/30 mm to 8 mm; shear box 40 x 30 x 30 mm to 4 mm; shear plate 60 mm, two\n"
+            "                 grousers, 40 mm of drag in a 0.2 m bin; shorter settling\n"
+            "  --reuse-beds   load DIR/plate.bed, DIR/shear.bed (and DIR/shear_plate.bed) when present instead of\n"
+            "                 raining new beds\n"
             "  --shoe         instead of calibrating: the cross-validation on DIR/soil_preset.json (written by a\n"
             "                 calibration into DIR first): a grousered shoe (80 mm plate, two 10 mm grousers,\n"
             "                 3 kPa) pressed and dragged 80 mm on the DEM bed and on the continuum, pull and\n"
@@ -56,10 +62,13 @@ static void calibrate_help(FILE *f)
             "                 ground pressure over the shoes' plan area less their weight, 50.2 N for 5 shoes)\n"
             "  --bed-height H the segment's DEM bed depth, a length (default 0.1 m; 0.05 m: the plate bed's)\n"
             "  --continuum-only  with --segment: the continuum run alone (under a minute; no bed)\n"
+            "  --preset FILE  with --shoe or --segment: the continuum's soil (default DIR/soil_preset.json; e.g.\n"
+            "                 DIR/soil_preset_shear_plate.json, the shear plate's; McKyes' line then takes its c, phi)\n"
             "  --quiet        no progress lines\n\n"
             "writes into DIR: soil_preset.json (\"terrain\": {\"soil\": {...}}: a case uses it with\n"
             "\"include\": \"DIR/soil_preset.json\"), calibrate.json (fits, intervals, per-test figures),\n"
-            "plate.csv, shear.csv, plate.bed, shear.bed and plots/ (plate_sinkage, shear, mohr_coulomb; gnuplot).\n"
+            "plate.csv, shear.csv, shear_plate.csv, the beds and plots/ (plate_sinkage, shear, shear_plate,\n"
+            "mohr_coulomb; gnuplot).\n"
             "The default design of cases/calibrate/soilbin_sand.json (3 plates of 4346 grains, 5 shear tests of 1368)\n"
             "took about 4 minutes on 1 thread of a busy 2-core machine, 2.5 with --reuse-beds; progress lines on\n"
             "stderr. exit codes: 0 success, 1 a test or fit failed, 2 bad input (file and JSON path).\n");
@@ -75,6 +84,11 @@ static void calibrate_quick(td_calibrate_spec *s)
     td_shear_test_spec *h = &s->shear;
     h->length = 0.04, h->width = 0.03, h->height = 0.03;
     h->displacement = 0.004, h->speed = 0.02, h->consolidation_time = 0.04;
+    td_shear_plate_test_spec *g = &s->shear_plate;
+    if (g->enabled) {
+        g->length = 0.06, g->grousers = 2, g->bin_length = 0.2;
+        g->displacement = 0.04, g->speed = 0.1, g->press_time = 0.1, g->servo_speed = 0.1;
+    }
     td_deposit_spec *d = &s->soil.deposit;
     if (d->min_time > 0.1) d->min_time = 0.1;
     if (d->max_time > 0.5) d->max_time = 0.5;
@@ -83,16 +97,19 @@ static void calibrate_quick(td_calibrate_spec *s)
 /* --shoe and --segment: the cross-validation on the preset of an earlier calibration into dir; g
    is the segment, NULL for the single shoe */
 static int calibrate_cross_cmd(const td_calibrate_spec *spec, const td_lab_options *o, const char *dir,
-                               const td_segment_spec *g, td_segment_soils soils)
+                               const char *preset_arg, const td_segment_spec *g, td_segment_soils soils)
 {
     const char *what = g ? "segment" : "shoe";
     char preset[700];
-    snprintf(preset, sizeof preset, "%s/soil_preset.json", dir);
+    if (preset_arg) snprintf(preset, sizeof preset, "%s", preset_arg);
+    else snprintf(preset, sizeof preset, "%s/soil_preset.json", dir);
     FILE *f = fopen(preset, "r");
+    if (!f && preset_arg) return cli_usage_error("calibrate --%s --preset: %s: cannot open", what, preset);
     if (!f)
         return cli_usage_error("calibrate --%s: %s: no preset: run 'trackdem calibrate %s --out %s' first", what,
                                preset, spec->path, dir);
     fclose(f);
+    if (!o->quiet) fprintf(stderr, "calibrate: the continuum's soil: %s\n", preset);
     td_shoe_test_spec S = td_shoe_test_spec_default();
     td_shoe_result r;
     td_error err = {0};
@@ -110,7 +127,7 @@ static int calibrate_cross_cmd(const td_calibrate_spec *spec, const td_lab_optio
 
 int cmd_calibrate(int argc, char **argv)
 {
-    const char *file = NULL, *out = NULL;
+    const char *file = NULL, *out = NULL, *preset = NULL;
     td_lab_options o = {.threads = 1};
     bool quick = false, shoe = false, segment = false, continuum_only = false;
     int shoes = 0;
@@ -148,6 +165,8 @@ int cmd_calibrate(int argc, char **argv)
                 return cli_usage_error("--bed-height '%s': %s", argv[i], why);
             if (!(bed_height > 0.0 && bed_height <= 0.5))
                 return cli_usage_error("--bed-height: expected a length in (0, 0.5 m], got '%s'", argv[i]);
+        } else if (strcmp(argv[i], "--preset") == 0 && i + 1 < argc) {
+            preset = argv[++i];
         } else if (strcmp(argv[i], "--continuum-only") == 0) {
             continuum_only = true;
         } else if (strcmp(argv[i], "--quiet") == 0) {
@@ -164,6 +183,7 @@ int cmd_calibrate(int argc, char **argv)
     if (shoe && segment) return cli_usage_error("calibrate: --shoe and --segment are two runs: give one");
     if (!segment && (shoes || wheel_load > 0.0 || bed_height > 0.0 || continuum_only))
         return cli_usage_error("calibrate: --shoes, --wheel-load, --bed-height and --continuum-only go with --segment");
+    if (preset && !shoe && !segment) return cli_usage_error("calibrate: --preset goes with --shoe or --segment");
     td_calibrate_spec spec;
     td_error err = {0};
     if (calibrate_file_load(file, &spec, &err) != TD_OK) return cli_usage_error("%s", err.msg);
@@ -175,14 +195,14 @@ int cmd_calibrate(int argc, char **argv)
     o.bed_dir = dir;
     /* --shoe and --segment run on DIR's preset, so DIR is there when they can run (and a missing
        preset leaves no empty DIR behind) */
-    if (shoe) return calibrate_cross_cmd(&spec, &o, dir, NULL, TD_SEGMENT_BOTH);
+    if (shoe) return calibrate_cross_cmd(&spec, &o, dir, preset, NULL, TD_SEGMENT_BOTH);
     if (segment) {
         double g = fabs(spec.soil.deposit.gravity.z);
         td_segment_spec sg = td_segment_spec_default(spec.plate.bin_width, g);
         if (shoes) sg.count = shoes, sg.wheel_load = calibrate_segment_default_load(&sg, spec.plate.bin_width, g);
         if (wheel_load > 0.0) sg.wheel_load = wheel_load;
         if (bed_height > 0.0) sg.bed_height = bed_height;
-        return calibrate_cross_cmd(&spec, &o, dir, &sg, continuum_only ? TD_SEGMENT_CONTINUUM : TD_SEGMENT_BOTH);
+        return calibrate_cross_cmd(&spec, &o, dir, preset, &sg, continuum_only ? TD_SEGMENT_CONTINUUM : TD_SEGMENT_BOTH);
     }
     /* the beds are saved into DIR as they are made: it must exist first */
     if (output_make_dirs(dir, dir, TD_ERR_INPUT, &err) != TD_OK) return cli_usage_error("%s", err.msg);
@@ -191,7 +211,9 @@ int cmd_calibrate(int argc, char **argv)
     if (st == TD_OK) st = calibrate_write(dir, &spec, &res, &err);
     if (st == TD_OK) {
         calibrate_print(&spec, &res);
-        printf("wrote %s/soil_preset.json, calibrate.json, plate.csv, shear.csv, plots/\n", dir);
+        printf("wrote %s/soil_preset.json, %scalibrate.json, plate.csv, shear.csv, %splots/\n", dir,
+               res.shear_plate_count ? "soil_preset_shear_plate.json, " : "",
+               res.shear_plate_count ? "shear_plate.csv, " : "");
     }
     calibrate_result_free(&res);
     if (st != TD_OK) {

@@ -44,6 +44,25 @@ td_shear_test_spec td_shear_test_spec_default(void)
     return s;
 }
 
+td_shear_plate_test_spec td_shear_plate_test_spec_default(void)
+{
+    td_shear_plate_test_spec p;
+    memset(&p, 0, sizeof p);
+    p.stress_count = 3;
+    p.normal_stress[0] = 1.5e3, p.normal_stress[1] = 3e3, p.normal_stress[2] = 4.5e3;
+    p.length = 0.15;
+    p.grousers = 3;
+    p.grouser_height = 0.01;
+    p.grouser_thickness = 0.005;
+    p.thickness = 0.008;
+    p.speed = 0.04;
+    p.displacement = 0.06;
+    p.press_time = 0.3;
+    p.servo_speed = 0.2;
+    p.bin_length = 0.4;
+    return p;
+}
+
 /* an array of 1..max quantities */
 static bool read_list(case_reader *r, const char *path, const cJSON *obj, const char *key, td_quantity q, int min,
                       int max, double *out, int *count)
@@ -117,6 +136,41 @@ static bool read_shear(case_reader *r, const cJSON *o, td_shear_test_spec *s)
     return true;
 }
 
+static bool read_shear_plate(case_reader *r, const cJSON *o, td_shear_plate_test_spec *s)
+{
+    static const char *const keys[] = {"normal_stress", "length", "grousers", "grouser_height", "grouser_thickness",
+                                       "thickness", "speed", "displacement", "press_time", "servo_speed", "bin", "why"};
+    const char *path = "shear_plate";
+    if (!case_expect_object(r, path, o) || !case_check_keys(r, path, o, keys, TD_COUNT(keys))) return false;
+    s->enabled = true;
+    if (!read_list(r, path, o, "normal_stress", TD_Q_PRESSURE, 3, TD_CALIB_STRESSES_MAX, s->normal_stress,
+                   &s->stress_count))
+        return false;
+    double g = s->grousers;
+    if (!case_opt_int(r, path, o, "grousers", 2, 20, &g)) return false;
+    s->grousers = (int)g;
+    if (!case_opt_number(r, path, o, "length", TD_Q_LENGTH, TD_POSITIVE, &s->length) ||
+        !case_opt_number(r, path, o, "grouser_height", TD_Q_LENGTH, TD_POSITIVE, &s->grouser_height) ||
+        !case_opt_number(r, path, o, "grouser_thickness", TD_Q_LENGTH, TD_POSITIVE, &s->grouser_thickness) ||
+        !case_opt_number(r, path, o, "thickness", TD_Q_LENGTH, TD_POSITIVE, &s->thickness) ||
+        !case_opt_number(r, path, o, "speed", TD_Q_SPEED, TD_POSITIVE, &s->speed) ||
+        !case_opt_number(r, path, o, "displacement", TD_Q_LENGTH, TD_POSITIVE, &s->displacement) ||
+        !case_opt_number(r, path, o, "press_time", TD_Q_TIME, TD_POSITIVE, &s->press_time) ||
+        !case_opt_number(r, path, o, "servo_speed", TD_Q_SPEED, TD_POSITIVE, &s->servo_speed) ||
+        !case_opt_number(r, path, o, "bin", TD_Q_LENGTH, TD_POSITIVE, &s->bin_length))
+        return false;
+    if (s->grousers * s->grouser_thickness > s->length)
+        return case_fail(r, "shear_plate.grousers", "expected %d grousers of %.4g m to fit under the %.4g m plate",
+                         s->grousers, s->grouser_thickness, s->length);
+    /* the plate starts 0.05 m from the bin's end wall and must stop 0.05 m before the other */
+    if (s->length + s->displacement > s->bin_length - 0.1)
+        return case_fail(r, "shear_plate.displacement",
+                         "expected length + displacement <= bin - 0.1 m (%.4g m: 0.05 m clear of each end wall), got "
+                         "%.4g + %.4g m",
+                         s->bin_length - 0.1, s->length, s->displacement);
+    return true;
+}
+
 td_status calibrate_file_load(const char *path, td_calibrate_spec *spec, td_error *err)
 {
     memset(spec, 0, sizeof *spec);
@@ -126,6 +180,7 @@ td_status calibrate_file_load(const char *path, td_calibrate_spec *spec, td_erro
     snprintf(spec->name, sizeof spec->name, "%.*s", (int)strcspn(base, "."), base);
     spec->plate = td_plate_test_spec_default();
     spec->shear = td_shear_test_spec_default();
+    spec->shear_plate = td_shear_plate_test_spec_default();
 
     case_reader r = {0};
     r.file = path;
@@ -146,7 +201,7 @@ td_status calibrate_file_load(const char *path, td_calibrate_spec *spec, td_erro
     }
     td_free(text);
     r.root = root;
-    static const char *const keys[] = {"name", "why", "soil", "set", "plate", "shear"};
+    static const char *const keys[] = {"name", "why", "soil", "set", "plate", "shear", "shear_plate"};
     bool ok = case_expect_object(&r, "(top level)", root) && case_check_keys(&r, "", root, keys, TD_COUNT(keys));
     if (ok && cJSON_GetObjectItemCaseSensitive(root, "name")) ok = case_name(&r, "", root, "name", false, spec->name);
     const cJSON *soil = ok ? cJSON_GetObjectItemCaseSensitive(root, "soil") : NULL;
@@ -177,6 +232,8 @@ td_status calibrate_file_load(const char *path, td_calibrate_spec *spec, td_erro
     if (ok && po) ok = read_plate(&r, po, &spec->plate);
     const cJSON *so = ok ? cJSON_GetObjectItemCaseSensitive(root, "shear") : NULL;
     if (ok && so) ok = read_shear(&r, so, &spec->shear);
+    const cJSON *spo = ok ? cJSON_GetObjectItemCaseSensitive(root, "shear_plate") : NULL;
+    if (ok && spo) ok = read_shear_plate(&r, spo, &spec->shear_plate);
     if (ok) {
         const char *sp = soil->valuestring;
         if (sp[0] == '/' || base == path)

@@ -8,7 +8,11 @@
  *              "speed": "0.02 m/s", "depth": "15 mm", "thickness": "10 mm"},
  *    "shear": {"normal_stress": ["1 kPa", "2 kPa", "4 kPa"], "box": ["0.08 m", "0.05 m", "0.04 m"],
  *              "speed": "0.01 m/s", "displacement": "8 mm", "gap": "1 mm", "servo_speed": "0.05 m/s",
- *              "consolidation_time": "0.1 s"}}
+ *              "consolidation_time": "0.1 s"},
+ *    "shear_plate": {"normal_stress": ["1.5 kPa", "3 kPa", "4.5 kPa"], "length": "150 mm", "grousers": 3,
+ *                    "grouser_height": "10 mm", "grouser_thickness": "5 mm", "thickness": "8 mm",
+ *                    "speed": "0.04 m/s", "displacement": "60 mm", "press_time": "0.3 s",
+ *                    "servo_speed": "0.2 m/s", "bin": "0.4 m"}}       optional
  *
  * Every error names the file and the JSON path (exit 2); an error of the soil case (or of a "set"
  * override) is prefixed with "SOIL.json: soil: " and names the soil case and its path.
@@ -50,6 +54,26 @@ typedef struct td_shear_test_spec {
     double consolidation_time;          /* s    lid loading before the shear starts */
 } td_shear_test_spec;
 
+/* The grousered shear plate (the Bevameter's shear test, where terramechanics takes Janosi's K from
+   for tracks): a rigid plate with grousers underneath, pressed to a normal stress by a servo on its
+   vertical speed and dragged along x, the servo holding the load, at each normal stress. Optional:
+   without it the preset's K is the shear box's. */
+typedef struct td_shear_plate_test_spec {
+    bool enabled;                       /* "shear_plate" given */
+    int stress_count;
+    double normal_stress[TD_CALIB_STRESSES_MAX]; /* Pa  load over the plate's plan area */
+    double length;                      /* m    plate along x (the drag) */
+    int grousers;                       /*      grousers under it, evenly from end to end */
+    double grouser_height;              /* m    below the plate */
+    double grouser_thickness;           /* m    along x */
+    double thickness;                   /* m    plate thickness */
+    double speed;                       /* m/s  drag speed */
+    double displacement;                /* m    drag at which the test stops */
+    double press_time;                  /* s    loading before the drag */
+    double servo_speed;                 /* m/s  the servo's largest vertical speed (at 100 % load error) */
+    double bin_length;                  /* m    its bed's bin along x (the plate test's width and bed height) */
+} td_shear_plate_test_spec;
+
 typedef struct td_calibrate_spec {
     char path[512];                     /* SOIL.json as given */
     char name[TD_NAME_MAX];             /* "name", or the file's base name */
@@ -61,11 +85,13 @@ typedef struct td_calibrate_spec {
     double dt;                          /* s   the soil case's step */
     td_plate_test_spec plate;
     td_shear_test_spec shear;
+    td_shear_plate_test_spec shear_plate;
 } td_calibrate_spec;
 
 /* The plate and shear-box defaults (the sizes of docs/calibrate.md's default run). */
 td_plate_test_spec td_plate_test_spec_default(void);
 td_shear_test_spec td_shear_test_spec_default(void);
+td_shear_plate_test_spec td_shear_plate_test_spec_default(void);  /* enabled = false */
 
 /* Reads SOIL.json and its soil case. TD_ERR_INPUT with "file: path: what was expected". */
 td_status calibrate_file_load(const char *path, td_calibrate_spec *spec, td_error *err);

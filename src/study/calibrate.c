@@ -9,6 +9,11 @@
  * 2. Mohr-Coulomb through (mean normal stress during the shear, peak shear stress) of each test.
  * 3. Janosi K over all shear records jointly, each curve's asymptote the Mohr-Coulomb line at its
  *    normal stress: the continuum's tau = (c + p tan phi)(1 - e^(-j/K)) with the c and phi above.
+ * 4. With a "shear_plate": the Bevameter's fit of the grousered plate's curves, c, phi and K jointly
+ *    with the measured load at each record, written as a second preset (soil_preset_shear_plate.json:
+ *    the plate test's Bekker, the shear plate's strength and K); and K alone with the box's c and
+ *    phi, whose fit says whether the soil's strength with one K describes the plate. The preset
+ *    stays the soil's (the box's strength and K).
  * A negative fitted c is written as 0 (the preset's cohesion must be >= 0), said so too.
  */
 #include "calibrate.h"
@@ -33,6 +38,10 @@ td_status calibrate_run(const td_calibrate_spec *s, const td_lab_options *o, td_
     res->shear_count = s->shear.stress_count;
     td_status st = calibrate_plate_run(s, o, res->plate, err);
     if (st == TD_OK) st = calibrate_shear_run(s, o, res->shear, err);
+    if (st == TD_OK && s->shear_plate.enabled) {
+        res->shear_plate_count = s->shear_plate.stress_count;
+        st = calibrate_shear_plate_run(s, o, res->shear_plate, err);
+    }
     res->wall_s = td_wall_time() - t0;
     if (st != TD_OK) return st;
 
@@ -84,6 +93,13 @@ td_status calibrate_run(const td_calibrate_spec *s, const td_lab_options *o, td_
     st = calibrate_fit_janosi(j, t, tm, n, &res->janosi, err);
     td_free(j), td_free(t), td_free(tm);
     if (st != TD_OK) return td_error_set(err, TD_ERR_RUNTIME, "%s: Janosi %s", s->path, err->msg);
+    if (res->shear_plate_count) {
+        st = calibrate_shear_plate_fit_K(res->shear_plate, res->shear_plate_count, c, res->mohr_coulomb.x[1],
+                                         &res->janosi_plate, err);
+        if (st == TD_OK) st = calibrate_shear_plate_fit_bevameter(res->shear_plate, res->shear_plate_count,
+                                                                  &res->bevameter, err);
+        if (st != TD_OK) return td_error_set(err, TD_ERR_RUNTIME, "%s: shear plate %s", s->path, err->msg);
+    }
 
     double por = res->plate[0].porosity;
     if (!isfinite(por)) por = s->soil.deposit.porosity_target;
@@ -96,7 +112,9 @@ void calibrate_result_free(td_calibrate_result *res)
 {
     calibrate_plate_free(res->plate, res->plate_count);
     calibrate_shear_free(res->shear, res->shear_count);
+    calibrate_shear_plate_free(res->shear_plate, res->shear_plate_count);
 }
+
 
 static void print_fit_json(FILE *f, const char *name, const td_fit_result *r, const char *const *names,
                            const char *const *units, bool comma)
@@ -115,6 +133,8 @@ static const char *const mc_names[] = {"cohesion", "friction_angle"};
 static const char *const mc_units[] = {"Pa", "rad"};
 static const char *const janosi_names[] = {"shear_modulus_K"};
 static const char *const janosi_units[] = {"m"};
+static const char *const bevameter_names[] = {"cohesion", "friction_angle", "shear_modulus_K"};
+static const char *const bevameter_units[] = {"Pa", "rad", "m"};
 
 static FILE *open_tmp(const char *dir, const char *name, char *path, char *tmp, td_error *err)
 {
@@ -133,28 +153,42 @@ static td_status close_tmp(FILE *f, const char *path, const char *tmp, td_error 
     return TD_OK;
 }
 
-static void write_preset(FILE *f, const td_calibrate_spec *s, const td_calibrate_result *r)
+/* The preset: the plate test's Bekker with, plate false, the shear box's strength and K (the soil's),
+   or, plate true, the shear plate's Bevameter fit (c, phi, K of a grousered plate's curves). */
+static void write_preset(FILE *f, const td_calibrate_spec *s, const td_calibrate_result *r, bool plate)
 {
-    double c = r->mohr_coulomb.x[0];
-    fprintf(f, "{\n  \"why\": \"written by trackdem calibrate %s (docs/calibrate.md): Bekker, Mohr-Coulomb and Janosi "
-               "fitted to virtual plate-sinkage and shear-box tests on the DEM soil of %s; include it in a case: "
-               "\\\"include\\\": \\\"soil_preset.json\\\"\",\n",
-            s->path, s->soil_case);
+    double c = plate ? r->bevameter.x[0] : r->mohr_coulomb.x[0];
+    double phi = plate ? r->bevameter.x[1] : r->mohr_coulomb.x[1], K = plate ? r->bevameter.x[2] : r->janosi.x[0];
+    const char *name = plate ? "soil_preset_shear_plate.json" : "soil_preset.json";
+    if (plate)
+        fprintf(f, "{\n  \"why\": \"written by trackdem calibrate %s (docs/calibrate.md): Bekker fitted to virtual "
+                   "plate-sinkage tests, and c, phi and K fitted jointly to a grousered shear plate's curves (the "
+                   "Bevameter's shear set: a %.4g m plate with %d grousers %.4g m high; the soil's own strength, from "
+                   "the shear box, is soil_preset.json's), on the DEM soil of %s; include it in a case: "
+                   "\\\"include\\\": \\\"%s\\\"\",\n",
+                s->path, s->shear_plate.length, s->shear_plate.grousers, s->shear_plate.grouser_height, s->soil_case,
+                name);
+    else
+        fprintf(f, "{\n  \"why\": \"written by trackdem calibrate %s (docs/calibrate.md): Bekker, Mohr-Coulomb and "
+                   "Janosi fitted to virtual plate-sinkage and shear-box tests on the DEM soil of %s; include it in a "
+                   "case: \\\"include\\\": \\\"%s\\\"\",\n",
+                s->path, s->soil_case, name);
     fprintf(f, "  \"terrain\": {\n    \"soil\": {\n      \"preset\": \"dry_sand\",\n");
     fprintf(f, "      \"why\": \"the preset only supplies what the tests do not measure (K_e 2e8 Pa/m, damping 3e4 Pa*s/m, "
                "reg_depth 0.1 mm: the same for every preset); plates %d widths %.4g-%.4g m in plane strain, shear box "
-               "%.4g x %.4g m at %d normal stresses %.4g-%.4g Pa; k_c %s; cohesion %s; 95 %% intervals in calibrate.json\",\n",
+               "%.4g x %.4g m at %d normal stresses %.4g-%.4g Pa; k_c %s; cohesion %s; c, phi and K %s; 95 %% "
+               "intervals in calibrate.json\",\n",
             s->plate.width_count, s->plate.widths[0], s->plate.widths[s->plate.width_count - 1], s->shear.length,
             s->shear.width, s->shear.stress_count, s->shear.normal_stress[0],
             s->shear.normal_stress[s->shear.stress_count - 1],
             r->bekker_kc_held ? "held at 0 (the free fit gave k_c < 0, see calibrate.json bekker_free)" : "fitted",
-            c < 0.0 ? "written as 0 (the fit gave c < 0)" : "fitted");
+            c < 0.0 ? "written as 0 (the fit gave c < 0)" : "fitted",
+            plate ? "of the shear plate (calibrate.json bevameter_shear_plate)" : "of the shear box");
     fprintf(f, "      \"k_c\": %.9g,\n      \"k_phi\": %.9g,\n      \"n\": %.9g,\n", r->bekker.x[0], r->bekker.x[1],
             r->bekker.x[2]);
-    fprintf(f, "      \"cohesion\": %.9g,\n      \"friction_angle\": \"%.6f deg\",\n", fmax(0.0, c),
-            r->mohr_coulomb.x[1] * DEG);
+    fprintf(f, "      \"cohesion\": %.9g,\n      \"friction_angle\": \"%.6f deg\",\n", fmax(0.0, c), phi * DEG);
     fprintf(f, "      \"shear_modulus_K\": %.9g,\n      \"unit_weight\": %.6g,\n      \"metal_friction_angle\": \"%.6f deg\"\n",
-            r->janosi.x[0], r->gamma, r->delta * DEG);
+            K, r->gamma, r->delta * DEG);
     fprintf(f, "    }\n  }\n}\n");
 }
 
@@ -174,7 +208,14 @@ static void write_json(FILE *f, const td_calibrate_spec *s, const td_calibrate_r
     print_fit_json(f, "mohr_coulomb", &r->mohr_coulomb, mc_names, mc_units, true);
     fprintf(f, "    \"friction_angle_deg\": {\"value\": %.6f, \"ci95\": [%.6f, %.6f]},\n", r->mohr_coulomb.x[1] * DEG,
             (r->mohr_coulomb.x[1] - r->mohr_coulomb.ci95[1]) * DEG, (r->mohr_coulomb.x[1] + r->mohr_coulomb.ci95[1]) * DEG);
-    print_fit_json(f, "janosi", &r->janosi, janosi_names, janosi_units, false);
+    print_fit_json(f, "janosi", &r->janosi, janosi_names, janosi_units, r->shear_plate_count > 0);
+    if (r->shear_plate_count) {
+        print_fit_json(f, "janosi_shear_plate_box_strength", &r->janosi_plate, janosi_names, janosi_units, true);
+        print_fit_json(f, "bevameter_shear_plate", &r->bevameter, bevameter_names, bevameter_units, true);
+        fprintf(f, "    \"bevameter_friction_angle_deg\": {\"value\": %.6f, \"ci95\": [%.6f, %.6f]}\n",
+                r->bevameter.x[1] * DEG, (r->bevameter.x[1] - r->bevameter.ci95[1]) * DEG,
+                (r->bevameter.x[1] + r->bevameter.ci95[1]) * DEG);
+    }
     fprintf(f, "  },\n  \"unit_weight\": %.6g,\n  \"plate\": [\n", r->gamma);
     for (int k = 0; k < r->plate_count; ++k) {
         const td_plate_record *R = &r->plate[k];
@@ -195,7 +236,27 @@ static void write_json(FILE *f, const td_calibrate_spec *s, const td_calibrate_r
                 R->sigma_target, R->sigma_mean, R->sigma_weight, R->tau_peak, R->j_peak, R->tau_residual, R->area,
                 R->grains, (long long)R->steps, R->wall_s, R->count, k + 1 < r->shear_count ? "," : "");
     }
-    fprintf(f, "  ]\n}\n");
+    fprintf(f, "  ]");
+    if (r->shear_plate_count) {
+        const td_shear_plate_test_spec *P = &s->shear_plate;
+        fprintf(f, ",\n  \"shear_plate_geometry\": {\"length\": %.6g, \"grousers\": %d, \"grouser_height\": %.6g, "
+                   "\"grouser_thickness\": %.6g, \"width\": %.6g, \"speed\": %.6g, \"displacement\": %.6g},\n",
+                P->length, P->grousers, P->grouser_height, P->grouser_thickness, s->plate.bin_width, P->speed,
+                P->displacement);
+        fprintf(f, "  \"shear_plate\": [\n");
+        for (int k = 0; k < r->shear_plate_count; ++k) {
+            const td_shear_plate_record *R = &r->shear_plate[k];
+            const td_shoe_run *u = &R->run;
+            fprintf(f,
+                    "    {\"sigma_target\": %.6g, \"sigma_mean\": %.6g, \"tau_end\": %.6g, \"sinkage_end\": %.6g, "
+                    "\"area\": %.6g, \"grains\": %d, \"steps\": %lld, \"wall_s\": %.2f, \"records\": %d}%s\n",
+                    R->sigma_target, R->sigma_mean, u->count ? u->pull[u->count - 1] / R->area : 0.0,
+                    u->count ? u->sinkage[u->count - 1] : 0.0, R->area, R->grains, (long long)u->steps, u->wall_s,
+                    u->count, k + 1 < r->shear_plate_count ? "," : "");
+        }
+        fprintf(f, "  ]");
+    }
+    fprintf(f, "\n}\n");
 }
 
 static void write_plots(const char *dir, const td_calibrate_result *r)
@@ -242,6 +303,27 @@ static void write_plots(const char *dir, const td_calibrate_result *r)
                 k ? ", " : "", dir, r->shear[k].sigma_target, k + 1, 1e-3 * sg, tm, K, k + 1);
     }
     fprintf(g, "\nunset xrange\n");
+    if (r->shear_plate_count) {
+        const td_fit_result *V = &r->bevameter;
+        fprintf(g, "set output '%s/shear_plate.png'\nset xlabel 'drag j [mm]'\nset ylabel 'shear stress [kPa]'\n", pd);
+        fprintf(g, "set title \"grousered shear plate: DEM (points); the plate's fit c = %.0f Pa, phi = %.1f deg, K = "
+                   "%.2g mm (lines); the box's c, phi, K = %.3g mm (dashed)\"\n",
+                V->x[0], V->x[1] * DEG, 1e3 * V->x[2], 1e3 * K);
+        jmax = 0.0;
+        for (int k = 0; k < r->shear_plate_count; ++k)
+            if (r->shear_plate[k].run.count)
+                jmax = fmax(jmax, r->shear_plate[k].run.j[r->shear_plate[k].run.count - 1]);
+        fprintf(g, "set xrange [0:%.9g]\nplot ", 1e3 * jmax);
+        for (int k = 0; k < r->shear_plate_count; ++k) {
+            double sg = r->shear_plate[k].sigma_mean, tm = c + sg * tp, tv = V->x[0] + sg * tan(V->x[1]);
+            fprintf(g, "%s'%s/shear_plate.csv' using ($1==%.9g?$2*1e3:1/0):($3*1e-3) with points pt 7 ps 0.6 lc %d "
+                       "title 'sigma = %.2f kPa', '+' using ($1):(%.9g*(1-exp(-$1*1e-3/%.9g))*1e-3) with lines lw 2 "
+                       "lc %d notitle, '+' using ($1):(%.9g*(1-exp(-$1*1e-3/%.9g))*1e-3) with lines dt 2 lc %d notitle",
+                    k ? ", " : "", dir, r->shear_plate[k].sigma_target, k + 1, 1e-3 * sg, tv, V->x[2], k + 1, tm, K,
+                    k + 1);
+        }
+        fprintf(g, "\nunset xrange\n");
+    }
     /* Mohr-Coulomb */
     fprintf(g, "set output '%s/mohr_coulomb.png'\nset xlabel 'normal stress [kPa]'\nset ylabel 'peak shear stress [kPa]'\n",
             pd);
@@ -281,10 +363,34 @@ td_status calibrate_write(const char *dir, const td_calibrate_spec *s, const td_
                     calibrate_janosi(c + r->shear[k].sigma_mean * tp, r->janosi.x[0], r->shear[k].j[i]));
     if (close_tmp(f, path, tmp, err) != TD_OK) return err->status;
 
+    if (r->shear_plate_count) {
+        f = open_tmp(dir, "shear_plate.csv", path, tmp, err);
+        if (!f) return err->status;
+        fprintf(f, "sigma_target [Pa],drag [m],shear_stress [Pa],normal_stress [Pa],sinkage [m],bevameter_fit [Pa],"
+                   "box_strength_K_fit [Pa]\n");
+        const td_fit_result *V = &r->bevameter;
+        for (int k = 0; k < r->shear_plate_count; ++k) {
+            const td_shear_plate_record *R = &r->shear_plate[k];
+            for (int i = 0; i < R->run.count; ++i) {
+                double sg = R->run.load[i] / R->area;
+                fprintf(f, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", R->sigma_target, R->run.j[i], R->run.pull[i] / R->area,
+                        sg, R->run.sinkage[i], calibrate_janosi(V->x[0] + sg * tan(V->x[1]), V->x[2], R->run.j[i]),
+                        calibrate_janosi(c + sg * tp, r->janosi_plate.x[0], R->run.j[i]));
+            }
+        }
+        if (close_tmp(f, path, tmp, err) != TD_OK) return err->status;
+    }
+
     f = open_tmp(dir, "soil_preset.json", path, tmp, err);
     if (!f) return err->status;
-    write_preset(f, s, r);
+    write_preset(f, s, r, false);
     if (close_tmp(f, path, tmp, err) != TD_OK) return err->status;
+    if (r->shear_plate_count) {
+        f = open_tmp(dir, "soil_preset_shear_plate.json", path, tmp, err);
+        if (!f) return err->status;
+        write_preset(f, s, r, true);
+        if (close_tmp(f, path, tmp, err) != TD_OK) return err->status;
+    }
 
     f = open_tmp(dir, "calibrate.json", path, tmp, err);
     if (!f) return err->status;
@@ -308,7 +414,25 @@ void calibrate_print(const td_calibrate_spec *s, const td_calibrate_result *r)
                F->ci95[1], F->x[2], F->ci95[2]);
     printf("  Mohr-Coulomb (%d tests): c = %.4g +- %.3g Pa, phi = %.3f +- %.3f deg\n", M->n, M->x[0], M->ci95[0],
            M->x[1] * DEG, M->ci95[1] * DEG);
-    printf("  Janosi (%d points, rms %.3g Pa): K = %.4g +- %.3g mm\n", J->n, J->rms, 1e3 * J->x[0], 1e3 * J->ci95[0]);
+    printf("  Janosi, shear box (%d points, rms %.3g Pa): K = %.4g +- %.3g mm\n", J->n, J->rms, 1e3 * J->x[0],
+           1e3 * J->ci95[0]);
+    if (r->shear_plate_count) {
+        const td_fit_result *P = &r->janosi_plate, *V = &r->bevameter;
+        printf("  shear plate, the Bevameter's fit (%d points, rms %.3g Pa, R^2 %.3f): c = %.4g +- %.3g Pa, phi = %.3f "
+               "+- %.3f deg, K = %.4g +- %.3g mm (soil_preset_shear_plate.json)\n",
+               V->n, V->rms, V->r2, V->x[0], V->ci95[0], V->x[1] * DEG, V->ci95[1] * DEG, 1e3 * V->x[2],
+               1e3 * V->ci95[2]);
+        printf("  shear plate, K with the box's c and phi (R^2 %.3f, rms %.3g Pa): K = %.4g +- %.3g mm\n", P->r2, P->rms,
+               1e3 * P->x[0], 1e3 * P->ci95[0]);
+        for (int k = 0; k < r->shear_plate_count; ++k) {
+            const td_shear_plate_record *R = &r->shear_plate[k];
+            const td_shoe_run *u = &R->run;
+            printf("    plate at %.4g Pa (mean %.4g): tau %.4g Pa, sinkage %.3g mm at %.3g mm of drag (%d grains, %.0f s)\n",
+                   R->sigma_target, R->sigma_mean, u->count ? u->pull[u->count - 1] / R->area : 0.0,
+                   u->count ? 1e3 * u->sinkage[u->count - 1] : 0.0, u->count ? 1e3 * u->j[u->count - 1] : 0.0,
+                   R->grains, u->wall_s);
+        }
+    }
     for (int k = 0; k < r->shear_count; ++k)
         printf("    sigma %.4g Pa: peak %.4g Pa at %.3g mm, residual %.4g Pa (%d grains, %.0f s)\n",
                r->shear[k].sigma_mean, r->shear[k].tau_peak, 1e3 * r->shear[k].j_peak, r->shear[k].tau_residual,

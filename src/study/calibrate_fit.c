@@ -15,14 +15,14 @@
 #include <math.h>
 #include <string.h>
 
-typedef enum fit_model { FIT_BEKKER = 0, FIT_BEKKER_KC0, FIT_MOHR_COULOMB, FIT_JANOSI } fit_model;
+typedef enum fit_model { FIT_BEKKER = 0, FIT_BEKKER_KC0, FIT_MOHR_COULOMB, FIT_JANOSI, FIT_SHEAR_PLATE } fit_model;
 
 typedef struct fit_data {
     fit_model model;
     int n;
     int P;             /* parameters solved for */
-    const double *a;   /* Bekker b, MC sigma, Janosi j */
-    const double *z;   /* Bekker z, Janosi tau_max */
+    const double *a;   /* Bekker b, MC sigma, Janosi and shear plate j */
+    const double *z;   /* Bekker z, Janosi tau_max, shear plate sigma */
     const double *y;   /* data */
     double scale[TD_FIT_PARAMS_MAX];
 } fit_data;
@@ -69,6 +69,15 @@ static double fit_eval(const fit_data *d, const double *xs, int i, double *grad)
         double e = exp(-d->a[i] / x[0]);
         if (grad) grad[0] = -d->z[i] * e * d->a[i] / (x[0] * x[0]) * d->scale[0];
         return d->z[i] * (1.0 - e);
+    }
+    case FIT_SHEAR_PLATE: {
+        double e = exp(-d->a[i] / x[2]), t = tan(x[1]), c1 = cos(x[1]), tm = x[0] + d->z[i] * t;
+        if (grad) {
+            grad[0] = (1.0 - e) * d->scale[0];
+            grad[1] = d->z[i] / (c1 * c1) * (1.0 - e) * d->scale[1];
+            grad[2] = -tm * e * d->a[i] / (x[2] * x[2]) * d->scale[2];
+        }
+        return tm * (1.0 - e);
     }
     }
     return 0.0;
@@ -272,5 +281,45 @@ td_status calibrate_fit_janosi(const double *j, const double *tau, const double 
     td_status st = nls_solve(&d, 1, x0, out, err);
     if (st == TD_OK && !(out->x[0] > 0.0))
         return td_error_set(err, TD_ERR_RUNTIME, "fit: Janosi K came out %g m: the curves do not rise", out->x[0]);
+    return st;
+}
+
+td_status calibrate_fit_shear_plate(const double *j, const double *tau, const double *sigma, int count,
+                                    td_fit_result *out, td_error *err)
+{
+    memset(out, 0, sizeof *out);
+    for (int i = 0; i < count; ++i)
+        if (!(j[i] >= 0.0) || !(sigma[i] > 0.0))
+            return td_error_set(err, TD_ERR_INPUT,
+                                "fit: shear plate point %d: expected j >= 0 and sigma > 0, got %g m, %g Pa", i, j[i],
+                                sigma[i]);
+    /* starting guess: at a given K the model is linear in c and tan(phi); the K of least residual
+       over a log grid from 0.1 mm to 0.1 m, with its c and tan(phi) */
+    double best = INFINITY, c0 = 0.0, t0 = 0.5, K0 = 1e-3;
+    for (int g = 0; g <= 60; ++g) {
+        double K = 1e-4 * pow(10.0, g / 20.0), a11 = 0, a12 = 0, a22 = 0, b1 = 0, b2 = 0;
+        for (int i = 0; i < count; ++i) {
+            double u = 1.0 - exp(-j[i] / K), v = sigma[i] * u;
+            a11 += u * u, a12 += u * v, a22 += v * v, b1 += u * tau[i], b2 += v * tau[i];
+        }
+        double det = a11 * a22 - a12 * a12;
+        if (!(fabs(det) > 0.0)) continue;
+        double c = (b1 * a22 - b2 * a12) / det, t = (a11 * b2 - a12 * b1) / det, rss = 0.0;
+        for (int i = 0; i < count; ++i) {
+            double r = (c + sigma[i] * t) * (1.0 - exp(-j[i] / K)) - tau[i];
+            rss += r * r;
+        }
+        if (rss < best) best = rss, c0 = c, t0 = t, K0 = K;
+    }
+    if (!(t0 > 0.0)) t0 = 0.1;
+    /* scales must not be 0 */
+    double tau_mean = 0.0;
+    for (int i = 0; i < count; ++i) tau_mean += fabs(tau[i]) / (count ? count : 1);
+    if (fabs(c0) < 1e-3 * tau_mean + 1e-9) c0 = 1e-3 * tau_mean + 1e-9;
+    fit_data d = {.model = FIT_SHEAR_PLATE, .n = count, .a = j, .z = sigma, .y = tau};
+    double x0[3] = {c0, atan(t0), K0};
+    td_status st = nls_solve(&d, 3, x0, out, err);
+    if (st == TD_OK && !(out->x[2] > 0.0))
+        return td_error_set(err, TD_ERR_RUNTIME, "fit: shear plate K came out %g m: the curves do not rise", out->x[2]);
     return st;
 }

@@ -1,6 +1,6 @@
 /* src/study/calibrate_fit.h: the fits of `trackdem calibrate` (docs/calibrate.md): Bekker's
  * pressure-sinkage over several plate widths jointly, Mohr-Coulomb's line through the peak shear
- * stresses and Janosi-Hanamoto's shear modulus K, each by GSL's nonlinear least squares
+ * stresses, Janosi-Hanamoto's shear modulus K, and c, phi and K jointly from a shear plate's curves, each by GSL's nonlinear least squares
  * (gsl_multifit_nlinear, trust region with Levenberg-Marquardt steps).
  *
  * Confidence intervals: the covariance (J^T J)^-1 at the solution, scaled by the residual variance
@@ -43,6 +43,13 @@ td_status calibrate_fit_mohr_coulomb(const double *sigma, const double *tau, int
    m >= 0, tau_i Pa, tau_max_i Pa the asymptote of point i's curve). x = {K m}. */
 td_status calibrate_fit_janosi(const double *j, const double *tau, const double *tau_max, int count,
                                td_fit_result *out, td_error *err);
+
+/* The Bevameter's shear fit: tau = (c + sigma_i tan(phi))(1 - exp(-j / K)) over all points jointly
+   (j_i drag m >= 0, tau_i Pa, sigma_i the normal stress at the point Pa > 0): strength and
+   mobilisation from one device, as terramechanics takes them from a shear plate.
+   x = {c Pa, phi rad, K m}. */
+td_status calibrate_fit_shear_plate(const double *j, const double *tau, const double *sigma, int count,
+                                    td_fit_result *out, td_error *err);
 
 /* The models, for plots and tests. */
 double calibrate_bekker(double k_c, double k_phi, double n, double b, double z);

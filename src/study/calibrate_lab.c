@@ -72,6 +72,35 @@ td_deposit_spec calibrate_lab_bin(const td_calibrate_spec *s, const td_lab_optio
     return d;
 }
 
+/* A bed to reuse must be this test's: made in its bin, of the soil's grain sizes (a --quick run's
+   bed in the default design's folder would load, and measure nothing). The file's own header is
+   read: the loaded bed is re-made in the current bin, which would hide it. */
+static td_status lab_bed_matches(const char *path, const td_deposit_spec *d, td_error *err)
+{
+    td_bed bed;
+    if (bed_load(path, &bed, err) != TD_OK) return err->status;
+    const td_bed_info *in = &bed.info;
+    double tol = 1e-9 * fmax(1.0, fmax(d->hi.x, d->hi.y));
+    td_status st = TD_OK;
+    if (fabs(in->box_lo.x - d->lo.x) > tol || fabs(in->box_hi.x - d->hi.x) > tol || fabs(in->box_lo.y - d->lo.y) > tol ||
+        fabs(in->box_hi.y - d->hi.y) > tol)
+        st = td_error_set(err, TD_ERR_INPUT,
+                          "%s: --reuse-beds: this bed was made in a %.4g x %.4g m bin, this test's is %.4g x %.4g m "
+                          "(another design's bed?): remove it, or run without --reuse-beds",
+                          path, in->box_hi.x - in->box_lo.x, in->box_hi.y - in->box_lo.y, d->hi.x - d->lo.x,
+                          d->hi.y - d->lo.y);
+    double r_lo = INFINITY, r_hi = 0.0;
+    for (int k = 0; k < d->psd_count; ++k) r_lo = fmin(r_lo, d->psd_radius[k]), r_hi = fmax(r_hi, d->psd_radius[k]);
+    for (int i = 0; st == TD_OK && i < bed.count; ++i)
+        if (bed.radius[i] < r_lo * (1.0 - 1e-9) || bed.radius[i] > r_hi * (1.0 + 1e-9))
+            st = td_error_set(err, TD_ERR_INPUT,
+                              "%s: --reuse-beds: grain %d has radius %.4g m, outside the soil's %.4g-%.4g m (another "
+                              "soil's bed?): remove it, or run without --reuse-beds",
+                              path, i, bed.radius[i], r_lo, r_hi);
+    bed_free(&bed);
+    return st;
+}
+
 td_status calibrate_lab_bed(const td_calibrate_spec *s, const td_deposit_spec *d, double cut, const td_lab_options *o,
                          const char *name, td_bed *bed, td_error *err)
 {
@@ -82,6 +111,7 @@ td_status calibrate_lab_bed(const td_calibrate_spec *s, const td_deposit_spec *d
     if (!o->quiet)
         fprintf(stderr, "calibrate: %s bed %s\n", name, load ? "loaded from" : "rained (deposit), to be saved as");
     if (!o->quiet && path[0]) fprintf(stderr, "calibrate:   %s\n", path);
+    if (load && lab_bed_matches(path, d, err) != TD_OK) return err->status;
     td_particles *ps = deposit_prepare(d, s->dt, &s->soil.material, &s->soil.pair, load ? path : NULL,
                                        load ? 0.0 : cut, load ? 0.0 : 0.05, bed, err);
     if (!ps) return err->status ? err->status : TD_ERR_RUNTIME;

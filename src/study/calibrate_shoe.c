@@ -47,6 +47,7 @@ td_shoe_test_spec td_shoe_test_spec_default(void)
     s.thickness = 0.008;
     s.grouser_h = 0.01;
     s.grouser_t = 0.005;
+    s.grousers = 2;
     s.pressure = 3e3;
     s.contact_length = 0.2;
     s.slips[0] = 0.05, s.slips[1] = 0.1, s.slips[2] = 0.2, s.slips[3] = 0.4;
@@ -79,9 +80,13 @@ td_body_id calibrate_shoe_body(td_world *w, const td_shoe_test_spec *S, td_body_
     sh.mask = mask;
     sh.u.box.half = v3(0.5 * S->length, 0.5 * (y1 - y0), 0.5 * S->thickness);
     world_add_shape(w, id, &sh);
-    for (int k = -1; k <= 1; k += 2) {
+    /* grousers evenly from end to end: at -e and +e for two (e the end grouser's offset), the
+       factor 2k/(g-1) - 1 exact there */
+    int g = S->grousers >= 2 ? S->grousers : 2;
+    for (int k = 0; k < g; ++k) {
+        double u = 2.0 * k / (g - 1) - 1.0;
         sh.u.box.half = v3(0.5 * S->grouser_t, 0.5 * (y1 - y0), 0.5 * S->grouser_h);
-        sh.local.p = v3(k * (0.5 * S->length - 0.5 * S->grouser_t), 0.0, -0.5 * S->thickness - 0.5 * S->grouser_h);
+        sh.local.p = v3(u * (0.5 * S->length - 0.5 * S->grouser_t), 0.0, -0.5 * S->thickness - 0.5 * S->grouser_h);
         sh.local.q = quat_identity();
         world_add_shape(w, id, &sh);
     }
@@ -114,7 +119,7 @@ td_status calibrate_shoe_drive(td_world *w, const td_shoe_rig *rig, const td_sho
     R->j = run_array(cap), R->pull = run_array(cap), R->sinkage = run_array(cap), R->load = run_array(cap);
     R->wheel = run_array(cap), R->spread = run_array(cap);
     td_lab_progress prog = {quiet, td_wall_time(), td_wall_time()};
-    double t0 = td_wall_time(), x0 = 0.0, ps = 0.0, zs = 0.0, ls = 0.0, ws = 0.0, ss = 0.0, pl = 0.0, pw = 0.0;
+    double t0 = td_wall_time(), x0 = 0.0, js = 0.0, ps = 0.0, zs = 0.0, ls = 0.0, ws = 0.0, ss = 0.0, pl = 0.0, pw = 0.0;
     int ns = 0, np = 0, n = rig->shoe_count;
     td_status st = TD_OK;
     for (int64_t i = 0; i < n_press + n_drag; ++i) {
@@ -140,16 +145,18 @@ td_status calibrate_shoe_drive(td_world *w, const td_shoe_rig *rig, const td_sho
         }
         x = 0.0;
         for (int k = 0; k < n; ++k) x += world_body_pose(w, rig->shoes[k]).p.x / n;
-        ps += -f.x, zs += z, ls += f.z, ws += fs, ss += z_hi - z_lo;
+        /* a record is the mean over its steps of every quantity, its drag too (its end would put
+           a rising curve a half record late: K fitted 25 % high for K = 2 mm at 1 mm records) */
+        js += x - x0, ps += -f.x, zs += z, ls += f.z, ws += fs, ss += z_hi - z_lo;
         if (++ns == every) {
-            R->j[R->count] = x - x0;
+            R->j[R->count] = js / ns;
             R->pull[R->count] = ps / ns;
             R->sinkage[R->count] = zs / ns;
             R->load[R->count] = ls / ns;
             R->wheel[R->count] = ws / ns;
             R->spread[R->count] = ss / ns;
             R->count++;
-            ps = zs = ls = ws = ss = 0.0;
+            js = ps = zs = ls = ws = ss = 0.0;
             ns = 0;
             calibrate_lab_progress(&prog, what, 1e3 * R->j[R->count - 1], 1e3 * j_max, "mm drag");
         }
@@ -339,13 +346,12 @@ td_status calibrate_shoe_write_as(const char *dir, const char *name, const char 
                r->pull_dem[k], r->pull_cont[k], r->pull_wong[k], 100 * dp, 1e3 * r->sink_dem[k], 1e3 * r->sink_cont[k],
                100 * dz);
     }
-    fprintf(f, "# janosi K of the DEM run's pull curve: %.6g m +- %.3g (the shear box's: the preset's)\n", r->K_shoe,
+    fprintf(f, "# janosi K of the DEM run's pull curve: %.6g m +- %.3g (the continuum's is its preset's)\n", r->K_shoe,
             r->K_shoe_ci95);
     fprintf(f, "# at the end of the press: soil load dem %.6g N continuum %.6g N; servo reading dem %.6g N "
                "continuum %.6g N\n",
             r->dem.press_load, r->continuum.press_load, r->dem.press_wheel, r->continuum.press_wheel);
-    printf("  Janosi K of the DEM run's own pull curve: %.3g +- %.2g mm (the preset's, from the shear box, is used "
-           "by the continuum)\n",
+    printf("  Janosi K of the DEM run's own pull curve: %.3g +- %.2g mm (the continuum uses its preset's)\n",
            1e3 * r->K_shoe, 1e3 * r->K_shoe_ci95);
     fclose(f);
     if (!plot_available()) return TD_OK;

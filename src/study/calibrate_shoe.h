@@ -17,7 +17,8 @@ typedef struct td_shoe_test_spec {
     double length;        /* m    shoe plate along x (the travel) */
     double thickness;     /* m    plate thickness */
     double grouser_h;     /* m    grouser height below the plate */
-    double grouser_t;     /* m    grouser thickness along x (one at each end of the plate) */
+    double grouser_t;     /* m    grouser thickness along x */
+    int grousers;         /*      grousers under the plate, evenly from end to end (2: one under each end) */
     double pressure;      /* Pa   vertical load over the plate's plan area (force-controlled) */
     double contact_length;/* m    l: a shoe under a track at slip i is sheared by j = i x, x from 0 to l */
     double slips[TD_SHOE_SLIPS];
@@ -65,7 +66,7 @@ void calibrate_shoe_free(td_shoe_result *res);
 
 /* ---- the pieces the segment (calibrate_segment.c) is built of too ---- */
 
-/* A shoe body (plate and two grousers) centred on its plate at x, grouser tips at tip_z, across y
+/* A shoe body (plate and its grousers) centred on its plate at x, grouser tips at tip_z, across y
    from y0 to y1, of material 0, with the collision filter category/mask. A dynamic shoe gets mass
    and the plate's inertia over the soil's width w_soil (so that it is the same on both soils). */
 td_body_id calibrate_shoe_body(td_world *w, const td_shoe_test_spec *S, td_body_kind kind, double mass, double w_soil,
