@@ -174,13 +174,19 @@ static void write_preset(FILE *f, const td_calibrate_spec *s, const td_calibrate
                    "case: \\\"include\\\": \\\"%s\\\"\",\n",
                 s->path, s->soil_case, name);
     fprintf(f, "  \"terrain\": {\n    \"soil\": {\n      \"preset\": \"dry_sand\",\n");
+    char shear[200];
+    if (plate)
+        snprintf(shear, sizeof shear, "a shear plate %.4g m long with %d grousers at %d normal stresses %.4g-%.4g Pa",
+                 s->shear_plate.length, s->shear_plate.grousers, s->shear_plate.stress_count,
+                 s->shear_plate.normal_stress[0], s->shear_plate.normal_stress[s->shear_plate.stress_count - 1]);
+    else
+        snprintf(shear, sizeof shear, "shear box %.4g x %.4g m at %d normal stresses %.4g-%.4g Pa", s->shear.length,
+                 s->shear.width, s->shear.stress_count, s->shear.normal_stress[0],
+                 s->shear.normal_stress[s->shear.stress_count - 1]);
     fprintf(f, "      \"why\": \"the preset only supplies what the tests do not measure (K_e 2e8 Pa/m, damping 3e4 Pa*s/m, "
-               "reg_depth 0.1 mm: the same for every preset); plates %d widths %.4g-%.4g m in plane strain, shear box "
-               "%.4g x %.4g m at %d normal stresses %.4g-%.4g Pa; k_c %s; cohesion %s; c, phi and K %s; 95 %% "
-               "intervals in calibrate.json\",\n",
-            s->plate.width_count, s->plate.widths[0], s->plate.widths[s->plate.width_count - 1], s->shear.length,
-            s->shear.width, s->shear.stress_count, s->shear.normal_stress[0],
-            s->shear.normal_stress[s->shear.stress_count - 1],
+               "reg_depth 0.1 mm: the same for every preset); plates %d widths %.4g-%.4g m in plane strain, %s; k_c %s; "
+               "cohesion %s; c, phi and K %s; 95 %% intervals in calibrate.json\",\n",
+            s->plate.width_count, s->plate.widths[0], s->plate.widths[s->plate.width_count - 1], shear,
             r->bekker_kc_held ? "held at 0 (the free fit gave k_c < 0, see calibrate.json bekker_free)" : "fitted",
             c < 0.0 ? "written as 0 (the fit gave c < 0)" : "fitted",
             plate ? "of the shear plate (calibrate.json bevameter_shear_plate)" : "of the shear box");
@@ -306,8 +312,8 @@ static void write_plots(const char *dir, const td_calibrate_result *r)
     if (r->shear_plate_count) {
         const td_fit_result *V = &r->bevameter;
         fprintf(g, "set output '%s/shear_plate.png'\nset xlabel 'drag j [mm]'\nset ylabel 'shear stress [kPa]'\n", pd);
-        fprintf(g, "set title \"grousered shear plate: DEM (points); the plate's fit c = %.0f Pa, phi = %.1f deg, K = "
-                   "%.2g mm (lines); the box's c, phi, K = %.3g mm (dashed)\"\n",
+        fprintf(g, "set title \"shear plate, DEM (points); its fit c %.0f Pa, phi %.1f deg, K %.2g mm (lines);\\n"
+                   "the box's c, phi and K %.3g mm (dashed)\"\n",
                 V->x[0], V->x[1] * DEG, 1e3 * V->x[2], 1e3 * K);
         jmax = 0.0;
         for (int k = 0; k < r->shear_plate_count; ++k)
