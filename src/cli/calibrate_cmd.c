@@ -35,7 +35,8 @@ static void calibrate_help(FILE *f)
             "variance (lower bounds: the records of one test are correlated).\n\n"
             "SOIL.json names a soil-bin case (\"soil\": its materials, soil_bin and dt are the grains tested),\n"
             "optional \"set\" overrides of it (e.g. [\"soil_bin.cohesion=2000\"] for a cohesive variant), and the\n"
-            "\"plate\" and \"shear\" tests' geometry and loading (cases/calibrate/soilbin_sand.json).\n\n"
+            "\"plate\", \"shear\" (and \"shear_plate\") tests' geometry and loading\n"
+            "(cases/calibrate/soilbin_sand.json).\n\n"
             "options:\n"
             "  --out DIR      output folder (default out/calibrate_<name>)\n"
             "  --threads N    OpenMP threads of the DEM steps (default 1: the beds hold 1-5 thousand grains, and on a\n"
@@ -50,12 +51,12 @@ static void calibrate_help(FILE *f)
             "                 3 kPa) pressed and dragged 80 mm on the DEM bed and on the continuum, pull and\n"
             "                 sinkage at slips 0.05, 0.1, 0.2, 0.4 of a 0.2 m contact length (shoe.csv,\n"
             "                 shoe_table.csv, plots/shoe.png), and McKyes' soilbin_blade draught with the\n"
-            "                 calibrated c and phi (2-3 minutes on 1 thread, 7639 grains)\n"
+            "                 calibrated c and phi (1-3 minutes on 1 thread, 7639 grains)\n"
             "  --segment      instead of calibrating: the same on a track segment: N shoes (default 5) in a row,\n"
             "                 joined by the vehicle track's bushings (the harvester's rubber-band values), under a\n"
             "                 road wheel (a 40 mm radius cylinder over the middle) pressed by a servo with the wheel\n"
             "                 load, then dragged 80 mm by a horizontal tow at its front pin (segment.csv,\n"
-            "                 segment_table.csv, plots/segment.png, segment_100mm.bed; 26822 grains, ~6 min of\n"
+            "                 segment_table.csv, plots/segment.png, segment_100mm.bed; 26822 grains, 5-7 min of\n"
             "                 one core, ~11 min on a busy machine)\n"
             "  --shoes N      shoes in the segment, 2 to 20 (default 5)\n"
             "  --wheel-load F the wheel's load, a force (\"50 N\"; a bare number is N; default: 3 kPa of mean\n"
@@ -66,12 +67,14 @@ static void calibrate_help(FILE *f)
             "                 DIR/soil_preset_shear_plate.json, the shear plate's; McKyes' line then takes its c, phi)\n"
             "  --quiet        no progress lines\n\n"
             "writes into DIR: soil_preset.json (\"terrain\": {\"soil\": {...}}: a case uses it with\n"
-            "\"include\": \"DIR/soil_preset.json\"), calibrate.json (fits, intervals, per-test figures),\n"
+            "\"include\": \"DIR/soil_preset.json\"), soil_preset_shear_plate.json (with a shear plate),\n"
+            "calibrate.json (fits, intervals, per-test figures),\n"
             "plate.csv, shear.csv, shear_plate.csv, the beds and plots/ (plate_sinkage, shear, shear_plate,\n"
             "mohr_coulomb; gnuplot).\n"
-            "The default design of cases/calibrate/soilbin_sand.json (3 plates of 4346 grains, 5 shear tests of 1368)\n"
-            "took about 4 minutes on 1 thread of a busy 2-core machine, 2.5 with --reuse-beds; progress lines on\n"
-            "stderr. exit codes: 0 success, 1 a test or fit failed, 2 bad input (file and JSON path).\n");
+            "The default design of cases/calibrate/soilbin_sand.json (3 plates of 4346 grains, 5 shear tests of 1368,\n"
+            "3 shear plate tests of 8727) took 4.6 minutes with --threads 2 on a quiet 2-core machine, 4 with\n"
+            "--reuse-beds on 1 thread; progress lines on stderr. exit codes: 0 success, 1 a test or fit failed,\n"
+            "2 bad input (file and JSON path).\n");
 }
 
 static void calibrate_quick(td_calibrate_spec *s)
