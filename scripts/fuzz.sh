@@ -29,6 +29,12 @@ seed_dir() {  # seed_dir READER: fills and prints the seed directory of READER
         printf -- '--set dt="20 us"\n{"dt": "1e-5 s", "bodies": []}\n' > "$d/set_dt" ;;
     fuzz_sweep)
         cp "$root"/cases/miner_l16_analytic.json "$d/" ;;
+    fuzz_calibrate)
+        # the soil case by its absolute path: the input is read from /dev/shm
+        for f in "$root"/cases/calibrate/soilbin_sand*.json "$root"/tests/bad/calibrate/*.json; do
+            [ -f "$f" ] && sed "s#\"soil\": *\"[^\"]*soilbin_blade.json\"#\"soil\": \"$root/cases/soilbin_blade.json\"#" \
+                "$f" > "$d/$(basename "$f")"
+        done ;;
     fuzz_mesh)
         for f in "$root"/meshes/*.stl "$root"/tests/bad/meshes/*.stl; do
             [ -f "$f" ] && { printf '\000' > "$d/$(basename "$f")"; cat "$f" >> "$d/$(basename "$f")"; }
@@ -55,7 +61,8 @@ seed_dir() {  # seed_dir READER: fills and prints the seed directory of READER
 # mutated case then reaches the sections' readers instead of failing at an unknown key).
 dict="$build/case.dict"
 {
-    grep -ho '"[A-Za-z_][A-Za-z0-9_]*"' "$root"/cases/*.json "$root"/cases/parts/*.json "$root"/tests/bad/*.json |
+    grep -ho '"[A-Za-z_][A-Za-z0-9_]*"' "$root"/cases/*.json "$root"/cases/parts/*.json "$root"/tests/bad/*.json \
+        "$root"/cases/calibrate/*.json |
         sort -u | sed 's/^"\(.*\)"$/"\\"\1\\""/'
     for t in '"{"' '"}"' '"["' '"]"' '":"' '","' '"true"' '"null"' '"1e308"' '"-1"' '"0"' '" m"' '" mm"' '" s"' '" us"' '" N"' '" kg"' '" deg"'; do echo "$t"; done
 } > "$dict"
@@ -78,7 +85,7 @@ for h in "$build"/fuzz/fuzz_*; do
     fi
     # 2. fuzzing for secs seconds
     extra=""
-    case $name in fuzz_case|fuzz_sweep) extra="-dict=$dict" ;; esac
+    case $name in fuzz_case|fuzz_sweep|fuzz_calibrate) extra="-dict=$dict" ;; esac
     TD_FUZZ_SEED_DIR="$seeds" "$h" $limit $extra -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
         -artifact_prefix="$build/artifacts/$name-" "$corpus" "$seeds" > "$log" 2>&1
     rc=$?
@@ -86,7 +93,7 @@ for h in "$build"/fuzz/fuzz_*; do
     speed=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
     cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
     crashes=$(ls "$build/artifacts" 2>/dev/null | grep -c "^$name-")
-    line=$(printf '%-12s %10s execs %7s/s  cov %6s  crashes %s' "$name" "${runs:-?}" "${speed:-?}" "${cov:-?}" "$crashes")
+    line=$(printf '%-15s %10s execs %7s/s  cov %6s  crashes %s' "$name" "${runs:-?}" "${speed:-?}" "${cov:-?}" "$crashes")
     echo "fuzz: $line"
     summary="$summary$line
 "

@@ -362,8 +362,8 @@ static void test_calibrate_quick_end_to_end_preset_loads(void **state)
     snprintf(errp, sizeof errp, "%s/err.txt", scratch);
     char *msg = scratch_slurp(errp);
     assert_non_null(msg);
-    print_message("%s", msg);
-    assert_non_null(strstr(msg, "plate.bed: --reuse-beds: this bed was made in a 0.12 x 0.03 m bin, this test's is 0.2 x "
+    print_message("%s", msg ? msg : "");
+    assert_non_null(strstr(msg ? msg : "", "plate.bed: --reuse-beds: this bed was made in a 0.12 x 0.03 m bin, this test's is 0.2 x "
                                 "0.05 m"));
     free(msg);
 }
