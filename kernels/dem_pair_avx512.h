@@ -98,6 +98,11 @@ static inline bool dem_ring_rows(const td_dem_pair_arrays *a, const double *ring
                                  __mmask8 live, __m256i vj, const double *p[8])
 {
     if (!ring || (_mm256_mask_cmplt_epi32_mask(live, vj, _mm256_set1_epi32(a->ring_hi)) != live)) return false;
+    const size_t mask = (size_t)a->ring_mask;
+    if (live == 0xff) {  /* a full vector, the usual case: no lane test (overlap test ~1.5 ticks cheaper) */
+        for (int l = 0; l < 8; ++l) p[l] = ring + (size_t)width * ((size_t)(uint32_t)j[l] & mask);
+        return true;
+    }
     for (int l = 0; l < 8; ++l) p[l] = ring + (size_t)width * (size_t)(((live >> l) & 1u ? j[l] : j[0]) & a->ring_mask);
     return true;
 }
