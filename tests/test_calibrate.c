@@ -521,6 +521,8 @@ static void test_calibrate_segment_bad_options_exit_2(void **state)
         /* the cross-validations need an earlier calibration's preset in DIR; without one, no empty DIR */
         {"--segment", "no preset: run 'trackdem calibrate"},
         {"--shoe", "no preset: run 'trackdem calibrate"},
+        {"--shoe --preset /nonexistent/soil_preset.json", "--shoe --preset: /nonexistent/soil_preset.json: cannot open"},
+        {"--preset cases/calibrate/soilbin_sand_preset.json", "--preset goes with --shoe or --segment"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
         char args[1200], errp[600], outd[600];
