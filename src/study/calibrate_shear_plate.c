@@ -14,7 +14,6 @@
 
 #include "io/bed.h"
 #include "io/case.h"
-#include "mb/body_drive.h"
 #include "terrain/terrain.h"
 
 td_shoe_test_spec calibrate_shear_plate_shoe(const td_shear_plate_test_spec *p, double normal_stress)
@@ -52,6 +51,10 @@ td_status calibrate_shear_plate_run(const td_calibrate_spec *s, const td_lab_opt
     td_bed bed;
     memset(&bed, 0, sizeof bed);
     td_status st = calibrate_lab_bed(s, &d, s->plate.bed_height, o, "shear_plate.bed", &bed, err);
+    if (st != TD_OK) {
+        bed_free(&bed);
+        return st;
+    }
     double surface = calibrate_lab_surface(&bed, 0.05, P->bin_length - 0.05, 0.0, Wy, r_max);
     double tip = calibrate_lab_max_top(&bed, x0 - 0.5 * P->length, x0 + 0.5 * P->length) + 5e-4;
     for (int k = 0; k < P->stress_count && st == TD_OK; ++k) {
