@@ -23,6 +23,7 @@
 #include "study/calibrate_fit.h"
 #include "study/calibrate_segment.h"
 #include "study/calibrate_shear_plate.h"
+#include "study/calibrate_shoe.h"
 #include "terrain/terrain.h"
 
 #define DEG (TD_PI / 180.0)
@@ -506,6 +507,35 @@ static void test_calibrate_shear_plate_continuum_recovers_K(void **state)
     calibrate_shear_plate_free(rec, s.shear_plate.stress_count);
 }
 
+/* The single shoe on the committed preset's continuum alone (--shoe --continuum-only): its pull at
+   each slip is Wong's (A c + W tan phi)[1 - K/(il)(1 - e^(-il/K))] of its measured load within 4 %
+   (measured 0.4-1.8 %: the nodes under the shoe change between 32 and 33 as it moves), pull and
+   sinkage grow with slip, and the DEM side stays empty. */
+static void test_calibrate_shoe_continuum_only_pulls_wong(void **state)
+{
+    (void)state;
+    td_calibrate_spec s;
+    td_error err = {0};
+    assert_int_equal(calibrate_file_load("cases/calibrate/soilbin_sand.json", &s, &err), TD_OK);
+    char preset[600];
+    committed_preset_in_scratch(preset, sizeof preset);
+    td_shoe_test_spec S = td_shoe_test_spec_default();
+    td_lab_options o = {.threads = 1, .quiet = true};
+    td_shoe_result r;
+    td_status st = calibrate_shoe_run(&s, &o, preset, &S, true, &r, &err);
+    if (st != TD_OK) print_error("%s\n", err.msg);
+    assert_int_equal(st, TD_OK);
+    assert_int_equal(r.dem.count, 0);
+    for (int k = 0; k < TD_SHOE_SLIPS; ++k) {
+        print_message("slip %.2f: pull %.3f N, Wong %.3f N, sinkage %.2f mm\n", S.slips[k], r.pull_cont[k],
+                      r.pull_wong[k], 1e3 * r.sink_cont[k]);
+        assert_close(r.pull_cont[k], r.pull_wong[k], 0.04, 0.0);
+        if (k > 0) assert_true(r.pull_cont[k] > r.pull_cont[k - 1] && r.sink_cont[k] > r.sink_cont[k - 1]);
+    }
+    assert_true(isfinite(r.mckyes_draught) && r.mckyes_draught > 0.0);
+    calibrate_shoe_free(&r);
+}
+
 static void test_calibrate_segment_bad_options_exit_2(void **state)
 {
     (void)state;
@@ -516,7 +546,8 @@ static void test_calibrate_segment_bad_options_exit_2(void **state)
         {"--segment --wheel-load -3", "--wheel-load: expected a positive force, got '-3'"},
         {"--segment --bed-height 0", "--bed-height: expected a length in (0, 0.5 m], got '0'"},
         {"--segment --bed-height '2 N'", "--bed-height '2 N': 'N' is a force (N), expected a length (m)"},
-        {"--shoes 3", "--shoes, --wheel-load, --bed-height and --continuum-only go with --segment"},
+        {"--shoes 3", "--shoes, --wheel-load and --bed-height go with --segment"},
+        {"--continuum-only", "--continuum-only goes with --shoe or --segment"},
         {"--shoe --segment", "--shoe and --segment are two runs: give one"},
         /* the cross-validations need an earlier calibration's preset in DIR; without one, no empty DIR */
         {"--segment", "no preset: run 'trackdem calibrate"},
@@ -557,6 +588,7 @@ int main(void)
         cmocka_unit_test(test_calibrate_committed_preset_plate_case),
         cmocka_unit_test(test_calibrate_segment_continuum_balances_and_wong),
         cmocka_unit_test(test_calibrate_shear_plate_continuum_recovers_K),
+        cmocka_unit_test(test_calibrate_shoe_continuum_only_pulls_wong),
         cmocka_unit_test(test_calibrate_segment_bad_options_exit_2),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

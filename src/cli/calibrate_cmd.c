@@ -1,5 +1,5 @@
 /* src/cli/calibrate_cmd.c: `trackdem calibrate SOIL.json [--out DIR] [--threads N] [--quick]
- * [--reuse-beds] [--shoe | --segment [--shoes N] [--wheel-load F] [--bed-height H] [--continuum-only]]
+ * [--reuse-beds] [--shoe | --segment [--shoes N] [--wheel-load F] [--bed-height H]] [--continuum-only]
  * [--preset FILE] [--quiet]`
  * (src/study/calibrate.h, docs/calibrate.md). */
 #include <math.h>
@@ -18,8 +18,8 @@ static void calibrate_help(FILE *f)
 {
     fprintf(f,
             "usage: trackdem calibrate SOIL.json [--out DIR] [--threads N] [--quick] [--reuse-beds]\n"
-            "                          [--shoe | --segment [--shoes N] [--wheel-load F] [--bed-height H]\n"
-            "                           [--continuum-only]] [--preset FILE] [--quiet]\n\n"
+            "                          [--shoe | --segment [--shoes N] [--wheel-load F] [--bed-height H]]\n"
+            "                          [--continuum-only] [--preset FILE] [--quiet]\n\n"
             "Virtual soil tests on a DEM soil, fitted to the continuum terrain's parameters (docs/calibrate.md):\n"
             "  plate sinkage  a rigid strip plate pressed at constant speed into a bed, at 3 or more widths\n"
             "                 (plane strain: the bin is periodic across the plate); Bekker p = (k_c/b + k_phi) z^n\n"
@@ -62,7 +62,7 @@ static void calibrate_help(FILE *f)
             "  --wheel-load F the wheel's load, a force (\"50 N\"; a bare number is N; default: 3 kPa of mean\n"
             "                 ground pressure over the shoes' plan area less their weight, 50.2 N for 5 shoes)\n"
             "  --bed-height H the segment's DEM bed depth, a length (default 0.1 m; 0.05 m: the plate bed's)\n"
-            "  --continuum-only  with --segment: the continuum run alone (under a minute; no bed)\n"
+            "  --continuum-only  with --shoe or --segment: the continuum run alone (seconds; no bed)\n"
             "  --preset FILE  with --shoe or --segment: the continuum's soil (default DIR/soil_preset.json; e.g.\n"
             "                 DIR/soil_preset_shear_plate.json, the shear plate's; McKyes' line then takes its c, phi)\n"
             "  --quiet        no progress lines\n\n"
@@ -117,7 +117,7 @@ static int calibrate_cross_cmd(const td_calibrate_spec *spec, const td_lab_optio
     td_shoe_result r;
     td_error err = {0};
     td_status st = g ? calibrate_segment_run(spec, o, preset, g, soils, &r, &err)
-                     : calibrate_shoe_run(spec, o, preset, &S, &r, &err);
+                     : calibrate_shoe_run(spec, o, preset, &S, soils == TD_SEGMENT_CONTINUUM, &r, &err);
     if (st == TD_OK) st = g ? calibrate_segment_write(dir, g, &r, &err) : calibrate_shoe_write(dir, &S, &r, &err);
     calibrate_shoe_free(&r);
     if (st != TD_OK) {
@@ -184,8 +184,10 @@ int cmd_calibrate(int argc, char **argv)
     }
     if (!file) return cli_usage_error("calibrate: expected SOIL.json (see 'trackdem calibrate --help')");
     if (shoe && segment) return cli_usage_error("calibrate: --shoe and --segment are two runs: give one");
-    if (!segment && (shoes || wheel_load > 0.0 || bed_height > 0.0 || continuum_only))
-        return cli_usage_error("calibrate: --shoes, --wheel-load, --bed-height and --continuum-only go with --segment");
+    if (!segment && (shoes || wheel_load > 0.0 || bed_height > 0.0))
+        return cli_usage_error("calibrate: --shoes, --wheel-load and --bed-height go with --segment");
+    if (continuum_only && !shoe && !segment)
+        return cli_usage_error("calibrate: --continuum-only goes with --shoe or --segment");
     if (preset && !shoe && !segment) return cli_usage_error("calibrate: --preset goes with --shoe or --segment");
     td_calibrate_spec spec;
     td_error err = {0};
@@ -198,7 +200,8 @@ int cmd_calibrate(int argc, char **argv)
     o.bed_dir = dir;
     /* --shoe and --segment run on DIR's preset, so DIR is there when they can run (and a missing
        preset leaves no empty DIR behind) */
-    if (shoe) return calibrate_cross_cmd(&spec, &o, dir, preset, NULL, TD_SEGMENT_BOTH);
+    if (shoe)
+        return calibrate_cross_cmd(&spec, &o, dir, preset, NULL, continuum_only ? TD_SEGMENT_CONTINUUM : TD_SEGMENT_BOTH);
     if (segment) {
         double g = fabs(spec.soil.deposit.gravity.z);
         td_segment_spec sg = td_segment_spec_default(spec.plate.bin_width, g);

@@ -230,7 +230,7 @@ void calibrate_shoe_results(const td_shoe_test_spec *S, const td_soil_params *sp
 }
 
 td_status calibrate_shoe_run(const td_calibrate_spec *s, const td_lab_options *o, const char *preset_path,
-                             const td_shoe_test_spec *S, td_shoe_result *res, td_error *err)
+                             const td_shoe_test_spec *S, bool continuum_only, td_shoe_result *res, td_error *err)
 {
     memset(res, 0, sizeof *res);
     double j_max = 0.0;
@@ -262,29 +262,31 @@ td_status calibrate_shoe_run(const td_calibrate_spec *s, const td_lab_options *o
     case_free(&c);
     if (st != TD_OK) return st;
 
-    /* DEM */
-    double r_max = calibrate_lab_r_max(&s->soil.deposit);
-    td_deposit_spec d = calibrate_lab_bin(s, o, S->bin_length, Wy, s->plate.bed_height);
-    td_bed bed;
-    memset(&bed, 0, sizeof bed);
-    if ((st = calibrate_lab_bed(s, &d, s->plate.bed_height, o, "shoe.bed", &bed, err)) != TD_OK) {
+    /* DEM (res->dem stays empty for the continuum only) */
+    if (!continuum_only) {
+        double r_max = calibrate_lab_r_max(&s->soil.deposit);
+        td_deposit_spec d = calibrate_lab_bin(s, o, S->bin_length, Wy, s->plate.bed_height);
+        td_bed bed;
+        memset(&bed, 0, sizeof bed);
+        if ((st = calibrate_lab_bed(s, &d, s->plate.bed_height, o, "shoe.bed", &bed, err)) != TD_OK) {
+            bed_free(&bed);
+            return st;
+        }
+        rig.surface = calibrate_lab_surface(&bed, 0.05, S->bin_length - 0.05, 0.0, Wy, r_max);
+        double tip = calibrate_lab_max_top(&bed, 0.08 - 0.5 * S->length, 0.08 + 0.5 * S->length) + 5e-4;
+        w = calibrate_lab_world(s, o->threads, TD_PLANAR_NONE);
+        double ye = 0.1 * Wy + 2.0 * r_max;
+        /* mask 0 on the grains: walls only */
+        shoe = calibrate_shoe_body(w, S, TD_BODY_PRESCRIBED, 1.0, Wy, -ye, Wy + ye, 0.08, tip, ~0u, 0u);
+        rig.driven = shoe;
+        td_particles *ps = calibrate_lab_attach(w, s, &d, &bed, err);
+        rig.grains = ps;
+        st = ps ? calibrate_shoe_drive(w, &rig, S, s->dt, j_max, "shoe on the grains", o->quiet, &res->dem, err)
+                : (err->status ? err->status : TD_ERR_INPUT);
+        world_destroy(w);
         bed_free(&bed);
-        return st;
+        if (st != TD_OK) return st;
     }
-    rig.surface = calibrate_lab_surface(&bed, 0.05, S->bin_length - 0.05, 0.0, Wy, r_max);
-    double tip = calibrate_lab_max_top(&bed, 0.08 - 0.5 * S->length, 0.08 + 0.5 * S->length) + 5e-4;
-    w = calibrate_lab_world(s, o->threads, TD_PLANAR_NONE);
-    double ye = 0.1 * Wy + 2.0 * r_max;
-    /* mask 0 on the grains: walls only */
-    shoe = calibrate_shoe_body(w, S, TD_BODY_PRESCRIBED, 1.0, Wy, -ye, Wy + ye, 0.08, tip, ~0u, 0u);
-    rig.driven = shoe;
-    td_particles *ps = calibrate_lab_attach(w, s, &d, &bed, err);
-    rig.grains = ps;
-    st = ps ? calibrate_shoe_drive(w, &rig, S, s->dt, j_max, "shoe on the grains", o->quiet, &res->dem, err)
-            : (err->status ? err->status : TD_ERR_INPUT);
-    world_destroy(w);
-    bed_free(&bed);
-    if (st != TD_OK) return st;
 
     calibrate_shoe_results(S, &sp, area, res);
     /* the blade */

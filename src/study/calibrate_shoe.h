@@ -56,9 +56,10 @@ typedef struct td_shoe_result {
     double mckyes_beta;              /* rad */
 } td_shoe_result;
 
-/* Runs both shoe tests (the preset read from preset_path) and the McKyes estimate. */
+/* Runs both shoe tests (the preset read from preset_path; the continuum's alone with continuum_only,
+   res->dem then empty) and the McKyes estimate. */
 td_status calibrate_shoe_run(const td_calibrate_spec *s, const td_lab_options *o, const char *preset_path,
-                             const td_shoe_test_spec *shoe, td_shoe_result *res, td_error *err);
+                             const td_shoe_test_spec *shoe, bool continuum_only, td_shoe_result *res, td_error *err);
 /* out_dir/shoe.csv, shoe_table.csv, plots/shoe.png; prints the table. */
 td_status calibrate_shoe_write(const char *out_dir, const td_shoe_test_spec *shoe, const td_shoe_result *res,
                                td_error *err);
