@@ -14,7 +14,6 @@
 
 #include "io/bed.h"
 #include "io/case.h"
-#include "terrain/terrain.h"
 
 td_shoe_test_spec calibrate_shear_plate_shoe(const td_shear_plate_test_spec *p, double normal_stress)
 {
@@ -56,27 +55,16 @@ td_status calibrate_shear_plate_run(const td_calibrate_spec *s, const td_lab_opt
         return st;
     }
     double surface = calibrate_lab_surface(&bed, 0.05, P->bin_length - 0.05, 0.0, Wy, r_max);
-    double tip = calibrate_lab_max_top(&bed, x0 - 0.5 * P->length, x0 + 0.5 * P->length) + 5e-4;
     for (int k = 0; k < P->stress_count && st == TD_OK; ++k) {
         td_shear_plate_record *r = &rec[k];
         td_shoe_test_spec S = calibrate_shear_plate_shoe(P, P->normal_stress[k]);
         r->sigma_target = P->normal_stress[k];
         r->area = P->length * Wy;
-        td_world *w = calibrate_lab_world(s, o->threads, TD_PLANAR_NONE);
-        double ye = 0.1 * Wy + 2.0 * r_max;
-        /* mask 0 on the grains: walls only */
-        td_body_id plate = calibrate_shoe_body(w, &S, TD_BODY_PRESCRIBED, 1.0, Wy, -ye, Wy + ye, x0, tip, ~0u, 0u);
-        td_particles *ps = calibrate_lab_attach(w, s, &d, &bed, err);
-        if (!ps) st = err->status ? err->status : TD_ERR_INPUT;
-        else {
-            r->grains = particles_count(ps);
-            td_shoe_rig rig = {plate, false, &plate, 1, ps, S.pressure * r->area, surface};
-            char what[96];
-            snprintf(what, sizeof what, "shear plate %d of %d (%.4g kPa)", k + 1, P->stress_count, 1e-3 * S.pressure);
-            st = calibrate_shoe_drive(w, &rig, &S, s->dt, P->displacement, what, o->quiet, &r->run, err);
-            record_close(r);
-        }
-        world_destroy(w);
+        r->grains = bed.count;
+        char what[96];
+        snprintf(what, sizeof what, "shear plate %d of %d (%.4g kPa)", k + 1, P->stress_count, 1e-3 * S.pressure);
+        st = calibrate_shoe_drag_grains(s, o, &S, &d, &bed, surface, x0, P->displacement, what, &r->run, err);
+        record_close(r);
     }
     bed_free(&bed);
     return st;
@@ -99,20 +87,10 @@ td_status calibrate_shear_plate_continuum(const td_calibrate_spec *s, const td_l
             case_free(&c);
             break;
         }
-        td_world *w = calibrate_lab_world(s, o->threads, TD_PLANAR_NONE);
-        /* half a cell off the nodes, as the shoe (calibrate_shoe.c) */
-        td_body_id plate = calibrate_shoe_body(w, &S, TD_BODY_PRESCRIBED, 1.0, Wy, 1.25e-3, Wy + 1.25e-3,
-                                               x0 + 1.25e-3, 5e-4, ~0u, ~0u);
-        td_terrain_spec t = *c.terrain;
-        t.floor_material = 0;
-        td_body_id ground;
-        td_shoe_rig rig = {plate, false, &plate, 1, NULL, S.pressure * r->area, t.floor_z};
         char what[96];
         snprintf(what, sizeof what, "shear plate %d of %d on the continuum", k + 1, P->stress_count);
-        if ((st = terrain_build(w, &t, &ground, err)) == TD_OK && (st = world_finalize(w, err)) == TD_OK)
-            st = calibrate_shoe_drive(w, &rig, &S, s->dt, P->displacement, what, o->quiet, &r->run, err);
+        st = calibrate_shoe_drag_continuum(s, o, &S, &c, x0, P->displacement, what, &r->run, err);
         record_close(r);
-        world_destroy(w);
         case_free(&c);
     }
     return st;

@@ -29,6 +29,7 @@
 
 #include "analytic/tension.h"
 #include "calibrate_fit.h"
+#include "calibrate_shear_plate.h"
 #include "dem/dem.h"
 #include "dem/particles.h"
 #include "io/bed.h"
@@ -220,13 +221,50 @@ void calibrate_shoe_results(const td_shoe_test_spec *S, const td_soil_params *sp
     const td_shoe_run *R = &res->dem;
     res->K_shoe = res->K_shoe_ci95 = NAN;
     if (R->count <= 2) return;
-    double *tm = td_calloc((size_t)R->count + 1, sizeof *tm);
-    for (int i = 0; i < R->count; ++i) tm[i] = area * sp->c + fmax(R->load[i], 1e-9) * tan(sp->phi);
+    td_shear_plate_record one = {.area = area, .run = *R};  /* a view: the arrays stay res->dem's */
     td_fit_result kf;
     td_error kerr = {0};
-    if (calibrate_fit_janosi(R->j, R->pull, tm, R->count, &kf, &kerr) == TD_OK)
+    if (calibrate_shear_plate_fit_K(&one, 1, sp->c, sp->phi, &kf, &kerr) == TD_OK)
         res->K_shoe = kf.x[0], res->K_shoe_ci95 = kf.ci95[0];
-    td_free(tm);
+}
+
+td_status calibrate_shoe_drag_continuum(const td_calibrate_spec *s, const td_lab_options *o, const td_shoe_test_spec *S,
+                                        const td_case *c, double x, double j_max, const char *what, td_shoe_run *R,
+                                        td_error *err)
+{
+    double Wy = s->plate.bin_width;
+    td_world *w = calibrate_lab_world(s, o->threads, TD_PLANAR_NONE);
+    /* the nodes are at multiples of the 2.5 mm cell: the body starts half a cell off them, so that
+       20 x 32 nodes cover the shoe's 50 x 80 mm (a node on each edge would add 8 % of area) */
+    td_body_id body = calibrate_shoe_body(w, S, TD_BODY_PRESCRIBED, 1.0, Wy, 1.25e-3, Wy + 1.25e-3, x + 1.25e-3, 5e-4,
+                                          ~0u, ~0u);
+    td_terrain_spec t = *c->terrain;
+    t.floor_material = 0;
+    td_body_id ground;
+    td_shoe_rig rig = {body, false, &body, 1, NULL, S->pressure * S->length * Wy, t.floor_z};
+    td_status st;
+    if ((st = terrain_build(w, &t, &ground, err)) == TD_OK && (st = world_finalize(w, err)) == TD_OK)
+        st = calibrate_shoe_drive(w, &rig, S, s->dt, j_max, what, o->quiet, R, err);
+    world_destroy(w);
+    return st;
+}
+
+td_status calibrate_shoe_drag_grains(const td_calibrate_spec *s, const td_lab_options *o, const td_shoe_test_spec *S,
+                                     const td_deposit_spec *d, const td_bed *bed, double surface, double x,
+                                     double j_max, const char *what, td_shoe_run *R, td_error *err)
+{
+    double Wy = s->plate.bin_width, r_max = calibrate_lab_r_max(&s->soil.deposit);
+    double tip = calibrate_lab_max_top(bed, x - 0.5 * S->length, x + 0.5 * S->length) + 5e-4;
+    td_world *w = calibrate_lab_world(s, o->threads, TD_PLANAR_NONE);
+    double ye = 0.1 * Wy + 2.0 * r_max;
+    /* mask 0 on the grains: walls only */
+    td_body_id body = calibrate_shoe_body(w, S, TD_BODY_PRESCRIBED, 1.0, Wy, -ye, Wy + ye, x, tip, ~0u, 0u);
+    td_particles *ps = calibrate_lab_attach(w, s, d, bed, err);
+    td_shoe_rig rig = {body, false, &body, 1, ps, S->pressure * S->length * Wy, surface};
+    td_status st = ps ? calibrate_shoe_drive(w, &rig, S, s->dt, j_max, what, o->quiet, R, err)
+                      : (err->status ? err->status : TD_ERR_INPUT);
+    world_destroy(w);
+    return st;
 }
 
 td_status calibrate_shoe_run(const td_calibrate_spec *s, const td_lab_options *o, const char *preset_path,
@@ -245,45 +283,21 @@ td_status calibrate_shoe_run(const td_calibrate_spec *s, const td_lab_options *o
         return st;
     }
     td_soil_params sp = c.terrain->soil.params;
-
-    /* continuum */
-    td_world *w = calibrate_lab_world(s, o->threads, TD_PLANAR_NONE);
-    /* the nodes are at multiples of the 2.5 mm cell: the shoe starts half a cell off them, so that
-       20 x 32 nodes cover its 50 x 80 mm (a node on each edge would add 8 % of area) */
-    td_body_id shoe = calibrate_shoe_body(w, S, TD_BODY_PRESCRIBED, 1.0, Wy, 1.25e-3, Wy + 1.25e-3, 0.08 + 1.25e-3,
-                                          5e-4, ~0u, ~0u);
-    td_terrain_spec t = *c.terrain;
-    t.floor_material = 0;
-    td_body_id ground;
-    td_shoe_rig rig = {shoe, false, &shoe, 1, NULL, S->pressure * area, t.floor_z};
-    if ((st = terrain_build(w, &t, &ground, err)) == TD_OK && (st = world_finalize(w, err)) == TD_OK)
-        st = calibrate_shoe_drive(w, &rig, S, s->dt, j_max, "shoe on the continuum", o->quiet, &res->continuum, err);
-    world_destroy(w);
+    st = calibrate_shoe_drag_continuum(s, o, S, &c, 0.08, j_max, "shoe on the continuum", &res->continuum, err);
     case_free(&c);
     if (st != TD_OK) return st;
 
     /* DEM (res->dem stays empty for the continuum only) */
     if (!continuum_only) {
-        double r_max = calibrate_lab_r_max(&s->soil.deposit);
         td_deposit_spec d = calibrate_lab_bin(s, o, S->bin_length, Wy, s->plate.bed_height);
         td_bed bed;
         memset(&bed, 0, sizeof bed);
-        if ((st = calibrate_lab_bed(s, &d, s->plate.bed_height, o, "shoe.bed", &bed, err)) != TD_OK) {
-            bed_free(&bed);
-            return st;
+        if ((st = calibrate_lab_bed(s, &d, s->plate.bed_height, o, "shoe.bed", &bed, err)) == TD_OK) {
+            double surface = calibrate_lab_surface(&bed, 0.05, S->bin_length - 0.05, 0.0, Wy,
+                                                   calibrate_lab_r_max(&s->soil.deposit));
+            st = calibrate_shoe_drag_grains(s, o, S, &d, &bed, surface, 0.08, j_max, "shoe on the grains", &res->dem,
+                                            err);
         }
-        rig.surface = calibrate_lab_surface(&bed, 0.05, S->bin_length - 0.05, 0.0, Wy, r_max);
-        double tip = calibrate_lab_max_top(&bed, 0.08 - 0.5 * S->length, 0.08 + 0.5 * S->length) + 5e-4;
-        w = calibrate_lab_world(s, o->threads, TD_PLANAR_NONE);
-        double ye = 0.1 * Wy + 2.0 * r_max;
-        /* mask 0 on the grains: walls only */
-        shoe = calibrate_shoe_body(w, S, TD_BODY_PRESCRIBED, 1.0, Wy, -ye, Wy + ye, 0.08, tip, ~0u, 0u);
-        rig.driven = shoe;
-        td_particles *ps = calibrate_lab_attach(w, s, &d, &bed, err);
-        rig.grains = ps;
-        st = ps ? calibrate_shoe_drive(w, &rig, S, s->dt, j_max, "shoe on the grains", o->quiet, &res->dem, err)
-                : (err->status ? err->status : TD_ERR_INPUT);
-        world_destroy(w);
         bed_free(&bed);
         if (st != TD_OK) return st;
     }

@@ -94,6 +94,15 @@ typedef struct td_shoe_rig {
 td_status calibrate_shoe_drive(td_world *w, const td_shoe_rig *rig, const td_shoe_test_spec *S, double dt, double j_max,
                                const char *what, bool quiet, td_shoe_run *R, td_error *err);
 void calibrate_shoe_run_free(td_shoe_run *r);
+/* One press-and-drag of S's body (one shoe or plate, prescribed) centred at x: on the continuum of
+   c (calibrate_shoe_terrain's case), half a cell off its nodes; or on the grains of bed (its bin d,
+   sinkage from surface), its grouser tips 0.5 mm above the highest grain under it. */
+td_status calibrate_shoe_drag_continuum(const td_calibrate_spec *s, const td_lab_options *o, const td_shoe_test_spec *S,
+                                        const td_case *c, double x, double j_max, const char *what, td_shoe_run *R,
+                                        td_error *err);
+td_status calibrate_shoe_drag_grains(const td_calibrate_spec *s, const td_lab_options *o, const td_shoe_test_spec *S,
+                                     const td_deposit_spec *d, const td_bed *bed, double surface, double x,
+                                     double j_max, const char *what, td_shoe_run *R, td_error *err);
 /* From the two runs in res: pull and sinkage at the slips, Wong's closed form on the preset's soil
    sp for plan area area, and the K of the DEM run's pull curve. */
 void calibrate_shoe_results(const td_shoe_test_spec *S, const td_soil_params *sp, double area, td_shoe_result *res);
